@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.16)
+project(xhmap VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CTest)
+include(XhmapHelpers)
+
+option(XHMAP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(XHMAP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Where the shipped QoS profiles and configuration files live, for programs
+# and tests run from the build tree.
+set(XHMAP_QOS_PROFILES_FILE ${CMAKE_CURRENT_SOURCE_DIR}/qos_profiles/xhmap_profiles.xml)
+set(XHMAP_CONFIG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/config)
+
+add_subdirectory(idl)
+add_subdirectory(services)
+add_subdirectory(clients)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(XHMAP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,27 @@
+# Project-wide helpers: warning flags and test registration.
+
+# Turns on the project's warning set for code we write (never for generated code).
+function(xhmap_target_warnings target)
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>
+    $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra>)
+endfunction()
+
+# xhmap_add_gtest(NAME name SOURCES ... LIBRARIES ... [LABELS unit] [TIMEOUT s])
+# Builds one GoogleTest executable and registers each test case with ctest.
+function(xhmap_add_gtest)
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
+  xhmap_target_warnings(${ARG_NAME})
+  gtest_discover_tests(${ARG_NAME}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+               ENVIRONMENT "XHMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()

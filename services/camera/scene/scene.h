@@ -1,0 +1,90 @@
+#ifndef XHMAP_SCENE_SCENE_H_
+#define XHMAP_SCENE_SCENE_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "services/common/geometry/stereo_camera.h"
+
+namespace xhmap::scene {
+
+// Positions and sizes are in base_link (REP-103: x forward, y left, z up),
+// origin on the floor below the camera. Obstacles stand on the floor (z = 0)
+// and move with constant velocity: position(t) = position + velocity * t.
+
+struct Box {
+  Eigen::Vector2d center_m{2.0, 0.0};   // [m] footprint centre (x, y)
+  Eigen::Vector3d size_m{0.4, 0.4, 0.6};  // [m] extent along x, y, z
+  double yaw_rad = 0.0;                 // [rad] about z
+  Eigen::Vector2d velocity_mps{0.0, 0.0};  // [m/s]
+};
+
+struct Cylinder {
+  Eigen::Vector2d center_m{2.0, 0.0};  // [m] axis position (x, y)
+  double radius_m = 0.2;              // [m]
+  double height_m = 0.6;              // [m]
+  Eigen::Vector2d velocity_mps{0.0, 0.0};  // [m/s]
+};
+
+struct NoiseOptions {
+  double disparity_sigma_px = 0.0;  // Gaussian noise added to valid disparities [px]
+  double dropout_fraction = 0.0;    // fraction of valid pixels set to 0 (no match)
+  double image_sigma = 0.0;         // Gaussian noise on the grey images [grey levels]
+  std::uint64_t seed = 1;           // same seed, same frames
+};
+
+struct SceneOptions {
+  geometry::StereoCamera camera;
+  geometry::CameraMounting mounting;
+  std::vector<Box> boxes;
+  std::vector<Cylinder> cylinders;
+  NoiseOptions noise;
+  double max_range_m = 20.0;  // surfaces farther away render as no match (0)
+};
+
+// What a pixel of a rendered frame sees.
+enum Label : std::uint16_t {
+  kLabelNone = 0,   // nothing within range (disparity 0)
+  kLabelFloor = 1,  // the floor plane
+  kLabelObstacleBase = 2,  // obstacle i has label kLabelObstacleBase + i
+};
+
+struct GroundTruthObstacle {
+  int index = 0;                  // boxes first, then cylinders, in option order
+  Eigen::Vector2d center_m;       // [m] footprint centre (x, y) at the frame time
+  Eigen::Vector2d footprint_m;    // [m] axis-aligned footprint extent (x, y)
+  double height_m = 0.0;          // [m]
+  Eigen::Vector2d velocity_mps;   // [m/s]
+};
+
+struct Frame {
+  double time_s = 0.0;
+  cv::Mat disparity;  // CV_32FC1 [px], exact (plus configured noise); 0 = no match
+  cv::Mat label;      // CV_16UC1, see Label (before noise and dropouts)
+  cv::Mat left;       // CV_8UC1 textured left image
+  cv::Mat right;      // CV_8UC1 textured right image, rectified to the left
+  std::vector<GroundTruthObstacle> obstacles;
+};
+
+// A static floor with obstacles seen by a stereo camera. Rendering is
+// deterministic for given options and time.
+class Scene {
+ public:
+  explicit Scene(SceneOptions options);
+
+  // Renders disparity, labels and ground truth at 'time_s'; the grey images
+  // only when 'with_images' (they cost more).
+  Frame Render(double time_s, bool with_images = false) const;
+
+  const SceneOptions& options() const { return options_; }
+
+ private:
+  SceneOptions options_;
+};
+
+}  // namespace xhmap::scene
+
+#endif  // XHMAP_SCENE_SCENE_H_

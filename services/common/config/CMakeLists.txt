@@ -1,0 +1,9 @@
+# The one library that reads YAML: turns files into Dictionary views that
+# option factories read typed values from.
+add_library(xhmap_config STATIC dictionary.cpp)
+target_link_libraries(xhmap_config PUBLIC xhmap_geometry PRIVATE yaml-cpp)
+xhmap_target_warnings(xhmap_config)
+
+if(BUILD_TESTING)
+  xhmap_add_gtest(NAME xhmap_config_test SOURCES dictionary_test.cpp LIBRARIES xhmap_config)
+endif()

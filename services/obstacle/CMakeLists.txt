@@ -1,0 +1,3 @@
+add_subdirectory(xh)
+add_subdirectory(ukf)
+add_subdirectory(tracking)
