@@ -25,9 +25,9 @@ set(XHMAP_IDL_FILES
 set(XHMAP_IDL_FILES ${XHMAP_IDL_FILES} PARENT_SCOPE)
 set(XHMAP_IDL_ROOT ${CMAKE_CURRENT_SOURCE_DIR} PARENT_SCOPE)
 
-xhmap_fastddsgen(msg_sources msg_dir IDL_ROOT ${CMAKE_CURRENT_SOURCE_DIR} IDL_FILES ${XHMAP_IDL_FILES})
+xhmap_fastddsgen(msg_sources msg_include_dirs IDL_ROOT ${CMAKE_CURRENT_SOURCE_DIR} IDL_FILES ${XHMAP_IDL_FILES})
 
 add_library(xhmap_msgs STATIC ${msg_sources})
-target_include_directories(xhmap_msgs SYSTEM PUBLIC ${msg_dir})
+target_include_directories(xhmap_msgs SYSTEM PUBLIC ${msg_include_dirs})
 target_link_libraries(xhmap_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(xhmap_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)

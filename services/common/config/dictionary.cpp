@@ -226,8 +226,8 @@ std::vector<double> Dictionary::GetDoubleList(const std::string& key, std::size_
     throw impl_->Fail(key, "got " + Describe(v) + ", expected a list of numbers");
   }
   if (size != 0 && v.size() != size) {
-    throw impl_->Fail(key, "got " + std::to_string(v.size()) + " numbers, expected " +
-                               std::to_string(size));
+    throw impl_->Fail(
+        key, "got " + std::to_string(v.size()) + " numbers, expected " + std::to_string(size));
   }
   std::vector<double> out;
   for (std::size_t i = 0; i < v.size(); ++i) {

@@ -19,8 +19,8 @@ std::string ErrorOf(F f) {
 }
 
 TEST(DictionaryTest, ReadsTypedValues) {
-  const auto d = Dictionary::LoadString(
-      "a: 1.5\nb: 7\nc: true\nname: left\nlist: [1, 2, 3]\nsub: {x: 2}\n");
+  const auto d =
+      Dictionary::LoadString("a: 1.5\nb: 7\nc: true\nname: left\nlist: [1, 2, 3]\nsub: {x: 2}\n");
   EXPECT_NEAR(d.GetDouble("a"), 1.5, kPrecision);
   EXPECT_EQ(d.GetInt("b", {0, 10}), 7);
   EXPECT_TRUE(d.GetBool("c"));
@@ -40,8 +40,9 @@ TEST(DictionaryTest, FallbacksApplyOnlyToAbsentKeys) {
 TEST(DictionaryTest, UnknownKeyIsNamedWithItsPath) {
   const auto d = Dictionary::LoadString("floor:\n  base: 3\n  sprad: 4\n", "obstacle.yaml");
   d.GetDictionary("floor").GetDouble("base");
-  EXPECT_EQ(ErrorOf([&] { d.CheckAllKeysUsed(); }).rfind("obstacle.yaml: floor.sprad: unknown key", 0),
-            0u);
+  EXPECT_EQ(
+      ErrorOf([&] { d.CheckAllKeysUsed(); }).rfind("obstacle.yaml: floor.sprad: unknown key", 0),
+      0u);
 }
 
 TEST(DictionaryTest, UnknownKeyInsideListItem) {
@@ -53,13 +54,17 @@ TEST(DictionaryTest, UnknownKeyInsideListItem) {
 
 TEST(DictionaryTest, WrongTypeNamesValueAndExpectation) {
   const auto d = Dictionary::LoadString("rate_hz: fast\n", "camera.yaml");
-  EXPECT_EQ(ErrorOf([&] { d.GetDouble("rate_hz", {0.1, 1000}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              d.GetDouble("rate_hz", {0.1, 1000});
+            }),
             "camera.yaml: rate_hz: got 'fast', expected a finite number in [0.1, 1000]");
 }
 
 TEST(DictionaryTest, OutOfRangeNamesValueAndRange) {
   const auto d = Dictionary::LoadString("s:\n  bands: 0\n", "x.yaml");
-  EXPECT_EQ(ErrorOf([&] { d.GetDictionary("s").GetInt("bands", {1, 640}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              d.GetDictionary("s").GetInt("bands", {1, 640});
+            }),
             "x.yaml: s.bands: got 0, expected an integer in [1, 640]");
 }
 
@@ -76,7 +81,9 @@ TEST(DictionaryTest, MissingRequiredKey) {
 
 TEST(DictionaryTest, ChoiceListsAlternatives) {
   const auto d = Dictionary::LoadString("matcher: census\n", "c.yaml");
-  EXPECT_EQ(ErrorOf([&] { d.GetChoice("matcher", {"bm", "sgbm"}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              d.GetChoice("matcher", {"bm", "sgbm"});
+            }),
             "c.yaml: matcher: got 'census', expected one of: bm, sgbm");
 }
 

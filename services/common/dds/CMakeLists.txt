@@ -1,1 +1,11 @@
+# The RAII layer over Fast DDS shared by every service: participant, typed
+# writer and reader from XML profile names, status-event counting, ROS 2
+# environment variables, and stop on SIGINT/SIGTERM.
+add_library(xhmap_dds STATIC participant.cpp events.cpp environment.cpp stop_signal.cpp)
+target_link_libraries(xhmap_dds PUBLIC xhmap_geometry fastrtps fastcdr Threads::Threads)
+xhmap_target_warnings(xhmap_dds)
 
+if(BUILD_TESTING)
+  xhmap_add_gtest(NAME xhmap_dds_environment_test SOURCES environment_test.cpp
+                  LIBRARIES xhmap_dds)
+endif()

@@ -9,12 +9,12 @@ namespace xhmap::geometry {
 // Optical frame: x right, y down, z forward. Image coordinates (u, v) with
 // u along columns and v along rows, origin at the top-left pixel centre.
 struct StereoCamera {
-  double focal_px = 486.0;  // [px]
+  double focal_px = 486.0;   // [px]
   double baseline_m = 0.12;  // [m]
-  double cx_px = 319.5;     // [px]
-  double cy_px = 239.5;     // [px]
-  int width = 640;          // [px]
-  int height = 480;         // [px]
+  double cx_px = 319.5;      // [px]
+  double cy_px = 239.5;      // [px]
+  int width = 640;           // [px]
+  int height = 480;          // [px]
 };
 
 // Thales: Z = f B / d [m]; d must be positive.
@@ -43,7 +43,7 @@ inline double VerticalFromRow(const StereoCamera& c, double v_px, double depth_m
 // tilts toward the floor), the same angles a sensor_msgs/Imu orientation
 // gives for the robot body.
 struct CameraMounting {
-  double height_m = 0.5;  // [m] optical centre above the floor
+  double height_m = 0.5;   // [m] optical centre above the floor
   double pitch_rad = 0.0;  // [rad]
   double roll_rad = 0.0;   // [rad]
 };

@@ -1,0 +1,39 @@
+#include "clients/grid_viewer/grid_text.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace xhmap::clients {
+
+std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max_rows) {
+  if (grid.width <= 0 || grid.height <= 0 || grid.cells == nullptr) return {};
+  // Screen rows run along x (forward = up), screen columns along y (left = left).
+  const int pool = std::max(
+      {1, (grid.width + max_rows - 1) / max_rows, (grid.height + max_columns - 1) / max_columns});
+  const int rows = (grid.width + pool - 1) / pool;
+  const int cols = (grid.height + pool - 1) / pool;
+  std::vector<std::string> lines(rows, std::string(cols, ' '));
+  for (int s = 0; s < rows; ++s) {
+    for (int k = 0; k < cols; ++k) {
+      int best = -1;
+      for (int dx = 0; dx < pool; ++dx) {
+        const int cx = grid.width - 1 - (s * pool + dx);
+        if (cx < 0) continue;
+        for (int dy = 0; dy < pool; ++dy) {
+          const int cy = grid.height - 1 - (k * pool + dy);
+          if (cy < 0) continue;
+          best = std::max<int>(best, grid.cells[cy * grid.width + cx]);
+        }
+      }
+      lines[s][k] = best < 0 ? ' ' : best == 0 ? '.' : best < 50 ? '+' : '#';
+    }
+  }
+  const int robot_x = static_cast<int>(std::floor(-grid.origin_x_m / grid.resolution_m));
+  const int robot_y = static_cast<int>(std::floor(-grid.origin_y_m / grid.resolution_m));
+  if (robot_x >= 0 && robot_x < grid.width && robot_y >= 0 && robot_y < grid.height) {
+    lines[(grid.width - 1 - robot_x) / pool][(grid.height - 1 - robot_y) / pool] = '^';
+  }
+  return lines;
+}
+
+}  // namespace xhmap::clients

@@ -1,0 +1,30 @@
+#ifndef XHMAP_CLIENTS_GRID_TEXT_H_
+#define XHMAP_CLIENTS_GRID_TEXT_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace xhmap::clients {
+
+// A nav_msgs/OccupancyGrid reduced to what drawing needs. Cells are row-major
+// from the origin cell: column index along base_link x (forward), row index
+// along y (left). Values: -1 unknown, 0 free, 1..100 occupied probability.
+struct GridView {
+  int width = 0;
+  int height = 0;
+  double resolution_m = 0.0;
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
+  const std::int8_t* cells = nullptr;
+};
+
+// Draws the grid as text, forward up and left to the left, at most
+// 'max_columns' x 'max_rows' characters (cells are pooled, the most occupied
+// wins): '#' occupied >= 50, '+' 1..49, '.' free, ' ' unknown, '^' the robot
+// (base_link origin) when it lies inside the grid.
+std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max_rows);
+
+}  // namespace xhmap::clients
+
+#endif  // XHMAP_CLIENTS_GRID_TEXT_H_

@@ -1,0 +1,36 @@
+#include "clients/grid_viewer/grid_text.h"
+
+#include <gtest/gtest.h>
+
+namespace xhmap::clients {
+namespace {
+
+TEST(GridTextTest, ForwardIsUpAndLeftIsLeft) {
+  // 3 cells along x (forward), 2 along y (left); origin puts the robot
+  // outside the grid.
+  const std::int8_t cells[] = {
+      0,  -1, 100,  // y row 0 (rightmost): x = 0, 1, 2
+      30, 0,  0,    // y row 1 (leftmost)
+  };
+  GridView g{3, 2, 0.1, 1.0, 1.0, cells};
+  const auto lines = DrawGrid(g, 80, 40);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], ".#");  // x = 2: left cell free, right cell occupied
+  EXPECT_EQ(lines[1], ". ");  // x = 1: right cell unknown
+  EXPECT_EQ(lines[2], "+.");  // x = 0
+}
+
+TEST(GridTextTest, MarksRobotAndPoolsLargeGrids) {
+  std::vector<std::int8_t> cells(100 * 60, 0);
+  cells[10 * 100 + 90] = 80;  // y = 10, x = 90
+  GridView g{100, 60, 0.05, 0.0, -1.5, cells.data()};
+  const auto lines = DrawGrid(g, 30, 50);  // pool 2 along each axis
+  ASSERT_EQ(lines.size(), 50u);
+  ASSERT_EQ(lines[0].size(), 30u);
+  EXPECT_EQ(lines[(99 - 90) / 2][(59 - 10) / 2], '#');
+  // robot: x index 0, y index 30
+  EXPECT_EQ(lines[99 / 2][(59 - 30) / 2], '^');
+}
+
+}  // namespace
+}  // namespace xhmap::clients

@@ -1,0 +1,137 @@
+// xhmap-grid-viewer: shows the live occupancy grid in the terminal.
+//
+//   xhmap-grid-viewer [--topic rt/obstacles/grid] [--domain N]
+//                     [--transport localhost] [--profiles FILE]
+//                     [--frames N] [--timeout S] [--plain]
+// Exits 0 after N grids (or on Ctrl-C), 3 when no grid arrives within the
+// timeout, 2 on bad arguments, 4 on a DDS error.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include <unistd.h>
+
+#include "OccupancyGridPubSubTypes.h"
+#include "clients/grid_viewer/grid_text.h"
+#include "services/common/dds/endpoints.h"
+#include "services/common/dds/environment.h"
+#include "services/common/dds/participant.h"
+#include "services/common/dds/stop_signal.h"
+
+namespace {
+
+struct Args {
+  std::string topic = "rt/obstacles/grid";
+  int domain = -1;  // -1: ROS_DOMAIN_ID
+  std::string transport = "localhost";
+  std::string profiles;
+  int frames = 0;          // 0: until stopped
+  double timeout_s = 0.0;  // 0: wait forever
+  bool plain = false;
+};
+
+int Usage(const std::string& problem) {
+  if (!problem.empty()) std::cerr << "xhmap-grid-viewer: " << problem << "\n";
+  std::cerr << "usage: xhmap-grid-viewer [--topic T] [--domain N] [--transport NAME]\n"
+               "                         [--profiles FILE] [--frames N] [--timeout S] [--plain]\n"
+               "Shows nav_msgs/OccupancyGrid samples as text: forward is up, '#' occupied,\n"
+               "'+' possibly occupied, '.' free, blank unknown, '^' the robot.\n";
+  return problem.empty() ? 0 : 2;
+}
+
+void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain) {
+  xhmap::clients::GridView view;
+  view.width = static_cast<int>(g.info().width());
+  view.height = static_cast<int>(g.info().height());
+  view.resolution_m = g.info().resolution();
+  view.origin_x_m = g.info().origin().position().x();
+  view.origin_y_m = g.info().origin().position().y();
+  if (g.data().size() != static_cast<std::size_t>(view.width) * view.height) {
+    std::cout << "grid " << count << ": data size " << g.data().size()
+              << " != width*height, skipped" << std::endl;
+    return;
+  }
+  view.cells = reinterpret_cast<const std::int8_t*>(g.data().data());
+  std::string out;
+  if (!plain) out += "\x1b[H\x1b[2J";
+  char head[200];
+  std::snprintf(head, sizeof head, "grid %d  t=%d.%09u  %ux%u cells @ %.3f m  frame %s\n", count,
+                g.header().stamp().sec(), g.header().stamp().nanosec(), g.info().width(),
+                g.info().height(), g.info().resolution(), g.header().frame_id().c_str());
+  out += head;
+  for (const auto& line : xhmap::clients::DrawGrid(view, 78, 40)) out += "|" + line + "|\n";
+  std::cout << out << std::flush;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "--help" || key == "-h") return Usage("");
+    if (key == "--plain") {
+      args.plain = true;
+      continue;
+    }
+    if (i + 1 >= argc) return Usage("option " + key + " needs a value");
+    const std::string value = argv[++i];
+    try {
+      if (key == "--topic") {
+        args.topic = value;
+      } else if (key == "--domain") {
+        args.domain = std::stoi(value);
+      } else if (key == "--transport") {
+        args.transport = value;
+      } else if (key == "--profiles") {
+        args.profiles = value;
+      } else if (key == "--frames") {
+        args.frames = std::stoi(value);
+      } else if (key == "--timeout") {
+        args.timeout_s = std::stod(value);
+      } else {
+        return Usage("unknown option " + key);
+      }
+    } catch (const std::exception&) {
+      return Usage("option " + key + ": bad value '" + value + "'");
+    }
+  }
+  if (!isatty(STDOUT_FILENO)) args.plain = true;
+
+  xhmap::dds::StopSignal stop;
+  try {
+    const xhmap::dds::RosEnvironment env = xhmap::dds::ReadRosEnvironment();
+    xhmap::dds::ParticipantOptions options;
+    options.domain_id = args.domain >= 0 ? args.domain : env.domain_id;
+    options.transport_profile = xhmap::dds::EffectiveTransportProfile(env, args.transport);
+    options.profiles_file = args.profiles;
+    options.name = "xhmap_grid_viewer";
+    xhmap::dds::Participant participant(options);
+    xhmap::dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(participant,
+                                                                             args.topic, "map");
+    stop.OnStop([&reader] { reader.Interrupt(); });
+    nav_msgs::msg::dds_::OccupancyGrid_ grid;
+    int count = 0;
+    auto last = std::chrono::steady_clock::now();
+    while (!stop.stopped()) {
+      reader.Wait(std::chrono::milliseconds(200));
+      while (reader.Take(grid)) {
+        Show(grid, ++count, args.plain);
+        last = std::chrono::steady_clock::now();
+        if (args.frames > 0 && count >= args.frames) return 0;
+      }
+      if (args.timeout_s > 0 &&
+          std::chrono::steady_clock::now() - last > std::chrono::duration<double>(args.timeout_s)) {
+        std::cerr << "xhmap-grid-viewer: no grid on " << args.topic << " for " << args.timeout_s
+                  << " s\n";
+        return 3;
+      }
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "xhmap-grid-viewer: " << e.what() << "\n";
+    return 4;
+  }
+}

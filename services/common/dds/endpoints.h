@@ -1,0 +1,183 @@
+#ifndef XHMAP_DDS_ENDPOINTS_H_
+#define XHMAP_DDS_ENDPOINTS_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <fastrtps/types/TypesBase.h>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "services/common/dds/events.h"
+#include "services/common/dds/participant.h"
+
+namespace xhmap::dds {
+
+// A writer of one topic, created from a data_writer profile of the XML file
+// ("sensor_data", "default", "map"). Owns its publisher.
+template <typename PubSubType>
+class Writer {
+ public:
+  using Message = typename PubSubType::type;
+
+  Writer(Participant& participant, const std::string& topic, const std::string& qos_profile)
+      : participant_(participant), events_(participant.events(), topic) {
+    namespace edds = eprosima::fastdds::dds;
+    edds::Topic* t = participant.GetTopic<PubSubType>(topic);
+    publisher_ = participant.get()->create_publisher(edds::PUBLISHER_QOS_DEFAULT);
+    if (publisher_ == nullptr) throw DdsError("cannot create a publisher for '" + topic + "'");
+    edds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(qos_profile, qos) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      participant.get()->delete_publisher(publisher_);
+      throw DdsError("no data_writer profile '" + qos_profile + "' for topic '" + topic + "'");
+    }
+    writer_ = publisher_->create_datawriter(t, qos, &events_, edds::StatusMask::all());
+    if (writer_ == nullptr) {
+      participant.get()->delete_publisher(publisher_);
+      throw DdsError("cannot create a writer on '" + topic + "' with profile '" + qos_profile +
+                     "'");
+    }
+  }
+
+  ~Writer() {
+    publisher_->delete_contained_entities();
+    participant_.get()->delete_publisher(publisher_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // False when DDS refused the sample (it is logged).
+  bool Write(const Message& message) {
+    if (writer_->write(const_cast<Message*>(&message))) return true;
+    Log().Warn("write_failed:" + writer_->get_topic()->get_name(),
+               "write on " + writer_->get_topic()->get_name() + " failed");
+    return false;
+  }
+
+  int matched_readers() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+
+  // Waits until at least 'count' readers are matched; false on timeout.
+  bool WaitForReaders(int count, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (matched_readers() < count) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+
+  eprosima::fastdds::dds::DataWriter* get() const { return writer_; }
+
+ private:
+  Participant& participant_;
+  WriterEvents events_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+// A reader of one topic, created from a data_reader profile. Samples are
+// taken by the owner's thread (Take / Wait), so processing never runs on a
+// DDS thread.
+template <typename PubSubType>
+class Reader {
+ public:
+  using Message = typename PubSubType::type;
+
+  Reader(Participant& participant, const std::string& topic, const std::string& qos_profile)
+      : participant_(participant), events_(participant.events(), topic) {
+    namespace edds = eprosima::fastdds::dds;
+    edds::Topic* t = participant.GetTopic<PubSubType>(topic);
+    subscriber_ = participant.get()->create_subscriber(edds::SUBSCRIBER_QOS_DEFAULT);
+    if (subscriber_ == nullptr) throw DdsError("cannot create a subscriber for '" + topic + "'");
+    edds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(qos_profile, qos) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      participant.get()->delete_subscriber(subscriber_);
+      throw DdsError("no data_reader profile '" + qos_profile + "' for topic '" + topic + "'");
+    }
+    events_.set_on_data([this] {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++arrivals_;
+      }
+      cv_.notify_all();
+    });
+    reader_ = subscriber_->create_datareader(t, qos, &events_, edds::StatusMask::all());
+    if (reader_ == nullptr) {
+      participant.get()->delete_subscriber(subscriber_);
+      throw DdsError("cannot create a reader on '" + topic + "' with profile '" + qos_profile +
+                     "'");
+    }
+  }
+
+  ~Reader() {
+    subscriber_->delete_contained_entities();
+    participant_.get()->delete_subscriber(subscriber_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes the oldest unread sample into 'out' (reusing its buffers); false
+  // if none is waiting. Samples without data (disposals) are skipped.
+  bool Take(Message& out, eprosima::fastdds::dds::SampleInfo* info = nullptr) {
+    eprosima::fastdds::dds::SampleInfo local;
+    eprosima::fastdds::dds::SampleInfo& i = info ? *info : local;
+    while (reader_->take_next_sample(&out, &i) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (i.valid_data) return true;
+    }
+    return false;
+  }
+
+  // Blocks until data arrives or 'timeout' passes; true if data may be
+  // waiting. Spurious true is harmless: Take() then returns false.
+  bool Wait(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (reader_->get_unread_count() > 0) return true;
+    const auto seen = arrivals_;
+    return cv_.wait_for(lock, timeout, [&] { return arrivals_ != seen; });
+  }
+
+  // Wakes a thread blocked in Wait (used to stop).
+  void Interrupt() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++arrivals_;
+    }
+    cv_.notify_all();
+  }
+
+  int matched_writers() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+
+  eprosima::fastdds::dds::DataReader* get() const { return reader_; }
+
+ private:
+  Participant& participant_;
+  ReaderEvents events_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::uint64_t arrivals_ = 0;
+};
+
+}  // namespace xhmap::dds
+
+#endif  // XHMAP_DDS_ENDPOINTS_H_

@@ -1,0 +1,76 @@
+#ifndef XHMAP_DDS_PARTICIPANT_H_
+#define XHMAP_DDS_PARTICIPANT_H_
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "services/common/dds/events.h"
+
+namespace xhmap::dds {
+
+// A DDS entity that could not be created; the message says which and why.
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticipantOptions {
+  int domain_id = 0;
+  // Participant (transport) profile from the XML file: default, localhost,
+  // udp, discovery_client.
+  std::string transport_profile = "localhost";
+  // XML profiles file; empty uses FASTRTPS_DEFAULT_PROFILES_FILE, which Fast
+  // DDS also loads by itself.
+  std::string profiles_file;
+  std::string name = "xhmap";
+};
+
+// Loads 'path' into Fast DDS' profile manager once per process. Throws
+// DdsError when the file cannot be parsed.
+void LoadProfilesFile(const std::string& path);
+
+// Owns a DomainParticipant and the topics created on it. Writers and readers
+// borrow it and must be destroyed first.
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // The topic 'name' of type PubSubType, registering the type and creating
+  // the topic on first use.
+  template <typename PubSubType>
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    return CreateTopic(name, type);
+  }
+
+  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+  const ParticipantOptions& options() const { return options_; }
+  EventCounters& events() { return events_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* CreateTopic(const std::string& name,
+                                             eprosima::fastdds::dds::TypeSupport type);
+
+  ParticipantOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  EventCounters events_;
+};
+
+}  // namespace xhmap::dds
+
+#endif  // XHMAP_DDS_PARTICIPANT_H_

@@ -1,0 +1,61 @@
+#include "services/common/dds/stop_signal.h"
+
+#include <pthread.h>
+#include <signal.h>
+
+namespace xhmap::dds {
+namespace {
+
+sigset_t StopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+}  // namespace
+
+StopSignal::StopSignal() {
+  const sigset_t set = StopSignals();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  waiter_ = std::thread([this] {
+    const sigset_t set = StopSignals();
+    int sig = 0;
+    while (!stopped_.load()) {
+      if (sigwait(&set, &sig) == 0) Stop();
+    }
+  });
+}
+
+StopSignal::~StopSignal() {
+  if (!stopped_.load()) {
+    Stop();
+  }
+  // Wake the waiter if it is still inside sigwait.
+  pthread_kill(waiter_.native_handle(), SIGTERM);
+  waiter_.join();
+}
+
+bool StopSignal::WaitFor(std::chrono::nanoseconds d) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return cv_.wait_for(lock, d, [this] { return stopped_.load(); });
+}
+
+void StopSignal::Stop() {
+  std::function<void()> f;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopped_.exchange(true)) return;
+    f = on_stop_;
+  }
+  cv_.notify_all();
+  if (f) f();
+}
+
+void StopSignal::OnStop(std::function<void()> f) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  on_stop_ = std::move(f);
+}
+
+}  // namespace xhmap::dds
