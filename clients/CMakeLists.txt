@@ -1,1 +1,2 @@
 add_subdirectory(grid_viewer)
+add_subdirectory(grid_demo)

@@ -7,6 +7,7 @@
 //   MODE: send-grid | recv-grid | send-disparity | recv-disparity
 // Exit: 0 ok, 1 a field differs, 2 bad arguments, 3 timeout, 4 DDS error.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -33,7 +34,8 @@ struct Args {
   int domain = -1;
   std::string topic;
   double timeout_s = 20.0;
-  int count = 20;
+  int count = -1;       // send: 20 samples, receive: 1
+  std::string corrupt;  // sender: spoil this field (data, image.data, f)
   double linger_s = 1.0;
   std::string profiles;
   std::string transport = "localhost";
@@ -209,7 +211,7 @@ int Send(xhmap::dds::Participant& participant, const Args& args, const std::stri
     if (!writer.Write(sample)) return kExitDds;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  std::cout << "sent " << args.count << " samples on " << args.topic << std::endl;
+  std::cout << "SENT " << args.count << " on " << args.topic << std::endl;
   std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(args.linger_s * 1000)));
   return 0;
 }
@@ -223,32 +225,40 @@ int SendAndLinger(xhmap::dds::Participant& participant, const Args& args,
   for (int i = 0; i < args.count; ++i) {
     if (!writer.Write(sample)) return kExitDds;
   }
-  std::cout << "wrote " << args.count << " samples on " << args.topic << ", lingering" << std::endl;
+  std::cout << "WROTE " << args.count << " on " << args.topic << std::endl;
   std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(args.linger_s * 1000)));
   return 0;
 }
 
-template <typename PubSubType, typename CheckFn>
+// Receives 'count' samples (1 for grids) and checks each. Prints READY once
+// the reader exists, then OK with a summary, MISMATCH with the first wrong
+// field, or TIMEOUT.
+template <typename PubSubType, typename CheckFn, typename SummaryFn>
 int Receive(xhmap::dds::Participant& participant, const Args& args, const std::string& profile,
-            const char* what, CheckFn check) {
+            const char* what, int count, CheckFn check, SummaryFn summary) {
   xhmap::dds::Reader<PubSubType> reader(participant, args.topic, profile);
+  std::cout << "READY " << what << " on " << args.topic << std::endl;
   typename PubSubType::type sample;
+  int received = 0;
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000));
   while (std::chrono::steady_clock::now() < deadline) {
     reader.Wait(std::chrono::milliseconds(100));
-    if (reader.Take(sample)) {
+    while (reader.Take(sample)) {
       const std::string mismatch = check(sample);
       if (!mismatch.empty()) {
         std::cout << "MISMATCH " << what << " " << mismatch << std::endl;
         return kExitMismatch;
       }
-      std::cout << "OK " << what << " on " << args.topic << std::endl;
-      return 0;
+      if (++received >= count) {
+        std::cout << "OK " << what << " " << summary(sample) << " (" << received << " received on "
+                  << args.topic << ")" << std::endl;
+        return 0;
+      }
     }
   }
-  std::cerr << "no " << what << " received on " << args.topic << " within " << args.timeout_s
-            << " s\n";
+  std::cout << "TIMEOUT " << what << ": " << received << " of " << count << " received on "
+            << args.topic << " within " << args.timeout_s << " s" << std::endl;
   return kExitTimeout;
 }
 
@@ -256,6 +266,7 @@ int Usage(const std::string& problem) {
   std::cerr << "xhmap_fastdds_peer: " << problem << "\n"
             << "usage: xhmap_fastdds_peer send-grid|recv-grid|send-disparity|recv-disparity\n"
             << "       --domain N --topic T [--timeout S] [--count K] [--linger S]\n"
+            << "       [--corrupt data|image.data|f]\n"
             << "       [--profiles FILE] [--transport localhost|default|udp]\n";
   return kExitUsage;
 }
@@ -279,6 +290,8 @@ int main(int argc, char** argv) {
         args.timeout_s = std::stod(value);
       } else if (key == "--count") {
         args.count = std::stoi(value);
+      } else if (key == "--corrupt") {
+        args.corrupt = value;
       } else if (key == "--linger") {
         args.linger_s = std::stod(value);
       } else if (key == "--profiles") {
@@ -293,6 +306,8 @@ int main(int argc, char** argv) {
     }
   }
   if (args.domain < 0 || args.topic.empty()) return Usage("--domain and --topic are required");
+  const bool sending = args.mode.rfind("send-", 0) == 0;
+  if (args.count < 0) args.count = sending ? 20 : 1;
 
   try {
     xhmap::dds::ParticipantOptions options;
@@ -302,18 +317,29 @@ int main(int argc, char** argv) {
     options.name = "xhmap_fastdds_peer";
     xhmap::dds::Participant participant(options);
     if (args.mode == "send-grid") {
-      return SendAndLinger<OccupancyGrid_PubSubType>(participant, args, "map", MakeGrid());
+      OccupancyGrid_ grid = MakeGrid();
+      if (args.corrupt == "data") grid.data()[XHMAP_INTEROP_GRID_CELLS / 2] ^= 0x01;
+      return SendAndLinger<OccupancyGrid_PubSubType>(participant, args, "map", grid);
     }
     if (args.mode == "recv-grid") {
-      return Receive<OccupancyGrid_PubSubType>(participant, args, "map", "OccupancyGrid",
-                                               CheckGrid);
+      return Receive<OccupancyGrid_PubSubType>(
+          participant, args, "map", "OccupancyGrid", 1, CheckGrid, [](const OccupancyGrid_& g) {
+            return std::to_string(g.info().width()) + "x" + std::to_string(g.info().height());
+          });
     }
     if (args.mode == "send-disparity") {
-      return Send<DisparityImage_PubSubType>(participant, args, "sensor_data", MakeDisparity());
+      DisparityImage_ disparity = MakeDisparity();
+      if (args.corrupt == "image.data") disparity.image().data()[4 * 1000 + 1] ^= 0x01;
+      if (args.corrupt == "f") disparity.f(disparity.f() + 1.0f);
+      return Send<DisparityImage_PubSubType>(participant, args, "sensor_data", disparity);
     }
     if (args.mode == "recv-disparity") {
-      return Receive<DisparityImage_PubSubType>(participant, args, "sensor_data", "DisparityImage",
-                                                CheckDisparity);
+      return Receive<DisparityImage_PubSubType>(
+          participant, args, "sensor_data", "DisparityImage", args.count, CheckDisparity,
+          [](const DisparityImage_& m) {
+            return std::to_string(m.image().width()) + "x" + std::to_string(m.image().height()) +
+                   " " + m.image().encoding();
+          });
     }
     return Usage("unknown MODE " + args.mode);
   } catch (const std::exception& e) {

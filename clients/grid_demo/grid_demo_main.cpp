@@ -1,0 +1,115 @@
+// xhmap-grid-demo: publishes a ROS-shaped nav_msgs/OccupancyGrid with two
+// moving round obstacles on rt/obstacles/grid (map QoS), so a viewer, rclpy
+// or RViz can be checked against a known picture without cameras.
+//
+//   xhmap-grid-demo [--domain N] [--transport localhost] [--profiles FILE]
+//                   [--rate HZ] [--frames N]
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include "OccupancyGridPubSubTypes.h"
+#include "services/common/dds/endpoints.h"
+#include "services/common/dds/environment.h"
+#include "services/common/dds/participant.h"
+#include "services/common/dds/stop_signal.h"
+
+namespace {
+
+constexpr int kWidth = 120;           // [cells] along x (forward)
+constexpr int kHeight = 100;          // [cells] along y (left)
+constexpr float kResolution = 0.05f;  // [m/cell]
+
+// Fills 'grid' for time 't' [s]: free floor within a 60 degree field of view,
+// two discs of 0.2 m radius moving across, unknown behind them and outside.
+void FillGrid(double t, nav_msgs::msg::dds_::OccupancyGrid_& grid) {
+  const double ax = 3.0, ay = 1.2 * std::sin(0.5 * t);
+  const double bx = 4.5 + 0.8 * std::sin(0.3 * t), by = -1.0;
+  auto& data = grid.data();
+  data.assign(kWidth * kHeight, static_cast<uint8_t>(-1));
+  for (int r = 0; r < kHeight; ++r) {
+    for (int c = 0; c < kWidth; ++c) {
+      const double x = (c + 0.5) * kResolution;
+      const double y = (r + 0.5) * kResolution - kHeight * kResolution / 2;
+      if (std::abs(std::atan2(y, x)) > 0.52) continue;
+      const double da = std::hypot(x - ax, y - ay), db = std::hypot(x - bx, y - by);
+      int8_t v = 0;
+      if (da < 0.2 || db < 0.2) v = 100;
+      data[r * kWidth + c] = static_cast<uint8_t>(v);
+    }
+  }
+  grid.header().stamp().sec(static_cast<int32_t>(t));
+  grid.header().stamp().nanosec(static_cast<uint32_t>((t - std::floor(t)) * 1e9));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int domain = -1, frames = 0;
+  double rate_hz = 5.0;
+  std::string transport = "localhost", profiles;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "--help" || key == "-h" || i + 1 >= argc) {
+      std::cerr << "usage: xhmap-grid-demo [--domain N] [--transport NAME] [--profiles FILE]\n"
+                   "                       [--rate HZ] [--frames N]\n";
+      return key == "--help" || key == "-h" ? 0 : 2;
+    }
+    const std::string value = argv[++i];
+    try {
+      if (key == "--domain")
+        domain = std::stoi(value);
+      else if (key == "--transport")
+        transport = value;
+      else if (key == "--profiles")
+        profiles = value;
+      else if (key == "--rate")
+        rate_hz = std::stod(value);
+      else if (key == "--frames")
+        frames = std::stoi(value);
+      else
+        throw std::invalid_argument(key);
+    } catch (const std::exception&) {
+      std::cerr << "xhmap-grid-demo: bad option " << key << " " << value << "\n";
+      return 2;
+    }
+  }
+  if (!(rate_hz > 0.0 && rate_hz <= 100.0)) {
+    std::cerr << "xhmap-grid-demo: --rate must be in (0, 100]\n";
+    return 2;
+  }
+
+  xhmap::dds::StopSignal stop;
+  try {
+    const auto env = xhmap::dds::ReadRosEnvironment();
+    xhmap::dds::ParticipantOptions options;
+    options.domain_id = domain >= 0 ? domain : env.domain_id;
+    options.transport_profile = xhmap::dds::EffectiveTransportProfile(env, transport);
+    options.profiles_file = profiles;
+    options.name = "xhmap_grid_demo";
+    xhmap::dds::Participant participant(options);
+    xhmap::dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> writer(
+        participant, "rt/obstacles/grid", "map");
+    nav_msgs::msg::dds_::OccupancyGrid_ grid;
+    grid.header().frame_id("base_link");
+    grid.info().resolution(kResolution);
+    grid.info().width(kWidth);
+    grid.info().height(kHeight);
+    grid.info().origin().position().y(-kHeight * kResolution / 2);
+    const auto start = std::chrono::steady_clock::now();
+    for (int n = 0; !stop.stopped() && (frames == 0 || n < frames); ++n) {
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      FillGrid(t, grid);
+      writer.Write(grid);
+      stop.WaitFor(std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::duration<double>(1.0 / rate_hz)));
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "xhmap-grid-demo: " << e.what() << "\n";
+    return 4;
+  }
+}

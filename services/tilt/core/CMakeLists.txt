@@ -1,0 +1,37 @@
+# Tilt estimation core: roll and pitch from accelerometer readings or angle
+# logs, mounting rotation, low-pass filtering with variances, and the
+# sources (simulated, CSV replay, Linux IIO). Eigen and std only.
+add_library(xhmap_tilt STATIC
+  csv_source.cpp
+  iio_source.cpp
+  low_pass_filter.cpp
+  orientation.cpp
+  simulated_source.cpp
+  source_factory.cpp
+  tilt_estimator.cpp
+  tilt_sample.cpp)
+target_link_libraries(xhmap_tilt PUBLIC xhmap_geometry Eigen3::Eigen)
+xhmap_target_warnings(xhmap_tilt)
+
+# Typed tilt options from the YAML dictionary.
+add_library(xhmap_tilt_options STATIC tilt_options.cpp)
+target_link_libraries(xhmap_tilt_options PUBLIC xhmap_tilt xhmap_config)
+xhmap_target_warnings(xhmap_tilt_options)
+
+if(BUILD_TESTING)
+  xhmap_add_gtest(NAME xhmap_tilt_test
+    SOURCES
+      csv_source_test.cpp
+      iio_source_test.cpp
+      low_pass_filter_test.cpp
+      orientation_test.cpp
+      simulated_source_test.cpp
+      source_factory_test.cpp
+      tilt_estimator_test.cpp
+    LIBRARIES xhmap_tilt)
+  xhmap_add_gtest(NAME xhmap_tilt_options_test
+    SOURCES tilt_options_test.cpp
+    LIBRARIES xhmap_tilt_options)
+  target_compile_definitions(xhmap_tilt_options_test PRIVATE
+    XHMAP_CONFIG_DIR="${XHMAP_CONFIG_DIR}")
+endif()

@@ -1,0 +1,169 @@
+#include "services/tilt/core/csv_source.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "services/tilt/core/test_temp_dir.h"
+
+namespace xhmap::tilt {
+namespace {
+
+constexpr double kPrecision = 1e-12;
+
+TiltLog Parse(const std::string& text) {
+  std::istringstream in(text);
+  return ParseTiltCsv(in, "log.csv");
+}
+
+// The TiltSourceError message parsing 'text' gives, or "" if none.
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const TiltSourceError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ParseTiltCsvTest, AngleLog) {
+  const TiltLog log =
+      Parse("# recorded on the bench\nt,roll,pitch\n0.0,0.1,-0.2\n\n0.5, 0.15 ,+0.05\r\n");
+  EXPECT_EQ(log.format, CsvFormat::kAngles);
+  ASSERT_EQ(log.samples.size(), 2u);
+  EXPECT_NEAR(log.samples[1].stamp_s, 0.5, kPrecision);
+  EXPECT_NEAR(log.samples[1].roll_rad, 0.15, kPrecision);
+  EXPECT_NEAR(log.samples[1].pitch_rad, 0.05, kPrecision);
+  EXPECT_FALSE(log.samples[0].has_accel);
+}
+
+TEST(ParseTiltCsvTest, AccelLogGivesAngles) {
+  const TiltLog log = Parse("t, ax, ay, az\n1.0,0,0,9.81\n1.02,-1.7,0,9.66\n");
+  EXPECT_EQ(log.format, CsvFormat::kAccel);
+  ASSERT_EQ(log.samples.size(), 2u);
+  EXPECT_TRUE(log.samples[1].has_accel);
+  EXPECT_NEAR(log.samples[1].accel_mps2.x(), -1.7, kPrecision);
+  EXPECT_NEAR(log.samples[1].pitch_rad, std::atan2(1.7, 9.66), kPrecision);  // nose down
+  EXPECT_NEAR(log.samples[1].roll_rad, 0.0, kPrecision);
+}
+
+TEST(ParseTiltCsvTest, BadLinesNameTheirLineNumber) {
+  const struct {
+    const char* text;
+    const char* error;
+  } kCases[] = {
+      {"", "log.csv: empty (no header line)"},
+      {"# only a comment\n", "log.csv: empty (no header line)"},
+      {"t,roll\n0,0\n", "log.csv:1: the header must be"},
+      {"time,roll,pitch\n", "log.csv:1: the header must be"},
+      {"t,roll,pitch\n", "log.csv: no data rows after the header"},
+      {"t,roll,pitch\n0,0\n", "log.csv:2: expected 3 fields (t,roll,pitch), got 2"},
+      {"t,roll,pitch\n0,0,0,0\n", "log.csv:2: expected 3 fields (t,roll,pitch), got 4"},
+      {"t,roll,pitch\n0,0,0,\n", "log.csv:2: expected 3 fields (t,roll,pitch), got 4"},
+      {"t,roll,pitch\n0,0,0\n\n# c\n1,abc,0\n",
+       "log.csv:5: roll: expected a finite number, got 'abc'"},
+      {"t,roll,pitch\n0,0,1.2.3\n", "log.csv:2: pitch: expected a finite number, got '1.2.3'"},
+      {"t,roll,pitch\n0,,0\n", "log.csv:2: roll: expected a finite number, got ''"},
+      {"t,roll,pitch\nnan,0,0\n", "log.csv:2: t: expected a finite number, got 'nan'"},
+      {"t,roll,pitch\n0,inf,0\n", "log.csv:2: roll: expected a finite number, got 'inf'"},
+      {"t,roll,pitch\n0,5,0\n", "log.csv:2: roll: 5 is outside [-pi, pi] (radians expected)"},
+      {"t,roll,pitch\n0,0,-2\n", "log.csv:2: pitch: -2 is outside [-pi/2, pi/2]"},
+      {"t,roll,pitch\n0,0,0\n0.1,0,0\n0.1,0,0\n", "log.csv:4: t: 0.1 s is not after"},
+      {"t,roll,pitch\n1,0,0\n0.5,0,0\n", "log.csv:3: t: 0.5 s is not after the previous row's 1 s"},
+      {"t,ax,ay,az\n0,0,0,9.8\n1,0,9.8\n", "log.csv:3: expected 4 fields (t,ax,ay,az), got 3"},
+      {"t,ax,ay,az\n0,0,0,0\n", "log.csv:2: ax, ay, az: the acceleration is too small"},
+  };
+  for (const auto& c : kCases) {
+    const std::string error = ErrorOf(c.text);
+    EXPECT_EQ(error.rfind(c.error, 0), 0u) << "input: '" << c.text << "'\nerror: " << error;
+  }
+}
+
+TEST(LoadTiltCsvTest, MissingFileIsNamed) {
+  try {
+    LoadTiltCsv("/nonexistent/tilt.csv");
+    FAIL() << "no error";
+  } catch (const TiltSourceError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/tilt.csv: cannot be opened for reading");
+  }
+}
+
+TEST(LoadTiltCsvTest, ReadsFileAndNamesItInErrors) {
+  const TempDir dir("tilt_csv");
+  const std::string good = dir.Write("good.csv", "t,roll,pitch\n0,0.1,0.2\n");
+  const std::string bad = dir.Write("bad.csv", "t,roll,pitch\n0,0.1,0.2\n0.1,x,0\n");
+  EXPECT_EQ(LoadTiltCsv(good).samples.size(), 1u);
+  try {
+    LoadTiltCsv(bad);
+    FAIL() << "no error";
+  } catch (const TiltSourceError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(bad + ":3: roll:", 0), 0u) << e.what();
+  }
+  CsvSourceOptions o;
+  o.path = good;
+  CsvTiltSource source(o);
+  EXPECT_EQ(source.log().samples.size(), 1u);
+}
+
+TiltLog ThreeRows() { return Parse("t,roll,pitch\n10.0,0.1,0\n10.1,0.2,0\n10.3,0.3,0\n"); }
+
+TEST(CsvTiltSourceTest, ReplaysInRealTime) {
+  CsvTiltSource source(ThreeRows(), false);
+  auto s = source.Next(100.0);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->roll_rad, 0.1, kPrecision);
+  EXPECT_NEAR(s->stamp_s, 100.0, kPrecision);
+  EXPECT_FALSE(source.Next(100.05).has_value());  // row 2 due at 100.1
+  s = source.Next(100.12);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->roll_rad, 0.2, kPrecision);
+  EXPECT_NEAR(s->stamp_s, 100.1, kPrecision);  // the row's time, not the call's
+  EXPECT_FALSE(source.Finished());
+  EXPECT_FALSE(source.Next(100.2).has_value());
+  s = source.Next(100.3);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->roll_rad, 0.3, kPrecision);
+  EXPECT_TRUE(source.Finished());
+  EXPECT_FALSE(source.Next(200.0).has_value());
+  EXPECT_EQ(source.skipped_rows(), 0u);
+}
+
+TEST(CsvTiltSourceTest, SlowCallerSkipsRows) {
+  CsvTiltSource source(ThreeRows(), false);
+  source.Next(0.0);
+  const auto s = source.Next(0.5);  // rows 2 and 3 are both due
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->roll_rad, 0.3, kPrecision);
+  EXPECT_EQ(source.skipped_rows(), 1u);
+  EXPECT_TRUE(source.Finished());
+}
+
+TEST(CsvTiltSourceTest, LoopsWithMeanSpacing) {
+  // Span 0.3 s over 2 gaps: the log restarts 0.15 s after its last row, so
+  // one pass lasts 0.45 s.
+  CsvTiltSource source(ThreeRows(), true);
+  source.Next(0.0);
+  source.Next(0.1);
+  source.Next(0.3);
+  EXPECT_FALSE(source.Next(0.44).has_value());
+  auto s = source.Next(0.46);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->roll_rad, 0.1, kPrecision);
+  EXPECT_NEAR(s->stamp_s, 0.45, kPrecision);
+  s = source.Next(0.45 * 3 + 0.31);  // third pass, third row
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->roll_rad, 0.3, kPrecision);
+  EXPECT_NEAR(s->stamp_s, 0.45 * 3 + 0.3, 1e-9);
+  EXPECT_FALSE(source.Finished());
+  EXPECT_EQ(source.skipped_rows(), 2u + 3u + 2u);
+}
+
+TEST(CsvTiltSourceTest, RefusesLogsItCannotReplay) {
+  EXPECT_THROW(CsvTiltSource(TiltLog{}, false), TiltSourceError);
+  EXPECT_THROW(CsvTiltSource(Parse("t,roll,pitch\n0,0,0\n"), true), TiltSourceError);
+  EXPECT_NO_THROW(CsvTiltSource(Parse("t,roll,pitch\n0,0,0\n"), false));
+}
+
+}  // namespace
+}  // namespace xhmap::tilt

@@ -1,0 +1,33 @@
+#ifndef XHMAP_TILT_TILT_OPTIONS_H_
+#define XHMAP_TILT_TILT_OPTIONS_H_
+
+#include <string>
+
+#include "services/common/config/dictionary.h"
+#include "services/tilt/core/source_factory.h"
+#include "services/tilt/core/tilt_estimator.h"
+
+namespace xhmap::tilt {
+
+// Everything the tilt service is configured with.
+struct TiltOptions {
+  double rate_hz = 50.0;  // [Hz] how often the service asks the source
+  SourceOptions source;
+  TiltEstimatorOptions estimator;
+};
+
+// Reads tilt options from 'd', the top level of a file or its 'tilt:'
+// section (see config/tilt.yaml). 'rate_hz', 'source' and the section of the
+// chosen source are required, the rest has defaults; angles are in degrees
+// in the file and radians in the struct. Sections of sources not chosen are
+// still checked. Throws config::ConfigError naming the key path, the value
+// and what was expected, also for keys below 'd' that are not options.
+TiltOptions CreateTiltOptions(const config::Dictionary& d);
+
+// Loads the file at 'path' and reads its 'tilt' section if it has one, its
+// top level otherwise. Throws config::ConfigError.
+TiltOptions LoadTiltOptionsFile(const std::string& path);
+
+}  // namespace xhmap::tilt
+
+#endif  // XHMAP_TILT_TILT_OPTIONS_H_

@@ -1,0 +1,124 @@
+# Interop with other DDS vendors: a Cyclone DDS peer that writes and checks
+# the ROS 2 typed samples of interop_pattern.h, and ctest pairs of peers run
+# by run_peer_pair.py with all traffic on the loopback interface.
+find_package(CycloneDDS 0.10 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+include(CycloneIdl)
+
+if(NOT XHMAP_IDL_FILES OR NOT XHMAP_IDL_ROOT)
+  message(FATAL_ERROR "tests/interop needs XHMAP_IDL_FILES and XHMAP_IDL_ROOT from idl/")
+endif()
+
+# The project's IDL compiled for Cyclone's C API (generated code: no warning flags).
+xhmap_cyclone_idlc(cyclone_msg_sources cyclone_msg_dir
+  IDL_ROOT ${XHMAP_IDL_ROOT} IDL_FILES ${XHMAP_IDL_FILES})
+add_library(xhmap_cyclone_msgs STATIC ${cyclone_msg_sources})
+target_include_directories(xhmap_cyclone_msgs SYSTEM PUBLIC ${cyclone_msg_dir})
+target_link_libraries(xhmap_cyclone_msgs PUBLIC CycloneDDS::ddsc)
+set_target_properties(xhmap_cyclone_msgs PROPERTIES
+  C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+
+add_executable(xhmap_cyclone_peer cyclone_peer.c interop_pattern.h)
+target_link_libraries(xhmap_cyclone_peer PRIVATE xhmap_cyclone_msgs xhmap_geometry)
+set_target_properties(xhmap_cyclone_peer PROPERTIES
+  C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+xhmap_target_warnings(xhmap_cyclone_peer)
+
+# The contract itself, pinned to literal values (and compiled as C++).
+xhmap_add_gtest(NAME interop_pattern_test SOURCES interop_pattern_test.cpp
+  LIBRARIES xhmap_geometry LABELS unit)
+
+# xhmap_interop_test(NAME name ARGS ...)
+# One ctest entry running run_peer_pair.py on the localhost-only Cyclone
+# configuration; the runner picks a fresh random domain id for every run.
+set(XHMAP_INTEROP_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run_peer_pair.py)
+set(XHMAP_CYCLONE_LOCALHOST_XML ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_localhost.xml)
+function(xhmap_interop_test)
+  cmake_parse_arguments(ARG "" "NAME" "ARGS" ${ARGN})
+  add_test(NAME ${ARG_NAME}
+    COMMAND ${Python3_EXECUTABLE} ${XHMAP_INTEROP_RUNNER}
+            --cyclone-config ${XHMAP_CYCLONE_LOCALHOST_XML} --timeout 60 ${ARG_ARGS})
+  set_tests_properties(${ARG_NAME} PROPERTIES LABELS interop TIMEOUT 90)
+endfunction()
+
+set(peer $<TARGET_FILE:xhmap_cyclone_peer>)
+set(grid_topic "--topic rt/obstacles/grid")
+set(disparity_topic "--topic rt/stereo/disparity")
+
+# The reader starts only after the grid has been written: it must get it
+# from the writer's transient-local history.
+xhmap_interop_test(NAME interop_cyclone_grid_late_joiner ARGS
+  --a "${peer} send-grid --domain {domain} ${grid_topic} --timeout 30"
+  --b "${peer} recv-grid --domain {domain} ${grid_topic} --timeout 30"
+  --b-after "^WROTE " --b-delay 1.0
+  --b-match "^OK OccupancyGrid 37x23 ")
+
+# The reader is up first; the writer waits for the match, then streams.
+xhmap_interop_test(NAME interop_cyclone_disparity ARGS
+  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30 --count 3"
+  --b "${peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30"
+  --b-after "^READY "
+  --a-match "^OK DisparityImage 640x480 32FC1 ")
+
+# The writer is up first and must wait until a reader appears.
+xhmap_interop_test(NAME interop_cyclone_disparity_writer_first ARGS
+  --a "${peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30"
+  --b "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30"
+  --b-delay 1.5
+  --b-match "^OK DisparityImage 640x480 ")
+
+# The checks can fail: a writer that corrupts one field is rejected, and the
+# reader names that field.
+xhmap_interop_test(NAME interop_cyclone_grid_rejects_bad_cell ARGS
+  --a "${peer} send-grid --domain {domain} ${grid_topic} --timeout 30 --corrupt data"
+  --b "${peer} recv-grid --domain {domain} ${grid_topic} --timeout 30"
+  --b-after "^WROTE " --b-expect 1
+  --b-match "^MISMATCH OccupancyGrid data\\[")
+xhmap_interop_test(NAME interop_cyclone_disparity_rejects_bad_pixel ARGS
+  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30"
+  --b "${peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30 --corrupt image.data"
+  --b-after "^READY " --a-expect 1
+  --a-match "^MISMATCH DisparityImage image.data\\(u=")
+
+# A reader with no writer times out with status 3; bad arguments give 2.
+xhmap_interop_test(NAME interop_cyclone_recv_timeout ARGS
+  --a "${peer} recv-grid --domain {domain} ${grid_topic} --timeout 1"
+  --a-expect 3 --a-match "^TIMEOUT OccupancyGrid")
+xhmap_interop_test(NAME interop_cyclone_bad_arguments ARGS
+  --a "${peer} recv-grid --domain 999 ${grid_topic}"
+  --a-expect 2)
+
+# Cross-vendor: our Fast DDS side (tests/dds/fastdds_peer.cpp, localhost-only
+# profile) against the Cyclone DDS peer, in both directions for both types.
+set(fastdds_peer $<TARGET_FILE:xhmap_fastdds_peer>)
+set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE})
+
+# Our map-profile grid reaches a Cyclone reader that joins after the last write.
+xhmap_interop_test(NAME interop_fastdds_grid_to_cyclone ARGS ${fastdds_env}
+  --a "${fastdds_peer} send-grid --domain {domain} ${grid_topic} --count 3 --linger 10"
+  --b "${peer} recv-grid --domain {domain} ${grid_topic} --timeout 20"
+  --b-after "^WROTE " --b-delay 1.0
+  --b-match "^OK OccupancyGrid 37x23 ")
+# A Cyclone writer's DisparityImage arrives intact on our sensor_data reader.
+xhmap_interop_test(NAME interop_cyclone_disparity_to_fastdds ARGS ${fastdds_env}
+  --a "${fastdds_peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30 --count 3"
+  --b "${peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30"
+  --b-after "^READY "
+  --a-match "^OK DisparityImage 640x480 32FC1 ")
+# The mirror directions.
+xhmap_interop_test(NAME interop_cyclone_grid_to_fastdds ARGS ${fastdds_env}
+  --a "${peer} send-grid --domain {domain} ${grid_topic} --timeout 30"
+  --b "${fastdds_peer} recv-grid --domain {domain} ${grid_topic} --timeout 20"
+  --b-after "^WROTE " --b-delay 1.0
+  --b-match "^OK OccupancyGrid 37x23 ")
+xhmap_interop_test(NAME interop_fastdds_disparity_to_cyclone ARGS ${fastdds_env}
+  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30 --count 3"
+  --b "${fastdds_peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30"
+  --b-after "^READY "
+  --a-match "^OK DisparityImage 640x480 32FC1 ")
+# A spoiled sample from our side is caught by the other vendor's checks.
+xhmap_interop_test(NAME interop_fastdds_bad_pixel_rejected_by_cyclone ARGS ${fastdds_env}
+  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30"
+  --b "${fastdds_peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30 --corrupt image.data"
+  --b-after "^READY " --a-expect 1
+  --a-match "^MISMATCH DisparityImage image.data\\(u=")
