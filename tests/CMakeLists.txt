@@ -1,2 +1,7 @@
 add_subdirectory(dds)
 add_subdirectory(interop)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME idl_ros2_msg_files_match
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/idl/msg_matches_idl.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(idl_ros2_msg_files_match PROPERTIES LABELS unit)
