@@ -1,42 +1,46 @@
 # Tilt service: roll and pitch of base_link (REP-103: x forward, y left,
 # z up; roll positive = left side up, pitch positive = nose down), published
 # as a sensor_msgs/Imu on rt/tilt/imu. Angles here are in degrees.
-# These keys may also sit under a top-level 'tilt:' section.
 
-rate_hz: 50            # [Hz] samples per second
-source: simulated      # simulated | csv | iio
+dds:
+  transport: localhost   # default | localhost | udp | discovery_client
+  namespace: ""
 
-# A sensor swaying as angle = offset + amplitude * sin(2 pi f t + phase),
-# plus Gaussian noise; the same seed gives the same samples.
-simulated:
-  roll: {offset_deg: 0, amplitude_deg: 5, frequency_hz: 0.1, phase_deg: 0}
-  pitch: {offset_deg: 2, amplitude_deg: 3, frequency_hz: 0.05, phase_deg: 90}
-  noise_deg: 0.2
-  seed: 1
+tilt:
+  rate_hz: 50            # [Hz] samples per second
+  source: simulated      # simulated | csv | iio
 
-# Replay of a log in real time. Header 't,roll,pitch' (s, rad, rad) or
-# 't,ax,ay,az' (s, m/s^2); '#' lines are comments. Relative paths are taken
-# from the working folder.
-csv:
-  path: tilt_log.csv
-  loop: true
+  # A sensor swaying as angle = offset + amplitude * sin(2 pi f t + phase),
+  # plus Gaussian noise; the same seed gives the same samples.
+  simulated:
+    roll: {offset_deg: 0, amplitude_deg: 5, frequency_hz: 0.1, phase_deg: 0}
+    pitch: {offset_deg: 2, amplitude_deg: 3, frequency_hz: 0.05, phase_deg: 90}
+    noise_deg: 0.2
+    seed: 1
 
-# Linux IIO accelerometer: either the device folder or its 'name' attribute
-# (searched below devices_root).
-iio:
-  device: "/sys/bus/iio/devices/iio:device0"
-  # name: lis3dh
-  # devices_root: /sys/bus/iio/devices
+  # Replay of a log in real time. Header 't,roll,pitch' (s, rad, rad) or
+  # 't,ax,ay,az' (s, m/s^2); '#' lines are comments. Relative paths are taken
+  # from the working folder.
+  csv:
+    path: tilt_log.csv
+    loop: true
 
-# How the sensor's axes sit in base_link (URDF rpy: roll about x, then pitch
-# about y, then yaw about z, fixed axes), or a row-major 3x3 rotation
-# 'matrix' taking sensor vectors to base_link: matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1]
-mounting: {roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
+  # Linux IIO accelerometer: either the device folder or its 'name' attribute
+  # (searched below devices_root).
+  iio:
+    device: "/sys/bus/iio/devices/iio:device0"
+    # name: lis3dh
+    # devices_root: /sys/bus/iio/devices
 
-# First-order low-pass on roll and pitch, and the variance estimate.
-filter:
-  cutoff_hz: 2.0                 # 0 turns smoothing off; below rate_hz / 2
-  variance_time_constant_s: 2.0  # memory of the noise estimate
-  initial_std_deg: 2.0           # assumed noise before any data
-  min_std_deg: 0.05              # floor of the reported standard deviation
-  max_accel_deviation_mps2: 0    # refuse readings with | |a| - g | above this; 0 = off
+  # How the sensor's axes sit in base_link (URDF rpy: roll about x, then pitch
+  # about y, then yaw about z, fixed axes), or a row-major 3x3 rotation
+  # 'matrix' taking sensor vectors to base_link: matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1]
+  mounting: {roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
+
+  # First-order low-pass on roll and pitch, and the variance estimate.
+  filter:
+    cutoff_hz: 2.0                 # 0 turns smoothing off; below rate_hz / 2
+    variance_time_constant_s: 2.0  # memory of the noise estimate
+    initial_std_deg: 2.0           # assumed noise before any data
+    min_std_deg: 0.05              # floor of the reported standard deviation
+    max_accel_deviation_mps2: 0    # refuse readings with | |a| - g | above this; 0 = off

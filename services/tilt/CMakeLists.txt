@@ -1,1 +1,15 @@
 add_subdirectory(core)
+
+# The tilt service: the core's source and estimator behind a DDS node.
+add_library(xhmap_tilt_conversions STATIC tilt_conversions.cpp)
+target_link_libraries(xhmap_tilt_conversions PUBLIC xhmap_tilt xhmap_service xhmap_msgs)
+xhmap_target_warnings(xhmap_tilt_conversions)
+
+add_executable(xhmap-tilt tilt_main.cpp tilt_node.cpp)
+target_link_libraries(xhmap-tilt PRIVATE xhmap_tilt_conversions xhmap_tilt_options xhmap_service)
+xhmap_target_warnings(xhmap-tilt)
+
+if(BUILD_TESTING)
+  xhmap_add_gtest(NAME xhmap_tilt_conversions_test SOURCES tilt_conversions_test.cpp
+                  LIBRARIES xhmap_tilt_conversions)
+endif()

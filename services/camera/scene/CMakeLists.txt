@@ -1,1 +1,40 @@
-# Filled in by the module's implementation.
+# Synthetic stereo scenes with ground truth: ray-cast disparity, labels and
+# textured left/right images of a floor with boxes and cylinders.
+add_library(xhmap_scene STATIC scene.cpp)
+target_link_libraries(xhmap_scene PUBLIC xhmap_geometry OpenCV::core Eigen3::Eigen)
+xhmap_target_warnings(xhmap_scene)
+
+# Scene files (YAML) into SceneOptions.
+add_library(xhmap_scene_options STATIC scene_options.cpp)
+target_link_libraries(xhmap_scene_options PUBLIC xhmap_scene xhmap_config)
+xhmap_target_warnings(xhmap_scene_options)
+
+# Renders a scene file to disparity, label and image files.
+add_executable(xhmap-scene scene_main.cpp)
+target_link_libraries(xhmap-scene PRIVATE xhmap_scene_options xhmap_disparity_io
+                                          OpenCV::imgcodecs)
+xhmap_target_warnings(xhmap-scene)
+
+if(BUILD_TESTING)
+  xhmap_add_gtest(NAME xhmap_scene_test
+    SOURCES scene_test.cpp
+    LIBRARIES xhmap_scene OpenCV::calib3d OpenCV::imgproc)
+  xhmap_add_gtest(NAME xhmap_scene_options_test
+    SOURCES scene_options_test.cpp
+    LIBRARIES xhmap_scene_options)
+  target_compile_definitions(xhmap_scene_options_test PRIVATE
+    XHMAP_SCENES_DIR="${XHMAP_CONFIG_DIR}/scenes")
+  xhmap_add_gtest(NAME xhmap_scene_main_test
+    SOURCES scene_main_test.cpp
+    LIBRARIES xhmap_scene_options xhmap_disparity_io OpenCV::imgcodecs)
+  target_compile_definitions(xhmap_scene_main_test PRIVATE
+    XHMAP_SCENE_CLI="$<TARGET_FILE:xhmap-scene>"
+    XHMAP_SCENES_DIR="${XHMAP_CONFIG_DIR}/scenes")
+  add_dependencies(xhmap_scene_main_test xhmap-scene)
+endif()
+
+if(XHMAP_BUILD_BENCHMARKS)
+  add_executable(xhmap_scene_benchmark scene_benchmark.cpp)
+  target_link_libraries(xhmap_scene_benchmark PRIVATE xhmap_scene benchmark::benchmark)
+  xhmap_target_warnings(xhmap_scene_benchmark)
+endif()

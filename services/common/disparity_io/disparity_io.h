@@ -17,17 +17,24 @@ class DisparityIoError : public std::runtime_error {
 enum class DisparityFormat {
   kAuto,     // by extension and depth: .pfm -> kPfm, 8-bit -> kPlain8, 16-bit -> kKitti16
   kPlain8,   // 8-bit PNG/PGM, value = disparity [px] (Bumblebee-style), 0 = no match
-  kPlain16,  // 16-bit PNG, value = disparity * scale16 [px]
+  kPlain16,  // 16-bit PNG, disparity [px] = value * scale16, 0 = no match
   kKitti16,  // 16-bit PNG, value = disparity * 256 [px], 0 = no match (KITTI)
   kPfm,      // little- or big-endian float PFM; NaN/Inf/negative -> 0
 };
 
-// Reads a disparity file into CV_32FC1 [px]; 0 marks no match.
+// Reads a disparity file into CV_32FC1 [px]; 0 marks no match. PFM rows are
+// stored bottom to top; either byte order (sign of the scale) is accepted.
+// Throws DisparityIoError (message starts with the path) when the file is
+// missing, malformed, or its bit depth does not fit the requested format.
 cv::Mat ReadDisparity(const std::string& path, DisparityFormat format = DisparityFormat::kAuto,
                       double scale16 = 1.0 / 256.0);
 
 // Writes CV_32FC1 disparities. kAuto picks by extension: .pfm -> kPfm,
-// .png -> kKitti16, .pgm -> kPlain8 (rounded, clamped to 255).
+// .png -> kKitti16, .pgm -> kPlain8 (rounded, clamped to 255). Integer formats
+// round to the nearest step, clamp to the type, write NaN/Inf/non-positive as
+// 0, and never turn a positive disparity into 0 (16-bit formats). PFM keeps
+// the values as they are, in host byte order (the scale's sign says which).
+// Throws DisparityIoError naming the file.
 void WriteDisparity(const std::string& path, const cv::Mat& disparity,
                     DisparityFormat format = DisparityFormat::kAuto, double scale16 = 1.0 / 256.0);
 

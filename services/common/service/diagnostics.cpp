@@ -1,0 +1,54 @@
+#include "services/common/service/diagnostics.h"
+
+#include <cstdio>
+
+namespace xhmap::service {
+
+void Status::Add(const std::string& key, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  values.emplace_back(key, text);
+}
+
+void Status::Add(const std::string& key, std::uint64_t value) {
+  values.emplace_back(key, std::to_string(value));
+}
+
+void Status::Raise(Level l, const std::string& why) {
+  if (static_cast<int>(l) > static_cast<int>(level)) level = l;
+  message = message.empty() || message == "ok" ? why : message + "; " + why;
+}
+
+DiagnosticsPublisher::DiagnosticsPublisher(dds::Participant& participant, const std::string& topic,
+                                           std::string name, std::string hardware_id,
+                                           std::chrono::milliseconds period)
+    : writer_(participant, topic, "default"),
+      name_(std::move(name)),
+      hardware_id_(std::move(hardware_id)),
+      period_(period),
+      next_(std::chrono::steady_clock::now()) {
+  message_.status().resize(1);
+}
+
+void DiagnosticsPublisher::Publish(const Status& status,
+                                   std::chrono::steady_clock::time_point now) {
+  next_ = now + period_;
+  SetStamp(message_.header().stamp(), WallTime());
+  auto& s = message_.status()[0];
+  s.level(static_cast<std::uint8_t>(status.level));
+  s.name(name_);
+  s.message(status.message.empty() ? "ok" : status.message);
+  s.hardware_id(hardware_id_);
+  s.values().resize(status.values.size());
+  for (std::size_t i = 0; i < status.values.size(); ++i) {
+    s.values()[i].key(status.values[i].first);
+    s.values()[i].value(status.values[i].second);
+  }
+  writer_.Write(message_);
+}
+
+double WallTime() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace xhmap::service

@@ -1,0 +1,64 @@
+#ifndef XHMAP_SERVICE_DIAGNOSTICS_H_
+#define XHMAP_SERVICE_DIAGNOSTICS_H_
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "DiagnosticArrayPubSubTypes.h"
+#include "services/common/dds/endpoints.h"
+
+namespace xhmap::service {
+
+// diagnostic_msgs/DiagnosticStatus levels.
+enum class Level : std::uint8_t { kOk = 0, kWarn = 1, kError = 2, kStale = 3 };
+
+// One status line of a service, as key/value pairs in insertion order.
+struct Status {
+  Level level = Level::kOk;
+  std::string message;
+  std::vector<std::pair<std::string, std::string>> values;
+
+  void Add(const std::string& key, const std::string& value) { values.emplace_back(key, value); }
+  void Add(const std::string& key, double value);
+  void Add(const std::string& key, std::uint64_t value);
+  // Raises the level (never lowers it) and appends 'why' to the message.
+  void Raise(Level level, const std::string& why);
+};
+
+// Publishes one DiagnosticArray per call on rt/diagnostics ("default" QoS),
+// at most once per 'period' (Due() says when).
+class DiagnosticsPublisher {
+ public:
+  DiagnosticsPublisher(dds::Participant& participant, const std::string& topic, std::string name,
+                       std::string hardware_id,
+                       std::chrono::milliseconds period = std::chrono::seconds(1));
+
+  bool Due(std::chrono::steady_clock::time_point now) const { return now >= next_; }
+  void Publish(const Status& status, std::chrono::steady_clock::time_point now);
+
+ private:
+  dds::Writer<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType> writer_;
+  std::string name_;
+  std::string hardware_id_;
+  std::chrono::milliseconds period_;
+  std::chrono::steady_clock::time_point next_;
+  diagnostic_msgs::msg::dds_::DiagnosticArray_ message_;
+};
+
+// Stamps a std_msgs Header field by field from a wall-clock time [s].
+template <typename Time>
+void SetStamp(Time& stamp, double time_s) {
+  const double sec = static_cast<double>(static_cast<std::int64_t>(time_s));
+  stamp.sec(static_cast<std::int32_t>(sec));
+  stamp.nanosec(static_cast<std::uint32_t>((time_s - sec) * 1e9));
+}
+
+// Seconds since the Unix epoch.
+double WallTime();
+
+}  // namespace xhmap::service
+
+#endif  // XHMAP_SERVICE_DIAGNOSTICS_H_
