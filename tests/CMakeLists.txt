@@ -1,5 +1,6 @@
 add_subdirectory(dds)
 add_subdirectory(interop)
+add_subdirectory(config)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME idl_ros2_msg_files_match

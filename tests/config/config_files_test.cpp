@@ -1,0 +1,138 @@
+// Every file shipped in config/ must load with the loader of the program
+// that reads it; a file nobody can load, or a new file without a loader
+// here, fails. A table of broken files checks that the error names the key
+// path and the offending value.
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "services/camera/scene/scene_options.h"
+#include "services/common/config/dictionary.h"
+#include "services/common/service/service_options.h"
+#include "services/tilt/core/tilt_options.h"
+
+namespace xhmap {
+namespace {
+
+namespace fs = std::filesystem;
+using Loader = std::function<void(const std::string& path)>;
+
+// A service file: a dds: section plus the service's own section.
+template <typename F>
+Loader ServiceFile(const std::string& section, F create) {
+  return [section, create](const std::string& path) {
+    const auto d = config::Dictionary::LoadFile(path);
+    if (const auto dds = d.GetOptionalDictionary("dds")) service::CreateDdsOptions(*dds);
+    create(d.GetDictionary(section));
+    d.CheckAllKeysUsed();
+  };
+}
+
+// Which loader reads which shipped file, by path relative to config/.
+Loader LoaderFor(const std::string& relative) {
+  if (relative.rfind("scenes/", 0) == 0) {
+    return [](const std::string& path) { scene::LoadSceneFile(path); };
+  }
+  static const std::map<std::string, Loader> kLoaders = {
+      {"tilt.yaml",
+       ServiceFile("tilt", [](const config::Dictionary& d) { tilt::CreateTiltOptions(d); })},
+  };
+  const auto it = kLoaders.find(relative);
+  return it == kLoaders.end() ? Loader() : it->second;
+}
+
+std::string ConfigDir() { return std::string(XHMAP_CONFIG_DIR); }
+
+std::vector<std::string> ShippedFiles() {
+  std::vector<std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(ConfigDir())) {
+    if (e.is_regular_file() && e.path().extension() == ".yaml") {
+      files.push_back(fs::relative(e.path(), ConfigDir()).string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class ShippedConfigTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedConfigTest, Loads) {
+  const Loader load = LoaderFor(GetParam());
+  ASSERT_TRUE(load) << "no loader knows config/" << GetParam() << "; add it to LoaderFor";
+  EXPECT_NO_THROW(load(ConfigDir() + "/" + GetParam())) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFiles, ShippedConfigTest, ::testing::ValuesIn(ShippedFiles()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& c : name) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return name;
+                         });
+
+TEST(ShippedConfigTest, FindsTheFiles) { EXPECT_GE(ShippedFiles().size(), 6u); }
+
+struct BadFile {
+  const char* name;
+  const char* loader;  // a key of LoaderFor
+  const char* text;
+  const char* expected;  // must appear in the error message
+};
+
+class BadConfigTest : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadConfigTest, FailsNamingKeyAndValue) {
+  const BadFile& bad = GetParam();
+  const fs::path path =
+      fs::temp_directory_path() / (std::string("xhmap_bad_") + bad.name + ".yaml");
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(bad.text, f);
+    std::fclose(f);
+  }
+  try {
+    LoaderFor(bad.loader)(path.string());
+    ADD_FAILURE() << bad.name << ": accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.expected), std::string::npos)
+        << bad.name << ": message was: " << e.what();
+  }
+  fs::remove(path);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, BadConfigTest,
+    ::testing::Values(
+        BadFile{"unknown_top_key", "tilt.yaml",
+                "tilt: {rate_hz: 50, source: simulated, simulated: {}}\nextra: 1\n",
+                "extra: unknown key"},
+        BadFile{
+            "bad_transport", "tilt.yaml",
+            "dds: {transport: ethernet}\ntilt: {rate_hz: 50, source: simulated, simulated: {}}\n",
+            "dds.transport: got 'ethernet', expected one of"},
+        BadFile{"bad_domain", "tilt.yaml",
+                "dds: {domain_id: 999}\ntilt: {rate_hz: 50, source: simulated, simulated: {}}\n",
+                "dds.domain_id: got 999"},
+        BadFile{"rate_not_number", "tilt.yaml", "tilt: {rate_hz: fast, source: simulated}\n",
+                "tilt.rate_hz: got 'fast'"},
+        BadFile{"missing_section", "tilt.yaml", "dds: {}\n", "tilt: missing"},
+        BadFile{"not_yaml", "tilt.yaml", "tilt: [1, 2\n", "not valid YAML"},
+        BadFile{"scene_unknown_key", "scenes/x.yaml",
+                "camera: {focal_px: 486, baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: "
+                "640, height: 480}\nmounting: {height_m: 0.6}\nboxes:\n  - {center_m: [2, 0], "
+                "size_m: [0.4, 0.4, 0.6], colour: red}\n",
+                "boxes[0].colour"},
+        BadFile{"scene_negative_focal", "scenes/x.yaml",
+                "camera: {focal_px: -486, baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: "
+                "640, height: 480}\nmounting: {height_m: 0.6}\n",
+                "camera.focal_px: got -486"}),
+    [](const ::testing::TestParamInfo<BadFile>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace xhmap
