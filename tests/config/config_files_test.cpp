@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "services/camera/scene/scene_options.h"
+#include "services/camera/stereo/camera_options.h"
+#include "services/camera/stereo/rectifier.h"
 #include "services/common/config/dictionary.h"
 #include "services/common/service/service_options.h"
 #include "services/tilt/core/tilt_options.h"
@@ -37,9 +39,15 @@ Loader LoaderFor(const std::string& relative) {
   if (relative.rfind("scenes/", 0) == 0) {
     return [](const std::string& path) { scene::LoadSceneFile(path); };
   }
+  // OpenCV FileStorage files (%YAML:1.0), read by the camera's rectifier.
+  if (relative.rfind("calibration/", 0) == 0) {
+    return [](const std::string& path) { stereo::LoadOpenCvStereoCalibration(path); };
+  }
   static const std::map<std::string, Loader> kLoaders = {
       {"tilt.yaml",
        ServiceFile("tilt", [](const config::Dictionary& d) { tilt::CreateTiltOptions(d); })},
+      {"camera.yaml", [](const std::string& path) { stereo::LoadCameraFile(path); }},
+      {"camera_files.yaml", [](const std::string& path) { stereo::LoadCameraFile(path); }},
   };
   const auto it = kLoaders.find(relative);
   return it == kLoaders.end() ? Loader() : it->second;
@@ -128,6 +136,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "640, height: 480}\nmounting: {height_m: 0.6}\nboxes:\n  - {center_m: [2, 0], "
                 "size_m: [0.4, 0.4, 0.6], colour: red}\n",
                 "boxes[0].colour"},
+        BadFile{"camera_bad_rate", "camera.yaml",
+                "rate_hz: -15\nsource: {type: scene, scene: {file: none.yaml}}\n",
+                "rate_hz: got -15"},
         BadFile{"scene_negative_focal", "scenes/x.yaml",
                 "camera: {focal_px: -486, baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: "
                 "640, height: 480}\nmounting: {height_m: 0.6}\n",

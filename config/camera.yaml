@@ -1,0 +1,69 @@
+# Camera service demo: the synthetic scene scenes/demo.yaml rendered to a
+# textured stereo pair and matched with StereoBM at 15 Hz. Needs no hardware.
+#
+# Schema (read by xhmap::stereo::LoadCameraFile; unknown keys are errors;
+# relative paths are taken from this file's folder):
+#   rate_hz        [Hz] frame rate, also the time step of files and scenes (default 15)
+#   loop           finite sources start again at their end (default true)
+#   source:
+#     type         scene | files | video | replay; the section of that name
+#                  follows, and only that one
+#     scene:       file (a scene file) or scene (an inline scene mapping);
+#                  mode: stereo_pair (render and match, default) | ground_truth
+#                  (the exact disparity, no matching); num_frames (0 = endless);
+#                  start_time_s
+#     files:       left_pattern + right_pattern (printf-style, "left_%06d.png")
+#                  with start_index, or left_files + right_files (a path or a
+#                  glob each, sorted by name); 8-bit grey or colour images
+#     video:       layout: two_devices (left_device, right_device) |
+#                  side_by_side (device; left half = left camera); a device is
+#                  an index (0) or a path/URL; width, height [px], fps: what
+#                  to ask of the device (0 = its default)
+#     replay:      pattern + start_index, or files (a path or a glob);
+#                  format: auto | plain8 | plain16 | kitti | pfm; scale16
+#                  [px per count] for plain16
+#   camera:        {focal_px, baseline_m, cx_px, cy_px, width, height}: the
+#                  rectified geometry of files, video or replay input (not
+#                  with scene, which brings its own, nor with calibration)
+#   calibration:   raw files or video to rectify: {format: opencv, file} (an
+#                  OpenCV stereo YAML with K1 D1 R1 P1 K2 D2 R2 P2) or
+#                  {format: ros, left, right} (two camera_info YAML files)
+#   matcher:       (not with replay or ground truth) every key optional:
+#     algorithm           bm (cv::StereoBM, default) | sgbm (cv::StereoSGBM)
+#     min_disparity       [px] >= 0 (0 marks no match in the output)
+#     num_disparities     [px] search range, a multiple of 16 (default 64)
+#     block_size          [px] odd; bm 5..255 (default 15), sgbm 1..255 (default 5)
+#     uniqueness_ratio    [%] 0..100 (default 15)
+#     speckle_window_size [px] largest speckle removed, 0 disables (default 100)
+#     speckle_range_px    [px] disparity step between blobs (default 2)
+#     disp12_max_diff_px  [px] left-right check, -1 disables (default 1)
+#     pre_filter_cap      bm 1..63 (default 31), sgbm (default 63)
+#     crop_to_valid_window  zero the border where the search is cut (default true)
+#     bm only:   pre_filter_type xsobel | normalized_response, pre_filter_size
+#                (odd 5..255, default 9), texture_threshold (default 10)
+#     sgbm only: p1, p2 (0 = 8 and 32 * block_size^2), sgbm_mode
+#                sgbm | hh | sgbm_3way | hh4
+# Output: CV_32FC1 disparities [px] (OpenCV's 1/16 px fixed point divided by
+# 16, no match = 0), min/max disparity = min_disparity and
+# min_disparity + num_disparities - 1, delta_d = 1/16, and the valid window.
+rate_hz: 15.0
+loop: true
+source:
+  type: scene
+  scene:
+    file: scenes/demo.yaml
+    mode: stereo_pair
+    num_frames: 0
+matcher:
+  algorithm: bm
+  min_disparity: 0
+  num_disparities: 64
+  block_size: 15
+  uniqueness_ratio: 15
+  speckle_window_size: 100
+  speckle_range_px: 2
+  disp12_max_diff_px: 1
+  pre_filter_type: xsobel
+  pre_filter_size: 9
+  pre_filter_cap: 31
+  texture_threshold: 10

@@ -1,0 +1,117 @@
+#include "services/camera/stereo/camera_core.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace xhmap::stereo {
+namespace {
+
+std::optional<OptionProblem> Prefixed(const std::string& prefix,
+                                      std::optional<OptionProblem> problem) {
+  if (problem) problem->key = prefix + problem->key;
+  return problem;
+}
+
+// The section of the chosen source with the shared rate and loop applied.
+SceneSourceOptions SceneSection(const CameraOptions& o) {
+  SceneSourceOptions s = o.scene_source;
+  s.rate_hz = o.rate_hz;
+  s.loop = o.loop;
+  return s;
+}
+ImagePairSourceOptions FilesSection(const CameraOptions& o) {
+  ImagePairSourceOptions s = o.files;
+  s.rate_hz = o.rate_hz;
+  s.loop = o.loop;
+  return s;
+}
+VideoSourceOptions VideoSection(const CameraOptions& o) {
+  VideoSourceOptions s = o.video;
+  s.loop = o.loop;
+  return s;
+}
+DisparityReplayOptions ReplaySection(const CameraOptions& o) {
+  DisparityReplayOptions s = o.replay;
+  s.rate_hz = o.rate_hz;
+  s.loop = o.loop;
+  return s;
+}
+
+DisparityPipelineOptions PipelineSection(const CameraOptions& o) {
+  DisparityPipelineOptions p = o.pipeline;
+  if (o.source_type == SourceType::kScene) {
+    p.camera = o.scene.camera;
+    p.calibration.reset();
+  }
+  return p;
+}
+
+}  // namespace
+
+std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& o) {
+  if (!(o.rate_hz > 0.0) || !std::isfinite(o.rate_hz)) {
+    return OptionProblem{"rate_hz", "got " + std::to_string(o.rate_hz) + ", expected > 0"};
+  }
+  switch (o.source_type) {
+    case SourceType::kScene:
+      if (o.pipeline.calibration) {
+        return OptionProblem{"calibration",
+                             "a scene renders rectified pairs: remove the calibration"};
+      }
+      if (auto p = Prefixed("source.scene.", FindSceneSourceOptionsProblem(SceneSection(o)))) {
+        return p;
+      }
+      break;
+    case SourceType::kFiles:
+      if (auto p = Prefixed("source.files.", FindImagePairSourceOptionsProblem(FilesSection(o)))) {
+        return p;
+      }
+      break;
+    case SourceType::kVideo:
+      if (auto p = Prefixed("source.video.", FindVideoSourceOptionsProblem(VideoSection(o)))) {
+        return p;
+      }
+      break;
+    case SourceType::kReplay:
+      if (o.pipeline.calibration) {
+        return OptionProblem{"calibration",
+                             "replayed disparities are already rectified: remove "
+                             "the calibration and give the camera"};
+      }
+      if (auto p =
+              Prefixed("source.replay.", FindDisparityReplayOptionsProblem(ReplaySection(o)))) {
+        return p;
+      }
+      break;
+  }
+  if (auto p = Prefixed("matcher.", FindMatcherOptionsProblem(o.pipeline.matcher))) return p;
+  if (o.pipeline.calibration) {
+    if (auto p = Prefixed("calibration.", FindCalibrationProblem(*o.pipeline.calibration))) {
+      return p;
+    }
+  }
+  return std::nullopt;
+}
+
+std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& o) {
+  if (const auto problem = FindCameraOptionsProblem(o)) {
+    throw std::invalid_argument("camera option " + problem->ToString());
+  }
+  switch (o.source_type) {
+    case SourceType::kScene:
+      return std::make_unique<SceneSource>(o.scene, SceneSection(o));
+    case SourceType::kFiles:
+      return std::make_unique<ImagePairSource>(FilesSection(o));
+    case SourceType::kVideo:
+      return std::make_unique<VideoSource>(VideoSection(o));
+    case SourceType::kReplay:
+      return std::make_unique<DisparityReplaySource>(ReplaySection(o));
+  }
+  throw std::invalid_argument("camera option source.type: unknown source type");
+}
+
+std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& o) {
+  return std::make_unique<DisparityPipeline>(CreateFrameSource(o), PipelineSection(o));
+}
+
+}  // namespace xhmap::stereo

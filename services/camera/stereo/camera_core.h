@@ -1,0 +1,56 @@
+#ifndef XHMAP_STEREO_CAMERA_CORE_H_
+#define XHMAP_STEREO_CAMERA_CORE_H_
+
+#include <memory>
+#include <optional>
+
+#include "services/camera/scene/scene.h"
+#include "services/camera/stereo/disparity_pipeline.h"
+#include "services/camera/stereo/disparity_replay_source.h"
+#include "services/camera/stereo/frame_source.h"
+#include "services/camera/stereo/image_pair_source.h"
+#include "services/camera/stereo/option_problem.h"
+#include "services/camera/stereo/scene_source.h"
+#include "services/camera/stereo/video_source.h"
+
+namespace xhmap::stereo {
+
+enum class SourceType {
+  kScene,   // synthetic scene (textured pair or ground truth)
+  kFiles,   // image pairs from files
+  kVideo,   // cv::VideoCapture devices
+  kReplay,  // recorded disparity files
+};
+
+// Everything the camera service computes with. Only the section of
+// 'source_type' is used; rate_hz and loop override the ones in that section.
+struct CameraOptions {
+  double rate_hz = 15.0;  // [Hz] frame rate; also the time step of files and scenes
+  bool loop = true;       // finite sources start again at their end
+
+  SourceType source_type = SourceType::kScene;
+  scene::SceneOptions scene;
+  SceneSourceOptions scene_source;
+  ImagePairSourceOptions files;
+  VideoSourceOptions video;
+  DisparityReplayOptions replay;
+
+  // For kScene the geometry is the scene's camera and no calibration may be
+  // given (the scene renders rectified pairs).
+  DisparityPipelineOptions pipeline;
+};
+
+// The first broken rule across the sections in use. Keys are dotted paths as
+// in the configuration file ("source.files.rate_hz", "matcher.block_size").
+std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& options);
+
+// Opens the configured source. Throws SourceError (missing device or file)
+// and std::invalid_argument (bad options).
+std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& options);
+
+// The configured source followed by rectification and matching.
+std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& options);
+
+}  // namespace xhmap::stereo
+
+#endif  // XHMAP_STEREO_CAMERA_CORE_H_

@@ -1,0 +1,117 @@
+#include "services/camera/stereo/disparity_replay_source.h"
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace xhmap::stereo {
+namespace {
+
+const DisparityReplayOptions& Checked(const DisparityReplayOptions& o) {
+  if (const auto problem = FindDisparityReplayOptionsProblem(o)) {
+    throw std::invalid_argument("disparity replay option " + problem->ToString());
+  }
+  return o;
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+std::optional<OptionProblem> FindDisparityReplayOptionsProblem(const DisparityReplayOptions& o) {
+  if (o.files.pattern.empty() == o.files.files.empty()) {
+    return OptionProblem{"files", "give either a pattern or a list of files, not both or neither"};
+  }
+  if (o.files.start_index < 0) {
+    return OptionProblem{"start_index",
+                         "got " + std::to_string(o.files.start_index) + ", expected >= 0"};
+  }
+  if (!o.files.pattern.empty()) {
+    try {
+      NumberedPattern pattern(o.files.pattern);
+    } catch (const std::invalid_argument& e) {
+      return OptionProblem{"pattern", e.what()};
+    }
+  }
+  if (!(o.scale16 > 0.0) || !std::isfinite(o.scale16)) {
+    return OptionProblem{"scale16", "got " + std::to_string(o.scale16) + ", expected > 0"};
+  }
+  if (!(o.rate_hz > 0.0) || !std::isfinite(o.rate_hz)) {
+    return OptionProblem{"rate_hz", "got " + std::to_string(o.rate_hz) + ", expected > 0"};
+  }
+  return std::nullopt;
+}
+
+io::DisparityFormat ResolveDisparityFormat(const std::string& path, io::DisparityFormat format) {
+  if (format != io::DisparityFormat::kAuto) return format;
+  if (Lower(std::filesystem::path(path).extension().string()) == ".pfm") {
+    return io::DisparityFormat::kPfm;
+  }
+  const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (image.empty()) throw SourceError(path + ": cannot be read as a disparity image");
+  return image.depth() == CV_16U ? io::DisparityFormat::kKitti16 : io::DisparityFormat::kPlain8;
+}
+
+DisparityReplaySource::DisparityReplaySource(const DisparityReplayOptions& options)
+    : options_(Checked(options)), files_(options.files) {
+  const std::optional<std::string> first = files_.Path(0);
+  if (!first)
+    throw SourceError("disparity replay: the first file does not exist: " + files_.Describe());
+  resolved_format_ = ResolveDisparityFormat(*first, options_.format);
+}
+
+bool DisparityReplaySource::Next(StereoFrame* frame) {
+  std::optional<std::string> path = files_.Path(position_);
+  if (!path && options_.loop && position_ > 0) {
+    position_ = 0;
+    path = files_.Path(position_);
+  }
+  if (!path) return false;
+  cv::Mat disparity;
+  try {
+    disparity = io::ReadDisparity(*path, resolved_format_, options_.scale16);
+  } catch (const io::DisparityIoError& e) {
+    throw SourceError(e.what());
+  }
+  if (size_.empty()) size_ = disparity.size();
+  if (disparity.size() != size_) {
+    throw SourceError(*path + ": is " + std::to_string(disparity.cols) + "x" +
+                      std::to_string(disparity.rows) + " but the sequence started with " +
+                      std::to_string(size_.width) + "x" + std::to_string(size_.height));
+  }
+  frame->index = index_;
+  frame->time_s = static_cast<double>(index_) / options_.rate_hz;
+  frame->left.release();
+  frame->right.release();
+  frame->disparity = std::move(disparity);
+  ++position_;
+  ++index_;
+  return true;
+}
+
+std::string DisparityReplaySource::Describe() const {
+  return "disparity files " + files_.Describe();
+}
+
+double DisparityReplaySource::disparity_step_px() const {
+  switch (resolved_format_) {
+    case io::DisparityFormat::kPlain8:
+      return 1.0;
+    case io::DisparityFormat::kKitti16:
+      return 1.0 / 256.0;
+    case io::DisparityFormat::kPlain16:
+      return options_.scale16;
+    case io::DisparityFormat::kPfm:
+    case io::DisparityFormat::kAuto:
+      break;
+  }
+  return 1.0 / 16.0;
+}
+
+}  // namespace xhmap::stereo

@@ -1,0 +1,48 @@
+#ifndef XHMAP_STEREO_IMAGE_PAIR_SOURCE_H_
+#define XHMAP_STEREO_IMAGE_PAIR_SOURCE_H_
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "services/camera/stereo/file_sequence.h"
+#include "services/camera/stereo/frame_source.h"
+#include "services/camera/stereo/option_problem.h"
+
+namespace xhmap::stereo {
+
+struct ImagePairSourceOptions {
+  FileSequenceSpec left;   // e.g. pattern "left_%06d.png"
+  FileSequenceSpec right;  // e.g. pattern "right_%06d.png"
+  double rate_hz = 15.0;   // [Hz] frame i has time_s = i / rate_hz
+  bool loop = false;       // start again after the last pair
+};
+
+// Keys: "rate_hz" (must be positive), "left" / "right" (a spec needs exactly
+// one of pattern and files), "start_index".
+std::optional<OptionProblem> FindImagePairSourceOptionsProblem(const ImagePairSourceOptions& o);
+
+// Stereo pairs from image files, read as 8-bit grey. Both sides of a pair
+// must exist and have one size, the same for the whole sequence.
+class ImagePairSource : public FrameSource {
+ public:
+  // Throws std::invalid_argument for bad options and SourceError when the
+  // lists differ in length, a glob matches nothing or the first pair is
+  // missing.
+  explicit ImagePairSource(const ImagePairSourceOptions& options);
+
+  bool Next(StereoFrame* frame) override;
+  std::string Describe() const override;
+
+ private:
+  ImagePairSourceOptions options_;
+  FileSequence left_;
+  FileSequence right_;
+  std::size_t position_ = 0;  // next file of the sequences
+  std::int64_t index_ = 0;    // next frame index
+  cv::Size size_;
+};
+
+}  // namespace xhmap::stereo
+
+#endif  // XHMAP_STEREO_IMAGE_PAIR_SOURCE_H_
