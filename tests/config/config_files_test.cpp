@@ -92,6 +92,9 @@ struct BadFile {
   const char* expected;  // must appear in the error message
 };
 
+// Names the case in test output instead of dumping its bytes.
+void PrintTo(const BadFile& bad, std::ostream* os) { *os << bad.name; }
+
 class BadConfigTest : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(BadConfigTest, FailsNamingKeyAndValue) {
