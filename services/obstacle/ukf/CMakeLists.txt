@@ -1,1 +1,59 @@
-# Filled in by the module's implementation.
+# Unscented Kalman filter (Eigen only), the paper's UKF experiment and the
+# filter's command-line tools.
+add_library(xhmap_ukf STATIC
+  sigma_points.cpp
+  stereo_models.cpp
+  unscented_kalman_filter.cpp)
+target_link_libraries(xhmap_ukf PUBLIC xhmap_geometry Eigen3::Eigen)
+xhmap_target_warnings(xhmap_ukf)
+
+# The cores of xhmap-ukf-filter and xhmap-ukf-sim, testable in-process.
+add_library(xhmap_ukf_tools STATIC
+  filter_csv.cpp
+  paper_experiment.cpp)
+target_link_libraries(xhmap_ukf_tools PUBLIC xhmap_ukf)
+xhmap_target_warnings(xhmap_ukf_tools)
+
+add_library(xhmap_ukf_plot STATIC plot.cpp)
+target_link_libraries(xhmap_ukf_plot PUBLIC xhmap_geometry OpenCV::core PRIVATE OpenCV::imgproc)
+xhmap_target_warnings(xhmap_ukf_plot)
+
+add_executable(xhmap-ukf-filter ukf_filter_main.cpp)
+target_link_libraries(xhmap-ukf-filter PRIVATE xhmap_ukf_tools)
+xhmap_target_warnings(xhmap-ukf-filter)
+
+add_executable(xhmap-ukf-sim ukf_sim_main.cpp)
+target_link_libraries(xhmap-ukf-sim PRIVATE xhmap_ukf_tools xhmap_ukf_plot OpenCV::imgcodecs)
+xhmap_target_warnings(xhmap-ukf-sim)
+
+if(BUILD_TESTING)
+  # Replaces the global operator new to count allocations; test programs only.
+  add_library(xhmap_ukf_allocation_counter OBJECT testing/allocation_counter.cpp)
+  target_link_libraries(xhmap_ukf_allocation_counter PUBLIC xhmap_geometry)
+  xhmap_target_warnings(xhmap_ukf_allocation_counter)
+
+  xhmap_add_gtest(NAME xhmap_ukf_test
+    SOURCES sigma_points_test.cpp stereo_models_test.cpp unscented_kalman_filter_test.cpp
+    LIBRARIES xhmap_ukf xhmap_ukf_allocation_counter)
+
+  xhmap_add_gtest(NAME xhmap_ukf_tools_test
+    SOURCES filter_csv_test.cpp paper_experiment_test.cpp plot_test.cpp
+    LIBRARIES xhmap_ukf_tools xhmap_ukf_plot)
+  # The filter test also runs the built xhmap-ukf-filter program.
+  add_dependencies(xhmap_ukf_tools_test xhmap-ukf-filter)
+  target_compile_definitions(xhmap_ukf_tools_test PRIVATE
+    XHMAP_UKF_FILTER_BINARY="$<TARGET_FILE:xhmap-ukf-filter>")
+endif()
+
+# xhmap-ukf-filter against an independent UKF in plain Python (no modules
+# beyond the standard library), both models and all schemes.
+if(BUILD_TESTING)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME xhmap_ukf_filter_vs_python_reference
+      COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/testing/reference_ukf.py
+              $<TARGET_FILE:xhmap-ukf-filter>)
+    set_tests_properties(xhmap_ukf_filter_vs_python_reference PROPERTIES
+      LABELS "unit;python" TIMEOUT 120)
+  endif()
+endif()

@@ -1,0 +1,153 @@
+#ifndef XHMAP_TRACKING_TRACKER_H_
+#define XHMAP_TRACKING_TRACKER_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "services/obstacle/tracking/assignment.h"
+#include "services/obstacle/ukf/sigma_points.h"
+#include "services/obstacle/ukf/stereo_models.h"
+
+// Multi-obstacle tracking: one constant-velocity UKF per obstacle, fed with
+// the stereo detections of the XH-map extraction.
+namespace xhmap::tracking {
+
+// One obstacle found in one frame.
+struct Detection {
+  double u_px = 0.0;     // [px] column of the obstacle's centre
+  double d_px = 0.0;     // [px] disparity, > 0
+  double width_m = 0.0;  // [m] extent across the optical axis
+  double depth_m = 0.0;  // [m] extent along it
+  int pixel_count = 0;   // disparity pixels behind it (carried, not used)
+};
+
+struct TrackerOptions {
+  ukf::SigmaPointOptions sigma_points;    // Simon's by default (all weights > 0)
+  double disparity_std_px = 0.5;          // [px] measurement noise of d
+  double column_std_px = 2.0;             // [px] measurement noise of u
+  double acceleration_std_mps2 = 1.0;     // [m/s^2] white-noise acceleration, per axis
+  double initial_velocity_std_mps = 1.0;  // [m/s] of a new track, per axis
+  // Squared Mahalanobis distance in (d, u) beyond which a detection cannot
+  // belong to a track: chi-square with 2 degrees of freedom, 9.21 = 99%.
+  double gate_chi2 = 9.21;
+  int confirm_hits = 3;         // M: a track is confirmed after M hits ...
+  int confirm_window = 5;       // N: ... within its first N frames (<= 32), else deleted
+  int max_misses = 5;           // K: deleted after K frames in a row without a detection
+  double size_smoothing = 0.3;  // weight of a new detection's size, in (0, 1]
+  double min_depth_m = 0.05;    // [m] depth below which the model refuses a state
+  int max_tracks = 64;          // detections beyond it start no track
+  int max_detections = 128;     // work arrays reserved for this many per frame
+};
+
+// Throws std::invalid_argument naming the option and the rule it breaks.
+void CheckTrackerOptions(const TrackerOptions& options);
+
+// A track as published, in base_link (REP-103: x forward, y left): x = Z and
+// y = -X of the camera's optical frame, origin at the camera. (Mounting
+// height and pitch are not applied here.)
+struct TrackedObstacle {
+  std::uint64_t id = 0;  // from 1, monotonic, never reused
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d position_covariance_m2 = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d velocity_covariance_m2ps2 = Eigen::Matrix2d::Zero();
+  double width_m = 0.0;        // smoothed
+  double depth_m = 0.0;        // smoothed
+  int detection_count = 0;     // frames with an associated detection
+  int consecutive_misses = 0;  // frames since the last one
+  double age_s = 0.0;          // since the first detection
+  bool confirmed = false;
+};
+
+enum class FrameStatus {
+  kOk = 0,
+  kInvalidTime,    // time not finite
+  kTimeWentBack,   // time before the previous frame's
+  kInvalidCamera,  // f or B not positive and finite, or cx not finite
+};
+
+const char* ToString(FrameStatus status);
+
+// What one Step() did; a frame that is not kOk changed nothing.
+struct FrameResult {
+  FrameStatus status = FrameStatus::kOk;
+  int associated = 0;           // detections used to update a track
+  int born = 0;                 // new tentative tracks
+  int deleted = 0;              // tracks removed
+  int rejected_detections = 0;  // non-finite values, d <= 0 or negative size
+  int unassigned_in_gate = 0;   // unassociated, inside a track's gate: no birth
+  int dropped_detections = 0;   // unassociated but no room for a new track
+  int filter_failures = 0;      // filter steps refused (see ukf::Status)
+};
+
+// Tracks obstacles across frames. Each frame: predict every track to the
+// frame's time, gate detections by the Mahalanobis distance of (d, u) from
+// each track's predicted measurement, assign detections to tracks optimally
+// (Hungarian method on the gated squared distances; confirmed tracks first,
+// then tentative ones with the rest), update the assigned tracks, count
+// misses, start tracks from the detections left over that lie in no track's
+// gate, confirm and delete by the M-of-N and K-misses rules.
+class Tracker {
+ public:
+  // Throws std::invalid_argument if the options are unusable.
+  explicit Tracker(const TrackerOptions& options = {});
+
+  FrameResult Step(double time_s, const ukf::StereoIntrinsics& camera, const Detection* detections,
+                   std::size_t count);
+  FrameResult Step(double time_s, const ukf::StereoIntrinsics& camera,
+                   const std::vector<Detection>& detections) {
+    return Step(time_s, camera, detections.data(), detections.size());
+  }
+
+  // Every live track, tentative ones included, in increasing id order.
+  const std::vector<TrackedObstacle>& tracks() const { return output_; }
+  const TrackerOptions& options() const { return options_; }
+
+ private:
+  struct Track {
+    std::uint64_t id = 0;
+    ukf::ConstantVelocityFilter filter;
+    ukf::ConstantVelocityFilter::MeasurementPrediction prediction;
+    bool predicted = false;     // 'prediction' valid for this frame
+    std::uint32_t history = 0;  // bit k: a hit k frames ago
+    int frames = 0;             // frames since birth, the birth frame included
+    int detection_count = 0;
+    int misses = 0;
+    double first_time_s = 0.0;
+    double width_m = 0.0;
+    double depth_m = 0.0;
+    bool confirmed = false;
+    bool remove = false;
+  };
+
+  // Assigns the free detections to the confirmed or to the tentative tracks.
+  void Assign(const Detection* detections, bool confirmed);
+  bool Birth(const Detection& detection, double time_s, const ukf::StereoIntrinsics& camera);
+  void Publish(double time_s);
+
+  TrackerOptions options_;
+  ukf::SigmaPointOptions sigma_points_;
+  ukf::StereoMeasurementCovariance R_;
+  std::uint64_t next_id_ = 1;
+  bool has_time_ = false;
+  double last_time_s_ = 0.0;
+  std::vector<Track> tracks_;
+  std::vector<TrackedObstacle> output_;
+  // Per-frame work arrays, kept to avoid allocation.
+  std::vector<int> valid_;       // indices of usable detections
+  std::vector<char> used_;       // per valid detection: associated
+  std::vector<char> gated_;      // per valid detection: inside some track's gate
+  std::vector<int> match_;       // per track: valid detection or -1
+  std::vector<int> rows_;        // tracks of the current assignment stage
+  std::vector<int> cols_;        // valid detections still free in that stage
+  std::vector<double> cost_;     // rows_ x cols_
+  std::vector<int> assignment_;  // solver output, row -> column or -1
+  AssignmentSolver solver_;
+};
+
+}  // namespace xhmap::tracking
+
+#endif  // XHMAP_TRACKING_TRACKER_H_

@@ -1,0 +1,59 @@
+#include "services/obstacle/tracking/tracker_options.h"
+
+#include <string>
+
+namespace xhmap::tracking {
+namespace {
+
+using config::Dictionary;
+using config::Range;
+
+constexpr double kTiny = 1e-12;
+
+ukf::SigmaPointOptions ReadSigmaPoints(const Dictionary& d, const ukf::SigmaPointOptions& base) {
+  ukf::SigmaPointOptions o = base;
+  const std::string scheme =
+      d.GetChoice("scheme", ukf::ToString(base.scheme), {"simon", "julier", "merwe"});
+  o.scheme = scheme == "simon"    ? ukf::SigmaScheme::kSimon
+             : scheme == "julier" ? ukf::SigmaScheme::kJulier
+                                  : ukf::SigmaScheme::kMerwe;
+  o.alpha = d.GetDouble("alpha", base.alpha, {kTiny, 1.0});
+  o.beta = d.GetDouble("beta", base.beta, {0.0, 10.0});
+  o.kappa = d.GetDouble("kappa", base.kappa, {-100.0, 100.0});
+  const std::string problem = ukf::CheckSigmaPointOptions(o, ukf::ConstantVelocityModel::kStateDim);
+  if (!problem.empty()) throw d.Error("kappa", problem);
+  return o;
+}
+
+}  // namespace
+
+TrackerOptions CreateTrackerOptions(const Dictionary& d) {
+  const TrackerOptions defaults;
+  TrackerOptions o;
+  if (auto sigma = d.GetOptionalDictionary("sigma_points")) {
+    o.sigma_points = ReadSigmaPoints(*sigma, defaults.sigma_points);
+  }
+  o.disparity_std_px = d.GetDouble("disparity_std_px", defaults.disparity_std_px, {kTiny, 100.0});
+  o.column_std_px = d.GetDouble("column_std_px", defaults.column_std_px, {kTiny, 1000.0});
+  o.acceleration_std_mps2 =
+      d.GetDouble("acceleration_std_mps2", defaults.acceleration_std_mps2, {kTiny, 100.0});
+  o.initial_velocity_std_mps =
+      d.GetDouble("initial_velocity_std_mps", defaults.initial_velocity_std_mps, {kTiny, 100.0});
+  o.gate_chi2 = d.GetDouble("gate_chi2", defaults.gate_chi2, {kTiny, 1000.0});
+  o.confirm_window = d.GetInt("confirm_window", defaults.confirm_window, {1, 32});
+  o.confirm_hits = d.GetInt("confirm_hits", defaults.confirm_hits, {1, 32});
+  if (o.confirm_hits > o.confirm_window) {
+    throw d.Error("confirm_hits",
+                  "got " + std::to_string(o.confirm_hits) +
+                      ", expected at most confirm_window = " + std::to_string(o.confirm_window));
+  }
+  o.max_misses = d.GetInt("max_misses", defaults.max_misses, {1, 1000});
+  o.size_smoothing = d.GetDouble("size_smoothing", defaults.size_smoothing, {kTiny, 1.0});
+  o.min_depth_m = d.GetDouble("min_depth_m", defaults.min_depth_m, {kTiny, 100.0});
+  o.max_tracks = d.GetInt("max_tracks", defaults.max_tracks, {1, 100000});
+  o.max_detections = d.GetInt("max_detections", defaults.max_detections, {0, 100000});
+  CheckTrackerOptions(o);
+  return o;
+}
+
+}  // namespace xhmap::tracking

@@ -1,0 +1,73 @@
+#include "services/obstacle/tracking/tracker_options.h"
+
+#include <gtest/gtest.h>
+
+namespace xhmap::tracking {
+namespace {
+
+constexpr double kPrecision = 1e-12;
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    const auto d = config::Dictionary::LoadString(yaml, "obstacle.yaml");
+    CreateTrackerOptions(d.GetDictionary("tracking"));
+    d.CheckAllKeysUsed();
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrackerOptionsTest, EmptySectionKeepsDefaults) {
+  const auto d = config::Dictionary::LoadString("{}");
+  const TrackerOptions o = CreateTrackerOptions(d);
+  const TrackerOptions defaults;
+  EXPECT_EQ(o.sigma_points.scheme, defaults.sigma_points.scheme);
+  EXPECT_EQ(o.gate_chi2, defaults.gate_chi2);
+  EXPECT_EQ(o.confirm_hits, defaults.confirm_hits);
+  EXPECT_EQ(o.max_tracks, defaults.max_tracks);
+}
+
+TEST(TrackerOptionsTest, ReadsEveryKey) {
+  const auto d = config::Dictionary::LoadString(
+      "sigma_points: {scheme: merwe, alpha: 0.5, beta: 2, kappa: 0}\n"
+      "disparity_std_px: 0.3\ncolumn_std_px: 1.5\nacceleration_std_mps2: 0.4\n"
+      "initial_velocity_std_mps: 2\ngate_chi2: 13.8\nconfirm_hits: 2\nconfirm_window: 4\n"
+      "max_misses: 7\nsize_smoothing: 0.5\nmin_depth_m: 0.2\nmax_tracks: 10\n"
+      "max_detections: 20\n");
+  const TrackerOptions o = CreateTrackerOptions(d);
+  EXPECT_NO_THROW(d.CheckAllKeysUsed());
+  EXPECT_EQ(o.sigma_points.scheme, ukf::SigmaScheme::kMerwe);
+  EXPECT_NEAR(o.sigma_points.alpha, 0.5, kPrecision);
+  EXPECT_NEAR(o.disparity_std_px, 0.3, kPrecision);
+  EXPECT_NEAR(o.column_std_px, 1.5, kPrecision);
+  EXPECT_NEAR(o.acceleration_std_mps2, 0.4, kPrecision);
+  EXPECT_NEAR(o.initial_velocity_std_mps, 2.0, kPrecision);
+  EXPECT_NEAR(o.gate_chi2, 13.8, kPrecision);
+  EXPECT_EQ(o.confirm_hits, 2);
+  EXPECT_EQ(o.confirm_window, 4);
+  EXPECT_EQ(o.max_misses, 7);
+  EXPECT_NEAR(o.size_smoothing, 0.5, kPrecision);
+  EXPECT_NEAR(o.min_depth_m, 0.2, kPrecision);
+  EXPECT_EQ(o.max_tracks, 10);
+  EXPECT_EQ(o.max_detections, 20);
+}
+
+TEST(TrackerOptionsTest, ErrorsNameTheKey) {
+  EXPECT_NE(ErrorOf("tracking: {confirm_hits: 6, confirm_window: 5}\n")
+                .find("tracking.confirm_hits: got 6, expected at most confirm_window = 5"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("tracking: {gate_chi2: -1}\n").find("tracking.gate_chi2"), std::string::npos);
+  EXPECT_NE(ErrorOf("tracking: {sigma_points: {scheme: unscented}}\n")
+                .find("tracking.sigma_points.scheme"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("tracking: {sigma_points: {scheme: julier, kappa: -5}}\n")
+                .find("julier needs n + kappa > 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("tracking: {gate_chi: 9}\n").find("tracking.gate_chi: unknown key"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("tracking: {max_misses: 3}\n"), "");
+}
+
+}  // namespace
+}  // namespace xhmap::tracking

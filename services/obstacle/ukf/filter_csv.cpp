@@ -1,0 +1,357 @@
+#include "services/obstacle/ukf/filter_csv.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+namespace xhmap::ukf {
+namespace {
+
+std::string Trim(const std::string& s) {
+  const auto begin = s.find_first_not_of(" \t\r");
+  if (begin == std::string::npos) return "";
+  const auto end = s.find_last_not_of(" \t\r");
+  return s.substr(begin, end - begin + 1);
+}
+
+// Strict: the whole text must be one finite number.
+bool ParseNumber(const std::string& text, double* value) {
+  const std::string t = Trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+std::vector<std::string> Split(const std::string& s, char separator) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream stream(s);
+  while (std::getline(stream, field, separator)) fields.push_back(field);
+  if (!s.empty() && s.back() == separator) fields.emplace_back();
+  return fields;
+}
+
+double OptionNumber(const std::string& option, const std::string& value) {
+  double v = 0.0;
+  if (!ParseNumber(value, &v)) {
+    throw UsageError(option + ": expected a finite number, got '" + value + "'");
+  }
+  return v;
+}
+
+std::vector<double> OptionList(const std::string& option, const std::string& value) {
+  std::vector<double> list;
+  for (const std::string& field : Split(value, ',')) {
+    double v = 0.0;
+    if (!ParseNumber(field, &v)) {
+      throw UsageError(option + ": expected comma-separated finite numbers, got '" + value + "'");
+    }
+    list.push_back(v);
+  }
+  if (list.empty()) throw UsageError(option + ": expected comma-separated finite numbers");
+  return list;
+}
+
+int StateDim(FilterModel model) { return model == FilterModel::kConstantPosition ? 2 : 4; }
+
+const char* ModelName(FilterModel model) {
+  return model == FilterModel::kConstantPosition ? "const-position" : "const-velocity";
+}
+
+enum class Sign { kAny, kNonNegative, kPositive };
+
+void CheckList(const std::string& option, const std::vector<double>& list, std::size_t size,
+               Sign sign, FilterModel model) {
+  if (list.size() != size) {
+    std::ostringstream why;
+    why << option << ": expected " << size << " values for --model " << ModelName(model) << ", got "
+        << list.size();
+    throw UsageError(why.str());
+  }
+  for (double v : list) {
+    if (sign == Sign::kPositive && !(v > 0.0)) throw UsageError(option + ": values must be > 0");
+    if (sign == Sign::kNonNegative && !(v >= 0.0)) {
+      throw UsageError(option + ": values must be >= 0");
+    }
+  }
+}
+
+template <typename Filter, typename StateModel, typename MeasurementModel>
+int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ostream& err) {
+  constexpr int kN = StateModel::kStateDim;
+  using State = typename Filter::State;
+  using StateCovariance = typename Filter::StateCovariance;
+  const StateCovariance Q = Eigen::Map<const State>(o.q.data()).asDiagonal();
+  const StereoMeasurementCovariance R = Eigen::Map<const Eigen::Vector2d>(o.r.data()).asDiagonal();
+  const StateCovariance P0 = Eigen::Map<const State>(o.p0.data()).asDiagonal();
+  MeasurementModel h;
+  h.camera = o.camera;
+  Filter filter(o.sigma_points);
+
+  out << FilterCsvHeader(o.model) << '\n';
+  int refused = 0;
+  bool started = false;
+  bool header_allowed = true;
+  double previous_t = 0.0;
+  std::string line;
+  for (int line_number = 1; std::getline(in, line); ++line_number) {
+    const std::string trimmed = Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    if (header_allowed) {
+      header_allowed = false;
+      double ignored = 0.0;
+      if (!ParseNumber(Split(trimmed, ',')[0], &ignored)) continue;
+    }
+    const CsvMeasurement m = ParseMeasurementLine(trimmed, line_number);
+    if (!started) {
+      State x0;
+      if (o.x0.empty()) {
+        StereoPoint p;
+        if (!Triangulate(o.camera, StereoMeasurement(m.d_px, m.u_px), R, &p)) {
+          throw InputError("line " + std::to_string(line_number) +
+                           ": cannot triangulate the first measurement");
+        }
+        x0.setZero();
+        x0[StateModel::kZ] = p.z_m;
+        x0[StateModel::kX] = p.x_m;
+      } else {
+        x0 = Eigen::Map<const State>(o.x0.data());
+      }
+      const Status reset = filter.Reset(x0, P0);
+      if (reset != Status::kOk) {
+        throw UsageError(std::string("--x0/--p0: initial state refused: ") + ToString(reset));
+      }
+      previous_t = m.t_s;
+      started = true;
+    }
+    const double dt = m.t_s - previous_t;
+    if (dt < 0.0) {
+      std::ostringstream why;
+      why << "line " << line_number << ": t = " << m.t_s
+          << " is before the previous t = " << previous_t;
+      throw InputError(why.str());
+    }
+    previous_t = m.t_s;
+    Status status = filter.Predict(StateModel{}, dt, Q);
+    const char* stage = "predict";
+    if (status == Status::kOk) {
+      status = filter.Update(h, StereoMeasurement(m.d_px, m.u_px), R);
+      stage = "update";
+    }
+    if (status != Status::kOk) {
+      ++refused;
+      err << "line " << line_number << ": " << stage << " refused: " << ToString(status) << '\n';
+    }
+    out << FormatRow(m.t_s, filter.state().data(), kN, filter.covariance().data()) << '\n';
+  }
+  return refused;
+}
+
+}  // namespace
+
+std::string FilterCsvUsage() {
+  return R"(Usage: xhmap-ukf-filter --focal PX --baseline M [options] < in.csv > out.csv
+
+Filters stereo measurements with the unscented Kalman filter. Input lines
+are "t,d,u": time [s], disparity d [px] (> 0), column u [px]; an optional
+header line, blank lines and '#' comments are skipped. Output: a header,
+then per input line t, the posterior state and the posterior covariance
+row-major, 17 significant digits.
+
+Camera (the measurement model is d = f B / Z, u = f X / Z + cx):
+  --focal PX          focal length [px] (required)
+  --baseline M        baseline [m] (required)
+  --cx PX             principal point column [px] (default 0: u measured
+                      from the optical axis, as in the paper)
+Filter:
+  --model const-position|const-velocity
+                      state [Z, X] or [X, Z, vX, vZ] (default const-position)
+  --scheme simon|julier|merwe
+                      sigma points (default simon: 2n points, weights 1/(2n))
+  --alpha A --beta B --kappa K
+                      merwe: alpha (default 1), beta (2), kappa (0);
+                      julier: kappa (0)
+Noise and start (diagonals, comma-separated, in state order):
+  --q q1,q2,...       process noise added once per step, whatever dt is
+                      (default const-position 1e-6,1e-6 [m^2];
+                      const-velocity 1e-4,1e-4,1e-2,1e-2)
+  --r r1,r2           variances of d and u [px^2] (default 0.1,0.1)
+  --x0 a,b,...        initial state (default: triangulated from the first
+                      measurement, velocities 0)
+  --p0 p1,p2,...      initial covariance (default const-position 1e-2,1e-2;
+                      const-velocity 1,1,1,1)
+
+Each line is one predict + update. dt is t minus the previous line's t, and 0
+for the first line, whose prediction then only adds Q.
+
+Exit status: 0 done; 1 the filter refused a step (reported on standard error
+with its line number; that row holds the state the filter kept); 2 bad
+arguments or a bad input line (the message names the option or line).
+)";
+}
+
+bool ParseFilterCsvArguments(const std::vector<std::string>& args, FilterCsvOptions* options) {
+  bool have_focal = false;
+  bool have_baseline = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string option = args[i];
+    std::string value;
+    bool inline_value = false;
+    if (option == "-h" || option == "--help") return false;
+    const auto eq = option.find('=');
+    if (option.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = option.substr(eq + 1);
+      option = option.substr(0, eq);
+      inline_value = true;
+    }
+    static const char* const kKnown[] = {"--focal",  "--baseline", "--cx",   "--model",
+                                         "--scheme", "--alpha",    "--beta", "--kappa",
+                                         "--q",      "--r",        "--x0",   "--p0"};
+    bool known = false;
+    for (const char* k : kKnown) known = known || option == k;
+    if (!known) throw UsageError(option + ": unknown option");
+    if (!inline_value) {
+      if (i + 1 >= args.size()) throw UsageError(option + ": missing value");
+      value = args[++i];
+    }
+    if (option == "--focal") {
+      options->camera.focal_px = OptionNumber(option, value);
+      have_focal = true;
+    } else if (option == "--baseline") {
+      options->camera.baseline_m = OptionNumber(option, value);
+      have_baseline = true;
+    } else if (option == "--cx") {
+      options->camera.cx_px = OptionNumber(option, value);
+    } else if (option == "--model") {
+      if (value == "const-position") {
+        options->model = FilterModel::kConstantPosition;
+      } else if (value == "const-velocity") {
+        options->model = FilterModel::kConstantVelocity;
+      } else {
+        throw UsageError(option + ": expected const-position or const-velocity, got '" + value +
+                         "'");
+      }
+    } else if (option == "--scheme") {
+      if (value == "simon") {
+        options->sigma_points.scheme = SigmaScheme::kSimon;
+      } else if (value == "julier") {
+        options->sigma_points.scheme = SigmaScheme::kJulier;
+      } else if (value == "merwe") {
+        options->sigma_points.scheme = SigmaScheme::kMerwe;
+      } else {
+        throw UsageError(option + ": expected simon, julier or merwe, got '" + value + "'");
+      }
+    } else if (option == "--alpha") {
+      options->sigma_points.alpha = OptionNumber(option, value);
+    } else if (option == "--beta") {
+      options->sigma_points.beta = OptionNumber(option, value);
+    } else if (option == "--kappa") {
+      options->sigma_points.kappa = OptionNumber(option, value);
+    } else if (option == "--q") {
+      options->q = OptionList(option, value);
+    } else if (option == "--r") {
+      options->r = OptionList(option, value);
+    } else if (option == "--x0") {
+      options->x0 = OptionList(option, value);
+    } else if (option == "--p0") {
+      options->p0 = OptionList(option, value);
+    }
+  }
+  if (!have_focal) throw UsageError("--focal: required");
+  if (!have_baseline) throw UsageError("--baseline: required");
+  return true;
+}
+
+FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options) {
+  FilterCsvOptions o = options;
+  const bool cp = o.model == FilterModel::kConstantPosition;
+  if (o.q.empty())
+    o.q = cp ? std::vector<double>{1e-6, 1e-6} : std::vector<double>{1e-4, 1e-4, 1e-2, 1e-2};
+  if (o.r.empty()) o.r = {0.1, 0.1};
+  if (o.p0.empty()) o.p0 = cp ? std::vector<double>{1e-2, 1e-2} : std::vector<double>{1, 1, 1, 1};
+  const std::size_t n = static_cast<std::size_t>(StateDim(o.model));
+  if (!(o.camera.focal_px > 0.0)) throw UsageError("--focal: must be > 0");
+  if (!(o.camera.baseline_m > 0.0)) throw UsageError("--baseline: must be > 0");
+  CheckList("--q", o.q, n, Sign::kNonNegative, o.model);
+  CheckList("--r", o.r, 2, Sign::kNonNegative, o.model);
+  CheckList("--p0", o.p0, n, Sign::kPositive, o.model);
+  if (!o.x0.empty()) CheckList("--x0", o.x0, n, Sign::kAny, o.model);
+  const std::string problem = CheckSigmaPointOptions(o.sigma_points, static_cast<int>(n));
+  if (!problem.empty()) {
+    throw UsageError(std::string("--scheme ") + ToString(o.sigma_points.scheme) + ": " + problem);
+  }
+  return o;
+}
+
+CsvMeasurement ParseMeasurementLine(const std::string& line, int line_number) {
+  const std::string where = "line " + std::to_string(line_number) + ": ";
+  const std::vector<std::string> fields = Split(Trim(line), ',');
+  if (fields.size() != 3) {
+    throw InputError(where + "expected 3 fields 't,d,u', got " + std::to_string(fields.size()));
+  }
+  static const char* const kNames[] = {"t", "d", "u"};
+  double values[3];
+  for (int i = 0; i < 3; ++i) {
+    if (!ParseNumber(fields[i], &values[i])) {
+      throw InputError(where + kNames[i] + ": expected a finite number, got '" + Trim(fields[i]) +
+                       "'");
+    }
+  }
+  if (!(values[1] > 0.0)) {
+    throw InputError(where + "d: disparity must be > 0, got '" + Trim(fields[1]) + "'");
+  }
+  return {values[0], values[1], values[2]};
+}
+
+std::string FilterCsvHeader(FilterModel model) {
+  const std::vector<std::string> names = model == FilterModel::kConstantPosition
+                                             ? std::vector<std::string>{"Z", "X"}
+                                             : std::vector<std::string>{"X", "Z", "vX", "vZ"};
+  std::string header = "t";
+  for (const auto& n : names) header += "," + n;
+  for (const auto& r : names) {
+    for (const auto& c : names) header += ",P_" + r + "_" + c;
+  }
+  return header;
+}
+
+std::string FormatRow(double t_s, const double* state, int n, const double* covariance) {
+  char buffer[32];
+  std::string row;
+  std::snprintf(buffer, sizeof buffer, "%.17g", t_s);
+  row += buffer;
+  for (int i = 0; i < n; ++i) {
+    std::snprintf(buffer, sizeof buffer, ",%.17g", state[i]);
+    row += buffer;
+  }
+  // Eigen stores column-major; a covariance is symmetric, but print the
+  // element (r, c) explicitly so the order is row-major whatever it holds.
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      std::snprintf(buffer, sizeof buffer, ",%.17g", covariance[c * n + r]);
+      row += buffer;
+    }
+  }
+  return row;
+}
+
+int RunFilterCsv(const FilterCsvOptions& options, std::istream& in, std::ostream& out,
+                 std::ostream& err) {
+  const FilterCsvOptions o = CompleteFilterCsvOptions(options);
+  if (o.model == FilterModel::kConstantPosition) {
+    return Run<ConstantPositionFilter, ConstantPositionModel, ConstantPositionMeasurement>(
+        o, in, out, err);
+  }
+  return Run<ConstantVelocityFilter, ConstantVelocityModel, ConstantVelocityMeasurement>(o, in, out,
+                                                                                         err);
+}
+
+}  // namespace xhmap::ukf

@@ -1,0 +1,85 @@
+#ifndef XHMAP_UKF_FILTER_CSV_H_
+#define XHMAP_UKF_FILTER_CSV_H_
+
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "services/obstacle/ukf/sigma_points.h"
+#include "services/obstacle/ukf/stereo_models.h"
+
+// The core of xhmap-ukf-filter: filters a CSV of stereo measurements so the
+// filter can be compared with any other implementation.
+namespace xhmap::ukf {
+
+enum class FilterModel {
+  kConstantPosition,  // state [Z, X]
+  kConstantVelocity,  // state [X, Z, vX, vZ]
+};
+
+struct FilterCsvOptions {
+  StereoIntrinsics camera;
+  FilterModel model = FilterModel::kConstantPosition;
+  SigmaPointOptions sigma_points;
+  // Diagonals of Q (added once per step), R [px^2] and P0; empty means the
+  // default of the model (see FilterCsvUsage()). x0 empty: the state is
+  // triangulated from the first measurement (velocities 0).
+  std::vector<double> q;
+  std::vector<double> r;
+  std::vector<double> x0;
+  std::vector<double> p0;
+};
+
+// A bad command line: the message names the option.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A bad input line: the message names the line number.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string FilterCsvUsage();
+
+// Parses the arguments after the program name. Returns false if help was
+// asked for. Throws UsageError.
+bool ParseFilterCsvArguments(const std::vector<std::string>& args, FilterCsvOptions* options);
+
+// Fills empty q, r, p0 with the model's defaults and checks all sizes and
+// values. Throws UsageError.
+FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options);
+
+// One measurement line "t,d,u" (spaces around fields allowed).
+struct CsvMeasurement {
+  double t_s = 0.0;
+  double d_px = 0.0;
+  double u_px = 0.0;
+};
+
+// Parses one non-empty line. Throws InputError naming 'line_number' unless
+// the line has three finite numbers and d > 0.
+CsvMeasurement ParseMeasurementLine(const std::string& line, int line_number);
+
+std::string FilterCsvHeader(FilterModel model);
+
+// "t,state...,covariance row-major..." with 17 significant digits.
+std::string FormatRow(double t_s, const double* state, int n, const double* covariance);
+
+// Reads every line from 'in' and writes the header and one row per
+// measurement to 'out'. The first line may be a header (its first field is
+// not a number); blank lines and lines starting with '#' are skipped. Each
+// measurement is one predict + update, with dt the difference to the
+// previous measurement's t (0 for the first). A step the filter refuses is
+// reported on 'err' with its line number and its row holds the state the
+// filter kept. Returns the number of refused steps. Throws InputError on a
+// bad line (t decreasing included), UsageError on bad options.
+int RunFilterCsv(const FilterCsvOptions& options, std::istream& in, std::ostream& out,
+                 std::ostream& err);
+
+}  // namespace xhmap::ukf
+
+#endif  // XHMAP_UKF_FILTER_CSV_H_
