@@ -1,1 +1,5 @@
-# Filled in by the module's implementation.
+# XH-map stage and whole obstacle pipeline against OpenCV calcHist and memcpy.
+add_executable(xhmap_xh_benchmark xh_benchmark.cpp)
+target_link_libraries(xhmap_xh_benchmark PRIVATE
+  xhmap_xh xhmap_scene OpenCV::imgproc benchmark::benchmark)
+xhmap_target_warnings(xhmap_xh_benchmark)

@@ -1,0 +1,118 @@
+#include "services/obstacle/obstacle_conversions.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "services/tilt/core/orientation.h"
+
+namespace xhmap::obstacle {
+
+const char* ToString(BadSample kind) {
+  switch (kind) {
+    case BadSample::kNone:
+      return "none";
+    case BadSample::kEncoding:
+      return "encoding";
+    case BadSample::kDimensions:
+      return "dimensions";
+    case BadSample::kDataSize:
+      return "data_size";
+    case BadSample::kGeometry:
+      return "geometry";
+    case BadSample::kTimestamp:
+      return "timestamp";
+    case BadSample::kOrientation:
+      return "orientation";
+    case BadSample::kCount:
+      break;
+  }
+  return "unknown";
+}
+
+BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, double cx_px,
+                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry) {
+  const auto& image = msg.image();
+  double stamp = 0.0;
+  if (StampSeconds(msg.header().stamp(), stamp) != BadSample::kNone) return BadSample::kTimestamp;
+  int type = -1;
+  std::size_t pixel_bytes = 0;
+  if (image.encoding() == "32FC1") {
+    if (image.is_bigendian() != 0) return BadSample::kEncoding;
+    type = CV_32FC1;
+    pixel_bytes = 4;
+  } else if (image.encoding() == "8UC1" || image.encoding() == "mono8") {
+    type = CV_8UC1;
+    pixel_bytes = 1;
+  } else {
+    return BadSample::kEncoding;
+  }
+  const unsigned w = image.width(), h = image.height();
+  if (w == 0 || h == 0 || w > kMaxImageSide || h > kMaxImageSide) return BadSample::kDimensions;
+  if (image.step() < w * pixel_bytes || image.step() % pixel_bytes != 0) {
+    return BadSample::kDimensions;
+  }
+  if (image.data().size() < static_cast<std::size_t>(image.step()) * h) {
+    return BadSample::kDataSize;
+  }
+  if (!std::isfinite(msg.f()) || msg.f() <= 0.0f || !std::isfinite(msg.t()) || msg.t() <= 0.0f) {
+    return BadSample::kGeometry;
+  }
+  geometry.focal_px = msg.f();
+  geometry.baseline_m = msg.t();
+  geometry.cx_px = cx_px >= 0.0 ? cx_px : (w - 1) / 2.0;
+  geometry.cy_px = cy_px >= 0.0 ? cy_px : (h - 1) / 2.0;
+  view = cv::Mat(static_cast<int>(h), static_cast<int>(w), type,
+                 const_cast<std::uint8_t*>(image.data().data()), image.step());
+  return BadSample::kNone;
+}
+
+BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, xh::Tilt& tilt) {
+  double stamp = 0.0;
+  if (StampSeconds(msg.header().stamp(), stamp) != BadSample::kNone) return BadSample::kTimestamp;
+  const auto& o = msg.orientation();
+  tilt::RollPitch rp;
+  if (tilt::RollPitchFromOrientation(Eigen::Quaterniond(o.w(), o.x(), o.y(), o.z()), &rp) !=
+      tilt::SampleStatus::kOk) {
+    return BadSample::kOrientation;
+  }
+  tilt.roll_rad = rp.roll_rad;
+  tilt.pitch_rad = rp.pitch_rad;
+  return BadSample::kNone;
+}
+
+void ToOccupancyGridMessage(const xh::OccupancyGrid& grid,
+                            const std_msgs::msg::dds_::Header_& header,
+                            nav_msgs::msg::dds_::OccupancyGrid_& out) {
+  out.header(header);
+  out.info().map_load_time(header.stamp());
+  out.info().resolution(static_cast<float>(grid.resolution_m));
+  out.info().width(static_cast<std::uint32_t>(grid.width));
+  out.info().height(static_cast<std::uint32_t>(grid.height));
+  out.info().origin().position().x(grid.origin_x_m);
+  out.info().origin().position().y(grid.origin_y_m);
+  out.info().origin().position().z(0.0);
+  out.info().origin().orientation().x(0.0);
+  out.info().origin().orientation().y(0.0);
+  out.info().origin().orientation().z(0.0);
+  out.info().origin().orientation().w(1.0);
+  out.data().resize(grid.data.size());
+  std::memcpy(out.data().data(), grid.data.data(), grid.data.size());
+}
+
+void ToXHMapMessage(const xh::XhMap& map, const xh::FrameGeometry& geometry,
+                    const std_msgs::msg::dds_::Header_& header,
+                    xhmap_msgs::msg::dds_::XHMap_& out) {
+  const auto& l = map.layout;
+  out.header(header);
+  out.bands(static_cast<std::uint32_t>(l.bands()));
+  out.bins(static_cast<std::uint32_t>(l.bins()));
+  out.band_width(static_cast<std::uint32_t>(l.bands() > 0 ? l.image_width() / l.bands() : 0));
+  out.min_disparity(l.RangeLow());
+  out.max_disparity(l.RangeHigh());
+  out.f(static_cast<float>(geometry.focal_px));
+  out.t(static_cast<float>(geometry.baseline_m));
+  out.cx(static_cast<float>(geometry.cx_px));
+  out.counts().assign(map.counts.begin(), map.counts.end());
+}
+
+}  // namespace xhmap::obstacle

@@ -1,0 +1,66 @@
+#ifndef XHMAP_OBSTACLE_OBSTACLE_CONVERSIONS_H_
+#define XHMAP_OBSTACLE_OBSTACLE_CONVERSIONS_H_
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "DisparityImagePubSubTypes.h"
+#include "ImuPubSubTypes.h"
+#include "OccupancyGridPubSubTypes.h"
+#include "XHMapPubSubTypes.h"
+#include "services/obstacle/xh/occupancy_grid.h"
+#include "services/obstacle/xh/xh_map.h"
+#include "services/obstacle/xh/xh_types.h"
+
+// The one place that knows the DDS message types of the obstacle service:
+// validation of what arrives, and conversion of what the pipeline produces.
+namespace xhmap::obstacle {
+
+// Why an incoming sample was refused (DESIGN.md "Bad input").
+enum class BadSample {
+  kNone = 0,
+  kEncoding,     // not 32FC1 / 8UC1 (mono8), or big-endian floats
+  kDimensions,   // zero or absurd width/height, step smaller than a row
+  kDataSize,     // data shorter than step * height
+  kGeometry,     // f or baseline not positive and finite
+  kTimestamp,    // negative seconds or nanoseconds >= 1e9
+  kOrientation,  // IMU quaternion not finite or not normalisable
+  kCount
+};
+const char* ToString(BadSample kind);
+
+// Largest accepted image side [px]; larger is taken for a corrupt header.
+constexpr unsigned kMaxImageSide = 8192;
+
+// Checks 'msg' and on success points 'view' at its pixels (no copy; valid
+// while 'msg' lives) and fills 'geometry' from f, t and the principal point
+// (cx, cy), which DisparityImage does not carry: negative values mean the
+// image centre. NaN/Inf pixels are not an error: the pipeline treats them
+// as no match.
+BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, double cx_px,
+                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry);
+
+// Roll and pitch of an Imu orientation (yaw ignored).
+BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, xh::Tilt& tilt);
+
+// Seconds of a header stamp; kTimestamp when it is not a valid time.
+template <typename Time>
+BadSample StampSeconds(const Time& stamp, double& seconds) {
+  if (stamp.sec() < 0 || stamp.nanosec() >= 1000000000u) return BadSample::kTimestamp;
+  seconds = stamp.sec() + stamp.nanosec() * 1e-9;
+  return BadSample::kNone;
+}
+
+// Copies the grid into a nav_msgs/OccupancyGrid in 'frame_id', reusing the
+// message's buffers. Occupancy probabilities are in [0, 100]; unknown is -1.
+void ToOccupancyGridMessage(const xh::OccupancyGrid& grid,
+                            const std_msgs::msg::dds_::Header_& header,
+                            nav_msgs::msg::dds_::OccupancyGrid_& out);
+
+void ToXHMapMessage(const xh::XhMap& map, const xh::FrameGeometry& geometry,
+                    const std_msgs::msg::dds_::Header_& header, xhmap_msgs::msg::dds_::XHMap_& out);
+
+}  // namespace xhmap::obstacle
+
+#endif  // XHMAP_OBSTACLE_OBSTACLE_CONVERSIONS_H_

@@ -1,0 +1,114 @@
+#include "services/obstacle/obstacle_conversions.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace xhmap::obstacle {
+namespace {
+
+stereo_msgs::msg::dds_::DisparityImage_ GoodDisparity(unsigned w = 8, unsigned h = 4) {
+  stereo_msgs::msg::dds_::DisparityImage_ m;
+  m.header().stamp().sec(10);
+  m.image().width(w);
+  m.image().height(h);
+  m.image().encoding("32FC1");
+  m.image().step(4 * w);
+  m.image().data().assign(4 * w * h, 0);
+  const float d = 12.5f;
+  std::memcpy(m.image().data().data() + 4 * (w + 1), &d, 4);  // pixel (1, 1)
+  m.f(486.0f);
+  m.t(0.12f);
+  return m;
+}
+
+TEST(ViewDisparityTest, ViewsPixelsAndGeometry) {
+  const auto m = GoodDisparity();
+  cv::Mat view;
+  xh::FrameGeometry g;
+  ASSERT_EQ(ViewDisparity(m, -1.0, -1.0, view, g), BadSample::kNone);
+  EXPECT_EQ(view.type(), CV_32FC1);
+  EXPECT_EQ(view.cols, 8);
+  EXPECT_EQ(view.rows, 4);
+  EXPECT_EQ(view.at<float>(1, 1), 12.5f);
+  EXPECT_EQ(g.focal_px, 486.0);
+  EXPECT_NEAR(g.baseline_m, 0.12, 1e-7);
+  EXPECT_EQ(g.cx_px, 3.5);  // image centre
+  EXPECT_EQ(g.cy_px, 1.5);
+  ASSERT_EQ(ViewDisparity(m, 300.0, 200.0, view, g), BadSample::kNone);
+  EXPECT_EQ(g.cx_px, 300.0);
+}
+
+TEST(ViewDisparityTest, RefusesEachKindOfBadSample) {
+  cv::Mat view;
+  xh::FrameGeometry g;
+  auto m = GoodDisparity();
+  m.image().encoding("rgb8");
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kEncoding);
+  m = GoodDisparity();
+  m.image().is_bigendian(1);
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kEncoding);
+  m = GoodDisparity();
+  m.image().width(100000);
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kDimensions);
+  m = GoodDisparity();
+  m.image().step(3);
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kDimensions);
+  m = GoodDisparity();
+  m.image().data().resize(10);
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kDataSize);
+  m = GoodDisparity();
+  m.f(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kGeometry);
+  m = GoodDisparity();
+  m.t(0.0f);
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kGeometry);
+  m = GoodDisparity();
+  m.header().stamp().nanosec(1000000000u);
+  EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kTimestamp);
+}
+
+TEST(TiltFromImuTest, ReadsRollPitchAndRefusesBadQuaternions) {
+  sensor_msgs::msg::dds_::Imu_ imu;
+  // 0.1 rad roll about x.
+  imu.orientation().x(std::sin(0.05));
+  imu.orientation().w(std::cos(0.05));
+  xh::Tilt t;
+  ASSERT_EQ(TiltFromImu(imu, t), BadSample::kNone);
+  EXPECT_NEAR(t.roll_rad, 0.1, 1e-12);
+  EXPECT_NEAR(t.pitch_rad, 0.0, 1e-12);
+  imu.orientation().w(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(TiltFromImu(imu, t), BadSample::kOrientation);
+  imu.orientation().x(0);
+  imu.orientation().w(0);
+  EXPECT_EQ(TiltFromImu(imu, t), BadSample::kOrientation);
+}
+
+TEST(ToOccupancyGridMessageTest, FollowsNavMsgsConventions) {
+  xh::OccupancyGrid grid;
+  grid.resolution_m = 0.1;
+  grid.width = 3;
+  grid.height = 2;
+  grid.origin_x_m = 0.0;
+  grid.origin_y_m = -0.1;
+  grid.data = {0, -1, 100, 50, 0, -1};
+  std_msgs::msg::dds_::Header_ header;
+  header.frame_id("base_link");
+  header.stamp().sec(5);
+  nav_msgs::msg::dds_::OccupancyGrid_ out;
+  ToOccupancyGridMessage(grid, header, out);
+  EXPECT_EQ(out.header().frame_id(), "base_link");
+  EXPECT_EQ(out.info().width(), 3u);
+  EXPECT_EQ(out.info().height(), 2u);
+  EXPECT_FLOAT_EQ(out.info().resolution(), 0.1f);
+  EXPECT_EQ(out.info().origin().position().y(), -0.1);
+  EXPECT_EQ(out.info().origin().orientation().w(), 1.0);
+  ASSERT_EQ(out.data().size(), 6u);
+  EXPECT_EQ(static_cast<std::int8_t>(out.data()[1]), -1);
+  EXPECT_EQ(static_cast<std::int8_t>(out.data()[2]), 100);
+}
+
+}  // namespace
+}  // namespace xhmap::obstacle

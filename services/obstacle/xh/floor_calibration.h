@@ -1,0 +1,194 @@
+#ifndef XHMAP_XH_FLOOR_CALIBRATION_H_
+#define XHMAP_XH_FLOOR_CALIBRATION_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "services/obstacle/xh/floor_removal.h"
+#include "services/obstacle/xh/xh_types.h"
+
+namespace xhmap::xh {
+
+// A floor band measured on frames of an empty floor, with the tilt and the
+// camera it was measured with and the quality of the fit.
+struct FloorCalibration {
+  FloorBand band;
+  double roll_rad = 0.0;   // [rad] tilt at calibration
+  double pitch_rad = 0.0;  // [rad]
+  FrameGeometry geometry;  // camera at calibration
+  int image_width = 0;
+  int image_height = 0;
+  // Quality.
+  int frames = 0;
+  int levels_used = 0;      // disparity levels that gave a floor row
+  int inlier_levels = 0;    // of which on the fitted line
+  double inlier_fraction = 0.0;
+  double rms_residual_rows = 0.0;     // [rows] inlier levels about the line
+  double floor_pixel_fraction = 0.0;  // valid pixels within the spread of the line
+};
+
+struct CalibrationOptions {
+  double min_disparity_px = 2.0;   // [px] centre of the first level; also the band's reference
+  double max_disparity_px = 64.0;  // [px] centre of the last level
+  double level_width_px = 1.0;     // [px]
+  int min_level_pixels = 30;       // per frame, for a level to give a floor row
+  double inlier_threshold_rows = 3.0;  // [rows] RANSAC consensus distance
+  double min_increment_rows_per_px = 0.1;
+  double max_increment_rows_per_px = 200.0;
+  int min_inlier_levels = 5;
+  double min_inlier_fraction = 0.5;
+  double min_floor_pixel_fraction = 0.02;
+  double spread_quantile = 0.99;    // of floor pixels' |row residual|
+  double spread_margin_rows = 1.0;  // [rows] added to the quantile
+  double min_spread_rows = 2.0;     // [rows]
+  double max_spread_rows = 80.0;    // [rows]
+};
+
+void ValidateCalibrationOptions(const CalibrationOptions& options);
+
+// One disparity level's floor row candidate (the v-disparity peak).
+struct LevelPoint {
+  double disparity_px = 0.0;  // mean disparity of the peak's pixels
+  double row_px = 0.0;        // centroid row of the peak
+  double pixels = 0.0;        // pixels in the peak
+  bool inlier = false;
+};
+
+struct LineFit {
+  bool ok = false;
+  double reference_disparity_px = 0.0;
+  double base_row_px = 0.0;  // row at the reference disparity
+  double increment_rows_per_px = 0.0;
+  int inliers = 0;
+  double rms_residual_rows = 0.0;
+};
+
+// Robust fit of v = base + increment (d - reference) to level points.
+// Every pair of points proposes a line (exhaustive RANSAC: with at most a few
+// hundred levels this is cheap and deterministic); the line with most
+// points within 'threshold_rows' wins (ties: smaller residual sum), then it
+// is refined by least squares on its inliers until the inlier set settles.
+// Walls and clutter give peaks off the floor line; they are outvoted
+// instead of pulling a least-squares fit, and a robust M-estimator would
+// still need a good start that RANSAC provides. Marks 'inlier' in points.
+// Slopes outside [min_increment, max_increment] are never proposed.
+LineFit FitFloorLine(std::vector<LevelPoint>& points, double reference_disparity_px,
+                     double threshold_rows, double min_increment, double max_increment);
+
+// Row histograms per disparity level (the v-disparity image), with fine
+// sub-levels for the residuals.
+class VDisparity {
+ public:
+  VDisparity() = default;
+  // 'sub_levels' fine bins per level (odd, so a level centre is a fine
+  // centre). Allocates.
+  VDisparity(double min_disparity_px, double max_disparity_px, double level_width_px,
+             int sub_levels, int rows);
+
+  // Adds the valid pixels of every 'column_step'-th column. CV_32FC1 or
+  // CV_8UC1 with 'rows' rows.
+  void Add(const cv::Mat& disparity, int column_step = 1);
+  void Clear();
+
+  int levels() const { return levels_; }
+  int rows() const { return rows_; }
+  double LevelCentre(int level) const { return min_ + level * width_; }
+  double FineCentre(int fine) const { return lo_ + (fine + 0.5) * fine_width_; }
+  int fine_bins() const { return levels_ * sub_; }
+  int sub_levels() const { return sub_; }
+  std::uint32_t Fine(int fine, int row) const {
+    return fine_[static_cast<std::size_t>(fine) * rows_ + row];
+  }
+  // The peak of each level with at least 'min_pixels' pixels.
+  void Peaks(double min_pixels, std::vector<LevelPoint>& out) const;
+
+ private:
+  double min_ = 0.0;
+  double width_ = 1.0;
+  double lo_ = 0.0;
+  double fine_width_ = 1.0;
+  float lo_f_ = 0.0f;
+  float inv_fine_width_f_ = 1.0f;
+  int levels_ = 0;
+  int sub_ = 1;
+  int rows_ = 0;
+  std::vector<std::uint32_t> fine_;   // [fine * rows + row]
+  mutable std::vector<std::uint32_t> level_;  // one level's rows (workspace)
+  mutable std::vector<double> smooth_;
+};
+
+enum class CalibrationStatus {
+  kOk,
+  kNoFrames,
+  kNoFloor,  // the frames show no floor line
+};
+
+struct CalibrationResult {
+  CalibrationStatus status = CalibrationStatus::kNoFrames;
+  std::string message;  // why, when not kOk
+  FloorCalibration calibration;
+  std::vector<LevelPoint> points;  // the level peaks, inliers marked
+};
+
+// Accumulates frames of an empty floor and fits the floor band.
+class FloorCalibrator {
+ public:
+  // Throws std::invalid_argument for bad options.
+  explicit FloorCalibrator(const CalibrationOptions& options);
+
+  // The first frame fixes the size; later frames must match (throws
+  // std::invalid_argument). CV_32FC1 or CV_8UC1.
+  void AddFrame(const cv::Mat& disparity);
+  int frames() const { return frames_; }
+
+  // Fits the band; 'geometry' and 'tilt' are recorded in the result.
+  CalibrationResult Finish(const FrameGeometry& geometry, const Tilt& tilt) const;
+
+ private:
+  CalibrationOptions options_;
+  VDisparity vdisparity_;
+  int frames_ = 0;
+  int width_ = 0;
+  int height_ = 0;
+  std::uint64_t valid_pixels_ = 0;
+};
+
+// Per-frame v-disparity line fit, for a robot whose floor band cannot be
+// calibrated. Fixed spread; buffers are kept, so after the first frame of a
+// size Estimate does not allocate.
+struct OnlineGroundOptions {
+  double min_disparity_px = 4.0;  // [px] levels used for the fit
+  double max_disparity_px = 48.0;
+  double level_width_px = 1.0;
+  int column_step = 2;             // every n-th column is sampled
+  int min_level_pixels = 20;       // sampled pixels per level
+  double inlier_threshold_rows = 3.0;
+  double min_increment_rows_per_px = 0.1;
+  double max_increment_rows_per_px = 200.0;
+  int min_inlier_levels = 5;
+  double min_inlier_fraction = 0.5;
+  double spread_rows = 6.0;  // [rows] of the estimated band
+};
+
+void ValidateOnlineGroundOptions(const OnlineGroundOptions& options);
+
+class OnlineGroundEstimator {
+ public:
+  explicit OnlineGroundEstimator(const OnlineGroundOptions& options);
+
+  // Fits the floor line of this frame; false (band untouched) when the
+  // frame shows no floor line.
+  bool Estimate(const cv::Mat& disparity, FloorBand& band);
+
+ private:
+  OnlineGroundOptions options_;
+  VDisparity vdisparity_;
+  std::vector<LevelPoint> points_;
+};
+
+}  // namespace xhmap::xh
+
+#endif  // XHMAP_XH_FLOOR_CALIBRATION_H_

@@ -1,0 +1,166 @@
+#include "services/obstacle/xh/occupancy_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace xhmap::xh {
+namespace {
+
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+bool SameLayout(const XhMapLayout& a, const XhMapLayout& b) {
+  return a.bands() == b.bands() && a.bins() == b.bins() && a.image_width() == b.image_width() &&
+         a.min_disparity_px() == b.min_disparity_px() && a.bin_width_px() == b.bin_width_px();
+}
+
+}  // namespace
+
+void ValidateEvidenceOptions(const EvidenceOptions& o) {
+  Require(o.occupied_min_count >= 1, "evidence: occupied_min_count must be at least 1");
+  Require(o.saturation_count >= o.occupied_min_count,
+          "evidence: saturation_count must not be below occupied_min_count");
+  Require(o.free_min_floor_pixels >= 0, "evidence: free_min_floor_pixels must be >= 0");
+}
+
+std::int8_t OccupancyFromEvidence(std::uint32_t count, const EvidenceOptions& o) {
+  const std::uint32_t lo = static_cast<std::uint32_t>(o.occupied_min_count);
+  const std::uint32_t hi = static_cast<std::uint32_t>(o.saturation_count);
+  if (count < lo) return kOccupancyFree;
+  if (count >= hi) return kOccupancyOccupiedMax;
+  const double t = static_cast<double>(count - lo) / static_cast<double>(hi - lo);
+  return static_cast<std::int8_t>(
+      std::lround(kOccupancyOccupiedMin + t * (kOccupancyOccupiedMax - kOccupancyOccupiedMin)));
+}
+
+void ValidateGridOptions(const GridOptions& o) {
+  Require(std::isfinite(o.resolution_m) && o.resolution_m > 0.0, "grid: resolution_m must be > 0");
+  Require(o.width_cells >= 1 && o.height_cells >= 1, "grid: width and height must be >= 1 cell");
+  Require(static_cast<long long>(o.width_cells) * o.height_cells <= 100000000LL,
+          "grid: at most 1e8 cells");
+  Require(std::isfinite(o.origin_x_m) && std::isfinite(o.origin_y_m), "grid: origin must be finite");
+}
+
+bool OccupancyGrid::CellOf(double x_m, double y_m, int& col, int& row) const {
+  const double fx = std::floor((x_m - origin_x_m) / resolution_m);
+  const double fy = std::floor((y_m - origin_y_m) / resolution_m);
+  if (!(fx >= 0.0 && fx < width && fy >= 0.0 && fy < height)) return false;
+  col = static_cast<int>(fx);
+  row = static_cast<int>(fy);
+  return true;
+}
+
+void OccupancyGrid::CellCentre(int col, int row, double& x_m, double& y_m) const {
+  x_m = origin_x_m + (col + 0.5) * resolution_m;
+  y_m = origin_y_m + (row + 0.5) * resolution_m;
+}
+
+void XhCellValues(const XhMap& map, const EvidenceOptions& evidence,
+                  std::vector<std::int8_t>& out) {
+  const XhMapLayout& l = map.layout;
+  out.resize(static_cast<std::size_t>(l.cells()));
+  const std::uint32_t occupied = static_cast<std::uint32_t>(evidence.occupied_min_count);
+  const std::uint32_t free_floor = static_cast<std::uint32_t>(evidence.free_min_floor_pixels);
+  for (int band = 0; band < l.bands(); ++band) {
+    // Larger bins are nearer; find the nearest obstacle of the band.
+    int nearest = -1;
+    for (int bin = l.bins() - 1; bin >= 0; --bin) {
+      if (map.counts[l.Index(band, bin)] >= occupied) {
+        nearest = bin;
+        break;
+      }
+    }
+    for (int bin = 0; bin < l.bins(); ++bin) {
+      const int i = l.Index(band, bin);
+      if (map.counts[i] >= occupied) {
+        out[i] = OccupancyFromEvidence(map.counts[i], evidence);
+      } else if (bin > nearest && map.floor_counts[i] >= free_floor) {
+        out[i] = kOccupancyFree;
+      } else {
+        out[i] = kOccupancyUnknown;
+      }
+    }
+  }
+}
+
+GridRasterizer::GridRasterizer(const GridOptions& grid, const EvidenceOptions& evidence)
+    : grid_(grid), evidence_(evidence) {
+  ValidateGridOptions(grid_);
+  ValidateEvidenceOptions(evidence_);
+}
+
+bool GridRasterizer::LookupIsCurrent(const XhMapLayout& layout,
+                                     const GroundProjection& p) const {
+  const GroundProjection& q = lookup_projection_;
+  return have_lookup_ && SameLayout(layout, lookup_layout_) &&
+         p.geometry.focal_px == q.geometry.focal_px &&
+         p.geometry.baseline_m == q.geometry.baseline_m && p.geometry.cx_px == q.geometry.cx_px &&
+         p.camera_height_m == q.camera_height_m &&
+         std::abs(p.pitch_rad - q.pitch_rad) <= kPitchTolerance;
+}
+
+void GridRasterizer::BuildLookup(const XhMapLayout& l, const GroundProjection& p) {
+  const std::size_t n = static_cast<std::size_t>(grid_.width_cells) * grid_.height_cells;
+  xh_cell_of_grid_cell_.resize(n);
+  const double fb = p.geometry.focal_px * p.geometry.baseline_m;
+  for (int row = 0; row < grid_.height_cells; ++row) {
+    const double y = grid_.origin_y_m + (row + 0.5) * grid_.resolution_m;
+    for (int col = 0; col < grid_.width_cells; ++col) {
+      const double x = grid_.origin_x_m + (col + 0.5) * grid_.resolution_m;
+      int cell = -1;
+      double u = 0.0;
+      double depth = 0.0;
+      if (p.FromBase(x, y, u, depth)) {
+        const int bin = l.BinOf(static_cast<float>(fb / depth));
+        const double column = std::floor(u + 0.5);
+        if (bin >= 0 && column >= 0.0 && column < l.image_width()) {
+          cell = l.Index(l.BandOf(static_cast<int>(column)), bin);
+        }
+      }
+      xh_cell_of_grid_cell_[static_cast<std::size_t>(row) * grid_.width_cells + col] = cell;
+    }
+  }
+  lookup_layout_ = l;
+  lookup_projection_ = p;
+  have_lookup_ = true;
+}
+
+void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& projection,
+                               OccupancyGrid& grid) {
+  const XhMapLayout& l = map.layout;
+  if (!LookupIsCurrent(l, projection)) BuildLookup(l, projection);
+  XhCellValues(map, evidence_, cell_values_);
+
+  grid.resolution_m = grid_.resolution_m;
+  grid.width = grid_.width_cells;
+  grid.height = grid_.height_cells;
+  grid.origin_x_m = grid_.origin_x_m;
+  grid.origin_y_m = grid_.origin_y_m;
+  grid.data.resize(xh_cell_of_grid_cell_.size());
+  for (std::size_t i = 0; i < grid.data.size(); ++i) {
+    const int cell = xh_cell_of_grid_cell_[i];
+    grid.data[i] = cell < 0 ? kOccupancyUnknown : cell_values_[static_cast<std::size_t>(cell)];
+  }
+
+  const double fb = projection.geometry.focal_px * projection.geometry.baseline_m;
+  const std::uint32_t occupied = static_cast<std::uint32_t>(evidence_.occupied_min_count);
+  for (int i = 0; i < l.cells(); ++i) {
+    const std::uint32_t count = map.counts[static_cast<std::size_t>(i)];
+    if (count < occupied) continue;
+    const double u = map.column_sum[static_cast<std::size_t>(i)] / count;
+    const double d = map.disparity_sum[static_cast<std::size_t>(i)] / count;
+    double x = 0.0;
+    double y = 0.0;
+    projection.ToBase(u, fb / d, x, y);
+    int col = 0;
+    int row = 0;
+    if (!grid.CellOf(x, y, col, row)) continue;
+    std::int8_t& value = grid.data[static_cast<std::size_t>(row) * grid.width + col];
+    value = std::max(value, cell_values_[static_cast<std::size_t>(i)]);
+  }
+}
+
+}  // namespace xhmap::xh

@@ -1,0 +1,98 @@
+#ifndef XHMAP_XH_OCCUPANCY_GRID_H_
+#define XHMAP_XH_OCCUPANCY_GRID_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "services/obstacle/xh/ground_projection.h"
+#include "services/obstacle/xh/xh_map.h"
+
+namespace xhmap::xh {
+
+// Cell values follow nav_msgs/OccupancyGrid: occupancy probabilities are in
+// the range [0, 100], unknown is -1.
+constexpr std::int8_t kOccupancyUnknown = -1;
+constexpr std::int8_t kOccupancyFree = 0;
+constexpr std::int8_t kOccupancyOccupiedMin = 65;  // Nav2's default occupied threshold
+constexpr std::int8_t kOccupancyOccupiedMax = 100;
+
+// How XH-map counts become evidence (the paper's q: pixels per cell).
+struct EvidenceOptions {
+  int occupied_min_count = 25;   // a cell with at least this many pixels is an obstacle
+  int saturation_count = 400;    // ... and with at least this many it is certain (100)
+  int free_min_floor_pixels = 10;  // floor pixels a cell needs to be called free (0: none)
+};
+
+void ValidateEvidenceOptions(const EvidenceOptions& options);
+
+// The one table from evidence to grid values: counts below
+// occupied_min_count are no obstacle (0); from there the value rises
+// linearly from kOccupancyOccupiedMin to kOccupancyOccupiedMax at
+// saturation_count.
+std::int8_t OccupancyFromEvidence(std::uint32_t count, const EvidenceOptions& options);
+
+// Metric grid in base_link: cell (col, row) covers
+// [origin_x + col res, origin_x + (col + 1) res) x [origin_y + row res, ...).
+struct GridOptions {
+  double resolution_m = 0.1;  // [m]
+  int width_cells = 80;       // along x
+  int height_cells = 80;      // along y
+  double origin_x_m = 0.0;    // [m] corner of cell (0, 0)
+  double origin_y_m = -4.0;   // [m]
+};
+
+void ValidateGridOptions(const GridOptions& options);
+
+// Core occupancy grid, laid out as nav_msgs/OccupancyGrid: data is
+// row-major from the origin cell, columns along x (unit orientation).
+struct OccupancyGrid {
+  double resolution_m = 0.1;
+  int width = 0;
+  int height = 0;
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
+  std::vector<std::int8_t> data;  // [row * width + col]
+
+  std::int8_t At(int col, int row) const { return data[static_cast<std::size_t>(row) * width + col]; }
+  // Cell containing base_link point (x, y); false outside the grid.
+  bool CellOf(double x_m, double y_m, int& col, int& row) const;
+  void CellCentre(int col, int row, double& x_m, double& y_m) const;
+};
+
+// Per XH-map cell grid value: obstacle evidence where the count reaches the
+// threshold; free in front of (at larger disparity than) the band's nearest
+// obstacle where enough floor was seen; unknown elsewhere.
+void XhCellValues(const XhMap& map, const EvidenceOptions& evidence, std::vector<std::int8_t>& out);
+
+// Rasterises XH-map cells into the metric grid. Each grid cell takes the
+// value of the XH-map cell its centre falls in (band by column, bin by
+// disparity through Thales); cells outside the field of view or the
+// disparity range are unknown. Each obstacle cell also marks the grid cell
+// of its pixels' centroid, so narrow near cells are never lost.
+class GridRasterizer {
+ public:
+  GridRasterizer(const GridOptions& grid, const EvidenceOptions& evidence);
+
+  // After the first call, does not allocate. The grid cell -> XH cell table
+  // is rebuilt when the camera, layout or camera height change, or the
+  // pitch moves by more than kPitchTolerance.
+  void Rasterize(const XhMap& map, const GroundProjection& projection, OccupancyGrid& grid);
+
+  static constexpr double kPitchTolerance = 0.01;  // [rad]
+
+ private:
+  bool LookupIsCurrent(const XhMapLayout& layout, const GroundProjection& projection) const;
+  void BuildLookup(const XhMapLayout& layout, const GroundProjection& projection);
+
+  GridOptions grid_;
+  EvidenceOptions evidence_;
+  std::vector<int> xh_cell_of_grid_cell_;
+  std::vector<std::int8_t> cell_values_;
+  bool have_lookup_ = false;
+  XhMapLayout lookup_layout_;
+  GroundProjection lookup_projection_;
+};
+
+}  // namespace xhmap::xh
+
+#endif  // XHMAP_XH_OCCUPANCY_GRID_H_

@@ -1,0 +1,123 @@
+#include "services/obstacle/xh/pipeline.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace xhmap::xh {
+namespace {
+
+constexpr double kMaxTiltRad = 1.0;  // [rad] beyond this the floor model means nothing
+
+PipelineOptions Validated(PipelineOptions o) {
+  ValidatePipelineOptions(o);
+  return o;
+}
+
+}  // namespace
+
+void ValidatePipelineOptions(const PipelineOptions& o) {
+  if (!(std::isfinite(o.camera_height_m) && o.camera_height_m > 0.0)) {
+    throw std::invalid_argument("pipeline: camera_height_m must be > 0");
+  }
+  ValidateXhMapOptions(o.xh_map);
+  if (!(std::isfinite(o.roll.deadband_rad) && o.roll.deadband_rad >= 0.0)) {
+    throw std::invalid_argument("pipeline: roll deadband_rad must be >= 0");
+  }
+  if (o.floor_mode == FloorMode::kCalibrated) ValidateFloorBand(o.calibration.band);
+  if (!(std::isfinite(o.calibration.roll_rad) && std::isfinite(o.calibration.pitch_rad))) {
+    throw std::invalid_argument("pipeline: calibration roll and pitch must be finite");
+  }
+  ValidateOnlineGroundOptions(o.online);
+  ValidateHeightBandOptions(o.height_band);
+  ValidateEvidenceOptions(o.evidence);
+  ValidateGridOptions(o.grid);
+  ValidateExtractionOptions(o.extraction);
+}
+
+Pipeline::Pipeline(PipelineOptions options)
+    : options_(Validated(std::move(options))),
+      online_(options_.online),
+      rasterizer_(options_.grid, options_.evidence),
+      extractor_(options_.extraction) {
+  result_.detections.reserve(64);
+}
+
+XhStageParams Pipeline::StageParams(const cv::Size& size, const FrameGeometry& geometry,
+                                    const Tilt& tilt) const {
+  XhStageParams p;
+  p.layout = (layout_.image_width() == size.width) ? layout_
+                                                    : XhMapLayout(options_.xh_map, size.width);
+  switch (options_.floor_mode) {
+    case FloorMode::kCalibrated:
+      p.floor_enabled = true;
+      p.floor = options_.pitch_compensation
+                    ? FloorBandAtPitch(options_.calibration.band, options_.calibration.pitch_rad,
+                                       tilt.pitch_rad, geometry.focal_px)
+                    : options_.calibration.band;
+      break;
+    case FloorMode::kOnline:
+      p.floor_enabled = have_online_band_;
+      p.floor = online_band_;
+      break;
+    case FloorMode::kNone:
+      p.floor_enabled = false;
+      break;
+  }
+  p.metric = MakeMetricBand(options_.height_band, geometry, options_.camera_height_m,
+                            tilt.pitch_rad);
+  p.first_row = FirstUsedRow(options_.height_band.top_fraction, size.height);
+  const double angle = tilt.roll_rad - options_.calibration.roll_rad;
+  p.rotate = options_.roll.enabled && std::abs(angle) > options_.roll.deadband_rad;
+  p.rotation = RollCompensation(tilt.roll_rad, options_.calibration.roll_rad, geometry.cx_px,
+                                geometry.cy_px);
+  return p;
+}
+
+const PipelineResult& Pipeline::Process(const cv::Mat& disparity, const FrameGeometry& geometry,
+                                        const Tilt& tilt) {
+  if (disparity.empty() || (disparity.type() != CV_32FC1 && disparity.type() != CV_8UC1)) {
+    throw std::invalid_argument("pipeline: disparity must be a non-empty CV_32FC1 or CV_8UC1 image");
+  }
+  if (!IsValid(geometry)) {
+    throw std::invalid_argument("pipeline: focal length and baseline must be positive and finite");
+  }
+  if (!(std::abs(tilt.roll_rad) < kMaxTiltRad && std::abs(tilt.pitch_rad) < kMaxTiltRad)) {
+    throw std::invalid_argument("pipeline: roll and pitch must be finite and below 1 rad");
+  }
+  if (layout_.image_width() != disparity.cols) {
+    layout_ = XhMapLayout(options_.xh_map, disparity.cols);
+  }
+  bool estimated = false;
+  if (options_.floor_mode == FloorMode::kOnline) {
+    FloorBand band;
+    estimated = online_.Estimate(disparity, band);
+    if (estimated) {
+      online_band_ = band;
+      have_online_band_ = true;
+    }
+  }
+  const XhStageParams params = StageParams(disparity.size(), geometry, tilt);
+  if (options_.reference_stages) {
+    reference_stage_.Run(disparity, params, result_.xh_map, result_.stats.pixels);
+  } else {
+    stage_.Run(disparity, params, result_.xh_map, result_.stats.pixels);
+  }
+  result_.stats.roll_compensation_rad =
+      params.rotate && !IsIdentity(params.rotation, disparity.cols, disparity.rows)
+          ? params.rotation.angle_rad
+          : 0.0;
+  result_.stats.floor_removed = params.floor_enabled;
+  result_.stats.ground_estimated = estimated;
+  result_.stats.floor = params.floor;
+
+  GroundProjection projection;
+  projection.geometry = geometry;
+  projection.camera_height_m = options_.camera_height_m;
+  projection.pitch_rad = tilt.pitch_rad;
+  rasterizer_.Rasterize(result_.xh_map, projection, result_.grid);
+  extractor_.Extract(result_.xh_map, projection, result_.detections);
+  return result_;
+}
+
+}  // namespace xhmap::xh

@@ -1,0 +1,96 @@
+#ifndef XHMAP_XH_PIPELINE_H_
+#define XHMAP_XH_PIPELINE_H_
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "services/obstacle/xh/floor_calibration.h"
+#include "services/obstacle/xh/obstacle_extraction.h"
+#include "services/obstacle/xh/occupancy_grid.h"
+#include "services/obstacle/xh/xh_stage.h"
+
+namespace xhmap::xh {
+
+enum class FloorMode {
+  kCalibrated,  // the calibrated band, moved with the measured pitch
+  kOnline,      // a v-disparity line fitted to every frame
+  kNone,        // no floor removal (the metric band alone)
+};
+
+struct PipelineOptions {
+  double camera_height_m = 0.6;  // [m] optical centre above the floor
+  XhMapOptions xh_map;
+  RollCompensationOptions roll;
+  FloorMode floor_mode = FloorMode::kCalibrated;
+  // kCalibrated: the band and the tilt it was measured at. Its roll is the
+  // roll compensation's reference in every mode (0 = level).
+  FloorCalibration calibration;
+  bool pitch_compensation = true;  // move the calibrated band with the pitch
+  OnlineGroundOptions online;
+  HeightBandOptions height_band;
+  EvidenceOptions evidence;
+  GridOptions grid;
+  ExtractionOptions extraction;
+  // Run the plain reference stages instead of the fused pass (slow; for
+  // checks and pictures).
+  bool reference_stages = false;
+};
+
+// Throws std::invalid_argument naming the first unusable value.
+void ValidatePipelineOptions(const PipelineOptions& options);
+
+struct PipelineStats {
+  XhStageStats pixels;
+  double roll_compensation_rad = 0.0;  // rotation applied (0 when none)
+  bool floor_removed = false;          // a floor band was applied
+  bool ground_estimated = false;       // kOnline: this frame gave a floor line
+  FloorBand floor;                     // the band applied
+};
+
+struct PipelineResult {
+  XhMap xh_map;
+  OccupancyGrid grid;
+  std::vector<Detection> detections;  // nearest first
+  PipelineStats stats;
+};
+
+// Runs roll compensation, floor removal, height band, XH-map, occupancy
+// grid and obstacle extraction on one disparity frame. All buffers are
+// owned here: after the first frame of a size Process does not allocate.
+class Pipeline {
+ public:
+  // Throws std::invalid_argument for options ValidatePipelineOptions refuses.
+  explicit Pipeline(PipelineOptions options);
+
+  // 'disparity' is CV_32FC1 [px] or CV_8UC1 (integer disparities); 0,
+  // negative, NaN and Inf are no match. Throws std::invalid_argument for an
+  // unusable frame, geometry or tilt. The result stays valid until the next
+  // call.
+  const PipelineResult& Process(const cv::Mat& disparity, const FrameGeometry& geometry,
+                                const Tilt& tilt);
+
+  // The XH stage parameters Process uses for a frame of this size, geometry
+  // and tilt (in kOnline mode with the last estimated band).
+  XhStageParams StageParams(const cv::Size& size, const FrameGeometry& geometry,
+                            const Tilt& tilt) const;
+
+  const PipelineOptions& options() const { return options_; }
+  const PipelineResult& result() const { return result_; }
+
+ private:
+  PipelineOptions options_;
+  XhStage stage_;
+  ReferenceXhStage reference_stage_;
+  OnlineGroundEstimator online_;
+  bool have_online_band_ = false;
+  FloorBand online_band_;
+  GridRasterizer rasterizer_;
+  ObstacleExtractor extractor_;
+  XhMapLayout layout_;
+  PipelineResult result_;
+};
+
+}  // namespace xhmap::xh
+
+#endif  // XHMAP_XH_PIPELINE_H_

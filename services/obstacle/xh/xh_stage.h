@@ -1,0 +1,114 @@
+#ifndef XHMAP_XH_XH_STAGE_H_
+#define XHMAP_XH_XH_STAGE_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "services/obstacle/xh/floor_removal.h"
+#include "services/obstacle/xh/height_band.h"
+#include "services/obstacle/xh/roll_compensation.h"
+#include "services/obstacle/xh/xh_map.h"
+
+namespace xhmap::xh {
+
+// Everything the XH stage (roll compensation, floor removal, height band,
+// histogram) needs for one frame.
+struct XhStageParams {
+  XhMapLayout layout;  // for the frame's width
+  bool floor_enabled = true;
+  FloorBand floor;  // already moved to the frame's pitch
+  MetricBand metric;
+  int first_row = 0;  // rows of the compensated frame above it are not used
+  bool rotate = false;
+  ImageRotation rotation;
+};
+
+// Pixel counts over the used rows of the compensated frame. Every valid
+// pixel is counted in exactly one of floor, band, out of range, accepted.
+struct XhStageStats {
+  int first_row = 0;
+  std::int64_t valid_pixels = 0;         // finite disparity > 0
+  std::int64_t floor_pixels = 0;         // removed as floor
+  std::int64_t band_pixels = 0;          // in range, removed by the metric band
+  std::int64_t out_of_range_pixels = 0;  // not floor, outside the XH-map range
+  std::int64_t accepted_pixels = 0;      // counted in the XH-map
+};
+
+namespace internal {
+// Valid and in-range (not floor) pixels seen by the row kernels.
+struct RowCounts {
+  std::int64_t valid = 0;
+  std::int64_t in_range = 0;
+};
+}  // namespace internal
+
+// The fast implementation: one pass over the disparity image per frame.
+// The floor band and the metric band become per-row disparity intervals;
+// rows above first_row are never read; roll is folded in by forward-mapping
+// each pixel to its compensated position (nearest pixel), so no rotated
+// image is made. Buffers are kept between frames: after the first frame of
+// a size, Run does not allocate.
+class XhStage {
+ public:
+  // 'disparity' is CV_32FC1 or CV_8UC1 (0, negative, NaN and Inf are no
+  // match) with params.layout.image_width() columns and at most 65535 rows.
+  // Resets 'map' to params.layout and fills it and 'stats'.
+  void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
+           XhStageStats& stats);
+
+ private:
+  template <typename T>
+  void RunUpright(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
+                  XhStageStats& stats, internal::RowCounts& counts);
+  template <typename T>
+  void RunRotated(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
+                  XhStageStats& stats, internal::RowCounts& counts);
+  void Prepare(const XhMapLayout& layout, int rows, int levels);
+  // Moves the per (band, level) sums into 'map' and zeroes them.
+  void Reduce(bool integer_levels, XhMap& map);
+
+  int width_ = 0;
+  int bands_ = 0;
+  int levels_ = 0;        // kept-pixel levels; slot value 'levels_' is the reject
+  int level_offset_ = 0;  // 8-bit input: disparity of level 0
+  std::vector<int> bin_of_level_;
+  std::vector<std::uint8_t> slot_;
+  std::vector<std::uint8_t> floor_mask_;
+  std::vector<std::int16_t> dest_column_;
+  std::vector<std::uint16_t> floor_column_;
+  std::vector<int> floor_bin_of_row_;
+  std::vector<std::uint8_t> band_of_column_;
+  std::vector<int> band_begin_;
+  std::vector<std::uint32_t> cell_count_;  // [band * levels + level]
+  std::vector<std::uint64_t> cell_offset_;  // sum of (u - band begin)
+  std::vector<double> cell_disparity_;      // sum of d (float input)
+};
+
+// Reference implementation of the same stage, one plain pass per step:
+// CompensateRoll, RemoveFloor, ApplyHeightBand, AccumulateXhMap. The
+// buffers live in the object; it exists to check XhStage against.
+class ReferenceXhStage {
+ public:
+  void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
+           XhStageStats& stats);
+
+  // Images of the last Run: compensated input, floor mask, band mask,
+  // and the disparities that were histogrammed.
+  const cv::Mat& compensated() const { return compensated_; }
+  const cv::Mat& floor_removed_mask() const { return floor_mask_; }
+  const cv::Mat& band_removed_mask() const { return band_mask_; }
+  const cv::Mat& kept() const { return kept_; }
+
+ private:
+  cv::Mat compensated_;
+  cv::Mat no_floor_;
+  cv::Mat kept_;
+  cv::Mat floor_mask_;
+  cv::Mat band_mask_;
+};
+
+}  // namespace xhmap::xh
+
+#endif  // XHMAP_XH_XH_STAGE_H_
