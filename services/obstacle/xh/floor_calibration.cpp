@@ -14,7 +14,7 @@ constexpr int kMaxPeakHalfWidth = 40;    // [rows]
 constexpr double kPeakFraction = 0.25;   // of the peak's smoothed count
 constexpr int kMaxRefinements = 8;
 
-void Require(bool ok, const std::string& what) {
+void Require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
 

@@ -8,7 +8,7 @@
 namespace xhmap::xh {
 namespace {
 
-void Require(bool ok, const std::string& what) {
+void Require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
 

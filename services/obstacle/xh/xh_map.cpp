@@ -10,8 +10,8 @@ namespace {
 
 constexpr int kMaxBins = 254;  // bins and a reject slot fit in a byte
 
-void Require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("XH-map options: " + what);
+void Require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("XH-map options: ") + what);
 }
 
 template <typename T>

@@ -1,0 +1,264 @@
+#include "services/obstacle/xh/xh_stage.h"
+
+#include <cmath>
+#include <limits>
+#include <ostream>
+
+#include <gtest/gtest.h>
+
+namespace xhmap::xh {
+namespace {
+
+constexpr double kPrecision = 1e-6;
+
+FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
+
+// A floor seen by a camera 0.6 m up, pitched 0.1 rad.
+FloorBand ExactBand(double spread) {
+  const FrameGeometry g = Geometry();
+  FloorBand b;
+  b.reference_disparity_px = 9.0;
+  b.increment_rows_per_px = 0.6 / (g.baseline_m * std::cos(0.1));
+  b.base_row_px = g.cy_px - g.focal_px * std::tan(0.1) + 9.0 * b.increment_rows_per_px;
+  b.spread_rows = spread;
+  return b;
+}
+
+XhStageParams Params(int width, int rows, int bands) {
+  XhMapOptions o;
+  o.band_count = bands;
+  o.min_disparity_px = 9.0;
+  o.max_disparity_px = 40.0;
+  o.bin_width_px = 1.0;
+  XhStageParams p;
+  p.layout = XhMapLayout(o, width);
+  p.floor_enabled = true;
+  p.floor = ExactBand(6.0);
+  HeightBandOptions h;
+  h.min_height_m = 0.1;
+  h.max_height_m = 1.5;
+  p.metric = MakeMetricBand(h, Geometry(), 0.6, 0.1);
+  p.first_row = FirstUsedRow(1.0 / 3.0, rows);
+  return p;
+}
+
+// Floor disparities along each row, some obstacles, noise, no-match values
+// and (for float) NaN, Inf and negative values.
+cv::Mat TestFrame(int width, int rows, int type, std::uint64_t seed) {
+  cv::RNG rng(seed);
+  const FloorBand floor = ExactBand(0.0);
+  cv::Mat f(rows, width, CV_32FC1);
+  for (int v = 0; v < rows; ++v) {
+    float* row = f.ptr<float>(v);
+    const double floor_d = FloorDisparityAtRow(floor, v);
+    for (int u = 0; u < width; ++u) {
+      double d = floor_d > 0.0 ? floor_d + rng.gaussian(0.4) : 0.0;
+      if (u > width / 5 && u < width / 3 && v > rows / 3) d = 21.3 + rng.gaussian(0.3);
+      if (u > width / 2 && u < width / 2 + 40 && v > rows / 2) d = 12.0 + 0.01 * u;
+      if (rng.uniform(0.0, 1.0) < 0.03) d = rng.uniform(0.0, 60.0);
+      if (rng.uniform(0.0, 1.0) < 0.05) d = 0.0;
+      row[u] = static_cast<float>(d);
+    }
+  }
+  if (type == CV_8UC1) {
+    cv::Mat b;
+    f.convertTo(b, CV_8U);
+    return b;
+  }
+  f.at<float>(rows - 1, 0) = std::numeric_limits<float>::quiet_NaN();
+  f.at<float>(rows - 1, 1) = std::numeric_limits<float>::infinity();
+  f.at<float>(rows - 1, 2) = -std::numeric_limits<float>::infinity();
+  f.at<float>(rows - 1, 3) = -3.0f;
+  f.at<float>(rows - 2, 4) = std::numeric_limits<float>::quiet_NaN();
+  return f;
+}
+
+void ExpectSameMaps(const XhMap& a, const XhMap& b) {
+  ASSERT_EQ(a.counts.size(), b.counts.size());
+  for (std::size_t i = 0; i < a.counts.size(); ++i) {
+    EXPECT_EQ(a.counts[i], b.counts[i]) << "cell " << i;
+    EXPECT_EQ(a.floor_counts[i], b.floor_counts[i]) << "cell " << i;
+    EXPECT_NEAR(a.column_sum[i], b.column_sum[i], kPrecision) << "cell " << i;
+    EXPECT_NEAR(a.disparity_sum[i], b.disparity_sum[i], 1e-6 * (1.0 + b.disparity_sum[i]))
+        << "cell " << i;
+  }
+}
+
+void ExpectSameStats(const XhStageStats& a, const XhStageStats& b) {
+  EXPECT_EQ(a.first_row, b.first_row);
+  EXPECT_EQ(a.valid_pixels, b.valid_pixels);
+  EXPECT_EQ(a.floor_pixels, b.floor_pixels);
+  EXPECT_EQ(a.band_pixels, b.band_pixels);
+  EXPECT_EQ(a.out_of_range_pixels, b.out_of_range_pixels);
+  EXPECT_EQ(a.accepted_pixels, b.accepted_pixels);
+}
+
+struct Case {
+  int width;
+  int rows;
+  int bands;
+  int type;
+  bool floor;
+  bool metric;
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.width << "x" << c.rows << " " << c.bands << " bands "
+      << (c.type == CV_8UC1 ? "8-bit" : "float") << (c.floor ? " floor" : "")
+      << (c.metric ? " metric" : "");
+}
+
+class UprightStageTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(UprightStageTest, FusedPassEqualsReferenceStages) {
+  const Case c = GetParam();
+  XhStageParams p = Params(c.width, c.rows, c.bands);
+  p.floor_enabled = c.floor;
+  p.metric.enabled = c.metric;
+  XhStage fused;
+  ReferenceXhStage reference;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const cv::Mat frame = TestFrame(c.width, c.rows, c.type, seed);
+    XhMap a, b;
+    XhStageStats sa, sb;
+    fused.Run(frame, p, a, sa);
+    reference.Run(frame, p, b, sb);
+    ExpectSameMaps(a, b);
+    ExpectSameStats(sa, sb);
+    EXPECT_GT(sb.accepted_pixels, 0);
+    EXPECT_EQ(sb.valid_pixels,
+              sb.floor_pixels + sb.band_pixels + sb.out_of_range_pixels + sb.accepted_pixels);
+    if (c.floor) {
+      EXPECT_GT(sb.floor_pixels, sb.accepted_pixels);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Frames, UprightStageTest,
+    ::testing::Values(Case{640, 480, 20, CV_32FC1, true, true}, Case{640, 480, 20, CV_8UC1, true, true},
+                      Case{333, 250, 7, CV_32FC1, true, true}, Case{333, 250, 7, CV_8UC1, true, true},
+                      Case{640, 480, 20, CV_32FC1, false, true},
+                      Case{640, 480, 20, CV_8UC1, true, false},
+                      Case{101, 97, 5, CV_32FC1, false, false}));
+
+TEST(XhStageTest, EmptyRangeForBytesAcceptsNothing) {
+  XhMapOptions o;
+  o.band_count = 4;
+  o.min_disparity_px = 300.0;  // above every 8-bit value
+  o.max_disparity_px = 310.0;
+  XhStageParams p = Params(64, 48, 4);
+  p.layout = XhMapLayout(o, 64);
+  cv::Mat frame(48, 64, CV_8UC1, cv::Scalar(200));
+  XhStage stage;
+  XhMap map;
+  XhStageStats stats;
+  stage.Run(frame, p, map, stats);
+  EXPECT_EQ(map.TotalCount(), 0u);
+  EXPECT_EQ(stats.accepted_pixels, 0);
+}
+
+TEST(XhStageTest, HandComputedRow) {
+  // One band, bins 9..40; floor at row 300 is d in [FloorDisparityInterval].
+  XhStageParams p = Params(32, 301, 1);
+  p.metric.enabled = false;
+  p.first_row = 300;
+  const DisparityInterval floor = FloorDisparityInterval(p.floor, 300);
+  cv::Mat frame(301, 32, CV_32FC1, cv::Scalar(0.0f));
+  float* row = frame.ptr<float>(300);
+  row[0] = static_cast<float>(0.5 * (floor.lo + floor.hi));  // floor
+  row[1] = 25.2f;                                             // bin 16
+  row[2] = 25.4f;                                             // bin 16
+  row[3] = 8.4f;                                              // below the range
+  row[4] = 40.6f;                                             // above the range
+  row[5] = 9.0f;                                              // bin 0
+  frame.at<float>(10, 7) = 25.0f;  // skipped top row
+  XhStage stage;
+  XhMap map;
+  XhStageStats stats;
+  stage.Run(frame, p, map, stats);
+  EXPECT_EQ(map.Count(0, 16), 2u);
+  EXPECT_EQ(map.Count(0, 0), 1u);
+  EXPECT_EQ(map.TotalCount(), 3u);
+  EXPECT_NEAR(map.column_sum[16], 3.0, kPrecision);
+  EXPECT_NEAR(map.disparity_sum[16], 25.2 + 25.4, 1e-5);
+  EXPECT_EQ(stats.valid_pixels, 6);
+  EXPECT_EQ(stats.floor_pixels, 1);
+  EXPECT_EQ(stats.out_of_range_pixels, 2);
+  EXPECT_EQ(stats.accepted_pixels, 3);
+  EXPECT_EQ(stats.band_pixels, 0);
+  // The floor pixel counts as free-space evidence at the row's floor bin.
+  const int bin = p.layout.BinOf(static_cast<float>(FloorDisparityAtRow(p.floor, 300)));
+  ASSERT_GE(bin, 0);
+  EXPECT_EQ(map.floor_counts[bin], 1u);
+}
+
+TEST(XhStageTest, IdentityRotationTakesTheUprightPath) {
+  XhStageParams p = Params(640, 480, 20);
+  const cv::Mat frame = TestFrame(640, 480, CV_32FC1, 9);
+  XhStage stage;
+  XhMap upright, rotated;
+  XhStageStats su, sr;
+  stage.Run(frame, p, upright, su);
+  p.rotate = true;
+  p.rotation = RollCompensation(0.0005, 0.0, 319.5, 239.5);
+  ASSERT_TRUE(IsIdentity(p.rotation, 640, 480));
+  stage.Run(frame, p, rotated, sr);
+  ExpectSameMaps(rotated, upright);
+  ExpectSameStats(sr, su);
+}
+
+// Forward-mapped roll (fused) against rotate-then-classify (reference):
+// both sample to the nearest pixel but in opposite directions, so single
+// pixels differ along edges; the maps agree to a few percent.
+class RotatedStageTest : public ::testing::TestWithParam<std::tuple<double, int>> {};
+
+TEST_P(RotatedStageTest, ForwardMappingAgreesWithRotatedImage) {
+  const double angle = std::get<0>(GetParam());
+  const int type = std::get<1>(GetParam());
+  XhStageParams p = Params(640, 480, 20);
+  p.rotate = true;
+  p.rotation = RollCompensation(angle, 0.0, 319.5, 239.5);
+  ASSERT_FALSE(IsIdentity(p.rotation, 640, 480));
+  const cv::Mat frame = TestFrame(640, 480, type, 4);
+  XhStage fused;
+  ReferenceXhStage reference;
+  XhMap a, b;
+  XhStageStats sa, sb;
+  fused.Run(frame, p, a, sa);
+  reference.Run(frame, p, b, sb);
+  ASSERT_GT(sb.accepted_pixels, 1000);
+  EXPECT_NEAR(static_cast<double>(sa.accepted_pixels), static_cast<double>(sb.accepted_pixels),
+              0.03 * sb.accepted_pixels);
+  EXPECT_NEAR(static_cast<double>(sa.floor_pixels), static_cast<double>(sb.floor_pixels),
+              0.03 * sb.floor_pixels);
+  EXPECT_NEAR(static_cast<double>(sa.valid_pixels), static_cast<double>(sb.valid_pixels),
+              0.03 * sb.valid_pixels);
+  std::uint64_t floor_a = 0, floor_b = 0;
+  for (std::size_t i = 0; i < a.counts.size(); ++i) {
+    // Cells with real evidence agree; tiny cells may differ by a few pixels.
+    EXPECT_NEAR(a.counts[i], b.counts[i], 10.0 + 0.1 * b.counts[i]) << "cell " << i;
+    if (a.counts[i] > 50) {
+      EXPECT_NEAR(a.column_sum[i] / a.counts[i], b.column_sum[i] / b.counts[i], 2.0);
+    }
+    floor_a += a.floor_counts[i];
+    floor_b += b.floor_counts[i];
+  }
+  EXPECT_NEAR(static_cast<double>(floor_a), static_cast<double>(floor_b), 0.05 * floor_b);
+}
+
+INSTANTIATE_TEST_SUITE_P(Angles, RotatedStageTest,
+                         ::testing::Combine(::testing::Values(0.0873, -0.0873, 0.26, -0.26, 0.02),
+                                            ::testing::Values(CV_32FC1, CV_8UC1)));
+
+TEST(XhStageTest, RefusesWrongInput) {
+  XhStageParams p = Params(64, 48, 4);
+  XhStage stage;
+  XhMap map;
+  XhStageStats stats;
+  EXPECT_THROW(stage.Run(cv::Mat(48, 64, CV_16UC1), p, map, stats), std::invalid_argument);
+  EXPECT_THROW(stage.Run(cv::Mat(48, 65, CV_32FC1), p, map, stats), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace xhmap::xh
