@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 namespace xhmap::ukf {
@@ -257,9 +259,12 @@ class FilterProgramTest : public ::testing::Test {
 
   // Runs the program with 'args' on 'input'; returns its exit status.
   int RunProgram(const std::string& args, const std::string& input, std::string* output) {
-    const std::string dir = ::testing::TempDir();
-    const std::string in_path = dir + "/xhmap_ukf_filter_in.csv";
-    const std::string out_path = dir + "/xhmap_ukf_filter_out.csv";
+    // Unique per process and call: ctest runs test cases in parallel.
+    static int calls = 0;
+    const std::string stem = ::testing::TempDir() + "/xhmap_ukf_filter_" +
+                             std::to_string(::getpid()) + "_" + std::to_string(++calls);
+    const std::string in_path = stem + "_in.csv";
+    const std::string out_path = stem + "_out.csv";
     std::ofstream(in_path) << input;
     const std::string command =
         Binary() + " " + args + " < " + in_path + " > " + out_path + " 2> /dev/null";
@@ -268,6 +273,8 @@ class FilterProgramTest : public ::testing::Test {
     std::ostringstream text;
     text << out.rdbuf();
     *output = text.str();
+    std::remove(in_path.c_str());
+    std::remove(out_path.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 };
