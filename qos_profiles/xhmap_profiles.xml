@@ -60,14 +60,9 @@
           <transport_id>xhmap_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
-        <!-- User data on loopback only. -->
-        <defaultUnicastLocatorList>
-          <locator>
-            <udpv4>
-              <address>127.0.0.1</address>
-            </udpv4>
-          </locator>
-        </defaultUnicastLocatorList>
+        <!-- No defaultUnicastLocatorList: one would pin user data to UDP and
+             keep large samples off shared memory. The UDP transport is
+             whitelisted to 127.0.0.1, so its default locators are loopback. -->
         <builtin>
           <!-- A unicast metatraffic locator replaces the default multicast one,
                so no multicast socket is opened; port 0 means the well-known

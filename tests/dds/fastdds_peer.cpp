@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "DisparityImagePubSubTypes.h"
+#include "ImuPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/participant.h"
@@ -189,9 +190,13 @@ std::string CheckDisparity(const DisparityImage_& m) {
     const uint8_t* data = m.image().data().data();
     for (uint32_t v = 0; c.first().empty() && v < XHMAP_INTEROP_DISPARITY_HEIGHT; ++v) {
       for (uint32_t u = 0; c.first().empty() && u < XHMAP_INTEROP_DISPARITY_WIDTH; ++u) {
-        c.Equal("image.data(u=" + std::to_string(u) + ", v=" + std::to_string(v) + ")",
-                xhmap_interop_load_float_le(data + v * XHMAP_INTEROP_DISPARITY_STEP + u * 4u),
-                xhmap_interop_disparity_value(u, v));
+        const float got =
+            xhmap_interop_load_float_le(data + v * XHMAP_INTEROP_DISPARITY_STEP + u * 4u);
+        // The field name is built only for a mismatch: this runs 307200 times.
+        if (got != xhmap_interop_disparity_value(u, v)) {
+          c.Equal("image.data(u=" + std::to_string(u) + ", v=" + std::to_string(v) + ")", got,
+                  xhmap_interop_disparity_value(u, v));
+        }
       }
     }
   }
@@ -262,12 +267,59 @@ int Receive(xhmap::dds::Participant& participant, const Args& args, const std::s
   return kExitTimeout;
 }
 
+// Hostile samples for the obstacle service: every kind of malformed
+// DisparityImage and Imu, written 'count' rounds at 20 Hz.
+int SendBad(xhmap::dds::Participant& participant, const Args& args) {
+  xhmap::dds::Writer<DisparityImage_PubSubType> disparity(participant, args.topic, "sensor_data");
+  xhmap::dds::Writer<sensor_msgs::msg::dds_::Imu_PubSubType> imu(participant, "rt/tilt/imu",
+                                                                 "sensor_data");
+  const auto timeout = std::chrono::milliseconds(static_cast<int>(args.timeout_s * 1000));
+  if (!disparity.WaitForReaders(1, timeout)) {
+    std::cout << "TIMEOUT no reader on " << args.topic << std::endl;
+    return kExitTimeout;
+  }
+  const double nan = std::nan("");
+  int sent = 0;
+  for (int round = 0; round < args.count; ++round) {
+    DisparityImage_ m = MakeDisparity();
+    m.image().encoding("rgb8");  // wrong encoding
+    disparity.Write(m);
+    m = MakeDisparity();
+    m.image().width(100000);  // absurd dimensions
+    disparity.Write(m);
+    m = MakeDisparity();
+    m.image().data().resize(1000);  // shorter than step * height
+    disparity.Write(m);
+    m = MakeDisparity();
+    m.f(static_cast<float>(nan));  // NaN focal length
+    disparity.Write(m);
+    m = MakeDisparity();
+    m.t(0.0f);  // zero baseline
+    disparity.Write(m);
+    m = MakeDisparity();
+    m.header().stamp().nanosec(2000000000u);  // not a time
+    disparity.Write(m);
+    sensor_msgs::msg::dds_::Imu_ q;
+    q.header().stamp().sec(1);
+    q.orientation().w(nan);  // NaN quaternion
+    imu.Write(q);
+    q.orientation().w(0.0);  // zero quaternion
+    imu.Write(q);
+    sent += 8;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::cout << "SENT-BAD " << sent << " on " << args.topic << " and rt/tilt/imu" << std::endl;
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(args.linger_s * 1000)));
+  return 0;
+}
+
 int Usage(const std::string& problem) {
-  std::cerr << "xhmap_fastdds_peer: " << problem << "\n"
-            << "usage: xhmap_fastdds_peer send-grid|recv-grid|send-disparity|recv-disparity\n"
-            << "       --domain N --topic T [--timeout S] [--count K] [--linger S]\n"
-            << "       [--corrupt data|image.data|f]\n"
-            << "       [--profiles FILE] [--transport localhost|default|udp]\n";
+  std::cerr
+      << "xhmap_fastdds_peer: " << problem << "\n"
+      << "usage: xhmap_fastdds_peer send-grid|recv-grid|send-disparity|recv-disparity|send-bad\n"
+      << "       --domain N --topic T [--timeout S] [--count K] [--linger S]\n"
+      << "       [--corrupt data|image.data|f]\n"
+      << "       [--profiles FILE] [--transport localhost|default|udp]\n";
   return kExitUsage;
 }
 
@@ -341,6 +393,7 @@ int main(int argc, char** argv) {
                    " " + m.image().encoding();
           });
     }
+    if (args.mode == "send-bad") return SendBad(participant, args);
     return Usage("unknown MODE " + args.mode);
   } catch (const std::exception& e) {
     std::cerr << "xhmap_fastdds_peer: " << e.what() << "\n";

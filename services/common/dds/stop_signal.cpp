@@ -17,6 +17,10 @@ sigset_t StopSignals() {
 }  // namespace
 
 StopSignal::StopSignal() {
+  // A signal ignored at start (as for 'cmd &' in a non-interactive shell)
+  // would be discarded even while blocked, so restore the default first.
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
   const sigset_t set = StopSignals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   waiter_ = std::thread([this] {
