@@ -35,8 +35,8 @@ FloorBand ExactBand() {
   FloorBand b;
   b.reference_disparity_px = 9.0;
   b.increment_rows_per_px = kCameraHeightM / (g.baseline_m * std::cos(kPitchRad));
-  b.base_row_px = g.cy_px - g.focal_px * std::tan(kPitchRad) + b.reference_disparity_px *
-                                                                     b.increment_rows_per_px;
+  b.base_row_px = g.cy_px - g.focal_px * std::tan(kPitchRad) +
+                  b.reference_disparity_px * b.increment_rows_per_px;
   b.spread_rows = 6.0;
   return b;
 }
@@ -99,8 +99,7 @@ PipelineOptions Options() {
 
 XhStageParams StageParams(const cv::Mat& frame, bool rolled) {
   const Pipeline pipeline(Options());
-  return pipeline.StageParams(frame.size(), Geometry(),
-                              Tilt{rolled ? kRolledRad : 0.0, kPitchRad});
+  return pipeline.StageParams(frame.size(), Geometry(), Tilt{rolled ? kRolledRad : 0.0, kPitchRad});
 }
 
 void BM_Memcpy(benchmark::State& state, bool bytes) {
@@ -216,11 +215,11 @@ void BM_Pipeline(benchmark::State& state, bool bytes, bool rolled) {
 
 constexpr int kRepetitions = 7;
 
-#define XH_BENCH(fn, name, ...)                                             \
-  BENCHMARK_CAPTURE(fn, name, __VA_ARGS__)                                  \
-      ->Unit(benchmark::kMicrosecond)                                       \
-      ->Repetitions(kRepetitions)                                           \
-      ->ReportAggregatesOnly(false)                                         \
+#define XH_BENCH(fn, name, ...)            \
+  BENCHMARK_CAPTURE(fn, name, __VA_ARGS__) \
+      ->Unit(benchmark::kMicrosecond)      \
+      ->Repetitions(kRepetitions)          \
+      ->ReportAggregatesOnly(false)        \
       ->MinTime(0.05)
 
 XH_BENCH(BM_Memcpy, F32, false);
@@ -240,6 +239,8 @@ XH_BENCH(BM_Pipeline, RolledU8, true, true);
 // Console output as usual, plus the fastest repetition of every benchmark.
 class SummaryReporter : public benchmark::ConsoleReporter {
  public:
+  SummaryReporter() : benchmark::ConsoleReporter(OO_Tabular) {}
+
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       if (run.run_type != Run::RT_Iteration || run.iterations == 0) continue;
@@ -262,29 +263,38 @@ class SummaryReporter : public benchmark::ConsoleReporter {
 };
 
 void PrintRatio(const SummaryReporter& r, const std::string& a, const std::string& b,
-                const char* target) {
+                const char* note) {
   const double ta = r.Best(a);
   const double tb = r.Best(b);
   if (ta <= 0.0 || tb <= 0.0) return;
-  std::printf("ratio %s / %s = %.2f  (%.1f us / %.1f us; target %s)\n", a.c_str(), b.c_str(),
-              ta / tb, ta, tb, target);
+  std::printf("ratio %s / %s = %.2f  (%.1f us / %.1f us; %s)\n", a.c_str(), b.c_str(), ta / tb, ta,
+              tb, note);
 }
 
 }  // namespace
 }  // namespace xhmap::xh
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  // Repetitions of different benchmarks are interleaved so that a busy
+  // spell of the machine does not land on one side of a ratio.
+  std::vector<char*> args(argv, argv + argc);
+  std::string interleave = "--benchmark_enable_random_interleaving=true";
+  args.insert(args.begin() + 1, interleave.data());
+  int count = static_cast<int>(args.size());
+  benchmark::Initialize(&count, args.data());
+  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
   xhmap::xh::SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   using xhmap::xh::PrintRatio;
   std::printf("\nsummary (fastest repetition of each benchmark, CPU time):\n");
   for (const char* t : {"F32", "U8"}) {
     const std::string s(t);
-    PrintRatio(reporter, "BM_CalcHistBaseline/" + s, "BM_XHMap/" + s, ">= 3");
-    PrintRatio(reporter, "BM_XHMap/" + s, "BM_Memcpy/" + s, "<= 15");
+    PrintRatio(reporter, "BM_CalcHistBaseline/" + s, "BM_XHMap/" + s, "target >= 3");
+    PrintRatio(reporter, "BM_XHMap/" + s, "BM_Memcpy/" + s, "target <= 15");
   }
+  PrintRatio(reporter, "BM_XHMapReference/F32", "BM_XHMap/F32", "fused vs plain stages");
+  PrintRatio(reporter, "BM_XHMap/RolledF32", "BM_XHMap/F32", "roll 5 degrees vs upright");
+  PrintRatio(reporter, "BM_XHMap/RolledU8", "BM_XHMap/U8", "roll 5 degrees vs upright");
   for (const char* t : {"F32", "U8", "RolledF32", "RolledU8"}) {
     const double us = reporter.Best(std::string("BM_Pipeline/") + t);
     if (us > 0.0) std::printf("BM_Pipeline/%s = %.1f us per frame (target < 140 us)\n", t, us);

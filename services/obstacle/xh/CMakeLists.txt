@@ -2,6 +2,7 @@
 # XH-map, occupancy grid and obstacle extraction, floor calibration.
 # Pure library: OpenCV core and plain data only.
 add_library(xhmap_xh STATIC
+  evidence.cpp
   floor_calibration.cpp
   floor_removal.cpp
   height_band.cpp
@@ -14,13 +15,58 @@ add_library(xhmap_xh STATIC
 target_link_libraries(xhmap_xh PUBLIC xhmap_geometry OpenCV::core)
 xhmap_target_warnings(xhmap_xh)
 
+# PNG pictures of the grid, the XH-map, the removed floor and the v-disparity.
+add_library(xhmap_xh_pictures STATIC pictures.cpp)
+target_link_libraries(xhmap_xh_pictures PUBLIC xhmap_xh PRIVATE OpenCV::imgproc OpenCV::imgcodecs)
+xhmap_target_warnings(xhmap_xh_pictures)
+
+# YAML options and floor calibration files, through the config Dictionary.
+add_library(xhmap_xh_options STATIC xh_options.cpp)
+target_link_libraries(xhmap_xh_options PUBLIC xhmap_xh xhmap_config)
+xhmap_target_warnings(xhmap_xh_options)
+
+# Floor calibration from disparity files of an empty floor.
+add_executable(xhmap-calibrate calibrate_main.cpp)
+target_link_libraries(xhmap-calibrate PRIVATE
+  xhmap_xh_options xhmap_xh_pictures xhmap_disparity_io)
+xhmap_target_warnings(xhmap-calibrate)
+
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_xh_test
     SOURCES
+      floor_calibration_test.cpp
       floor_removal_test.cpp
       height_band_test.cpp
+      obstacle_extraction_test.cpp
+      occupancy_grid_test.cpp
       roll_compensation_test.cpp
       xh_map_test.cpp
       xh_stage_test.cpp
+    LIBRARIES xhmap_xh)
+  xhmap_add_gtest(NAME xhmap_xh_pictures_test
+    SOURCES pictures_test.cpp
+    LIBRARIES xhmap_xh_pictures OpenCV::imgcodecs)
+  xhmap_add_gtest(NAME xhmap_xh_scene_test
+    SOURCES scene_test.cpp
+    LIBRARIES xhmap_xh_pictures xhmap_scene
+    TIMEOUT 300)
+  # Real disparity from shared/data (skips when it is not there).
+  xhmap_add_gtest(NAME xhmap_xh_sidewalk_test
+    SOURCES sidewalk_test.cpp
+    LIBRARIES xhmap_xh_pictures OpenCV::imgcodecs)
+  xhmap_add_gtest(NAME xhmap_xh_calibrate_test
+    SOURCES calibrate_main_test.cpp
+    LIBRARIES xhmap_xh_options xhmap_disparity_io)
+  target_compile_definitions(xhmap_xh_calibrate_test PRIVATE
+    XHMAP_CALIBRATE_CLI="$<TARGET_FILE:xhmap-calibrate>")
+  add_dependencies(xhmap_xh_calibrate_test xhmap-calibrate)
+  xhmap_add_gtest(NAME xhmap_xh_options_test
+    SOURCES xh_options_test.cpp
+    LIBRARIES xhmap_xh_options)
+  target_compile_definitions(xhmap_xh_options_test PRIVATE
+    XHMAP_CONFIG_DIR="${XHMAP_CONFIG_DIR}")
+  # Replaces operator new to count allocations, so it runs on its own.
+  xhmap_add_gtest(NAME xhmap_xh_pipeline_test
+    SOURCES pipeline_test.cpp
     LIBRARIES xhmap_xh)
 endif()

@@ -1,5 +1,7 @@
 #include "services/obstacle/xh/floor_calibration.h"
 
+#include "services/obstacle/xh/roll_compensation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,10 +10,10 @@
 namespace xhmap::xh {
 namespace {
 
-constexpr int kSubLevels = 9;            // fine bins per level (odd)
-constexpr double kResidualStep = 0.05;   // [rows] residual histogram resolution
-constexpr int kMaxPeakHalfWidth = 40;    // [rows]
-constexpr double kPeakFraction = 0.25;   // of the peak's smoothed count
+constexpr int kSubLevels = 9;           // fine bins per level (odd)
+constexpr double kResidualStep = 0.05;  // [rows] residual histogram resolution
+constexpr int kMaxPeakHalfWidth = 40;   // [rows]
+constexpr double kPeakFraction = 0.25;  // of the peak's smoothed count
 constexpr int kMaxRefinements = 8;
 
 void Require(bool ok, const char* what) {
@@ -96,6 +98,8 @@ void ValidateCalibrationOptions(const CalibrationOptions& o) {
   Require(o.spread_margin_rows >= 0.0, "calibration: spread_margin_rows must be >= 0");
   Require(o.min_spread_rows >= 0.0 && o.max_spread_rows >= o.min_spread_rows,
           "calibration: need 0 <= min_spread_rows <= max_spread_rows");
+  Require(!o.estimate_roll || (o.roll_strips >= 2 && o.roll_strips <= 64),
+          "calibration: roll_strips must be in [2, 64]");
 }
 
 LineFit FitFloorLine(std::vector<LevelPoint>& points, double reference_disparity_px,
@@ -115,7 +119,8 @@ LineFit FitFloorLine(std::vector<LevelPoint>& points, double reference_disparity
       line.reference = reference_disparity_px;
       line.increment = (points[j].row_px - points[i].row_px) / dd;
       if (!(line.increment >= min_increment && line.increment <= max_increment)) continue;
-      line.base = points[i].row_px + line.increment * (reference_disparity_px - points[i].disparity_px);
+      line.base =
+          points[i].row_px + line.increment * (reference_disparity_px - points[i].disparity_px);
       double residual = 0.0;
       const int count = MarkInliers(points, line, threshold_rows, residual);
       if (count > best_count || (count == best_count && residual < best_residual)) {
@@ -258,14 +263,96 @@ void FloorCalibrator::AddFrame(const cv::Mat& disparity) {
                              options_.level_width_px, kSubLevels, height_);
   } else if (disparity.cols != width_ || disparity.rows != height_) {
     throw std::invalid_argument("calibration: frame size " + std::to_string(disparity.cols) + "x" +
-                                std::to_string(disparity.rows) + " differs from the first frame's " +
-                                std::to_string(width_) + "x" + std::to_string(height_));
+                                std::to_string(disparity.rows) +
+                                " differs from the first frame's " + std::to_string(width_) + "x" +
+                                std::to_string(height_));
   }
   vdisparity_.Add(disparity);
+  if (options_.estimate_roll) kept_frames_.push_back(disparity.clone());
   ++frames_;
 }
 
+bool FloorCalibrator::EstimateRoll(double& roll_rad, std::string& why) const {
+  const CalibrationOptions& o = options_;
+  const int strips = o.roll_strips;
+  // Per strip: the floor line, and the disparities of its inlier levels.
+  std::vector<LineFit> fits;
+  std::vector<double> centres;
+  std::vector<double> disparities;
+  std::vector<LevelPoint> points;
+  for (int s = 0; s < strips; ++s) {
+    const int u0 = s * width_ / strips;
+    const int u1 = (s + 1) * width_ / strips;
+    VDisparity strip(o.min_disparity_px, o.max_disparity_px, o.level_width_px, 1, height_);
+    for (const cv::Mat& frame : kept_frames_) {
+      strip.Add(frame(cv::Range::all(), cv::Range(u0, u1)));
+    }
+    strip.Peaks(static_cast<double>(o.min_level_pixels) * frames_ / strips, points);
+    if (static_cast<int>(points.size()) < o.min_inlier_levels) continue;
+    const LineFit fit = FitFloorLine(points, o.min_disparity_px, o.inlier_threshold_rows,
+                                     o.min_increment_rows_per_px, o.max_increment_rows_per_px);
+    if (!fit.ok || fit.inliers < o.min_inlier_levels) continue;
+    fits.push_back(fit);
+    centres.push_back(0.5 * (u0 + u1 - 1));
+    for (const LevelPoint& p : points) {
+      if (p.inlier) disparities.push_back(p.disparity_px);
+    }
+  }
+  if (fits.size() < 2) {
+    why = "the floor line was found in fewer than 2 of " + std::to_string(strips) +
+          " column strips, so the roll cannot be estimated";
+    return false;
+  }
+  // Row of each strip's floor line at a disparity all of them saw, and the
+  // slope of that row across the image: the median of pairwise slopes
+  // (Theil-Sen), so that a strip blocked by a wall does not tilt it.
+  std::nth_element(disparities.begin(), disparities.begin() + disparities.size() / 2,
+                   disparities.end());
+  const double d = disparities[disparities.size() / 2];
+  std::vector<double> slopes;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    for (std::size_t j = i + 1; j < fits.size(); ++j) {
+      const double vi =
+          fits[i].base_row_px + fits[i].increment_rows_per_px * (d - o.min_disparity_px);
+      const double vj =
+          fits[j].base_row_px + fits[j].increment_rows_per_px * (d - o.min_disparity_px);
+      slopes.push_back((vj - vi) / (centres[j] - centres[i]));
+    }
+  }
+  std::nth_element(slopes.begin(), slopes.begin() + slopes.size() / 2, slopes.end());
+  const double slope = slopes[slopes.size() / 2];
+  // A camera rolled by r (left side up) sees the floor rise to the right:
+  // dv/du = -tan(r).
+  roll_rad = -std::atan(slope);
+  return true;
+}
+
 CalibrationResult FloorCalibrator::Finish(const FrameGeometry& geometry, const Tilt& tilt) const {
+  if (!options_.estimate_roll || frames_ == 0) return Fit(vdisparity_, geometry, tilt);
+  double roll = 0.0;
+  std::string why;
+  if (!EstimateRoll(roll, why)) {
+    CalibrationResult result = Fit(vdisparity_, geometry, tilt);
+    result.status = CalibrationStatus::kNoFloor;
+    result.message = why;
+    return result;
+  }
+  compensated_ = VDisparity(options_.min_disparity_px, options_.max_disparity_px,
+                            options_.level_width_px, kSubLevels, height_);
+  const ImageRotation rotation = RollCompensation(roll, 0.0, geometry.cx_px, geometry.cy_px);
+  cv::Mat level;
+  for (const cv::Mat& frame : kept_frames_) {
+    CompensateRoll(frame, rotation, level);
+    compensated_.Add(level);
+  }
+  CalibrationResult result = Fit(compensated_, geometry, tilt);
+  result.calibration.estimated_roll_rad = roll;
+  result.calibration.roll_rad = tilt.roll_rad - roll;
+  return result;
+}
+
+CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity, const FrameGeometry& geometry,
+                                       const Tilt& tilt) const {
   CalibrationResult result;
   FloorCalibration& cal = result.calibration;
   cal.geometry = geometry;
@@ -280,7 +367,7 @@ CalibrationResult FloorCalibrator::Finish(const FrameGeometry& geometry, const T
     return result;
   }
   const CalibrationOptions& o = options_;
-  vdisparity_.Peaks(static_cast<double>(o.min_level_pixels) * frames_, result.points);
+  vdisparity.Peaks(static_cast<double>(o.min_level_pixels) * frames_, result.points);
   cal.levels_used = static_cast<int>(result.points.size());
   result.status = CalibrationStatus::kNoFloor;
   if (cal.levels_used < o.min_inlier_levels) {
@@ -313,10 +400,10 @@ CalibrationResult FloorCalibrator::Finish(const FrameGeometry& geometry, const T
 
   // Spread: a quantile of the floor pixels' distance from the line, taken
   // over the inlier levels within a window around the line.
-  const VDisparity& vd = vdisparity_;
-  const double window = std::max({10.0, 4.0 * o.inlier_threshold_rows,
-                                  4.0 * fit.rms_residual_rows}) +
-                        line.increment * o.level_width_px / kSubLevels;
+  const VDisparity& vd = vdisparity;
+  const double window =
+      std::max({10.0, 4.0 * o.inlier_threshold_rows, 4.0 * fit.rms_residual_rows}) +
+      line.increment * o.level_width_px / kSubLevels;
   const int residual_bins = static_cast<int>(std::ceil(window / kResidualStep)) + 1;
   std::vector<double> residuals(static_cast<std::size_t>(residual_bins), 0.0);
   double total = 0.0;
@@ -410,8 +497,8 @@ OnlineGroundEstimator::OnlineGroundEstimator(const OnlineGroundOptions& options)
 bool OnlineGroundEstimator::Estimate(const cv::Mat& disparity, FloorBand& band) {
   const OnlineGroundOptions& o = options_;
   if (vdisparity_.rows() != disparity.rows) {
-    vdisparity_ = VDisparity(o.min_disparity_px, o.max_disparity_px, o.level_width_px, 1,
-                             disparity.rows);
+    vdisparity_ =
+        VDisparity(o.min_disparity_px, o.max_disparity_px, o.level_width_px, 1, disparity.rows);
     points_.reserve(static_cast<std::size_t>(vdisparity_.levels()));
   } else {
     vdisparity_.Clear();

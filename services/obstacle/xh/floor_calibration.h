@@ -23,18 +23,22 @@ struct FloorCalibration {
   int image_height = 0;
   // Quality.
   int frames = 0;
-  int levels_used = 0;      // disparity levels that gave a floor row
-  int inlier_levels = 0;    // of which on the fitted line
+  int levels_used = 0;    // disparity levels that gave a floor row
+  int inlier_levels = 0;  // of which on the fitted line
   double inlier_fraction = 0.0;
   double rms_residual_rows = 0.0;     // [rows] inlier levels about the line
   double floor_pixel_fraction = 0.0;  // valid pixels within the spread of the line
+  // Roll of the camera relative to the floor found in the frames (0 unless
+  // estimated); roll_rad is then the tilt reading minus it, so that the
+  // pipeline's compensation by (measured - calibrated) levels the floor.
+  double estimated_roll_rad = 0.0;
 };
 
 struct CalibrationOptions {
-  double min_disparity_px = 2.0;   // [px] centre of the first level; also the band's reference
-  double max_disparity_px = 64.0;  // [px] centre of the last level
-  double level_width_px = 1.0;     // [px]
-  int min_level_pixels = 30;       // per frame, for a level to give a floor row
+  double min_disparity_px = 2.0;       // [px] centre of the first level; also the band's reference
+  double max_disparity_px = 64.0;      // [px] centre of the last level
+  double level_width_px = 1.0;         // [px]
+  int min_level_pixels = 30;           // per frame, for a level to give a floor row
   double inlier_threshold_rows = 3.0;  // [rows] RANSAC consensus distance
   double min_increment_rows_per_px = 0.1;
   double max_increment_rows_per_px = 200.0;
@@ -45,6 +49,13 @@ struct CalibrationOptions {
   double spread_margin_rows = 1.0;  // [rows] added to the quantile
   double min_spread_rows = 2.0;     // [rows]
   double max_spread_rows = 80.0;    // [rows]
+  // Estimate the camera's roll relative to the floor from the frames (for
+  // a camera without a tilt sensor, or a rig that is not level): the floor
+  // line is fitted in 'roll_strips' column strips, the roll follows from
+  // how its row changes across them, and the band is fitted on the frames
+  // compensated by it. The frames are kept until Finish.
+  bool estimate_roll = false;
+  int roll_strips = 6;
 };
 
 void ValidateCalibrationOptions(const CalibrationOptions& options);
@@ -115,7 +126,7 @@ class VDisparity {
   int levels_ = 0;
   int sub_ = 1;
   int rows_ = 0;
-  std::vector<std::uint32_t> fine_;   // [fine * rows + row]
+  std::vector<std::uint32_t> fine_;           // [fine * rows + row]
   mutable std::vector<std::uint32_t> level_;  // one level's rows (workspace)
   mutable std::vector<double> smooth_;
 };
@@ -147,9 +158,23 @@ class FloorCalibrator {
   // Fits the band; 'geometry' and 'tilt' are recorded in the result.
   CalibrationResult Finish(const FrameGeometry& geometry, const Tilt& tilt) const;
 
+  // The v-disparity the last Finish fitted (before it: of the frames as
+  // given; empty before the first frame).
+  const VDisparity& vdisparity() const {
+    return options_.estimate_roll && compensated_.rows() > 0 ? compensated_ : vdisparity_;
+  }
+
  private:
+  // Fits the band to 'vdisparity' (frames already accumulated).
+  CalibrationResult Fit(const VDisparity& vdisparity, const FrameGeometry& geometry,
+                        const Tilt& tilt) const;
+  // Roll of the floor in the kept frames; false when it cannot be found.
+  bool EstimateRoll(double& roll_rad, std::string& why) const;
+
   CalibrationOptions options_;
   VDisparity vdisparity_;
+  mutable VDisparity compensated_;  // estimate_roll: the frames after compensation
+  std::vector<cv::Mat> kept_frames_;
   int frames_ = 0;
   int width_ = 0;
   int height_ = 0;
@@ -163,8 +188,8 @@ struct OnlineGroundOptions {
   double min_disparity_px = 4.0;  // [px] levels used for the fit
   double max_disparity_px = 48.0;
   double level_width_px = 1.0;
-  int column_step = 2;             // every n-th column is sampled
-  int min_level_pixels = 20;       // sampled pixels per level
+  int column_step = 2;        // every n-th column is sampled
+  int min_level_pixels = 20;  // sampled pixels per level
   double inlier_threshold_rows = 3.0;
   double min_increment_rows_per_px = 0.1;
   double max_increment_rows_per_px = 200.0;

@@ -38,8 +38,7 @@ void ValidateHeightBandOptions(const HeightBandOptions& o) {
   };
   require(std::isfinite(o.top_fraction) && o.top_fraction >= 0.0 && o.top_fraction < 1.0,
           "top_fraction must be in [0, 1)");
-  require(std::isfinite(o.min_height_m) && std::isfinite(o.max_height_m),
-          "heights must be finite");
+  require(std::isfinite(o.min_height_m) && std::isfinite(o.max_height_m), "heights must be finite");
   require(!o.metric_enabled || o.min_height_m < o.max_height_m,
           "min_height_m must be below max_height_m");
 }

@@ -89,7 +89,7 @@ TEST(HeightBandTest, ApplyHeightBandZeroesTopRowsAndOutOfBandPixels) {
   src.at<float>(290, 1) = 9.0f;   // 0.044 m: below
   src.at<float>(290, 2) = 60.0f;  // 0.517 m: above
   src.at<float>(290, 3) = std::numeric_limits<float>::quiet_NaN();
-  src.at<float>(10, 0) = 20.0f;   // in the skipped top rows
+  src.at<float>(10, 0) = 20.0f;  // in the skipped top rows
   cv::Mat dst, removed;
   ApplyHeightBand(src, 100, m, dst, &removed);
   EXPECT_EQ(dst.at<float>(290, 0), 20.0f);

@@ -1,21 +1,23 @@
 #include "services/obstacle/xh/obstacle_extraction.h"
 
+#include "services/obstacle/xh/occupancy_grid.h"
+
 #include <algorithm>
 #include <stdexcept>
 
 namespace xhmap::xh {
 
 void ValidateExtractionOptions(const ExtractionOptions& o) {
-  if (o.min_cell_count < 1) {
-    throw std::invalid_argument("extraction: min_cell_count must be at least 1");
-  }
   if (o.min_detection_pixels < 1) {
     throw std::invalid_argument("extraction: min_detection_pixels must be at least 1");
   }
 }
 
-ObstacleExtractor::ObstacleExtractor(const ExtractionOptions& options) : options_(options) {
+ObstacleExtractor::ObstacleExtractor(const ExtractionOptions& options,
+                                     const EvidenceOptions& evidence)
+    : options_(options), evidence_(evidence) {
   ValidateExtractionOptions(options_);
+  ValidateEvidenceOptions(evidence_);
 }
 
 void ObstacleExtractor::Extract(const XhMap& map, const GroundProjection& projection,
@@ -24,16 +26,20 @@ void ObstacleExtractor::Extract(const XhMap& map, const GroundProjection& projec
   const std::size_t cells = static_cast<std::size_t>(l.cells());
   label_.assign(cells, -1);
   stack_.resize(cells);
+  obstacle_.resize(cells);
+  for (int i = 0; i < l.cells(); ++i) {
+    obstacle_[i] = IsObstacleCell(map.counts[i], CellDisparity(map, i),
+                                  projection.geometry.baseline_m, evidence_);
+  }
   // Groups are disjoint and each has a cell, so there are at most 'cells'.
   if (out.capacity() < cells) out.reserve(cells);
   out.clear();
 
-  const std::uint32_t min_count = static_cast<std::uint32_t>(options_.min_cell_count);
   const double fb = projection.geometry.focal_px * projection.geometry.baseline_m;
   const int reach = options_.eight_connected ? 1 : 0;
 
   for (int start = 0; start < l.cells(); ++start) {
-    if (label_[start] >= 0 || map.counts[start] < min_count) continue;
+    if (label_[start] >= 0 || !obstacle_[start]) continue;
     Detection det;
     det.first_band = det.first_bin = 1 << 30;
     det.last_band = det.last_bin = -1;
@@ -62,7 +68,7 @@ void ObstacleExtractor::Extract(const XhMap& map, const GroundProjection& projec
           const int nk = bin + dk;
           if (nb < 0 || nb >= l.bands() || nk < 0 || nk >= l.bins()) continue;
           const int n = l.Index(nb, nk);
-          if (label_[n] >= 0 || map.counts[n] < min_count) continue;
+          if (label_[n] >= 0 || !obstacle_[n]) continue;
           label_[n] = id;
           stack_[top++] = n;
         }

@@ -19,29 +19,13 @@ bool SameLayout(const XhMapLayout& a, const XhMapLayout& b) {
 
 }  // namespace
 
-void ValidateEvidenceOptions(const EvidenceOptions& o) {
-  Require(o.occupied_min_count >= 1, "evidence: occupied_min_count must be at least 1");
-  Require(o.saturation_count >= o.occupied_min_count,
-          "evidence: saturation_count must not be below occupied_min_count");
-  Require(o.free_min_floor_pixels >= 0, "evidence: free_min_floor_pixels must be >= 0");
-}
-
-std::int8_t OccupancyFromEvidence(std::uint32_t count, const EvidenceOptions& o) {
-  const std::uint32_t lo = static_cast<std::uint32_t>(o.occupied_min_count);
-  const std::uint32_t hi = static_cast<std::uint32_t>(o.saturation_count);
-  if (count < lo) return kOccupancyFree;
-  if (count >= hi) return kOccupancyOccupiedMax;
-  const double t = static_cast<double>(count - lo) / static_cast<double>(hi - lo);
-  return static_cast<std::int8_t>(
-      std::lround(kOccupancyOccupiedMin + t * (kOccupancyOccupiedMax - kOccupancyOccupiedMin)));
-}
-
 void ValidateGridOptions(const GridOptions& o) {
   Require(std::isfinite(o.resolution_m) && o.resolution_m > 0.0, "grid: resolution_m must be > 0");
   Require(o.width_cells >= 1 && o.height_cells >= 1, "grid: width and height must be >= 1 cell");
   Require(static_cast<long long>(o.width_cells) * o.height_cells <= 100000000LL,
           "grid: at most 1e8 cells");
-  Require(std::isfinite(o.origin_x_m) && std::isfinite(o.origin_y_m), "grid: origin must be finite");
+  Require(std::isfinite(o.origin_x_m) && std::isfinite(o.origin_y_m),
+          "grid: origin must be finite");
 }
 
 bool OccupancyGrid::CellOf(double x_m, double y_m, int& col, int& row) const {
@@ -58,30 +42,24 @@ void OccupancyGrid::CellCentre(int col, int row, double& x_m, double& y_m) const
   y_m = origin_y_m + (row + 0.5) * resolution_m;
 }
 
-void XhCellValues(const XhMap& map, const EvidenceOptions& evidence,
+void XhCellValues(const XhMap& map, double baseline_m, const EvidenceOptions& evidence,
                   std::vector<std::int8_t>& out) {
   const XhMapLayout& l = map.layout;
   out.resize(static_cast<std::size_t>(l.cells()));
-  const std::uint32_t occupied = static_cast<std::uint32_t>(evidence.occupied_min_count);
   const std::uint32_t free_floor = static_cast<std::uint32_t>(evidence.free_min_floor_pixels);
   for (int band = 0; band < l.bands(); ++band) {
-    // Larger bins are nearer; find the nearest obstacle of the band.
+    // Larger bins are nearer; the band's nearest obstacle limits free space.
     int nearest = -1;
     for (int bin = l.bins() - 1; bin >= 0; --bin) {
-      if (map.counts[l.Index(band, bin)] >= occupied) {
-        nearest = bin;
-        break;
-      }
+      const int i = l.Index(band, bin);
+      out[i] = OccupancyFromEvidence(map.counts[i], CellDisparity(map, i), baseline_m, evidence);
+      if (nearest < 0 && out[i] != kOccupancyFree) nearest = bin;
     }
     for (int bin = 0; bin < l.bins(); ++bin) {
       const int i = l.Index(band, bin);
-      if (map.counts[i] >= occupied) {
-        out[i] = OccupancyFromEvidence(map.counts[i], evidence);
-      } else if (bin > nearest && map.floor_counts[i] >= free_floor) {
-        out[i] = kOccupancyFree;
-      } else {
-        out[i] = kOccupancyUnknown;
-      }
+      if (out[i] != kOccupancyFree) continue;
+      out[i] =
+          (bin > nearest && map.floor_counts[i] >= free_floor) ? kOccupancyFree : kOccupancyUnknown;
     }
   }
 }
@@ -92,8 +70,7 @@ GridRasterizer::GridRasterizer(const GridOptions& grid, const EvidenceOptions& e
   ValidateEvidenceOptions(evidence_);
 }
 
-bool GridRasterizer::LookupIsCurrent(const XhMapLayout& layout,
-                                     const GroundProjection& p) const {
+bool GridRasterizer::LookupIsCurrent(const XhMapLayout& layout, const GroundProjection& p) const {
   const GroundProjection& q = lookup_projection_;
   return have_lookup_ && SameLayout(layout, lookup_layout_) &&
          p.geometry.focal_px == q.geometry.focal_px &&
@@ -132,7 +109,7 @@ void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& project
                                OccupancyGrid& grid) {
   const XhMapLayout& l = map.layout;
   if (!LookupIsCurrent(l, projection)) BuildLookup(l, projection);
-  XhCellValues(map, evidence_, cell_values_);
+  XhCellValues(map, projection.geometry.baseline_m, evidence_, cell_values_);
 
   grid.resolution_m = grid_.resolution_m;
   grid.width = grid_.width_cells;
@@ -146,10 +123,9 @@ void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& project
   }
 
   const double fb = projection.geometry.focal_px * projection.geometry.baseline_m;
-  const std::uint32_t occupied = static_cast<std::uint32_t>(evidence_.occupied_min_count);
   for (int i = 0; i < l.cells(); ++i) {
     const std::uint32_t count = map.counts[static_cast<std::size_t>(i)];
-    if (count < occupied) continue;
+    if (cell_values_[static_cast<std::size_t>(i)] < kOccupancyOccupiedMin) continue;
     const double u = map.column_sum[static_cast<std::size_t>(i)] / count;
     const double d = map.disparity_sum[static_cast<std::size_t>(i)] / count;
     double x = 0.0;

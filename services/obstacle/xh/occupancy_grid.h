@@ -4,32 +4,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "services/obstacle/xh/evidence.h"
 #include "services/obstacle/xh/ground_projection.h"
 #include "services/obstacle/xh/xh_map.h"
 
 namespace xhmap::xh {
-
-// Cell values follow nav_msgs/OccupancyGrid: occupancy probabilities are in
-// the range [0, 100], unknown is -1.
-constexpr std::int8_t kOccupancyUnknown = -1;
-constexpr std::int8_t kOccupancyFree = 0;
-constexpr std::int8_t kOccupancyOccupiedMin = 65;  // Nav2's default occupied threshold
-constexpr std::int8_t kOccupancyOccupiedMax = 100;
-
-// How XH-map counts become evidence (the paper's q: pixels per cell).
-struct EvidenceOptions {
-  int occupied_min_count = 25;   // a cell with at least this many pixels is an obstacle
-  int saturation_count = 400;    // ... and with at least this many it is certain (100)
-  int free_min_floor_pixels = 10;  // floor pixels a cell needs to be called free (0: none)
-};
-
-void ValidateEvidenceOptions(const EvidenceOptions& options);
-
-// The one table from evidence to grid values: counts below
-// occupied_min_count are no obstacle (0); from there the value rises
-// linearly from kOccupancyOccupiedMin to kOccupancyOccupiedMax at
-// saturation_count.
-std::int8_t OccupancyFromEvidence(std::uint32_t count, const EvidenceOptions& options);
 
 // Metric grid in base_link: cell (col, row) covers
 // [origin_x + col res, origin_x + (col + 1) res) x [origin_y + row res, ...).
@@ -53,16 +32,26 @@ struct OccupancyGrid {
   double origin_y_m = 0.0;
   std::vector<std::int8_t> data;  // [row * width + col]
 
-  std::int8_t At(int col, int row) const { return data[static_cast<std::size_t>(row) * width + col]; }
+  std::int8_t At(int col, int row) const {
+    return data[static_cast<std::size_t>(row) * width + col];
+  }
   // Cell containing base_link point (x, y); false outside the grid.
   bool CellOf(double x_m, double y_m, int& col, int& row) const;
   void CellCentre(int col, int row, double& x_m, double& y_m) const;
 };
 
-// Per XH-map cell grid value: obstacle evidence where the count reaches the
-// threshold; free in front of (at larger disparity than) the band's nearest
-// obstacle where enough floor was seen; unknown elsewhere.
-void XhCellValues(const XhMap& map, const EvidenceOptions& evidence, std::vector<std::int8_t>& out);
+// Per XH-map cell grid value: OccupancyFromEvidence for obstacle cells
+// (judged at the cell's mean disparity); free in front of (at larger
+// disparity than) the band's nearest obstacle where enough floor was seen;
+// unknown elsewhere.
+void XhCellValues(const XhMap& map, double baseline_m, const EvidenceOptions& evidence,
+                  std::vector<std::int8_t>& out);
+
+// Mean disparity of a cell's pixels [px] (0 for an empty cell).
+inline double CellDisparity(const XhMap& map, int cell) {
+  const std::uint32_t n = map.counts[static_cast<std::size_t>(cell)];
+  return n == 0 ? 0.0 : map.disparity_sum[static_cast<std::size_t>(cell)] / n;
+}
 
 // Rasterises XH-map cells into the metric grid. Each grid cell takes the
 // value of the XH-map cell its centre falls in (band by column, bin by

@@ -39,15 +39,15 @@ Pipeline::Pipeline(PipelineOptions options)
     : options_(Validated(std::move(options))),
       online_(options_.online),
       rasterizer_(options_.grid, options_.evidence),
-      extractor_(options_.extraction) {
+      extractor_(options_.extraction, options_.evidence) {
   result_.detections.reserve(64);
 }
 
 XhStageParams Pipeline::StageParams(const cv::Size& size, const FrameGeometry& geometry,
                                     const Tilt& tilt) const {
   XhStageParams p;
-  p.layout = (layout_.image_width() == size.width) ? layout_
-                                                    : XhMapLayout(options_.xh_map, size.width);
+  p.layout =
+      (layout_.image_width() == size.width) ? layout_ : XhMapLayout(options_.xh_map, size.width);
   switch (options_.floor_mode) {
     case FloorMode::kCalibrated:
       p.floor_enabled = true;
@@ -64,8 +64,8 @@ XhStageParams Pipeline::StageParams(const cv::Size& size, const FrameGeometry& g
       p.floor_enabled = false;
       break;
   }
-  p.metric = MakeMetricBand(options_.height_band, geometry, options_.camera_height_m,
-                            tilt.pitch_rad);
+  p.metric =
+      MakeMetricBand(options_.height_band, geometry, options_.camera_height_m, tilt.pitch_rad);
   p.first_row = FirstUsedRow(options_.height_band.top_fraction, size.height);
   const double angle = tilt.roll_rad - options_.calibration.roll_rad;
   p.rotate = options_.roll.enabled && std::abs(angle) > options_.roll.deadband_rad;
@@ -77,13 +77,17 @@ XhStageParams Pipeline::StageParams(const cv::Size& size, const FrameGeometry& g
 const PipelineResult& Pipeline::Process(const cv::Mat& disparity, const FrameGeometry& geometry,
                                         const Tilt& tilt) {
   if (disparity.empty() || (disparity.type() != CV_32FC1 && disparity.type() != CV_8UC1)) {
-    throw std::invalid_argument("pipeline: disparity must be a non-empty CV_32FC1 or CV_8UC1 image");
+    throw std::invalid_argument(
+        "pipeline: disparity must be a non-empty CV_32FC1 or CV_8UC1 image");
   }
   if (!IsValid(geometry)) {
     throw std::invalid_argument("pipeline: focal length and baseline must be positive and finite");
   }
   if (!(std::abs(tilt.roll_rad) < kMaxTiltRad && std::abs(tilt.pitch_rad) < kMaxTiltRad)) {
     throw std::invalid_argument("pipeline: roll and pitch must be finite and below 1 rad");
+  }
+  if (!(std::abs(tilt.roll_rad - options_.calibration.roll_rad) < kMaxTiltRad)) {
+    throw std::invalid_argument("pipeline: roll differs from the calibrated roll by 1 rad or more");
   }
   if (layout_.image_width() != disparity.cols) {
     layout_ = XhMapLayout(options_.xh_map, disparity.cols);

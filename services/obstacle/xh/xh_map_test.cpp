@@ -51,7 +51,7 @@ TEST(XhMapLayoutTest, UnevenBandsCoverEveryColumnOnce) {
 TEST(XhMapLayoutTest, BinsAreCentredOnLevels) {
   const XhMapLayout l(Options(1, 4.0, 24.0, 1.0), 8);
   EXPECT_EQ(l.BinOf(4.0f), 0);
-  EXPECT_EQ(l.BinOf(3.5f), 0);   // lower edge belongs to the bin
+  EXPECT_EQ(l.BinOf(3.5f), 0);  // lower edge belongs to the bin
   EXPECT_EQ(l.BinOf(3.49f), -1);
   EXPECT_EQ(l.BinOf(4.49f), 0);
   EXPECT_EQ(l.BinOf(4.5f), 1);
@@ -83,17 +83,17 @@ TEST(XhMapLayoutTest, RefusesBadOptions) {
   EXPECT_THROW(XhMapLayout(Options(20, 4, 24.5, 1), 640), std::invalid_argument);  // not whole
   EXPECT_THROW(XhMapLayout(Options(20, 24, 4, 1), 640), std::invalid_argument);
   EXPECT_THROW(XhMapLayout(Options(20, 1, 300, 1), 640), std::invalid_argument);  // > 254 bins
-  EXPECT_THROW(XhMapLayout(Options(20, 4, 24, 1), 10), std::invalid_argument);  // width < bands
+  EXPECT_THROW(XhMapLayout(Options(20, 4, 24, 1), 10), std::invalid_argument);    // width < bands
 }
 
 TEST(AccumulateXhMapTest, CountsPixelsPerBandAndBin) {
-  const XhMapLayout l(Options(2, 4.0, 6.0, 1.0), 4);  // bands {0,1}, {2,3}; bins 4, 5, 6
-  cv::Mat d = (cv::Mat_<float>(3, 4) << 4.0f, 4.2f, 6.0f, 0.0f,   //
-               5.0f, 9.0f, 6.4f, -1.0f,                            //
+  const XhMapLayout l(Options(2, 4.0, 6.0, 1.0), 4);             // bands {0,1}, {2,3}; bins 4, 5, 6
+  cv::Mat d = (cv::Mat_<float>(3, 4) << 4.0f, 4.2f, 6.0f, 0.0f,  //
+               5.0f, 9.0f, 6.4f, -1.0f,                          //
                4.0f, 3.0f, 5.6f, 5.6f);
   XhMap map;
   map.Reset(l);
-  AccumulateXhMap(d, 1, map);  // row 0 skipped
+  AccumulateXhMap(d, 1, map);      // row 0 skipped
   EXPECT_EQ(map.Count(0, 0), 1u);  // (2,0): 4.0
   EXPECT_EQ(map.Count(0, 1), 1u);  // (1,0): 5.0
   EXPECT_EQ(map.Count(0, 2), 0u);

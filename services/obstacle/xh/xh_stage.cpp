@@ -1,6 +1,7 @@
 #include "services/obstacle/xh/xh_stage.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,9 +13,9 @@
 #include <emmintrin.h>
 #endif
 
-// On x86-64 with GCC or Clang the upright kernels have AVX2 versions picked
-// at run time; elsewhere (and on CPUs without AVX2) plain loops the
-// compiler vectorises do the same work.
+// On x86-64 with GCC or Clang the row kernels have AVX2 versions picked at
+// run time; elsewhere (and on CPUs without AVX2) plain loops the compiler
+// vectorises do the same work.
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define XHMAP_XH_X86 1
 #include <immintrin.h>
@@ -22,20 +23,12 @@
 #define XHMAP_XH_X86 0
 #endif
 
-// The rotated kernels are plain loops; with GCC on x86-64 Linux an AVX2
-// clone is built next to the baseline one and picked at load time.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define XHMAP_XH_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define XHMAP_XH_KERNEL
-#endif
-
 namespace xhmap::xh {
 namespace {
 
 constexpr float kFloatMax = std::numeric_limits<float>::max();
 constexpr float kFloatInf = std::numeric_limits<float>::infinity();
-constexpr int kMaxRows = 65535;    // per-column counters are 16 bit
+constexpr int kMaxRows = 65535;     // per-column counters are 16 bit
 constexpr int kMaxColumns = 32767;  // compensated columns are stored in 16 bit
 constexpr double kHalfPi = 1.57079632679489661923;
 
@@ -96,8 +89,8 @@ struct UprightRowU8 {
 // is kept, 'reject' otherwise; floor pixels add 1 to floor_col[u]. Plain
 // loops the compiler vectorises; every other implementation must agree
 // with these.
-void ClassifyUprightRowF32Generic(const float* __restrict row, int u0, int n, const UprightRowF32& p,
-                                  std::uint8_t* __restrict slot,
+void ClassifyUprightRowF32Generic(const float* __restrict row, int u0, int n,
+                                  const UprightRowF32& p, std::uint8_t* __restrict slot,
                                   std::uint16_t* __restrict floor_col, RowCounts& counts) {
   const float flo = p.floor_lo, fhi = p.floor_hi, klo = p.keep_lo, khi = p.keep_hi;
   const float rlo = p.range_lo, rhi = p.range_hi, inv_w = p.inv_bin_width;
@@ -154,9 +147,11 @@ void ClassifyUprightRowU8Generic(const std::uint8_t* __restrict row, int u0, int
 #if XHMAP_XH_X86
 // AVX2 versions of the two kernels above, 32 pixels per step; the rest of
 // the row goes to the generic kernel.
-__attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(
-    const float* __restrict row, int n, const UprightRowF32& p, std::uint8_t* __restrict slot,
-    std::uint16_t* __restrict floor_col, RowCounts& counts) {
+__attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __restrict row, int n,
+                                                               const UprightRowF32& p,
+                                                               std::uint8_t* __restrict slot,
+                                                               std::uint16_t* __restrict floor_col,
+                                                               RowCounts& counts) {
   const __m256 zero = _mm256_setzero_ps();
   const __m256 fmax = _mm256_set1_ps(kFloatMax);
   const __m256 flo = _mm256_set1_ps(p.floor_lo), fhi = _mm256_set1_ps(p.floor_hi);
@@ -176,12 +171,13 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(
       const __m256 d = _mm256_loadu_ps(row + u + 8 * j);
       const __m256 valid =
           _mm256_and_ps(_mm256_cmp_ps(d, zero, _CMP_GT_OQ), _mm256_cmp_ps(d, fmax, _CMP_LE_OQ));
-      const __m256 floor = _mm256_and_ps(
-          valid, _mm256_and_ps(_mm256_cmp_ps(d, flo, _CMP_GE_OQ), _mm256_cmp_ps(d, fhi, _CMP_LE_OQ)));
+      const __m256 floor = _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(d, flo, _CMP_GE_OQ),
+                                                              _mm256_cmp_ps(d, fhi, _CMP_LE_OQ)));
       const __m256 in_range = _mm256_andnot_ps(
-          floor, _mm256_and_ps(_mm256_cmp_ps(d, rlo, _CMP_GE_OQ), _mm256_cmp_ps(d, rhi, _CMP_LT_OQ)));
-      const __m256 keep = _mm256_andnot_ps(
-          floor, _mm256_and_ps(_mm256_cmp_ps(d, klo, _CMP_GE_OQ), _mm256_cmp_ps(d, khi, _CMP_LE_OQ)));
+          floor,
+          _mm256_and_ps(_mm256_cmp_ps(d, rlo, _CMP_GE_OQ), _mm256_cmp_ps(d, rhi, _CMP_LT_OQ)));
+      const __m256 keep = _mm256_andnot_ps(floor, _mm256_and_ps(_mm256_cmp_ps(d, klo, _CMP_GE_OQ),
+                                                                _mm256_cmp_ps(d, khi, _CMP_LE_OQ)));
       valid_acc = _mm256_sub_epi32(valid_acc, _mm256_castps_si256(valid));
       in_range_acc = _mm256_sub_epi32(in_range_acc, _mm256_castps_si256(in_range));
       const __m256 x = _mm256_blendv_ps(rlo, d, keep);
@@ -213,14 +209,16 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(
 
 // Bytes of x within [lo, hi], unsigned: x >= lo <=> max(x, lo) == x.
 __attribute__((target("avx2"), always_inline)) inline __m256i InsideU8(__m256i x, __m256i lo,
-                                                                        __m256i hi) {
+                                                                       __m256i hi) {
   return _mm256_and_si256(_mm256_cmpeq_epi8(_mm256_max_epu8(x, lo), x),
                           _mm256_cmpeq_epi8(_mm256_min_epu8(x, hi), x));
 }
 
-__attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(
-    const std::uint8_t* __restrict row, int n, const UprightRowU8& p,
-    std::uint8_t* __restrict slot, std::uint16_t* __restrict floor_col, RowCounts& counts) {
+__attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t* __restrict row,
+                                                              int n, const UprightRowU8& p,
+                                                              std::uint8_t* __restrict slot,
+                                                              std::uint16_t* __restrict floor_col,
+                                                              RowCounts& counts) {
   const __m256i zero = _mm256_setzero_si256();
   const __m256i ones = _mm256_set1_epi8(1);
   const __m256i flo = _mm256_set1_epi8(static_cast<char>(p.floor_lo));
@@ -259,11 +257,19 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(
   ClassifyUprightRowU8Generic(row, u, n, p, slot, floor_col, counts);
 }
 
+#endif
+
+std::atomic<internal::Kernels> g_kernels{internal::Kernels::kBest};
+
+#if XHMAP_XH_X86
 bool HaveAvx2() {
   static const bool have = __builtin_cpu_supports("avx2");
-  return have;
+  return have && g_kernels.load(std::memory_order_relaxed) == internal::Kernels::kBest;
 }
 #endif
+
+// SSE2 is part of x86-64; the portable loops can still be chosen (tests).
+bool UseSse2() { return g_kernels.load(std::memory_order_relaxed) != internal::Kernels::kPortable; }
 
 void ClassifyUprightRow(const float* row, int n, const UprightRowF32& p, std::uint8_t* slot,
                         std::uint16_t* floor_col, RowCounts& counts) {
@@ -336,20 +342,120 @@ inline void ClassifyRotated(const T* __restrict row, int u0, int u1, const Rotat
   counts.in_range += in_range_count;
 }
 
-XHMAP_XH_KERNEL void ClassifyRotatedRowF32(const float* __restrict row, int u0, int u1,
-                                           RotatedRow p, std::uint8_t* __restrict slot,
-                                           std::int16_t* __restrict dest,
-                                           std::uint8_t* __restrict floor_mask,
-                                           RowCounts& counts) {
+#if XHMAP_XH_X86
+// AVX2 version of ClassifyRotated, 16 pixels per step with the same float
+// operations in the same order (so both give the same result).
+template <typename T>
+__attribute__((target("avx2"), always_inline)) inline __m256 LoadAsFloat(const T* p) {
+  if constexpr (std::is_same_v<T, float>) {
+    return _mm256_loadu_ps(p);
+  } else {
+    const __m128i bytes = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+    return _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(bytes));
+  }
+}
+
+// kInside: the caller knows every pixel lands inside the used part of the
+// compensated frame, so that test is left out.
+template <bool kInside, typename T>
+__attribute__((target("avx2"))) void ClassifyRotatedAvx2(
+    const T* __restrict row, int u0, int u1, const RotatedRow& p, std::uint8_t* __restrict slot,
+    std::int16_t* __restrict dest, std::uint8_t* __restrict floor_mask, RowCounts& counts) {
+  const __m256 au = _mm256_set1_ps(p.au), av = _mm256_set1_ps(p.av);
+  const __m256 c = _mm256_set1_ps(p.c), s = _mm256_set1_ps(p.s);
+  const __m256 zero = _mm256_setzero_ps(), fmax = _mm256_set1_ps(kFloatMax);
+  const __m256 width = _mm256_set1_ps(p.width), first = _mm256_set1_ps(p.first_row);
+  const __m256 rows = _mm256_set1_ps(p.rows);
+  const __m256 fk = _mm256_set1_ps(p.floor_k), inc = _mm256_set1_ps(p.increment);
+  const __m256 spread = _mm256_set1_ps(p.spread), minus_spread = _mm256_set1_ps(-p.spread);
+  const __m256 s0 = _mm256_set1_ps(p.s0), s1 = _mm256_set1_ps(p.s1);
+  const __m256 a = _mm256_set1_ps(p.a), b = _mm256_set1_ps(p.b);
+  const __m256 rlo = _mm256_set1_ps(p.range_lo), rhi = _mm256_set1_ps(p.range_hi);
+  const __m256 inv_w = _mm256_set1_ps(p.inv_bin_width);
+  const __m256i last = _mm256_set1_epi32(p.last_bin), reject = _mm256_set1_epi32(p.reject);
+  const __m256 iota = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i one = _mm256_set1_epi32(1);
+  __m256i valid_acc = _mm256_setzero_si256(), in_range_acc = _mm256_setzero_si256();
+  int u = u0;
+  for (; u + 16 <= u1; u += 16) {
+    __m256i sl[2], q[2], fl[2];
+    for (int j = 0; j < 2; ++j) {
+      const __m256 fu = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(u + 8 * j)), iota);
+      const __m256 tu = _mm256_add_ps(au, _mm256_mul_ps(c, fu));
+      const __m256 tv = _mm256_add_ps(av, _mm256_mul_ps(s, fu));
+      const __m256 inside = kInside
+                                ? _mm256_castsi256_ps(_mm256_set1_epi32(-1))
+                                : _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(tu, zero, _CMP_GE_OQ),
+                                                              _mm256_cmp_ps(tu, width, _CMP_LT_OQ)),
+                                                _mm256_and_ps(_mm256_cmp_ps(tv, first, _CMP_GE_OQ),
+                                                              _mm256_cmp_ps(tv, rows, _CMP_LT_OQ)));
+      q[j] = _mm256_cvttps_epi32(tu);
+      const __m256 r = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(tv));
+      const __m256 d = LoadAsFloat(row + u + 8 * j);
+      const __m256 valid = _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(d, zero, _CMP_GT_OQ),
+                                                               _mm256_cmp_ps(d, fmax, _CMP_LE_OQ)));
+      const __m256 e = _mm256_sub_ps(_mm256_sub_ps(r, fk), _mm256_mul_ps(inc, d));
+      const __m256 floor =
+          _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(e, minus_spread, _CMP_GE_OQ),
+                                             _mm256_cmp_ps(e, spread, _CMP_LE_OQ)));
+      const __m256 sv = _mm256_add_ps(s0, _mm256_mul_ps(s1, r));
+      const __m256 in_band = _mm256_and_ps(_mm256_cmp_ps(_mm256_mul_ps(a, d), sv, _CMP_LE_OQ),
+                                           _mm256_cmp_ps(sv, _mm256_mul_ps(b, d), _CMP_LE_OQ));
+      const __m256 in_range = _mm256_andnot_ps(
+          floor, _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(d, rlo, _CMP_GE_OQ),
+                                                     _mm256_cmp_ps(d, rhi, _CMP_LT_OQ))));
+      const __m256 keep = _mm256_and_ps(in_range, in_band);
+      valid_acc = _mm256_sub_epi32(valid_acc, _mm256_castps_si256(valid));
+      in_range_acc = _mm256_sub_epi32(in_range_acc, _mm256_castps_si256(in_range));
+      // Same clamp as the generic kernel: x = d > rlo ? d : rlo, then x < rhi ? x : rlo.
+      __m256 x = _mm256_blendv_ps(rlo, d, _mm256_cmp_ps(d, rlo, _CMP_GT_OQ));
+      x = _mm256_blendv_ps(rlo, x, _mm256_cmp_ps(x, rhi, _CMP_LT_OQ));
+      __m256i bin = _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_sub_ps(x, rlo), inv_w));
+      bin = _mm256_min_epi32(bin, last);
+      sl[j] = _mm256_blendv_epi8(reject, bin, _mm256_castps_si256(keep));
+      fl[j] = _mm256_and_si256(_mm256_castps_si256(floor), one);
+    }
+    // 2 x 8 int32 -> 16 int16 in order -> 16 bytes.
+    const __m256i s16 = _mm256_permute4x64_epi64(_mm256_packs_epi32(sl[0], sl[1]), 0xd8);
+    const __m256i q16 = _mm256_permute4x64_epi64(_mm256_packs_epi32(q[0], q[1]), 0xd8);
+    const __m256i f16 = _mm256_permute4x64_epi64(_mm256_packs_epi32(fl[0], fl[1]), 0xd8);
+    _mm_storeu_si128(
+        reinterpret_cast<__m128i*>(slot + u),
+        _mm_packus_epi16(_mm256_castsi256_si128(s16), _mm256_extracti128_si256(s16, 1)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dest + u), q16);
+    _mm_storeu_si128(
+        reinterpret_cast<__m128i*>(floor_mask + u),
+        _mm_packus_epi16(_mm256_castsi256_si128(f16), _mm256_extracti128_si256(f16, 1)));
+  }
+  alignas(32) std::int32_t lanes[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), valid_acc);
+  for (int k = 0; k < 8; ++k) counts.valid += lanes[k];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), in_range_acc);
+  for (int k = 0; k < 8; ++k) counts.in_range += lanes[k];
+  ClassifyRotated(row, u, u1, p, slot, dest, floor_mask, counts);
+}
+#endif
+
+// Pixels [i0, i1) of [u0, u1) are known to land inside.
+template <typename T>
+void ClassifyRotatedRow(const T* row, int u0, int i0, int i1, int u1, const RotatedRow& p,
+                        std::uint8_t* slot, std::int16_t* dest, std::uint8_t* floor_mask,
+                        RowCounts& counts) {
+#if XHMAP_XH_X86
+  if (HaveAvx2()) {
+    ClassifyRotatedAvx2<false>(row, u0, i0, p, slot, dest, floor_mask, counts);
+    ClassifyRotatedAvx2<true>(row, i0, i1, p, slot, dest, floor_mask, counts);
+    ClassifyRotatedAvx2<false>(row, i1, u1, p, slot, dest, floor_mask, counts);
+    return;
+  }
+#endif
   ClassifyRotated(row, u0, u1, p, slot, dest, floor_mask, counts);
 }
 
-XHMAP_XH_KERNEL void ClassifyRotatedRowU8(const std::uint8_t* __restrict row, int u0, int u1,
-                                          RotatedRow p, std::uint8_t* __restrict slot,
-                                          std::int16_t* __restrict dest,
-                                          std::uint8_t* __restrict floor_mask,
-                                          RowCounts& counts) {
-  ClassifyRotated(row, u0, u1, p, slot, dest, floor_mask, counts);
+// ceil for values well inside the int range (no library call).
+int CeilToInt(double x) {
+  const int i = static_cast<int>(x);
+  return i + (static_cast<double>(i) < x ? 1 : 0);
 }
 
 // Per (band, level) sums of the kept pixels: count, sum of (u - band
@@ -368,57 +474,148 @@ inline void AddPixel(const CellSums& c, int band, int level, int offset, double 
   c.disparity[i] += d;
 }
 
-// Adds the kept pixels of one upright row, band by band. With SSE2, every
-// 16 pixels are taken one distinct slot value at a time: a compare gives
-// the pixels of that value, byte sums give their number and column offsets
-// (obstacle surfaces give runs of equal slots; 16 rejected pixels cost one
-// comparison).
+#if defined(__SSE2__)
+// Adds the kept pixels of 16 consecutive pixels that all lie in 'band',
+// lane 0 at 'offset' columns from the band's first column: one distinct
+// slot value at a time, a compare gives its pixels and byte sums give
+// their number and column offsets. Obstacle surfaces give runs of equal
+// slots, so this is one or two rounds for most chunks.
+template <typename T>
+inline void ScatterChunk(__m128i v, unsigned left, const std::uint8_t* slot, const T* row, int band,
+                         int offset, const CellSums& cells) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i ones = _mm_set1_epi8(1);
+  const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  while (left != 0) {
+    const std::uint8_t s = slot[__builtin_ctz(left)];
+    const __m128i eq = _mm_cmpeq_epi8(v, _mm_set1_epi8(static_cast<char>(s)));
+    left &= ~static_cast<unsigned>(_mm_movemask_epi8(eq));
+    const __m128i n2 = _mm_sad_epu8(_mm_and_si128(eq, ones), zero);
+    const __m128i k2 = _mm_sad_epu8(_mm_and_si128(eq, lane), zero);
+    const int n = _mm_cvtsi128_si32(n2) + _mm_extract_epi16(n2, 4);
+    const int k = _mm_cvtsi128_si32(k2) + _mm_extract_epi16(k2, 4);
+    const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
+    cells.count[i] += static_cast<std::uint32_t>(n);
+    cells.offset[i] += static_cast<std::uint64_t>(k + n * offset);
+    if constexpr (std::is_same_v<T, float>) {
+      const __m128i lo = _mm_unpacklo_epi8(eq, eq);
+      const __m128i hi = _mm_unpackhi_epi8(eq, eq);
+      __m128 sum = _mm_and_ps(_mm_loadu_ps(row), _mm_castsi128_ps(_mm_unpacklo_epi16(lo, lo)));
+      sum = _mm_add_ps(
+          sum, _mm_and_ps(_mm_loadu_ps(row + 4), _mm_castsi128_ps(_mm_unpackhi_epi16(lo, lo))));
+      sum = _mm_add_ps(
+          sum, _mm_and_ps(_mm_loadu_ps(row + 8), _mm_castsi128_ps(_mm_unpacklo_epi16(hi, hi))));
+      sum = _mm_add_ps(
+          sum, _mm_and_ps(_mm_loadu_ps(row + 12), _mm_castsi128_ps(_mm_unpackhi_epi16(hi, hi))));
+      sum = _mm_add_ps(sum, _mm_movehl_ps(sum, sum));
+      sum = _mm_add_ss(sum, _mm_shuffle_ps(sum, sum, 1));
+      cells.disparity[i] += _mm_cvtss_f32(sum);
+    }  // 8-bit levels are integer disparities: Reduce knows their sum.
+  }
+}
+
+// Slots of 16 pixels and the mask of the kept ones.
+inline __m128i LoadSlots(const std::uint8_t* slot, std::uint8_t reject, unsigned& kept) {
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(slot));
+  kept = ~static_cast<unsigned>(
+             _mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8(static_cast<char>(reject))))) &
+         0xffffu;
+  return v;
+}
+#endif
+
+#if XHMAP_XH_X86
+// The 32-pixel AVX2 form of ScatterChunk.
+template <typename T>
+__attribute__((target("avx2"))) void ScatterChunk32(__m256i v, unsigned left,
+                                                    const std::uint8_t* slot, const T* row,
+                                                    int band, int offset, const CellSums& cells) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i ones = _mm256_set1_epi8(1);
+  const __m256i lane = _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
+                                        17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
+  while (left != 0) {
+    const std::uint8_t s = slot[__builtin_ctz(left)];
+    const __m256i eq = _mm256_cmpeq_epi8(v, _mm256_set1_epi8(static_cast<char>(s)));
+    left &= ~static_cast<unsigned>(_mm256_movemask_epi8(eq));
+    const __m256i n4 = _mm256_sad_epu8(_mm256_and_si256(eq, ones), zero);
+    const __m256i k4 = _mm256_sad_epu8(_mm256_and_si256(eq, lane), zero);
+    const __m128i n2 = _mm_add_epi64(_mm256_castsi256_si128(n4), _mm256_extracti128_si256(n4, 1));
+    const __m128i k2 = _mm_add_epi64(_mm256_castsi256_si128(k4), _mm256_extracti128_si256(k4, 1));
+    const int n = _mm_cvtsi128_si32(n2) + _mm_extract_epi16(n2, 4);
+    const int k = _mm_cvtsi128_si32(k2) + _mm_extract_epi16(k2, 4);
+    const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
+    cells.count[i] += static_cast<std::uint32_t>(n);
+    cells.offset[i] += static_cast<std::uint64_t>(k + n * offset);
+    if constexpr (std::is_same_v<T, float>) {
+      const __m128i lo = _mm256_castsi256_si128(eq);
+      const __m128i hi = _mm256_extracti128_si256(eq, 1);
+      __m256 sum =
+          _mm256_and_ps(_mm256_loadu_ps(row), _mm256_castsi256_ps(_mm256_cvtepi8_epi32(lo)));
+      sum = _mm256_add_ps(
+          sum, _mm256_and_ps(_mm256_loadu_ps(row + 8),
+                             _mm256_castsi256_ps(_mm256_cvtepi8_epi32(_mm_srli_si128(lo, 8)))));
+      sum = _mm256_add_ps(sum, _mm256_and_ps(_mm256_loadu_ps(row + 16),
+                                             _mm256_castsi256_ps(_mm256_cvtepi8_epi32(hi))));
+      sum = _mm256_add_ps(
+          sum, _mm256_and_ps(_mm256_loadu_ps(row + 24),
+                             _mm256_castsi256_ps(_mm256_cvtepi8_epi32(_mm_srli_si128(hi, 8)))));
+      __m128 h = _mm_add_ps(_mm256_castps256_ps128(sum), _mm256_extractf128_ps(sum, 1));
+      h = _mm_add_ps(h, _mm_movehl_ps(h, h));
+      h = _mm_add_ss(h, _mm_shuffle_ps(h, h, 1));
+      cells.disparity[i] += _mm_cvtss_f32(h);
+    }
+  }
+}
+
+// ScatterUpright with 32-pixel chunks.
+template <typename T>
+__attribute__((target("avx2"))) void ScatterUprightAvx2(const std::uint8_t* slot, const T* row,
+                                                        int bands, const int* band_begin,
+                                                        std::uint8_t reject,
+                                                        const CellSums& cells) {
+  const __m256i rejected = _mm256_set1_epi8(static_cast<char>(reject));
+  for (int band = 0; band < bands; ++band) {
+    const int u0 = band_begin[band];
+    const int u1 = band_begin[band + 1];
+    int u = u0;
+    for (; u + 32 <= u1; u += 32) {
+      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot + u));
+      const unsigned kept =
+          ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(v, rejected)));
+      if (kept != 0) ScatterChunk32(v, kept, slot + u, row + u, band, u - u0, cells);
+    }
+    for (; u + 16 <= u1; u += 16) {
+      unsigned kept = 0;
+      const __m128i v = LoadSlots(slot + u, reject, kept);
+      if (kept != 0) ScatterChunk(v, kept, slot + u, row + u, band, u - u0, cells);
+    }
+    for (; u < u1; ++u) {
+      const std::uint8_t s = slot[u];
+      if (s != reject) AddPixel(cells, band, s, u - u0, static_cast<double>(row[u]));
+    }
+  }
+}
+#endif
+
+// Adds the kept pixels of one upright row, band by band (16 rejected
+// pixels, most of a frame, cost one comparison).
 template <typename T>
 void ScatterUpright(const std::uint8_t* slot, const T* row, int bands, const int* band_begin,
                     std::uint8_t reject, const CellSums& cells) {
+#if XHMAP_XH_X86
+  if (HaveAvx2()) return ScatterUprightAvx2(slot, row, bands, band_begin, reject, cells);
+#endif
   for (int band = 0; band < bands; ++band) {
     const int u0 = band_begin[band];
     const int u1 = band_begin[band + 1];
     int u = u0;
 #if defined(__SSE2__)
-    const __m128i rejected = _mm_set1_epi8(static_cast<char>(reject));
-    const __m128i zero = _mm_setzero_si128();
-    const __m128i ones = _mm_set1_epi8(1);
-    const __m128i lane = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    // Adds the pixels of this chunk selected by 'eq' to level s.
-    auto add = [&](std::uint8_t s, __m128i eq) {
-      const __m128i n2 = _mm_sad_epu8(_mm_and_si128(eq, ones), zero);
-      const __m128i k2 = _mm_sad_epu8(_mm_and_si128(eq, lane), zero);
-      const int n = _mm_cvtsi128_si32(n2) + _mm_extract_epi16(n2, 4);
-      const int k = _mm_cvtsi128_si32(k2) + _mm_extract_epi16(k2, 4);
-      const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
-      cells.count[i] += static_cast<std::uint32_t>(n);
-      cells.offset[i] += static_cast<std::uint64_t>(k + n * (u - u0));
-      if constexpr (std::is_same_v<T, float>) {
-        const __m128i lo = _mm_unpacklo_epi8(eq, eq);
-        const __m128i hi = _mm_unpackhi_epi8(eq, eq);
-        __m128 sum =
-            _mm_and_ps(_mm_loadu_ps(row + u), _mm_castsi128_ps(_mm_unpacklo_epi16(lo, lo)));
-        sum = _mm_add_ps(sum, _mm_and_ps(_mm_loadu_ps(row + u + 4),
-                                         _mm_castsi128_ps(_mm_unpackhi_epi16(lo, lo))));
-        sum = _mm_add_ps(sum, _mm_and_ps(_mm_loadu_ps(row + u + 8),
-                                         _mm_castsi128_ps(_mm_unpacklo_epi16(hi, hi))));
-        sum = _mm_add_ps(sum, _mm_and_ps(_mm_loadu_ps(row + u + 12),
-                                         _mm_castsi128_ps(_mm_unpackhi_epi16(hi, hi))));
-        sum = _mm_add_ps(sum, _mm_movehl_ps(sum, sum));
-        sum = _mm_add_ss(sum, _mm_shuffle_ps(sum, sum, 1));
-        cells.disparity[i] += _mm_cvtss_f32(sum);
-      }  // 8-bit levels are integer disparities: Reduce knows their sum.
-    };
-    for (; u + 16 <= u1; u += 16) {
-      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(slot + u));
-      unsigned left =
-          ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, rejected))) & 0xffffu;
-      while (left != 0) {
-        const std::uint8_t s = slot[u + __builtin_ctz(left)];
-        const __m128i eq = _mm_cmpeq_epi8(v, _mm_set1_epi8(static_cast<char>(s)));
-        left &= ~static_cast<unsigned>(_mm_movemask_epi8(eq));
-        add(s, eq);
+    if (UseSse2()) {
+      for (; u + 16 <= u1; u += 16) {
+        unsigned kept = 0;
+        const __m128i v = LoadSlots(slot + u, reject, kept);
+        if (kept != 0) ScatterChunk(v, kept, slot + u, row + u, band, u - u0, cells);
       }
     }
 #endif
@@ -429,64 +626,81 @@ void ScatterUpright(const std::uint8_t* slot, const T* row, int bands, const int
   }
 }
 
-// As ScatterUpright for a rotated row: pixel u goes to column dest[u].
-// Consecutive kept pixels mostly fall in one cell, so sums are kept in
-// registers while the cell stays the same (disparities in fixed point,
-// which keeps the running sum off the floating-point latency chain).
+// Floor evidence of one rotated row: each band's floor pixels go to the
+// floor bin of the compensated row in the middle of the band's stretch.
+struct RotatedFloorEvidence {
+  const std::uint8_t* mask;  // per source pixel, 1 = floor
+  double av;                 // tv = av + sin_a u
+  double sin_a;
+  int first_row;
+  int rows;
+  const int* floor_bin_of_row;
+  std::uint32_t* floor_counts;  // the XH-map's, [band * bins + bin]
+  int bins;
+  std::int64_t* total;
+};
+
+// As ScatterUpright for a rotated row: pixel u goes to column dest[u]. The
+// source row is walked in the stretches that map to one compensated band
+// (column q = floor(au + c u) starts band b at u = ceil((begin(b) - au) / c));
+// 16 pixels whose columns are consecutive and in that band take the chunk
+// path, others (band edges, the rare column skip) go pixel by pixel with
+// their own column. The stretches also give the floor evidence.
 template <typename T>
 void ScatterRotated(const std::uint8_t* slot, const std::int16_t* dest, const T* row, int u0,
-                    int u1, const std::uint8_t* band_of_column, const int* band_begin,
-                    std::uint8_t reject, const CellSums& cells) {
-  constexpr double kFixed = 65536.0;  // disparity fixed point [1/px]
-  std::size_t cell = 0;
-  std::uint32_t n = 0;
-  std::uint64_t offset = 0;
-  std::int64_t fixed = 0;
-  auto flush = [&]() {
-    if (n == 0) return;
-    cells.count[cell] += n;
-    cells.offset[cell] += offset;
-    cells.disparity[cell] += static_cast<double>(fixed) / kFixed;
-  };
-  const std::uint64_t reject_word = 0x0101010101010101ull * reject;
-  for (int u = u0; u < u1; ++u) {
-    if ((u & 7) == 0 && u + 8 <= u1) {
-      std::uint64_t word;
-      std::memcpy(&word, slot + u, sizeof(word));
-      if (word == reject_word) {
-        u += 7;
-        continue;
-      }
-    }
+                    int u1, double au, double inv_cos, int width, int bands,
+                    const std::uint8_t* band_of_column, const int* band_begin, std::uint8_t reject,
+                    const CellSums& cells, const RotatedFloorEvidence& floor) {
+  auto one = [&](int u) {
     const std::uint8_t s = slot[u];
-    if (s == reject) continue;
+    if (s == reject) return;
     const int q = dest[u];
     const int band = band_of_column[q];
-    const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
-    if (i != cell || n == 0) {
-      flush();
-      cell = i;
-      n = 0;
-      offset = 0;
-      fixed = 0;
+    AddPixel(cells, band, s, q - band_begin[band], static_cast<double>(row[u]));
+  };
+  int u = u0;
+  for (int band = 0; band < bands && u < u1; ++band) {
+    const int start = u;
+    const int end =
+        band + 1 == bands ? u1 : std::min(u1, CeilToInt((band_begin[band + 1] - au) * inv_cos));
+    unsigned floor_pixels = 0;
+#if defined(__SSE2__)
+    __m128i floor_sum = _mm_setzero_si128();
+    for (; UseSse2() && u + 16 <= end; u += 16) {
+      floor_sum = _mm_add_epi64(
+          floor_sum, _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(floor.mask + u)),
+                                  _mm_setzero_si128()));
+      unsigned kept = 0;
+      const __m128i v = LoadSlots(slot + u, reject, kept);
+      if (kept == 0) continue;
+      const int q0 = dest[u];
+      const int q15 = dest[u + 15];
+      if (q15 - q0 == 15 && q0 >= 0 && q15 < width && band_of_column[q0] == band &&
+          band_of_column[q15] == band) {
+        ScatterChunk(v, kept, slot + u, row + u, band, q0 - band_begin[band], cells);
+      } else {
+        for (int k = 0; k < 16; ++k) one(u + k);
+      }
     }
-    ++n;
-    offset += static_cast<std::uint64_t>(q - band_begin[band]);
-    fixed += static_cast<std::int64_t>(static_cast<double>(row[u]) * kFixed);
+    floor_pixels +=
+        static_cast<unsigned>(_mm_cvtsi128_si32(floor_sum) + _mm_extract_epi16(floor_sum, 4));
+#endif
+    for (; u < end; ++u) {
+      floor_pixels += floor.mask[u];
+      one(u);
+    }
+    if (floor_pixels == 0) continue;
+    *floor.total += floor_pixels;
+    const int mid_row = static_cast<int>(floor.av + floor.sin_a * 0.5 * (start + end - 1));
+    if (mid_row < floor.first_row || mid_row >= floor.rows) continue;
+    const int bin = floor.floor_bin_of_row[mid_row];
+    if (bin >= 0)
+      floor.floor_counts[static_cast<std::size_t>(band) * floor.bins + bin] += floor_pixels;
   }
-  flush();
-}
-
-// ceil for values well inside the int range (no library call).
-int CeilToInt(double x) {
-  const int i = static_cast<int>(x);
-  return i + (static_cast<double>(i) < x ? 1 : 0);
-}
-
-unsigned SumBytes(const std::uint8_t* p, int n) {
-  unsigned s = 0;
-  for (int i = 0; i < n; ++i) s += p[i];
-  return s;
+  for (; u < u1; ++u) {
+    *floor.total += floor.mask[u];
+    one(u);
+  }
 }
 
 // u range (clamped to [0, width)) where lo <= p + q u < hi, with one pixel
@@ -508,7 +722,25 @@ void SolveRange(double p, double q, double lo, double hi, int width, int& u0, in
   u1 = std::min(u1, static_cast<int>(std::ceil(std::min(b, width + 1.0))) + 1);
 }
 
+// Shrinks [i0, i1) to the u where lo + m <= p + q u <= hi - m: those land
+// inside for sure (m covers the float rounding of the kernels).
+void InnerRange(double p, double q, double lo, double hi, int& i0, int& i1) {
+  constexpr double m = 0.01;
+  if (q == 0.0) {
+    if (!(p >= lo + m && p <= hi - m)) i1 = i0;
+    return;
+  }
+  double a = (lo + m - p) / q;
+  double b = (hi - m - p) / q;
+  if (q < 0.0) std::swap(a, b);
+  i0 = std::max(i0, static_cast<int>(std::ceil(std::max(a, -1e9))));
+  i1 = std::min(i1, static_cast<int>(std::floor(std::min(b, 1e9))) + 1);
+  if (i1 < i0) i1 = i0;
+}
+
 }  // namespace
+
+void internal::SetKernelsForTesting(internal::Kernels kernels) { g_kernels = kernels; }
 
 void XhStage::Prepare(const XhMapLayout& layout, int rows, int levels) {
   const int width = layout.image_width();
@@ -572,9 +804,9 @@ void XhStage::Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& 
     }
   }
   for (int v = 0; v < disparity.rows; ++v) {
-    floor_bin_of_row_[v] =
-        params.floor_enabled ? l.BinOf(static_cast<float>(FloorDisparityAtRow(params.floor, v)))
-                             : -1;
+    floor_bin_of_row_[v] = params.floor_enabled
+                               ? l.BinOf(static_cast<float>(FloorDisparityAtRow(params.floor, v)))
+                               : -1;
   }
 
   internal::RowCounts counts;
@@ -621,9 +853,8 @@ void XhStage::RunUpright(const cv::Mat& disparity, const XhStageParams& params, 
       if (group_bin != -2) flush_floor(group_bin);
       group_bin = bin;
     }
-    const DisparityInterval floor = params.floor_enabled
-                                        ? FloorDisparityInterval(params.floor, v)
-                                        : DisparityInterval::Empty();
+    const DisparityInterval floor =
+        params.floor_enabled ? FloorDisparityInterval(params.floor, v) : DisparityInterval::Empty();
     const DisparityInterval keep = MetricBandInterval(params.metric, v);
     const T* row = disparity.ptr<T>(v);
     if constexpr (kFloat) {
@@ -678,8 +909,9 @@ void XhStage::RunRotated(const cv::Mat& disparity, const XhStageParams& params, 
   p.first_row = static_cast<float>(stats.first_row);
   p.rows = static_cast<float>(rows);
   if (params.floor_enabled) {
-    p.floor_k = static_cast<float>(params.floor.base_row_px - params.floor.increment_rows_per_px *
-                                                                   params.floor.reference_disparity_px);
+    p.floor_k =
+        static_cast<float>(params.floor.base_row_px - params.floor.increment_rows_per_px *
+                                                          params.floor.reference_disparity_px);
     p.increment = static_cast<float>(params.floor.increment_rows_per_px);
     p.spread = static_cast<float>(params.floor.spread_rows);
   } else {
@@ -726,33 +958,17 @@ void XhStage::RunRotated(const cv::Mat& disparity, const XhStageParams& params, 
     p.au = static_cast<float>(au);
     p.av = static_cast<float>(av);
     const T* row = disparity.ptr<T>(v);
-    if constexpr (kFloat) {
-      ClassifyRotatedRowF32(row, u0, u1, p, slot_.data(), dest_column_.data(), floor_mask_.data(),
-                            counts);
-    } else {
-      ClassifyRotatedRowU8(row, u0, u1, p, slot_.data(), dest_column_.data(), floor_mask_.data(),
-                           counts);
-    }
-    ScatterRotated(slot_.data(), dest_column_.data(), row, u0, u1, band_of_column_.data(),
-                   band_begin_.data(), reject, cells);
-    stats.floor_pixels += SumBytes(floor_mask_.data() + u0, u1 - u0);
-    // Floor evidence per compensated band, at the floor bin of the
-    // compensated row in the middle of the band's stretch of this row:
-    // compensated column q(u) = floor(au + c u) starts band b at
-    // u = ceil((begin(b) - au) / c).
-    int s0 = std::max(u0, CeilToInt((band_begin_[0] - au) * inv_cos));
-    for (int band = 0; band < l.bands(); ++band) {
-      const int end = std::min(u1, CeilToInt((band_begin_[band + 1] - au) * inv_cos));
-      if (s0 < end) {
-        const unsigned n = SumBytes(floor_mask_.data() + s0, end - s0);
-        const int mid_row = static_cast<int>(av + r.sin_a * 0.5 * (s0 + end - 1));
-        if (n != 0 && mid_row >= stats.first_row && mid_row < rows) {
-          const int bin = floor_bin_of_row_[mid_row];
-          if (bin >= 0) map.floor_counts[l.Index(band, bin)] += n;
-        }
-      }
-      s0 = std::max(s0, end);
-    }
+    int i0 = u0;
+    int i1 = u1;
+    InnerRange(au, r.cos_a, 0.0, width, i0, i1);
+    InnerRange(av, r.sin_a, stats.first_row, rows, i0, i1);
+    ClassifyRotatedRow(row, u0, i0, i1, u1, p, slot_.data(), dest_column_.data(),
+                       floor_mask_.data(), counts);
+    const RotatedFloorEvidence floor{floor_mask_.data(),      av,       r.sin_a,
+                                     stats.first_row,         rows,     floor_bin_of_row_.data(),
+                                     map.floor_counts.data(), l.bins(), &stats.floor_pixels};
+    ScatterRotated(slot_.data(), dest_column_.data(), row, u0, u1, au, inv_cos, width, bands_,
+                   band_of_column_.data(), band_begin_.data(), reject, cells, floor);
   }
 }
 

@@ -42,6 +42,11 @@ struct RowCounts {
   std::int64_t valid = 0;
   std::int64_t in_range = 0;
 };
+
+// Which row kernels XhStage uses: the best the CPU has (default), SSE2 at
+// most, or the portable loops. For tests that check they all agree.
+enum class Kernels { kBest, kSse2, kPortable };
+void SetKernelsForTesting(Kernels kernels);
 }  // namespace internal
 
 // The fast implementation: one pass over the disparity image per frame.
@@ -55,8 +60,7 @@ class XhStage {
   // 'disparity' is CV_32FC1 or CV_8UC1 (0, negative, NaN and Inf are no
   // match) with params.layout.image_width() columns and at most 65535 rows.
   // Resets 'map' to params.layout and fills it and 'stats'.
-  void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
-           XhStageStats& stats);
+  void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map, XhStageStats& stats);
 
  private:
   template <typename T>
@@ -81,7 +85,7 @@ class XhStage {
   std::vector<int> floor_bin_of_row_;
   std::vector<std::uint8_t> band_of_column_;
   std::vector<int> band_begin_;
-  std::vector<std::uint32_t> cell_count_;  // [band * levels + level]
+  std::vector<std::uint32_t> cell_count_;   // [band * levels + level]
   std::vector<std::uint64_t> cell_offset_;  // sum of (u - band begin)
   std::vector<double> cell_disparity_;      // sum of d (float input)
 };
@@ -91,8 +95,7 @@ class XhStage {
 // buffers live in the object; it exists to check XhStage against.
 class ReferenceXhStage {
  public:
-  void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
-           XhStageStats& stats);
+  void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map, XhStageStats& stats);
 
   // Images of the last Run: compensated input, floor mask, band mask,
   // and the disparities that were histogrammed.

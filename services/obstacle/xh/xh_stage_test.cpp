@@ -93,6 +93,15 @@ void ExpectSameStats(const XhStageStats& a, const XhStageStats& b) {
   EXPECT_EQ(a.accepted_pixels, b.accepted_pixels);
 }
 
+constexpr internal::Kernels kAllKernels[] = {internal::Kernels::kBest, internal::Kernels::kSse2,
+                                             internal::Kernels::kPortable};
+
+const char* KernelName(internal::Kernels k) {
+  return k == internal::Kernels::kBest   ? "best kernels"
+         : k == internal::Kernels::kSse2 ? "SSE2 kernels"
+                                         : "portable kernels";
+}
+
 struct Case {
   int width;
   int rows;
@@ -121,10 +130,15 @@ TEST_P(UprightStageTest, FusedPassEqualsReferenceStages) {
     const cv::Mat frame = TestFrame(c.width, c.rows, c.type, seed);
     XhMap a, b;
     XhStageStats sa, sb;
-    fused.Run(frame, p, a, sa);
     reference.Run(frame, p, b, sb);
-    ExpectSameMaps(a, b);
-    ExpectSameStats(sa, sb);
+    for (const auto kernels : kAllKernels) {
+      SCOPED_TRACE(KernelName(kernels));
+      internal::SetKernelsForTesting(kernels);
+      fused.Run(frame, p, a, sa);
+      ExpectSameMaps(a, b);
+      ExpectSameStats(sa, sb);
+    }
+    internal::SetKernelsForTesting(internal::Kernels::kBest);
     EXPECT_GT(sb.accepted_pixels, 0);
     EXPECT_EQ(sb.valid_pixels,
               sb.floor_pixels + sb.band_pixels + sb.out_of_range_pixels + sb.accepted_pixels);
@@ -134,13 +148,14 @@ TEST_P(UprightStageTest, FusedPassEqualsReferenceStages) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Frames, UprightStageTest,
-    ::testing::Values(Case{640, 480, 20, CV_32FC1, true, true}, Case{640, 480, 20, CV_8UC1, true, true},
-                      Case{333, 250, 7, CV_32FC1, true, true}, Case{333, 250, 7, CV_8UC1, true, true},
-                      Case{640, 480, 20, CV_32FC1, false, true},
-                      Case{640, 480, 20, CV_8UC1, true, false},
-                      Case{101, 97, 5, CV_32FC1, false, false}));
+INSTANTIATE_TEST_SUITE_P(Frames, UprightStageTest,
+                         ::testing::Values(Case{640, 480, 20, CV_32FC1, true, true},
+                                           Case{640, 480, 20, CV_8UC1, true, true},
+                                           Case{333, 250, 7, CV_32FC1, true, true},
+                                           Case{333, 250, 7, CV_8UC1, true, true},
+                                           Case{640, 480, 20, CV_32FC1, false, true},
+                                           Case{640, 480, 20, CV_8UC1, true, false},
+                                           Case{101, 97, 5, CV_32FC1, false, false}));
 
 TEST(XhStageTest, EmptyRangeForBytesAcceptsNothing) {
   XhMapOptions o;
@@ -167,12 +182,12 @@ TEST(XhStageTest, HandComputedRow) {
   cv::Mat frame(301, 32, CV_32FC1, cv::Scalar(0.0f));
   float* row = frame.ptr<float>(300);
   row[0] = static_cast<float>(0.5 * (floor.lo + floor.hi));  // floor
-  row[1] = 25.2f;                                             // bin 16
-  row[2] = 25.4f;                                             // bin 16
-  row[3] = 8.4f;                                              // below the range
-  row[4] = 40.6f;                                             // above the range
-  row[5] = 9.0f;                                              // bin 0
-  frame.at<float>(10, 7) = 25.0f;  // skipped top row
+  row[1] = 25.2f;                                            // bin 16
+  row[2] = 25.4f;                                            // bin 16
+  row[3] = 8.4f;                                             // below the range
+  row[4] = 40.6f;                                            // above the range
+  row[5] = 9.0f;                                             // bin 0
+  frame.at<float>(10, 7) = 25.0f;                            // skipped top row
   XhStage stage;
   XhMap map;
   XhStageStats stats;
@@ -223,10 +238,16 @@ TEST_P(RotatedStageTest, ForwardMappingAgreesWithRotatedImage) {
   const cv::Mat frame = TestFrame(640, 480, type, 4);
   XhStage fused;
   ReferenceXhStage reference;
-  XhMap a, b;
-  XhStageStats sa, sb;
+  XhMap a, b, portable;
+  XhStageStats sa, sb, sp;
+  internal::SetKernelsForTesting(internal::Kernels::kPortable);
+  fused.Run(frame, p, portable, sp);
+  internal::SetKernelsForTesting(internal::Kernels::kBest);
   fused.Run(frame, p, a, sa);
   reference.Run(frame, p, b, sb);
+  // The vector kernels do the portable loops' float operations in order.
+  ExpectSameMaps(a, portable);
+  ExpectSameStats(sa, sp);
   ASSERT_GT(sb.accepted_pixels, 1000);
   EXPECT_NEAR(static_cast<double>(sa.accepted_pixels), static_cast<double>(sb.accepted_pixels),
               0.03 * sb.accepted_pixels);

@@ -1,0 +1,58 @@
+# XH-map obstacle pipeline for the demo camera: 640x480, f = 486 px,
+# B = 0.12 m, principal point (319.5, 239.5), 0.6 m above the floor,
+# pitched 0.1 rad nose down. f and B come with every disparity frame; the
+# values here only set the ranges below (Z = f B / d = 58.32 / d m).
+camera:
+  height_m: 0.6              # optical centre above the floor [m]
+
+# Column bands x disparity bins. Bins are centred on disparity levels:
+# 9..40 px is 6.5 m .. 1.46 m, covering obstacles from 1.5 m to 6 m.
+xh_map:
+  band_count: 20             # 32 columns each
+  min_disparity_px: 9.0
+  max_disparity_px: 40.0
+  bin_width_px: 1.0
+
+# Rotate by (measured - calibrated) roll about the principal point.
+roll_compensation:
+  enabled: true
+  deadband_rad: 0.0          # below this no rotation [rad]
+
+floor:
+  mode: calibrated           # calibrated | online | none
+  calibration_file: floor_calibration.yaml   # relative to this file
+  pitch_compensation: true   # move the band with the measured pitch
+  online:                    # used in 'online' mode
+    min_disparity_px: 9.0
+    max_disparity_px: 40.0
+    column_step: 2
+    spread_rows: 6.0
+
+# The paper removes the top third of the image; the metric band keeps
+# points between these heights above the floor.
+height_band:
+  top_fraction: 0.3333
+  metric: true
+  min_height_m: 0.10
+  max_height_m: 2.00
+
+# XH-map counts as evidence: a cell is an obstacle when it has this many
+# pixels and they cover this much area, count * (B / d)^2, which does not
+# depend on the distance.
+evidence:
+  occupied_min_count: 25       # pixels
+  occupied_min_area_m2: 0.004  # about 6 cm x 6 cm
+  saturation_area_m2: 0.05     # occupancy 100 from this area
+  free_min_floor_pixels: 10    # floor pixels a cell needs to be free
+
+# Occupancy grid in base_link (x forward, y left): 8 m x 8 m at 0.1 m.
+grid:
+  resolution_m: 0.1
+  width_cells: 80            # along x
+  height_cells: 80           # along y
+  origin_x_m: 0.0
+  origin_y_m: -4.0
+
+extraction:
+  min_detection_pixels: 60
+  eight_connected: true

@@ -1,0 +1,40 @@
+#include "services/obstacle/xh/evidence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace xhmap::xh {
+
+void ValidateEvidenceOptions(const EvidenceOptions& o) {
+  if (o.occupied_min_count < 1) {
+    throw std::invalid_argument("evidence: occupied_min_count must be at least 1");
+  }
+  if (!(std::isfinite(o.occupied_min_area_m2) && o.occupied_min_area_m2 >= 0.0)) {
+    throw std::invalid_argument("evidence: occupied_min_area_m2 must be >= 0");
+  }
+  if (!(std::isfinite(o.saturation_area_m2) && o.saturation_area_m2 > o.occupied_min_area_m2)) {
+    throw std::invalid_argument("evidence: saturation_area_m2 must be above occupied_min_area_m2");
+  }
+  if (o.free_min_floor_pixels < 0) {
+    throw std::invalid_argument("evidence: free_min_floor_pixels must be >= 0");
+  }
+}
+
+bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
+                    const EvidenceOptions& o) {
+  return count >= static_cast<std::uint32_t>(o.occupied_min_count) && disparity_px > 0.0 &&
+         VisibleAreaM2(count, disparity_px, baseline_m) >= o.occupied_min_area_m2;
+}
+
+std::int8_t OccupancyFromEvidence(std::uint32_t count, double disparity_px, double baseline_m,
+                                  const EvidenceOptions& o) {
+  if (!IsObstacleCell(count, disparity_px, baseline_m, o)) return kOccupancyFree;
+  const double area = VisibleAreaM2(count, disparity_px, baseline_m);
+  const double t = std::clamp(
+      (area - o.occupied_min_area_m2) / (o.saturation_area_m2 - o.occupied_min_area_m2), 0.0, 1.0);
+  return static_cast<std::int8_t>(
+      std::lround(kOccupancyOccupiedMin + t * (kOccupancyOccupiedMax - kOccupancyOccupiedMin)));
+}
+
+}  // namespace xhmap::xh

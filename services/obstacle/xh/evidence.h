@@ -1,0 +1,48 @@
+#ifndef XHMAP_XH_EVIDENCE_H_
+#define XHMAP_XH_EVIDENCE_H_
+
+#include <cstdint>
+
+namespace xhmap::xh {
+
+// Cell values follow nav_msgs/OccupancyGrid: occupancy probabilities are in
+// the range [0, 100], unknown is -1.
+constexpr std::int8_t kOccupancyUnknown = -1;
+constexpr std::int8_t kOccupancyFree = 0;
+constexpr std::int8_t kOccupancyOccupiedMin = 65;  // Nav2's default occupied threshold
+constexpr std::int8_t kOccupancyOccupiedMax = 100;
+
+// How an XH-map cell's pixels become obstacle evidence. The paper sizes an
+// obstacle by its pixel count q; a pixel at disparity d covers (Z / f)^2 =
+// (B / d)^2 square metres, so q (B / d)^2 is the visible area, the same
+// for an object near or far. A cell is an obstacle when it has enough
+// pixels and they cover enough area; mismatched specks near the camera
+// (many pixels, little area) and single pixels far away are not.
+struct EvidenceOptions {
+  int occupied_min_count = 25;          // pixels a cell needs to be an obstacle
+  double occupied_min_area_m2 = 0.004;  // [m^2] visible area it needs (0: none)
+  double saturation_area_m2 = 0.05;     // [m^2] area at which it is certain (100)
+  int free_min_floor_pixels = 10;       // floor pixels a cell needs to be called free
+};
+
+// Throws std::invalid_argument naming the first unusable value.
+void ValidateEvidenceOptions(const EvidenceOptions& options);
+
+// Visible area [m^2] of 'count' pixels at disparity d [px] (d > 0).
+inline double VisibleAreaM2(std::uint32_t count, double disparity_px, double baseline_m) {
+  const double size = baseline_m / disparity_px;
+  return count * size * size;
+}
+
+bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
+                    const EvidenceOptions& options);
+
+// The one table from evidence to grid values: no obstacle is 0; an
+// obstacle cell rises linearly from kOccupancyOccupiedMin at
+// occupied_min_area_m2 to kOccupancyOccupiedMax at saturation_area_m2.
+std::int8_t OccupancyFromEvidence(std::uint32_t count, double disparity_px, double baseline_m,
+                                  const EvidenceOptions& options);
+
+}  // namespace xhmap::xh
+
+#endif  // XHMAP_XH_EVIDENCE_H_

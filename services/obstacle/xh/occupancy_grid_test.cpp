@@ -1,0 +1,188 @@
+#include "services/obstacle/xh/occupancy_grid.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace xhmap::xh {
+namespace {
+
+constexpr double kPrecision = 1e-9;
+
+// With B = 1 m a pixel at d = 10 px covers 0.01 m^2.
+EvidenceOptions Evidence() {
+  EvidenceOptions e;
+  e.occupied_min_count = 20;
+  e.occupied_min_area_m2 = 0.2;
+  e.saturation_area_m2 = 1.2;
+  e.free_min_floor_pixels = 5;
+  return e;
+}
+
+// 4 bands of 10 columns (40 px image), bins for d = 10..14.
+XhMap SmallMap() {
+  XhMapOptions o;
+  o.band_count = 4;
+  o.min_disparity_px = 10.0;
+  o.max_disparity_px = 14.0;
+  XhMap map;
+  map.Reset(XhMapLayout(o, 40));
+  return map;
+}
+
+void SetCell(XhMap& m, int band, int bin, std::uint32_t count, double u, double d) {
+  const int i = m.layout.Index(band, bin);
+  m.counts[i] = count;
+  m.column_sum[i] = u * count;
+  m.disparity_sum[i] = d * count;
+}
+
+TEST(OccupancyGridTest, EvidenceTable) {
+  const EvidenceOptions e = Evidence();
+  EXPECT_NEAR(VisibleAreaM2(70, 10.0, 1.0), 0.7, 1e-12);
+  EXPECT_EQ(OccupancyFromEvidence(0, 10.0, 1.0, e), kOccupancyFree);
+  EXPECT_EQ(OccupancyFromEvidence(19, 10.0, 1.0, e), kOccupancyFree);  // too few pixels
+  EXPECT_EQ(OccupancyFromEvidence(20, 10.0, 1.0, e), 65);              // 0.2 m^2
+  EXPECT_EQ(OccupancyFromEvidence(70, 10.0, 1.0, e), 83);              // 65 + 35 * 0.5
+  EXPECT_EQ(OccupancyFromEvidence(120, 10.0, 1.0, e), 100);
+  EXPECT_EQ(OccupancyFromEvidence(100000, 10.0, 1.0, e), 100);
+  // The same 70 pixels twice as near cover a quarter of the area: too small.
+  EXPECT_EQ(OccupancyFromEvidence(70, 20.0, 1.0, e), kOccupancyFree);
+  EXPECT_TRUE(IsObstacleCell(80, 20.0, 1.0, e));
+  EXPECT_FALSE(IsObstacleCell(79, 20.0, 1.0, e));
+  EXPECT_FALSE(IsObstacleCell(100, 0.0, 1.0, e));
+}
+
+TEST(OccupancyGridTest, CellValuesFreeInFrontUnknownBehind) {
+  XhMap m = SmallMap();
+  for (auto& f : m.floor_counts) f = 10;     // floor seen everywhere
+  SetCell(m, 1, 2, 70, 15.0, 12.0);          // obstacle in band 1 at d = 12
+  SetCell(m, 1, 0, 200, 15.0, 10.0);         // a farther one behind it
+  m.floor_counts[m.layout.Index(2, 4)] = 2;  // band 2, nearest bin: too little floor
+  std::vector<std::int8_t> v;
+  XhCellValues(m, 1.0, Evidence(), v);
+  const XhMapLayout& l = m.layout;
+  EXPECT_EQ(v[l.Index(1, 4)], kOccupancyFree);  // nearer than the obstacle
+  EXPECT_EQ(v[l.Index(1, 3)], kOccupancyFree);
+  EXPECT_EQ(v[l.Index(1, 2)], 75);                 // 70 px at d = 12: 0.486 m^2
+  EXPECT_EQ(v[l.Index(1, 1)], kOccupancyUnknown);  // occluded
+  EXPECT_EQ(v[l.Index(1, 0)], 100);                // seen past the nearer one
+  EXPECT_EQ(v[l.Index(0, 0)], kOccupancyFree);     // no obstacle in band 0
+  EXPECT_EQ(v[l.Index(2, 4)], kOccupancyUnknown);  // not enough floor seen
+  EXPECT_EQ(v[l.Index(2, 3)], kOccupancyFree);
+}
+
+GroundProjection Projection() {
+  GroundProjection p;
+  p.geometry = FrameGeometry{20.0, 1.0, 19.5, 10.0};  // f B = 20 px m
+  p.camera_height_m = 0.5;
+  p.pitch_rad = 0.0;
+  return p;
+}
+
+GridOptions Grid() {
+  GridOptions g;
+  g.resolution_m = 0.1;
+  g.width_cells = 30;   // x in [0, 3)
+  g.height_cells = 40;  // y in [-2, 2)
+  g.origin_x_m = 0.0;
+  g.origin_y_m = -2.0;
+  return g;
+}
+
+TEST(OccupancyGridTest, CellGeometry) {
+  OccupancyGrid g;
+  g.resolution_m = 0.1;
+  g.width = 30;
+  g.height = 40;
+  g.origin_y_m = -2.0;
+  int col = 0, row = 0;
+  ASSERT_TRUE(g.CellOf(1.55, 0.05, col, row));
+  EXPECT_EQ(col, 15);
+  EXPECT_EQ(row, 20);
+  EXPECT_FALSE(g.CellOf(-0.01, 0.0, col, row));
+  EXPECT_FALSE(g.CellOf(1.0, 2.0, col, row));
+  double x = 0.0, y = 0.0;
+  g.CellCentre(15, 20, x, y);
+  EXPECT_NEAR(x, 1.55, kPrecision);
+  EXPECT_NEAR(y, 0.05, kPrecision);
+}
+
+TEST(OccupancyGridTest, RasterisesIntoBaseLink) {
+  XhMap m = SmallMap();
+  for (auto& f : m.floor_counts) f = 10;
+  // d = 12 -> Z = 20 / 12 = 1.667 m. Band 3 (columns 30..39) is right of the
+  // axis: base_link y < 0. Centroid column 35 -> X = 15.5 / 20 * 1.667.
+  SetCell(m, 3, 2, 200, 35.0, 12.0);
+  GridRasterizer r(Grid(), Evidence());
+  OccupancyGrid grid;
+  r.Rasterize(m, Projection(), grid);
+  ASSERT_EQ(grid.data.size(), 30u * 40u);
+  EXPECT_EQ(grid.width, 30);
+  EXPECT_EQ(grid.height, 40);
+  const double z = 20.0 / 12.0;
+  int col = 0, row = 0;
+  ASSERT_TRUE(grid.CellOf(z, -(35.0 - 19.5) / 20.0 * z, col, row));
+  EXPECT_EQ(grid.At(col, row), 100);
+  // Data is row-major from the origin, columns along x.
+  EXPECT_EQ(grid.data[static_cast<std::size_t>(row) * grid.width + col], 100);
+  // Left of the image (positive y) and in front of it: free.
+  ASSERT_TRUE(grid.CellOf(1.8, 0.3, col, row));
+  EXPECT_EQ(grid.At(col, row), kOccupancyFree);
+  // Behind the obstacle in its band (d about 10.3): unknown.
+  ASSERT_TRUE(grid.CellOf(1.9, -1.3, col, row));
+  EXPECT_EQ(grid.At(col, row), kOccupancyUnknown);
+  // Outside the field of view (beside the robot) and nearer than the range.
+  ASSERT_TRUE(grid.CellOf(0.5, 1.9, col, row));
+  EXPECT_EQ(grid.At(col, row), kOccupancyUnknown);
+  ASSERT_TRUE(grid.CellOf(1.3, 0.0, col, row));  // d = 15.4 > 14.5
+  EXPECT_EQ(grid.At(col, row), kOccupancyUnknown);
+  int occupied = 0;
+  for (const auto v : grid.data) occupied += v > 0;
+  EXPECT_GT(occupied, 0);
+}
+
+TEST(OccupancyGridTest, NarrowNearCellStillMarksItsCentroid) {
+  XhMap m = SmallMap();
+  SetCell(m, 0, 4, 60, 4.0, 14.2);  // one near cell, about 4 cm deep
+  GridOptions g = Grid();
+  g.resolution_m = 0.5;  // much coarser than the cell
+  g.width_cells = 6;
+  g.height_cells = 8;
+  GridRasterizer r(g, Evidence());
+  OccupancyGrid grid;
+  r.Rasterize(m, Projection(), grid);
+  const double z = 20.0 / 14.2;
+  int col = 0, row = 0;
+  ASSERT_TRUE(grid.CellOf(z, -(4.0 - 19.5) / 20.0 * z, col, row));
+  EXPECT_GE(grid.At(col, row), kOccupancyOccupiedMin);
+}
+
+TEST(OccupancyGridTest, PitchMovesCellsForward) {
+  GroundProjection p = Projection();
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  p.ToBase(19.5, 2.0, x0, y0);
+  EXPECT_NEAR(x0, 2.0, kPrecision);
+  EXPECT_NEAR(y0, 0.0, kPrecision);
+  p.pitch_rad = 0.1;
+  p.ToBase(19.5, 2.0, x1, y1);
+  EXPECT_NEAR(x1, 2.0 / std::cos(0.1) - 0.25 * std::tan(0.1), kPrecision);
+  double u = 0.0, z = 0.0;
+  ASSERT_TRUE(p.FromBase(x1, -0.3, u, z));
+  EXPECT_NEAR(z, 2.0, kPrecision);
+  EXPECT_NEAR(u, 19.5 + 20.0 * 0.3 / 2.0, kPrecision);
+  EXPECT_FALSE(p.FromBase(-1.0, 0.0, u, z));
+}
+
+TEST(OccupancyGridTest, RefusesBadOptions) {
+  GridOptions g = Grid();
+  g.resolution_m = 0.0;
+  EXPECT_THROW(GridRasterizer(g, Evidence()), std::invalid_argument);
+  EvidenceOptions e = Evidence();
+  e.saturation_area_m2 = 0.1;
+  EXPECT_THROW(GridRasterizer(Grid(), e), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace xhmap::xh

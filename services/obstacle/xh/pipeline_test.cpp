@@ -1,0 +1,163 @@
+#include "services/obstacle/xh/pipeline.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+// Counts heap allocations made through operator new while enabled; the
+// pipeline promises none after its first frame.
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace xhmap::xh {
+namespace {
+
+FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
+
+FloorBand ExactBand() {
+  const FrameGeometry g = Geometry();
+  FloorBand b;
+  b.reference_disparity_px = 9.0;
+  b.increment_rows_per_px = 0.6 / (g.baseline_m * std::cos(0.1));
+  b.base_row_px = g.cy_px - g.focal_px * std::tan(0.1) + 9.0 * b.increment_rows_per_px;
+  b.spread_rows = 6.0;
+  return b;
+}
+
+PipelineOptions Options(FloorMode mode) {
+  PipelineOptions o;
+  o.camera_height_m = 0.6;
+  o.floor_mode = mode;
+  o.calibration.band = ExactBand();
+  o.calibration.pitch_rad = 0.1;
+  o.online.min_disparity_px = 9.0;
+  o.online.max_disparity_px = 40.0;
+  return o;
+}
+
+// Floor with one block 2.4 m ahead (d = 24.3) right of the axis.
+cv::Mat Frame(int type) {
+  cv::RNG rng(3);
+  const FloorBand floor = ExactBand();
+  cv::Mat f(480, 640, CV_32FC1);
+  for (int v = 0; v < 480; ++v) {
+    const double floor_d = FloorDisparityAtRow(floor, v);
+    for (int u = 0; u < 640; ++u) {
+      double d = floor_d > 0.0 ? floor_d + rng.gaussian(0.2) : 0.0;
+      if (u >= 400 && u < 480 && v >= 150 && v < 300) d = 24.3 + rng.gaussian(0.1);
+      f.at<float>(v, u) = static_cast<float>(d);
+    }
+  }
+  if (type == CV_8UC1) {
+    cv::Mat b;
+    f.convertTo(b, CV_8U);
+    return b;
+  }
+  return f;
+}
+
+TEST(PipelineTest, FindsTheBlock) {
+  for (const int type : {CV_32FC1, CV_8UC1}) {
+    Pipeline p(Options(FloorMode::kCalibrated));
+    const PipelineResult& r = p.Process(Frame(type), Geometry(), Tilt{0.0, 0.1});
+    ASSERT_EQ(r.detections.size(), 1u);
+    const Detection& d = r.detections[0];
+    const double z = 486.0 * 0.12 / 24.3;
+    EXPECT_NEAR(d.depth_m, z, 0.05);
+    EXPECT_NEAR(d.u_px, 439.5, 2.0);
+    EXPECT_LT(d.y_m, 0.0);  // right of the robot
+    EXPECT_NEAR(d.width_m, 80.0 * z / 486.0, 0.1);
+    EXPECT_TRUE(r.stats.floor_removed);
+    EXPECT_GT(r.stats.pixels.floor_pixels, 100000);
+    EXPECT_EQ(r.grid.data.size(), 80u * 80u);
+    int col = 0, row = 0;
+    ASSERT_TRUE(r.grid.CellOf(d.x_m, d.y_m, col, row));
+    EXPECT_GE(r.grid.At(col, row), kOccupancyOccupiedMin);
+    ASSERT_TRUE(r.grid.CellOf(1.6, 0.0, col, row));  // floor straight ahead
+    EXPECT_EQ(r.grid.At(col, row), kOccupancyFree);
+  }
+}
+
+TEST(PipelineTest, ReferenceStagesGiveTheSameResult) {
+  PipelineOptions o = Options(FloorMode::kCalibrated);
+  Pipeline fused(o);
+  o.reference_stages = true;
+  Pipeline reference(o);
+  const cv::Mat frame = Frame(CV_32FC1);
+  const PipelineResult a = fused.Process(frame, Geometry(), Tilt{0.0, 0.12});
+  const PipelineResult& b = reference.Process(frame, Geometry(), Tilt{0.0, 0.12});
+  EXPECT_EQ(a.xh_map.counts, b.xh_map.counts);
+  EXPECT_EQ(a.xh_map.floor_counts, b.xh_map.floor_counts);
+  EXPECT_EQ(a.grid.data, b.grid.data);
+  ASSERT_EQ(a.detections.size(), b.detections.size());
+}
+
+TEST(PipelineTest, OnlineModeEstimatesTheFloor) {
+  Pipeline p(Options(FloorMode::kOnline));
+  const PipelineResult& r = p.Process(Frame(CV_32FC1), Geometry(), Tilt{0.0, 0.1});
+  EXPECT_TRUE(r.stats.ground_estimated);
+  EXPECT_TRUE(r.stats.floor_removed);
+  EXPECT_NEAR(FloorRow(r.stats.floor, 30.0), FloorRow(ExactBand(), 30.0), 1.0);
+  EXPECT_EQ(r.detections.size(), 1u);
+}
+
+TEST(PipelineTest, PitchMovesTheCalibratedBand) {
+  Pipeline p(Options(FloorMode::kCalibrated));
+  const PipelineResult& r = p.Process(Frame(CV_32FC1), Geometry(), Tilt{0.0, 0.15});
+  EXPECT_NEAR(FloorRow(r.stats.floor, 9.0) - FloorRow(ExactBand(), 9.0),
+              -486.0 * (std::tan(0.15) - std::tan(0.1)), 0.5);
+}
+
+TEST(PipelineTest, ProcessDoesNotAllocateAfterTheFirstFrame) {
+  for (const FloorMode mode : {FloorMode::kCalibrated, FloorMode::kOnline, FloorMode::kNone}) {
+    for (const int type : {CV_32FC1, CV_8UC1}) {
+      Pipeline p(Options(mode));
+      const cv::Mat frame = Frame(type);
+      p.Process(frame, Geometry(), Tilt{0.0, 0.1});
+      g_allocations = 0;
+      g_counting = true;
+      for (const double roll : {0.0, 0.05, -0.1}) {
+        for (const double pitch : {0.1, 0.12, 0.05})
+          p.Process(frame, Geometry(), Tilt{roll, pitch});
+      }
+      g_counting = false;
+      EXPECT_EQ(g_allocations.load(), 0) << "mode " << static_cast<int>(mode) << " type " << type;
+    }
+  }
+}
+
+TEST(PipelineTest, RefusesBadFramesAndOptions) {
+  Pipeline p(Options(FloorMode::kCalibrated));
+  const cv::Mat frame = Frame(CV_32FC1);
+  EXPECT_THROW(p.Process(cv::Mat(), Geometry(), Tilt{}), std::invalid_argument);
+  EXPECT_THROW(p.Process(cv::Mat(480, 640, CV_16UC1), Geometry(), Tilt{}), std::invalid_argument);
+  EXPECT_THROW(p.Process(frame, FrameGeometry{0.0, 0.12, 319.5, 239.5}, Tilt{}),
+               std::invalid_argument);
+  EXPECT_THROW(p.Process(frame, Geometry(), Tilt{std::nan(""), 0.0}), std::invalid_argument);
+  PipelineOptions o = Options(FloorMode::kCalibrated);
+  o.calibration.band.increment_rows_per_px = -1.0;
+  EXPECT_THROW(Pipeline{o}, std::invalid_argument);
+  o = Options(FloorMode::kCalibrated);
+  o.height_band.min_height_m = 3.0;
+  EXPECT_THROW(Pipeline{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace xhmap::xh
