@@ -1,8 +1,20 @@
 # Camera service demo: the synthetic scene scenes/demo.yaml rendered to a
 # textured stereo pair and matched with StereoBM at 15 Hz. Needs no hardware.
+# xhmap-camera publishes 32FC1 stereo_msgs/DisparityImage on rt/stereo/disparity
+# (QoS sensor_data), the rectified left image as sensor_msgs/Image (mono8) on
+# rt/stereo/left/image_rect when publish_left_image is true, and its status on
+# rt/diagnostics once a second.
 #
-# Schema (read by xhmap::stereo::LoadCameraFile; unknown keys are errors;
-# relative paths are taken from this file's folder):
+# Top level (unknown keys are errors):
+#   dds:                 transport: default | localhost | udp | discovery_client;
+#                        namespace (inserted after rt/); profiles_file; domain_id
+#                        (-1 = ROS_DOMAIN_ID)
+#   frame_id             header.frame_id of every message (default stereo_left)
+#   publish_left_image   also publish the rectified left image (default false)
+#   camera:              the camera core, schema below
+#
+# camera: (read by xhmap::stereo::CreateCameraOptions; relative paths are
+# taken from this file's folder)
 #   rate_hz        [Hz] frame rate, also the time step of files and scenes (default 15)
 #   loop           finite sources start again at their end (default true)
 #   source:
@@ -24,7 +36,8 @@
 #                  [px per count] for plain16
 #   camera:        {focal_px, baseline_m, cx_px, cy_px, width, height}: the
 #                  rectified geometry of files, video or replay input (not
-#                  with scene, which brings its own, nor with calibration)
+#                  with scene, which brings its own, nor with calibration);
+#                  in this file that is camera.camera
 #   calibration:   raw files or video to rectify: {format: opencv, file} (an
 #                  OpenCV stereo YAML with K1 D1 R1 P1 K2 D2 R2 P2) or
 #                  {format: ros, left, right} (two camera_info YAML files)
@@ -46,24 +59,33 @@
 # Output: CV_32FC1 disparities [px] (OpenCV's 1/16 px fixed point divided by
 # 16, no match = 0), min/max disparity = min_disparity and
 # min_disparity + num_disparities - 1, delta_d = 1/16, and the valid window.
-rate_hz: 15.0
-loop: true
-source:
-  type: scene
-  scene:
-    file: scenes/demo.yaml
-    mode: stereo_pair
-    num_frames: 0
-matcher:
-  algorithm: bm
-  min_disparity: 0
-  num_disparities: 64
-  block_size: 15
-  uniqueness_ratio: 15
-  speckle_window_size: 100
-  speckle_range_px: 2
-  disp12_max_diff_px: 1
-  pre_filter_type: xsobel
-  pre_filter_size: 9
-  pre_filter_cap: 31
-  texture_threshold: 10
+
+dds:
+  transport: localhost   # default | localhost | udp | discovery_client
+  namespace: ""
+
+frame_id: stereo_left
+publish_left_image: false
+
+camera:
+  rate_hz: 15.0
+  loop: true
+  source:
+    type: scene
+    scene:
+      file: scenes/demo.yaml
+      mode: stereo_pair
+      num_frames: 0
+  matcher:
+    algorithm: bm
+    min_disparity: 0
+    num_disparities: 64
+    block_size: 15
+    uniqueness_ratio: 15
+    speckle_window_size: 100
+    speckle_range_px: 2
+    disp12_max_diff_px: 1
+    pre_filter_type: xsobel
+    pre_filter_size: 9
+    pre_filter_cap: 31
+    texture_threshold: 10

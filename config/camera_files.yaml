@@ -3,24 +3,34 @@
 # rectified with the example calibration and matched with StereoBM, replayed
 # at 15 Hz and looped. Schema: see camera.yaml.
 #
-# For already rectified pairs drop 'calibration' and give the geometry:
+# For already rectified pairs drop 'calibration' and give the geometry
+# (inside the camera: section):
 #   camera: {focal_px: 486.0, baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5,
 #            width: 640, height: 480}
 # For a sorted set of files instead of a numbered sequence:
 #   left_files: pairs/left_*.png
 #   right_files: pairs/right_*.png
-rate_hz: 15.0
-loop: true
-source:
-  type: files
-  files:
-    left_pattern: pairs/left_%06d.png
-    right_pattern: pairs/right_%06d.png
-    start_index: 0
-calibration:
-  format: opencv
-  file: calibration/stereo_example.yaml
-matcher:
-  algorithm: bm
-  num_disparities: 64
-  block_size: 15
+
+dds:
+  transport: localhost   # default | localhost | udp | discovery_client
+  namespace: ""
+
+frame_id: stereo_left
+publish_left_image: false
+
+camera:
+  rate_hz: 15.0
+  loop: true
+  source:
+    type: files
+    files:
+      left_pattern: pairs/left_%06d.png
+      right_pattern: pairs/right_%06d.png
+      start_index: 0
+  calibration:
+    format: opencv
+    file: calibration/stereo_example.yaml
+  matcher:
+    algorithm: bm
+    num_disparities: 64
+    block_size: 15

@@ -10,12 +10,13 @@ tilt:
   rate_hz: 50            # [Hz] samples per second
   source: simulated      # simulated | csv | iio
 
-  # A sensor swaying as angle = offset + amplitude * sin(2 pi f t + phase),
-  # plus Gaussian noise; the same seed gives the same samples.
+  # Simulated: angle = offset + amplitude * sin(2 pi f t + phase) plus Gaussian
+  # noise, seeded. These values hold the demo camera's fixed mounting
+  # (config/scenes/demo.yaml: roll 0, pitch 0.1 rad = 5.7296 deg).
   simulated:
-    roll: {offset_deg: 0, amplitude_deg: 5, frequency_hz: 0.1, phase_deg: 0}
-    pitch: {offset_deg: 2, amplitude_deg: 3, frequency_hz: 0.05, phase_deg: 90}
-    noise_deg: 0.2
+    roll: {offset_deg: 0, amplitude_deg: 0, frequency_hz: 0.1, phase_deg: 0}
+    pitch: {offset_deg: 5.7296, amplitude_deg: 0, frequency_hz: 0.05, phase_deg: 0}
+    noise_deg: 0.05
     seed: 1
 
   # Replay of a log in real time. Header 't,roll,pitch' (s, rad, rad) or

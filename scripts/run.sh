@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job on this machine only (localhost-only
-# DDS transport): a grid publisher and the terminal grid viewer.
-# Ctrl-C stops everything cleanly.
+# DDS transport, random domain): the camera service on the synthetic scene
+# (config/scenes/demo.yaml, matched with StereoBM), the tilt service
+# (simulated), the obstacle service, and the terminal grid viewer, which also
+# writes PNG snapshots of the grid and the XH-map to ${XHMAP_SNAPSHOT_DIR:-out}.
+# Ctrl-C stops everything cleanly. Extra arguments go to the viewer.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${XHMAP_BUILD_DIR:-$root/build}"
@@ -11,7 +14,10 @@ bash "$root/scripts/build.sh"
 export FASTRTPS_DEFAULT_PROFILES_FILE="$root/qos_profiles/xhmap_profiles.xml"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( (RANDOM % 100) + 100 ))}"
 export ROS_LOCALHOST_ONLY=1
-echo "run: domain $ROS_DOMAIN_ID, localhost only; Ctrl-C to stop"
+snapshots="${XHMAP_SNAPSHOT_DIR:-$root/out}"
+mkdir -p "$snapshots"
+logs="$(mktemp -d)"
+echo "run: domain $ROS_DOMAIN_ID, localhost only; service logs in $logs; Ctrl-C to stop"
 
 pids=()
 cleanup() {
@@ -21,6 +27,11 @@ cleanup() {
 }
 trap cleanup INT TERM EXIT
 
-"$build/clients/grid_demo/xhmap-grid-demo" --rate 5 &
+cd "$root"
+"$build/services/tilt/xhmap-tilt" --config config/tilt.yaml >"$logs/tilt.log" 2>&1 &
 pids+=($!)
-"$build/clients/grid_viewer/xhmap-grid-viewer" "$@"
+"$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml >"$logs/obstacles.log" 2>&1 &
+pids+=($!)
+"$build/services/camera/xhmap-camera" --config config/camera.yaml >"$logs/camera.log" 2>&1 &
+pids+=($!)
+"$build/clients/grid_viewer/xhmap-grid-viewer" --snapshots "$snapshots" "$@"

@@ -2,10 +2,18 @@ add_library(xhmap_grid_text STATIC grid_text.cpp)
 target_link_libraries(xhmap_grid_text PUBLIC xhmap_geometry)
 xhmap_target_warnings(xhmap_grid_text)
 
+# Messages back to core types for the PNG snapshots.
+add_library(xhmap_grid_snapshots STATIC snapshots.cpp)
+target_link_libraries(xhmap_grid_snapshots PUBLIC xhmap_xh xhmap_msgs PRIVATE xhmap_xh_pictures)
+xhmap_target_warnings(xhmap_grid_snapshots)
+
 add_executable(xhmap-grid-viewer grid_viewer_main.cpp)
-target_link_libraries(xhmap-grid-viewer PRIVATE xhmap_grid_text xhmap_dds xhmap_msgs)
+target_link_libraries(xhmap-grid-viewer
+  PRIVATE xhmap_grid_text xhmap_grid_snapshots xhmap_dds xhmap_msgs)
 xhmap_target_warnings(xhmap-grid-viewer)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_grid_text_test SOURCES grid_text_test.cpp LIBRARIES xhmap_grid_text)
+  xhmap_add_gtest(NAME xhmap_grid_snapshots_test SOURCES snapshots_test.cpp
+                  LIBRARIES xhmap_grid_snapshots xhmap_obstacle_conversions)
 endif()

@@ -14,7 +14,9 @@
 #include <unistd.h>
 
 #include "OccupancyGridPubSubTypes.h"
+#include "XHMapPubSubTypes.h"
 #include "clients/grid_viewer/grid_text.h"
+#include "clients/grid_viewer/snapshots.h"
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
@@ -30,14 +32,18 @@ struct Args {
   int frames = 0;          // 0: until stopped
   double timeout_s = 0.0;  // 0: wait forever
   bool plain = false;
+  std::string snapshots;  // folder for grid.png / xhmap.png, empty: none
+  double snapshot_period_s = 2.0;
 };
 
 int Usage(const std::string& problem) {
   if (!problem.empty()) std::cerr << "xhmap-grid-viewer: " << problem << "\n";
   std::cerr << "usage: xhmap-grid-viewer [--topic T] [--domain N] [--transport NAME]\n"
                "                         [--profiles FILE] [--frames N] [--timeout S] [--plain]\n"
+               "                         [--snapshots DIR] [--snapshot-period S]\n"
                "Shows nav_msgs/OccupancyGrid samples as text: forward is up, '#' occupied,\n"
-               "'+' possibly occupied, '.' free, blank unknown, '^' the robot.\n";
+               "'+' possibly occupied, '.' free, blank unknown, '^' the robot. With --snapshots,\n"
+               "writes DIR/grid.png and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n";
   return problem.empty() ? 0 : 2;
 }
 
@@ -89,6 +95,10 @@ int main(int argc, char** argv) {
         args.profiles = value;
       } else if (key == "--frames") {
         args.frames = std::stoi(value);
+      } else if (key == "--snapshots") {
+        args.snapshots = value;
+      } else if (key == "--snapshot-period") {
+        args.snapshot_period_s = std::stod(value);
       } else if (key == "--timeout") {
         args.timeout_s = std::stod(value);
       } else {
@@ -112,13 +122,29 @@ int main(int argc, char** argv) {
     xhmap::dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(participant,
                                                                              args.topic, "map");
     stop.OnStop([&reader] { reader.Interrupt(); });
+    xhmap::dds::Reader<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_reader(
+        participant, "rt/obstacles/xhmap", "default");
+    xhmap_msgs::msg::dds_::XHMap_ xhmap_msg;
+    xhmap::xh::XhMap xh_map;
+    xhmap::xh::OccupancyGrid core_grid;
+    bool have_map = false;
+    auto next_snapshot = std::chrono::steady_clock::now();
     nav_msgs::msg::dds_::OccupancyGrid_ grid;
     int count = 0;
     auto last = std::chrono::steady_clock::now();
     while (!stop.stopped()) {
       reader.Wait(std::chrono::milliseconds(200));
+      while (xhmap_reader.Take(xhmap_msg))
+        have_map = xhmap::clients::FromXHMapMessage(xhmap_msg, xh_map);
       while (reader.Take(grid)) {
         Show(grid, ++count, args.plain);
+        const auto now = std::chrono::steady_clock::now();
+        if (!args.snapshots.empty() && now >= next_snapshot &&
+            xhmap::clients::FromGridMessage(grid, core_grid)) {
+          xhmap::clients::WriteSnapshots(args.snapshots, core_grid, have_map ? &xh_map : nullptr);
+          next_snapshot =
+              now + std::chrono::milliseconds(static_cast<int>(args.snapshot_period_s * 1000));
+        }
         last = std::chrono::steady_clock::now();
         if (args.frames > 0 && count >= args.frames) return 0;
       }

@@ -4,11 +4,24 @@ add_subdirectory(tracking)
 
 # Edges of the obstacle service: validation of incoming DDS samples and
 # conversion of pipeline results to messages.
-add_library(xhmap_obstacle_conversions STATIC obstacle_conversions.cpp)
-target_link_libraries(xhmap_obstacle_conversions PUBLIC xhmap_xh xhmap_msgs xhmap_tilt OpenCV::core)
+add_library(xhmap_obstacle_conversions STATIC obstacle_conversions.cpp tilt_history.cpp)
+target_link_libraries(xhmap_obstacle_conversions
+  PUBLIC xhmap_xh xhmap_tracking xhmap_msgs xhmap_tilt OpenCV::core)
 xhmap_target_warnings(xhmap_obstacle_conversions)
 
 if(BUILD_TESTING)
-  xhmap_add_gtest(NAME xhmap_obstacle_conversions_test SOURCES obstacle_conversions_test.cpp
+  xhmap_add_gtest(NAME xhmap_obstacle_conversions_test
+                  SOURCES obstacle_conversions_test.cpp tilt_history_test.cpp
                   LIBRARIES xhmap_obstacle_conversions)
 endif()
+
+# The service: options, the DDS node and main.
+add_library(xhmap_obstacle_options STATIC obstacle_options.cpp)
+target_link_libraries(xhmap_obstacle_options
+  PUBLIC xhmap_xh xhmap_tracking PRIVATE xhmap_xh_options xhmap_tracking_options xhmap_config)
+xhmap_target_warnings(xhmap_obstacle_options)
+
+add_executable(xhmap-obstacles obstacle_main.cpp obstacle_node.cpp)
+target_link_libraries(xhmap-obstacles PRIVATE
+  xhmap_obstacle_conversions xhmap_obstacle_options xhmap_xh_options xhmap_service)
+xhmap_target_warnings(xhmap-obstacles)

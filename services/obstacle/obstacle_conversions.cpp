@@ -115,4 +115,46 @@ void ToXHMapMessage(const xh::XhMap& map, const xh::FrameGeometry& geometry,
   out.counts().assign(map.counts.begin(), map.counts.end());
 }
 
+namespace {
+
+// Row-major 3x3 from an x-y 2x2 block; z variance -1 (unknown).
+void FillCovariance3(const Eigen::Matrix2d& c, std::array<double, 9>& out) {
+  out.fill(0.0);
+  out[0] = c(0, 0);
+  out[1] = c(0, 1);
+  out[3] = c(1, 0);
+  out[4] = c(1, 1);
+  out[8] = -1.0;
+}
+
+}  // namespace
+
+void ToObstacleArrayMessage(const std::vector<tracking::TrackedObstacle>& tracks,
+                            const std_msgs::msg::dds_::Header_& header,
+                            xhmap_msgs::msg::dds_::ObstacleArray_& out) {
+  out.header(header);
+  std::size_t n = 0;
+  for (const auto& t : tracks) n += t.confirmed ? 1 : 0;
+  out.obstacles().resize(n);
+  std::size_t i = 0;
+  for (const auto& t : tracks) {
+    if (!t.confirmed) continue;
+    auto& o = out.obstacles()[i++];
+    o.id(static_cast<std::uint32_t>(t.id));
+    o.position().x(t.position_m.x());
+    o.position().y(t.position_m.y());
+    o.position().z(0.0);
+    FillCovariance3(t.position_covariance_m2, o.position_covariance());
+    o.velocity().x(t.velocity_mps.x());
+    o.velocity().y(t.velocity_mps.y());
+    o.velocity().z(0.0);
+    FillCovariance3(t.velocity_covariance_m2ps2, o.velocity_covariance());
+    o.size().x(t.depth_m);
+    o.size().y(t.width_m);
+    o.size().z(0.0);
+    o.detection_count(static_cast<std::uint32_t>(t.detection_count));
+    o.age(t.age_s);
+  }
+}
+
 }  // namespace xhmap::obstacle

@@ -7,8 +7,10 @@
 
 #include "DisparityImagePubSubTypes.h"
 #include "ImuPubSubTypes.h"
+#include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
+#include "services/obstacle/tracking/tracker.h"
 #include "services/obstacle/xh/occupancy_grid.h"
 #include "services/obstacle/xh/xh_map.h"
 #include "services/obstacle/xh/xh_types.h"
@@ -60,6 +62,14 @@ void ToOccupancyGridMessage(const xh::OccupancyGrid& grid,
 
 void ToXHMapMessage(const xh::XhMap& map, const xh::FrameGeometry& geometry,
                     const std_msgs::msg::dds_::Header_& header, xhmap_msgs::msg::dds_::XHMap_& out);
+
+// Confirmed tracks as xhmap_msgs/ObstacleArray (tentative ones are left
+// out: the message has no flag for them). Positions are on the floor plane
+// (z = 0); covariances fill the x-y block of the 3x3 arrays and mark z with
+// -1 as unknown; size is (depth along x, width along y, 0 unknown height).
+void ToObstacleArrayMessage(const std::vector<tracking::TrackedObstacle>& tracks,
+                            const std_msgs::msg::dds_::Header_& header,
+                            xhmap_msgs::msg::dds_::ObstacleArray_& out);
 
 }  // namespace xhmap::obstacle
 

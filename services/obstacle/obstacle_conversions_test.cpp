@@ -110,5 +110,38 @@ TEST(ToOccupancyGridMessageTest, FollowsNavMsgsConventions) {
   EXPECT_EQ(static_cast<std::int8_t>(out.data()[2]), 100);
 }
 
+TEST(ToObstacleArrayMessageTest, PublishesConfirmedTracksOnly) {
+  std::vector<tracking::TrackedObstacle> tracks(2);
+  tracks[0].id = 4;
+  tracks[0].confirmed = true;
+  tracks[0].position_m = Eigen::Vector2d(2.0, -0.5);
+  tracks[0].position_covariance_m2 << 0.01, 0.002, 0.002, 0.04;
+  tracks[0].velocity_mps = Eigen::Vector2d(0.1, 0.2);
+  tracks[0].width_m = 0.4;
+  tracks[0].depth_m = 0.3;
+  tracks[0].detection_count = 9;
+  tracks[0].age_s = 1.5;
+  tracks[1].id = 5;  // tentative
+  std_msgs::msg::dds_::Header_ header;
+  header.frame_id("base_link");
+  xhmap_msgs::msg::dds_::ObstacleArray_ out;
+  ToObstacleArrayMessage(tracks, header, out);
+  ASSERT_EQ(out.obstacles().size(), 1u);
+  const auto& o = out.obstacles()[0];
+  EXPECT_EQ(o.id(), 4u);
+  EXPECT_EQ(o.position().x(), 2.0);
+  EXPECT_EQ(o.position().y(), -0.5);
+  EXPECT_EQ(o.position_covariance()[0], 0.01);
+  EXPECT_EQ(o.position_covariance()[1], 0.002);
+  EXPECT_EQ(o.position_covariance()[4], 0.04);
+  EXPECT_EQ(o.position_covariance()[8], -1.0);
+  EXPECT_EQ(o.velocity().y(), 0.2);
+  EXPECT_EQ(o.size().x(), 0.3);
+  EXPECT_EQ(o.size().y(), 0.4);
+  EXPECT_EQ(o.detection_count(), 9u);
+  EXPECT_EQ(o.age(), 1.5);
+  EXPECT_EQ(out.header().frame_id(), "base_link");
+}
+
 }  // namespace
 }  // namespace xhmap::obstacle

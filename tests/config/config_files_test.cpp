@@ -10,11 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "services/camera/camera_service_options.h"
 #include "services/camera/scene/scene_options.h"
 #include "services/camera/stereo/camera_options.h"
 #include "services/camera/stereo/rectifier.h"
 #include "services/common/config/dictionary.h"
 #include "services/common/service/service_options.h"
+#include "services/obstacle/obstacle_options.h"
+#include "services/obstacle/xh/xh_options.h"
 #include "services/tilt/core/tilt_options.h"
 
 namespace xhmap {
@@ -23,15 +26,29 @@ namespace {
 namespace fs = std::filesystem;
 using Loader = std::function<void(const std::string& path)>;
 
-// A service file: a dds: section plus the service's own section.
+std::string ConfigDir() { return std::string(XHMAP_CONFIG_DIR); }
+
+using TopLevelKeys = std::function<void(const config::Dictionary& root)>;
+
+// A service file: a dds: section, the service's own section and, when
+// 'top_level' is given, the service's own keys at the top level.
 template <typename F>
-Loader ServiceFile(const std::string& section, F create) {
-  return [section, create](const std::string& path) {
+Loader ServiceFile(const std::string& section, F create, TopLevelKeys top_level = {}) {
+  return [section, create, top_level](const std::string& path) {
     const auto d = config::Dictionary::LoadFile(path);
     if (const auto dds = d.GetOptionalDictionary("dds")) service::CreateDdsOptions(*dds);
+    if (top_level) top_level(d);
     create(d.GetDictionary(section));
     d.CheckAllKeysUsed();
   };
+}
+
+// The camera section: relative paths inside it resolve from the folder of the
+// file, as they do in a file of camera options alone.
+Loader CameraServiceFile() {
+  return ServiceFile(
+      "camera", [](const config::Dictionary& d) { stereo::CreateCameraOptions(d); },
+      [](const config::Dictionary& root) { camera::CreateCameraServiceOptions(root); });
 }
 
 // Which loader reads which shipped file, by path relative to config/.
@@ -46,14 +63,18 @@ Loader LoaderFor(const std::string& relative) {
   static const std::map<std::string, Loader> kLoaders = {
       {"tilt.yaml",
        ServiceFile("tilt", [](const config::Dictionary& d) { tilt::CreateTiltOptions(d); })},
-      {"camera.yaml", [](const std::string& path) { stereo::LoadCameraFile(path); }},
-      {"camera_files.yaml", [](const std::string& path) { stereo::LoadCameraFile(path); }},
+      {"camera.yaml", CameraServiceFile()},
+      {"camera_files.yaml", CameraServiceFile()},
+      {"obstacle.yaml", ServiceFile("obstacle",
+                                    [](const config::Dictionary& d) {
+                                      obstacle::CreateObstacleServiceOptions(d, ConfigDir());
+                                    })},
+      {"pipeline.yaml", [](const std::string& path) { xh::LoadPipelineOptions(path); }},
+      {"floor_calibration.yaml", [](const std::string& path) { xh::LoadFloorCalibration(path); }},
   };
   const auto it = kLoaders.find(relative);
   return it == kLoaders.end() ? Loader() : it->second;
 }
-
-std::string ConfigDir() { return std::string(XHMAP_CONFIG_DIR); }
 
 std::vector<std::string> ShippedFiles() {
   std::vector<std::string> files;
@@ -140,8 +161,29 @@ INSTANTIATE_TEST_SUITE_P(
                 "size_m: [0.4, 0.4, 0.6], colour: red}\n",
                 "boxes[0].colour"},
         BadFile{"camera_bad_rate", "camera.yaml",
-                "rate_hz: -15\nsource: {type: scene, scene: {file: none.yaml}}\n",
-                "rate_hz: got -15"},
+                "camera: {rate_hz: -15, source: {type: scene, scene: {file: none.yaml}}}\n",
+                "camera.rate_hz: got -15"},
+        BadFile{"camera_missing_scene_file", "camera.yaml",
+                "camera: {source: {type: scene, scene: {file: none.yaml}}}\n",
+                "camera.source.scene.file"},
+        BadFile{"camera_bad_left_image", "camera.yaml",
+                "publish_left_image: maybe\ncamera: {source: {type: scene}}\n",
+                "publish_left_image: got 'maybe'"},
+        BadFile{"camera_empty_frame_id", "camera.yaml",
+                "frame_id: ''\ncamera: {source: {type: scene}}\n", "frame_id: got ''"},
+        BadFile{"camera_unknown_top_key", "camera.yaml",
+                "camera: {source: {type: scene, scene: {scene: {camera: {focal_px: 486, "
+                "baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: 640, height: 480}, "
+                "mounting: {height_m: 0.6}}}}}\npublish_left_images: true\n",
+                "publish_left_images: unknown key"},
+        BadFile{"obstacle_empty_frame", "obstacle.yaml",
+                "obstacle: {frame_id: '', pipeline_file: pipeline.yaml}\n",
+                "obstacle.frame_id: must not be empty"},
+        BadFile{"obstacle_missing_pipeline", "obstacle.yaml",
+                "obstacle: {pipeline_file: nowhere.yaml}\n", "nowhere.yaml: cannot be read"},
+        BadFile{"obstacle_bad_timeout", "obstacle.yaml",
+                "obstacle: {tilt_timeout_s: -1, pipeline_file: pipeline.yaml}\n",
+                "obstacle.tilt_timeout_s: got -1"},
         BadFile{"scene_negative_focal", "scenes/x.yaml",
                 "camera: {focal_px: -486, baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: "
                 "640, height: 480}\nmounting: {height_m: 0.6}\n",

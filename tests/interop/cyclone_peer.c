@@ -71,6 +71,7 @@ typedef struct {
   int32_t count;           /* samples to write or check; 0 = the mode's default */
   const char* config_path; /* NULL: CYCLONEDDS_URI or Cyclone's defaults */
   const char* corrupt;     /* NULL, or the field a sender writes wrong */
+  bool live;               /* recv-grid: a live service's grid, not the pattern */
 } PeerOptions;
 
 typedef struct {
@@ -100,6 +101,8 @@ static void PrintUsage(FILE* out) {
           "  --timeout seconds to wait for a match or a sample (default %.0f)\n"
           "  --count   samples to write or to check (default: send-disparity %d, others 1)\n"
           "  --config  Cyclone DDS XML configuration file (default: CYCLONEDDS_URI)\n"
+          "  --live 1  recv-grid: accept any well-formed grid (a running service's): frame_id\n"
+          "            set, data = width * height cells in -1..100, unit origin quaternion\n"
           "  --corrupt send one field wrong: header.frame_id | info.resolution | data (grid),\n"
           "            image.encoding | image.data | delta_d (disparity)\n",
           kProgram, kDefaultTimeoutS, (int)kDefaultDisparityWrites);
@@ -145,6 +148,7 @@ static bool ParseArgs(int argc, char** argv, PeerOptions* options) {
   options->count = 0;
   options->config_path = NULL;
   options->corrupt = NULL;
+  options->live = false;
   if (argc < 2) {
     return UsageError("missing MODE", NULL);
   }
@@ -192,6 +196,11 @@ static bool ParseArgs(int argc, char** argv, PeerOptions* options) {
       options->config_path = value;
     } else if (strcmp(flag, "--corrupt") == 0) {
       options->corrupt = value;
+    } else if (strcmp(flag, "--live") == 0) {
+      if (strcmp(value, "1") != 0 && strcmp(value, "0") != 0) {
+        return UsageError("--live takes 1 or 0", value);
+      }
+      options->live = value[0] == '1';
     } else {
       return UsageError("unknown option", flag);
     }
@@ -515,6 +524,46 @@ static void PrintDisparityOk(const stereo_msgs_msg_dds__DisparityImage_* dispari
 
 /* ---------------------------------------------------------------- modes */
 
+/* The rules Nav2 applies to a grid it is given, plus "shows something":
+ * at least one free and one occupied cell. Prints the verdict. */
+static bool CheckLiveGrid(const nav_msgs_msg_dds__OccupancyGrid_* grid, const char* topic) {
+  const uint64_t cells = (uint64_t)grid->info.width * grid->info.height;
+  if (grid->header.frame_id == NULL || grid->header.frame_id[0] == '\0') {
+    printf("MISMATCH OccupancyGrid header.frame_id: empty\n");
+    return false;
+  }
+  if (cells == 0 || grid->data._length != cells) {
+    printf("MISMATCH OccupancyGrid data: %" PRIu32 " cells for %" PRIu32 "x%" PRIu32 "\n",
+           grid->data._length, grid->info.width, grid->info.height);
+    return false;
+  }
+  if (!(grid->info.resolution > 0.0f) || grid->info.origin.orientation.w != 1.0) {
+    printf("MISMATCH OccupancyGrid info: resolution %g, origin w %g\n",
+           (double)grid->info.resolution, grid->info.origin.orientation.w);
+    return false;
+  }
+  uint32_t free_cells = 0;
+  uint32_t occupied = 0;
+  for (uint32_t i = 0; i < grid->data._length; ++i) {
+    const int8_t v = (int8_t)grid->data._buffer[i];
+    if (v < -1 || v > 100) {
+      printf("MISMATCH OccupancyGrid data[%" PRIu32 "]: %d outside -1..100\n", i, (int)v);
+      return false;
+    }
+    free_cells += v == 0;
+    occupied += v >= 50;
+  }
+  if (free_cells == 0 || occupied == 0) {
+    printf("MISMATCH OccupancyGrid data: %" PRIu32 " free and %" PRIu32 " occupied cells\n",
+           free_cells, occupied);
+    return false;
+  }
+  printf("OK OccupancyGrid %" PRIu32 "x%" PRIu32 " live frame=%s free=%" PRIu32
+         " occupied=%" PRIu32 " on %s\n",
+         grid->info.width, grid->info.height, grid->header.frame_id, free_cells, occupied, topic);
+  return true;
+}
+
 static int Receive(const PeerOptions* options, const Peer* peer) {
   printf("READY %s reader on %s\n", TypeLabel(options->mode), options->topic);
   const dds_time_t deadline = Deadline(options->timeout_s);
@@ -550,7 +599,9 @@ static int Receive(const PeerOptions* options, const Peer* peer) {
       const bool last = checked == options->count;
       if (IsGridMode(options->mode)) {
         const nav_msgs_msg_dds__OccupancyGrid_* grid = samples[0];
-        if (!CheckGrid(grid)) {
+        if (options->live) {
+          if (!CheckLiveGrid(grid, options->topic)) verdict = kExitMismatch;
+        } else if (!CheckGrid(grid)) {
           verdict = kExitMismatch;
         } else if (last) {
           PrintGridOk(grid, options->topic, checked);

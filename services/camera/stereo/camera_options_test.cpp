@@ -45,7 +45,9 @@ std::string ConfigDir() { return testing::SourceDir() + "/config"; }
 
 TEST(CameraOptionsTest, ShippedDemoLoadsAndRuns) {
   if (testing::SourceDir().empty()) GTEST_SKIP() << "XHMAP_SOURCE_DIR is not set";
-  const CameraOptions o = LoadCameraFile(ConfigDir() + "/camera.yaml");
+  // The service file holds the camera options in its camera: section.
+  const CameraOptions o = CreateCameraOptions(
+      config::Dictionary::LoadFile(ConfigDir() + "/camera.yaml").GetDictionary("camera"));
   EXPECT_EQ(o.source_type, SourceType::kScene);
   EXPECT_NEAR(o.rate_hz, 15.0, kPrecision);
   EXPECT_EQ(o.scene_source.mode, SceneSourceMode::kStereoPair);
@@ -70,7 +72,8 @@ TEST(CameraOptionsTest, ShippedDemoLoadsAndRuns) {
 
 TEST(CameraOptionsTest, ShippedFilesExampleLoads) {
   if (testing::SourceDir().empty()) GTEST_SKIP() << "XHMAP_SOURCE_DIR is not set";
-  const CameraOptions o = LoadCameraFile(ConfigDir() + "/camera_files.yaml");
+  const CameraOptions o = CreateCameraOptions(
+      config::Dictionary::LoadFile(ConfigDir() + "/camera_files.yaml").GetDictionary("camera"));
   EXPECT_EQ(o.source_type, SourceType::kFiles);
   ASSERT_TRUE(o.pipeline.calibration);
   EXPECT_NEAR(o.pipeline.camera.baseline_m, 0.12, 1e-3);

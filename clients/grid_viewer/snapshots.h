@@ -1,0 +1,25 @@
+#ifndef XHMAP_CLIENTS_SNAPSHOTS_H_
+#define XHMAP_CLIENTS_SNAPSHOTS_H_
+
+#include <string>
+
+#include "OccupancyGridPubSubTypes.h"
+#include "XHMapPubSubTypes.h"
+#include "services/obstacle/xh/occupancy_grid.h"
+#include "services/obstacle/xh/xh_map.h"
+
+namespace xhmap::clients {
+
+// Back from the messages to the core types the picture functions draw.
+// False when the message is inconsistent (sizes, ranges).
+bool FromGridMessage(const nav_msgs::msg::dds_::OccupancyGrid_& msg, xh::OccupancyGrid& out);
+bool FromXHMapMessage(const xhmap_msgs::msg::dds_::XHMap_& msg, xh::XhMap& out);
+
+// Writes <dir>/grid.png and, when 'map' has cells, <dir>/xhmap.png (each
+// replaced atomically, so a viewer never sees half a file). Throws
+// std::runtime_error naming the file on failure.
+void WriteSnapshots(const std::string& dir, const xh::OccupancyGrid& grid, const xh::XhMap* map);
+
+}  // namespace xhmap::clients
+
+#endif  // XHMAP_CLIENTS_SNAPSHOTS_H_

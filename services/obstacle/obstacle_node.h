@@ -1,0 +1,92 @@
+#ifndef XHMAP_OBSTACLE_OBSTACLE_NODE_H_
+#define XHMAP_OBSTACLE_OBSTACLE_NODE_H_
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "DisparityImagePubSubTypes.h"
+#include "ImuPubSubTypes.h"
+#include "ObstacleArrayPubSubTypes.h"
+#include "OccupancyGridPubSubTypes.h"
+#include "XHMapPubSubTypes.h"
+#include "services/common/dds/endpoints.h"
+#include "services/common/dds/stop_signal.h"
+#include "services/common/service/diagnostics.h"
+#include "services/common/service/service_options.h"
+#include "services/obstacle/obstacle_conversions.h"
+#include "services/obstacle/obstacle_options.h"
+#include "services/obstacle/tilt_history.h"
+#include "services/obstacle/tracking/tracker.h"
+#include "services/obstacle/xh/pipeline.h"
+
+namespace xhmap::obstacle {
+
+// The DDS side of the obstacle service. Reads rt/stereo/disparity and
+// rt/tilt/imu (sensor_data), validates every sample, pairs each frame with
+// the IMU sample nearest in time not after it, runs the XH-map pipeline and
+// the tracker, and publishes rt/obstacles/grid (map), rt/obstacles/xhmap and
+// rt/obstacles/tracks (default) and rt/diagnostics at 1 Hz. All processing
+// runs on the caller's thread.
+class ObstacleNode {
+ public:
+  ObstacleNode(const service::DdsOptions& dds, const ObstacleServiceOptions& options);
+
+  // Serves until 'stop'. Returns the exit status.
+  int Run(dds::StopSignal& stop);
+
+  // Collects 'frames' valid disparity frames, fits the floor band, writes
+  // it to options.calibration.output_path. Returns the exit status (0 ok,
+  // 1 no floor or stopped early).
+  int Calibrate(dds::StopSignal& stop);
+
+ private:
+  void DrainImu();
+  // Takes the newest valid disparity frame into 'disparity_'; false if none.
+  bool TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double& stamp_s);
+  void ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& geometry, double stamp_s);
+  void CountBad(BadSample kind, const char* topic);
+  void ReportDiagnostics(std::chrono::steady_clock::time_point now);
+
+  ObstacleServiceOptions options_;
+  xh::Pipeline pipeline_;
+  tracking::Tracker tracker_;
+  dds::Participant participant_;
+  dds::Reader<stereo_msgs::msg::dds_::DisparityImage_PubSubType> disparity_reader_;
+  dds::Reader<sensor_msgs::msg::dds_::Imu_PubSubType> imu_reader_;
+  dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grid_writer_;
+  dds::Writer<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_writer_;
+  dds::Writer<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_writer_;
+  service::DiagnosticsPublisher diagnostics_;
+
+  // Message buffers, reused every frame.
+  stereo_msgs::msg::dds_::DisparityImage_ disparity_[2];
+  int current_ = 0;  // which of disparity_ holds the newest valid frame
+  sensor_msgs::msg::dds_::Imu_ imu_;
+  nav_msgs::msg::dds_::OccupancyGrid_ grid_msg_;
+  xhmap_msgs::msg::dds_::XHMap_ xhmap_msg_;
+  xhmap_msgs::msg::dds_::ObstacleArray_ tracks_msg_;
+  std_msgs::msg::dds_::Header_ header_;
+  std::vector<tracking::Detection> detections_;
+  TiltHistory tilt_history_;
+
+  // Counters for diagnostics.
+  std::uint64_t frames_ = 0;
+  std::uint64_t frames_at_report_ = 0;
+  std::uint64_t dropped_ = 0;  // valid frames superseded before processing
+  std::uint64_t stale_tilt_frames_ = 0;
+  std::uint64_t pipeline_errors_ = 0;
+  std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_disparity_{};
+  std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_imu_{};
+  double last_tilt_age_s_ = -1.0;  // -1: no IMU sample yet
+  bool last_tilt_stale_ = true;
+  double latency_sum_s_ = 0.0;
+  double processing_sum_s_ = 0.0;
+  std::uint64_t latency_count_ = 0;
+  std::chrono::steady_clock::time_point last_report_;
+};
+
+}  // namespace xhmap::obstacle
+
+#endif  // XHMAP_OBSTACLE_OBSTACLE_NODE_H_

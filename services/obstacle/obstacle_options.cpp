@@ -1,0 +1,51 @@
+#include "services/obstacle/obstacle_options.h"
+
+#include "services/obstacle/tracking/tracker_options.h"
+#include "services/obstacle/xh/xh_options.h"
+
+namespace xhmap::obstacle {
+
+std::string DirectoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
+}
+
+namespace {
+
+std::string Resolve(const std::string& dir, const std::string& path) {
+  if (path.empty() || path.front() == '/') return path;
+  return dir + "/" + path;
+}
+
+}  // namespace
+
+ObstacleServiceOptions CreateObstacleServiceOptions(const config::Dictionary& d,
+                                                    const std::string& config_dir) {
+  ObstacleServiceOptions o;
+  o.frame_id = d.GetString("frame_id", o.frame_id);
+  if (o.frame_id.empty()) throw d.Error("frame_id", "must not be empty (Nav2 requires a frame)");
+  o.cx_px = d.GetDouble("cx_px", o.cx_px, {-1.0, 1e5});
+  o.cy_px = d.GetDouble("cy_px", o.cy_px, {-1.0, 1e5});
+  o.tilt_timeout_s = d.GetDouble("tilt_timeout_s", o.tilt_timeout_s, {0.001, 60.0});
+  o.publish_xhmap = d.GetBool("publish_xhmap", o.publish_xhmap);
+  o.publish_tracks = d.GetBool("publish_tracks", o.publish_tracks);
+  o.pipeline_file = Resolve(config_dir, d.GetString("pipeline_file"));
+  o.pipeline = xh::LoadPipelineOptions(o.pipeline_file);
+  if (const auto t = d.GetOptionalDictionary("tracking")) {
+    o.tracking = tracking::CreateTrackerOptions(*t);
+  }
+  if (const auto c = d.GetOptionalDictionary("calibration")) {
+    o.calibration.frames = c->GetInt("frames", o.calibration.frames, {1, 10000});
+    o.calibration.output_path = Resolve(config_dir, c->GetString("output", ""));
+    o.calibration.fit.min_disparity_px =
+        c->GetDouble("min_disparity_px", o.calibration.fit.min_disparity_px, {0.1, 1000.0});
+    o.calibration.fit.max_disparity_px =
+        c->GetDouble("max_disparity_px", o.calibration.fit.max_disparity_px, {0.1, 1000.0});
+    if (o.calibration.fit.max_disparity_px <= o.calibration.fit.min_disparity_px) {
+      throw c->Error("max_disparity_px", "must be above min_disparity_px");
+    }
+  }
+  return o;
+}
+
+}  // namespace xhmap::obstacle

@@ -1,0 +1,32 @@
+#include "services/obstacle/tilt_history.h"
+
+namespace xhmap::obstacle {
+
+void TiltHistory::Add(double stamp_s, const xh::Tilt& tilt) {
+  if (size_ == kCapacity) {  // drop the oldest
+    begin_ = (begin_ + 1) % kCapacity;
+    --size_;
+  }
+  // Insertion from the back: samples nearly always arrive in order.
+  std::size_t i = size_;
+  while (i > 0 && Get(i - 1).stamp_s > stamp_s) {
+    Get(i) = Get(i - 1);
+    --i;
+  }
+  Get(i) = Entry{stamp_s, tilt};
+  ++size_;
+}
+
+bool TiltHistory::At(double time_s, xh::Tilt& tilt, double& stamp_s) const {
+  for (std::size_t i = size_; i > 0; --i) {
+    const Entry& e = Get(i - 1);
+    if (e.stamp_s <= time_s) {
+      tilt = e.tilt;
+      stamp_s = e.stamp_s;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace xhmap::obstacle

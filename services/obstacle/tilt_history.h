@@ -1,0 +1,43 @@
+#ifndef XHMAP_OBSTACLE_TILT_HISTORY_H_
+#define XHMAP_OBSTACLE_TILT_HISTORY_H_
+
+#include <array>
+#include <cstddef>
+
+#include "services/obstacle/xh/xh_types.h"
+
+namespace xhmap::obstacle {
+
+// The last IMU tilt samples, to pair each disparity frame with the sample
+// nearest in time not after it. Fixed capacity, no allocation.
+class TiltHistory {
+ public:
+  static constexpr std::size_t kCapacity = 256;
+
+  // Samples may arrive out of order; an older one than the newest kept is
+  // still inserted in time order.
+  void Add(double stamp_s, const xh::Tilt& tilt);
+
+  // The newest sample with stamp <= time_s; false when there is none.
+  bool At(double time_s, xh::Tilt& tilt, double& stamp_s) const;
+
+  std::size_t size() const { return size_; }
+  void Clear() { size_ = 0; }
+
+ private:
+  struct Entry {
+    double stamp_s;
+    xh::Tilt tilt;
+  };
+  // Sorted by stamp, oldest first, in a ring starting at begin_.
+  std::array<Entry, kCapacity> ring_{};
+  std::size_t begin_ = 0;
+  std::size_t size_ = 0;
+
+  const Entry& Get(std::size_t i) const { return ring_[(begin_ + i) % kCapacity]; }
+  Entry& Get(std::size_t i) { return ring_[(begin_ + i) % kCapacity]; }
+};
+
+}  // namespace xhmap::obstacle
+
+#endif  // XHMAP_OBSTACLE_TILT_HISTORY_H_

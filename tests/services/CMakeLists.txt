@@ -1,0 +1,18 @@
+# Multi-process tests of the three services (label dds): run_services.py
+# starts them as separate processes on a random domain over the
+# localhost-only profile and watches them with xhmap_service_probe.
+add_executable(xhmap_service_probe service_probe.cpp)
+target_link_libraries(xhmap_service_probe PRIVATE xhmap_dds xhmap_msgs)
+target_include_directories(xhmap_service_probe PRIVATE ${PROJECT_SOURCE_DIR})
+xhmap_target_warnings(xhmap_service_probe)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(scenario grid tilt restart cyclone hostile)
+  add_test(NAME services_${scenario}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_services.py
+            --bin ${PROJECT_BINARY_DIR} --config ${CMAKE_CURRENT_SOURCE_DIR}
+            --profiles ${XHMAP_QOS_PROFILES_FILE}
+            --cyclone-config ${PROJECT_SOURCE_DIR}/tests/interop/cyclonedds_localhost.xml
+            --scenario ${scenario})
+  set_tests_properties(services_${scenario} PROPERTIES LABELS dds TIMEOUT 150 RUN_SERIAL TRUE)
+endforeach()
