@@ -31,10 +31,11 @@ TEST(TiltOptionsTest, ShippedFileLoads) {
   const TiltOptions o = LoadTiltOptionsFile(std::string(XHMAP_CONFIG_DIR) + "/tilt.yaml");
   EXPECT_NEAR(o.rate_hz, 50.0, kPrecision);
   EXPECT_EQ(o.source.kind, SourceKind::kSimulated);
-  EXPECT_NEAR(o.source.simulated.roll.amplitude_rad, 5.0 * kDeg, kPrecision);
+  // The demo camera's mounting: level, pitched 0.1 rad nose down.
+  EXPECT_NEAR(o.source.simulated.roll.amplitude_rad, 0.0, kPrecision);
   EXPECT_NEAR(o.source.simulated.roll.frequency_hz, 0.1, kPrecision);
-  EXPECT_NEAR(o.source.simulated.pitch.phase_rad, 90.0 * kDeg, kPrecision);
-  EXPECT_NEAR(o.source.simulated.noise_std_rad, 0.2 * kDeg, kPrecision);
+  EXPECT_NEAR(o.source.simulated.pitch.offset_rad, 0.1, 1e-6);
+  EXPECT_NEAR(o.source.simulated.noise_std_rad, 0.05 * kDeg, kPrecision);
   EXPECT_EQ(o.source.simulated.seed, 1u);
   EXPECT_TRUE(o.source.csv.loop);
   EXPECT_EQ(o.source.iio.device_path, "/sys/bus/iio/devices/iio:device0");
