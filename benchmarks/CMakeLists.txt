@@ -2,3 +2,5 @@
 # baseline measured in the same run.
 add_subdirectory(xh)
 add_subdirectory(ukf)
+
+add_subdirectory(services)

@@ -7,7 +7,7 @@ xhmap_service_probe and checks one scenario:
 
   grid        the grid marks each obstacle occupied and the floor free; a
               track sits at each obstacle and keeps its id
-  tilt        kill the tilt service: grids go on and diagnostics report stale
+  tilt        stop the tilt service: grids go on and diagnostics report stale
               tilt; restart it: diagnostics report live tilt again
   restart     restart the obstacle service, stop the camera, and a probe that
               joins afterwards still receives the last grid (transient local)
@@ -86,7 +86,15 @@ class Run:
         self.env["CYCLONEDDS_URI"] = args.cyclone_config or ""
         self.procs = []
         self.failed = False
+        self.shm_before = self.shm_files()
         print("run_services: scenario %s on domain %d" % (args.scenario, self.domain))
+
+    @staticmethod
+    def shm_files():
+        """Fast DDS shared-memory files present now."""
+        if not os.path.isdir("/dev/shm"):
+            return set()
+        return {f for f in os.listdir("/dev/shm") if f.startswith("fastrtps_")}
 
     def bin(self, rel):
         return os.path.join(self.args.bin, rel)
@@ -138,8 +146,10 @@ class Run:
             rc = p.stop()
             if p.name in ("camera", "tilt", "obstacles") and rc not in (0, -9, None):
                 self.check(False, "%s exited with status %s on SIGTERM" % (p.name, rc))
-        leftovers = [f for f in os.listdir("/dev/shm") if f.startswith("fastrtps_")] \
-            if os.path.isdir("/dev/shm") else []
+        time.sleep(0.5)
+        leftovers = sorted(self.shm_files() - self.shm_before)
+        self.check(not leftovers, "no shared-memory files left after a clean stop %s"
+                   % (leftovers or ""))
         if self.failed:
             for p in self.procs:
                 print("--- %s: %s" % (p.name, " ".join(p.argv)))
@@ -216,7 +226,9 @@ def scenario_tilt(run):
     probe = run.probe(60)
     run.check(run.wait_for(probe, r"DIAG name=xhmap_obstacles .*tilt=live", 30) is not None,
               "diagnostics report live tilt")
-    tilt.stop(signal.SIGKILL)
+    # SIGTERM: the scenario is about losing the tilt stream, and a clean stop
+    # lets the shared-memory check at the end hold.
+    tilt.stop(signal.SIGTERM)
     mark = len(probe.snapshot())
     run.check(run.wait_for(probe, r"DIAG name=xhmap_obstacles level=1 tilt=stale", 6, mark)
               is not None, "after killing the tilt service diagnostics warn of stale tilt")

@@ -145,9 +145,17 @@ class Reader {
   // Blocks until data arrives or 'timeout' passes; true if data may be
   // waiting. Spurious true is harmless: Take() then returns false.
   bool Wait(std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
+    // The DDS thread calls the data callback holding the reader's own lock,
+    // and the callback takes mutex_; so the reader is never asked anything
+    // while mutex_ is held (that order inversion deadlocked). Arrivals
+    // after 'seen' is read still end the wait.
+    std::uint64_t seen = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      seen = arrivals_;
+    }
     if (reader_->get_unread_count() > 0) return true;
-    const auto seen = arrivals_;
+    std::unique_lock<std::mutex> lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] { return arrivals_ != seen; });
   }
 

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Service-level figures, all on this machine (localhost-only profile):
+#  1. disparity published at 30 Hz -> grid received in another process,
+#     against the raw DDS latency of the same payload (same run);
+#  2. the obstacle service's sustained rate: frames published at rising
+#     rates, grids received per second;
+#  3. resident memory of each service while the demo runs.
+# usage: benchmarks/services/run_service_benchmarks.sh [BUILD_DIR]
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+build="${1:-$root/build}"
+export FASTRTPS_DEFAULT_PROFILES_FILE="$root/qos_profiles/xhmap_profiles.xml"
+export ROS_LOCALHOST_ONLY=1
+cd "$root"
+probe="$build/benchmarks/services/xhmap_latency_probe"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
+trap cleanup EXIT
+
+# run_latency RATE SECONDS: prints the probe's summary.
+run_latency() {
+  local domain=$(( (RANDOM % 100) + 100 ))
+  "$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml --domain "$domain" \
+    > /dev/null 2>&1 &
+  local obstacles=$!
+  "$probe" measure --domain "$domain" --seconds "$(( $2 + 4 ))" > /tmp/xhmap_latency_$$.txt &
+  local measure=$!
+  sleep 1
+  "$probe" publish --domain "$domain" --rate "$1" --seconds "$2" > /dev/null
+  wait "$measure"
+  kill -TERM "$obstacles" 2>/dev/null
+  wait "$obstacles" 2>/dev/null
+  cat /tmp/xhmap_latency_$$.txt
+  rm -f /tmp/xhmap_latency_$$.txt
+}
+
+echo "== 1. latency at 30 Hz"
+run_latency 30 10
+
+echo "== 2. sustained rate"
+for rate in 30 60 120 240; do
+  grids=$(run_latency "$rate" 5 | sed -n 's/^grids received: \([0-9]*\).*/\1/p')
+  awk -v r="$rate" -v g="${grids:-0}" 'BEGIN { printf "published %3d Hz for 5 s: %5.1f grids/s (%3.0f%%)\n", r, g / 5, 100 * g / (5 * r) }'
+done
+
+echo "== 3. resident memory of the demo services"
+domain=$(( (RANDOM % 100) + 100 ))
+"$build/services/tilt/xhmap-tilt" --config config/tilt.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)
+"$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)
+"$build/services/camera/xhmap-camera" --config config/camera.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)
+sleep 6
+for p in "${pids[@]}"; do
+  ps -o rss=,comm= -p "$p" | awk '{printf "%-16s %6.1f MB resident (target <= 64 MB)\n", $2, $1 / 1024}'
+done
