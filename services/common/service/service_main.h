@@ -1,0 +1,64 @@
+#ifndef XHMAP_SERVICE_SERVICE_MAIN_H_
+#define XHMAP_SERVICE_SERVICE_MAIN_H_
+
+#include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "services/common/config/dictionary.h"
+#include "services/common/dds/stop_signal.h"
+#include "services/common/service/service_options.h"
+
+namespace xhmap::service {
+
+// What differs between the services' main() functions.
+struct ServiceMainSpec {
+  const char* name;                      // program name for messages
+  const char* usage;                     // --help text, also printed after a usage error
+  const char* default_config;            // --config default
+  std::vector<std::string> extra_flags;  // e.g. {"--calibrate"}
+};
+
+// The main() every service shares: SIGINT/SIGTERM become a stop request,
+// the command line and the configuration file are read ('read_options'
+// takes the file's root and the command line and returns the service's
+// options; the dds: section and unknown keys are handled here), --profiles
+// and --domain override the dds: section, then 'run' serves.
+// Exit status: 0 after --help or a clean stop, 2 on bad arguments or
+// configuration (the message names the key), otherwise what 'run' returns,
+// or 1 when it throws.
+template <typename ReadOptions, typename Run>
+int ServiceMain(int argc, char** argv, const ServiceMainSpec& spec, ReadOptions read_options,
+                Run run) {
+  dds::StopSignal stop;
+  CommandLine cli;
+  DdsOptions dds;
+  decltype(read_options(std::declval<const config::Dictionary&>(), cli)) options{};
+  try {
+    cli = ParseCommandLine(argc, argv, spec.default_config, spec.extra_flags);
+    if (cli.help) {
+      std::cout << spec.usage;
+      return 0;
+    }
+    const auto config = config::Dictionary::LoadFile(cli.config_path);
+    if (const auto d = config.GetOptionalDictionary("dds")) dds = CreateDdsOptions(*d);
+    options = read_options(config, cli);
+    config.CheckAllKeysUsed();
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": " << e.what() << "\n" << spec.usage;
+    return 2;
+  }
+  if (!cli.profiles_file.empty()) dds.profiles_file = cli.profiles_file;
+  if (cli.domain_id >= 0) dds.domain_id = cli.domain_id;
+  try {
+    return run(dds, options, cli, stop);
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace xhmap::service
+
+#endif  // XHMAP_SERVICE_SERVICE_MAIN_H_
