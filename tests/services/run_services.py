@@ -14,6 +14,8 @@ xhmap_service_probe and checks one scenario:
   cyclone     a Cyclone DDS reader receives the live grid
   hostile     malformed disparity and IMU samples are counted on diagnostics
               and good frames keep being served
+  calibrate   xhmap-obstacles --calibrate on an empty floor writes a floor band
+              that matches the exact line of the scene
 
 usage: run_services.py --bin BUILD_DIR --config DIR --scenario NAME
 Prints the processes' output on failure. Exit 0 pass, 1 fail.
@@ -297,7 +299,50 @@ def scenario_hostile(run):
     run.check(wait_good_grids(run, probe, 5, 20, mark), "good frames are still served afterwards")
 
 
-SCENARIOS = {"grid": scenario_grid, "tilt": scenario_tilt, "restart": scenario_restart,
+# The exact floor line of the scene camera (f 486 px, B 0.12 m, height 0.6 m,
+# pitch 0.1 rad) at d = 9 px: v = cy - f tan(pitch) + d h / (B cos(pitch)).
+EXACT_BASE_ROW = 239.5 - 486.0 * math.tan(0.1) + 9.0 * 0.6 / (0.12 * math.cos(0.1))
+EXACT_INCREMENT = 0.6 / (0.12 * math.cos(0.1))
+
+
+def scenario_calibrate(run):
+    folder = tempfile.mkdtemp(prefix="xhmap_calibrate_")
+    output = os.path.join(folder, "floor.yaml")
+    root = os.path.abspath(os.path.join(run.args.config, "..", ".."))
+    scene = os.path.join(root, "config", "scenes", "empty_floor.yaml")
+    pipeline = os.path.join(root, "config", "pipeline.yaml")
+    with open(os.path.join(folder, "camera.yaml"), "w") as f:
+        f.write("dds: {transport: localhost}\ncamera:\n  rate_hz: 10.0\n  source:\n"
+                "    type: scene\n    scene: {file: %s, mode: stereo_pair}\n" % scene)
+    with open(os.path.join(folder, "obstacle.yaml"), "w") as f:
+        f.write("dds: {transport: localhost}\nobstacle:\n  pipeline_file: %s\n"
+                "  calibration: {frames: 10, output: %s, min_disparity_px: 9, "
+                "max_disparity_px: 40}\n" % (pipeline, output))
+    run.args.config, tests_config = folder, run.args.config
+    run.start("camera")
+    run.args.config = tests_config
+    cal = Proc("calibrate", [run.bin("services/obstacle/xhmap-obstacles"), "--config",
+                             os.path.join(folder, "obstacle.yaml"), "--domain", str(run.domain),
+                             "--calibrate", "10"], run.env)
+    run.procs.append(cal)
+    try:
+        cal.p.wait(60)
+    except subprocess.TimeoutExpired:
+        pass
+    cal.reader.join(2)
+    run.check(cal.p.returncode == 0, "--calibrate 10 finished with status 0")
+    text = open(output).read() if os.path.exists(output) else ""
+    base = re.search(r"base_row_px: ([-\d.]+)", text)
+    inc = re.search(r"increment_rows_per_px: ([-\d.]+)", text)
+    run.check(base is not None and abs(float(base.group(1)) - EXACT_BASE_ROW) < 1.0,
+              "calibrated base row %s is within 1 row of the exact %.2f"
+              % (base.group(1) if base else "?", EXACT_BASE_ROW))
+    run.check(inc is not None and abs(float(inc.group(1)) - EXACT_INCREMENT) < 0.1,
+              "calibrated increment %s is within 0.1 of the exact %.3f rows/px"
+              % (inc.group(1) if inc else "?", EXACT_INCREMENT))
+
+
+SCENARIOS = {"calibrate": scenario_calibrate, "grid": scenario_grid, "tilt": scenario_tilt, "restart": scenario_restart,
              "cyclone": scenario_cyclone, "hostile": scenario_hostile}
 
 
