@@ -558,8 +558,8 @@ static bool CheckLiveGrid(const nav_msgs_msg_dds__OccupancyGrid_* grid, const ch
            free_cells, occupied);
     return false;
   }
-  printf("OK OccupancyGrid %" PRIu32 "x%" PRIu32 " live frame=%s free=%" PRIu32
-         " occupied=%" PRIu32 " on %s\n",
+  printf("OK OccupancyGrid %" PRIu32 "x%" PRIu32 " live frame=%s free=%" PRIu32 " occupied=%" PRIu32
+         " on %s\n",
          grid->info.width, grid->info.height, grid->header.frame_id, free_cells, occupied, topic);
   return true;
 }
