@@ -25,3 +25,16 @@ function(xhmap_add_gtest)
     PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
                ENVIRONMENT "XHMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
+
+# xhmap_add_peer_pair_test(NAME name LABEL label ARGS ...)
+# One ctest entry running tests/interop/run_peer_pair.py, which starts two
+# DDS peer processes on a fresh random domain (loopback only) and checks
+# their output; ARGS are the runner's options.
+function(xhmap_add_peer_pair_test)
+  cmake_parse_arguments(ARG "" "NAME;LABEL" "ARGS" ${ARGN})
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME ${ARG_NAME}
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/interop/run_peer_pair.py
+            --timeout 60 ${ARG_ARGS})
+  set_tests_properties(${ARG_NAME} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT 90)
+endfunction()

@@ -9,15 +9,11 @@ xhmap_target_warnings(xhmap_fastdds_peer)
 
 # Two Fast DDS processes exchange the samples of tests/interop/interop_pattern.h
 # through the localhost-only profile; the runner picks a random domain per run.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(fastdds_peer $<TARGET_FILE:xhmap_fastdds_peer>)
 set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE})
 function(xhmap_dds_pair_test)
   cmake_parse_arguments(ARG "" "NAME" "ARGS" ${ARGN})
-  add_test(NAME ${ARG_NAME}
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/interop/run_peer_pair.py
-            ${fastdds_env} --timeout 60 ${ARG_ARGS})
-  set_tests_properties(${ARG_NAME} PROPERTIES LABELS dds TIMEOUT 90)
+  xhmap_add_peer_pair_test(NAME ${ARG_NAME} LABEL dds ARGS ${fastdds_env} ${ARG_ARGS})
 endfunction()
 
 # A 640x480 32FC1 disparity with the sensor_data profile (best effort):

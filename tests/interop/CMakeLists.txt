@@ -31,14 +31,11 @@ xhmap_add_gtest(NAME interop_pattern_test SOURCES interop_pattern_test.cpp
 # xhmap_interop_test(NAME name ARGS ...)
 # One ctest entry running run_peer_pair.py on the localhost-only Cyclone
 # configuration; the runner picks a fresh random domain id for every run.
-set(XHMAP_INTEROP_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run_peer_pair.py)
 set(XHMAP_CYCLONE_LOCALHOST_XML ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_localhost.xml)
 function(xhmap_interop_test)
   cmake_parse_arguments(ARG "" "NAME" "ARGS" ${ARGN})
-  add_test(NAME ${ARG_NAME}
-    COMMAND ${Python3_EXECUTABLE} ${XHMAP_INTEROP_RUNNER}
-            --cyclone-config ${XHMAP_CYCLONE_LOCALHOST_XML} --timeout 60 ${ARG_ARGS})
-  set_tests_properties(${ARG_NAME} PROPERTIES LABELS interop TIMEOUT 90)
+  xhmap_add_peer_pair_test(NAME ${ARG_NAME} LABEL interop
+                           ARGS --cyclone-config ${XHMAP_CYCLONE_LOCALHOST_XML} ${ARG_ARGS})
 endfunction()
 
 set(peer $<TARGET_FILE:xhmap_cyclone_peer>)
