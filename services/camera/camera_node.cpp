@@ -52,23 +52,12 @@ class MeteredSource : public stereo::FrameSource {
   double* delivered_at_s_;
 };
 
-// The pipeline options stereo::CreateDisparityPipeline would use: a scene
-// brings its own rectified camera.
-stereo::DisparityPipelineOptions PipelineOptions(const stereo::CameraOptions& o) {
-  stereo::DisparityPipelineOptions p = o.pipeline;
-  if (o.source_type == stereo::SourceType::kScene) {
-    p.camera = o.scene.camera;
-    p.calibration.reset();
-  }
-  return p;
-}
-
 std::unique_ptr<stereo::DisparityPipeline> CreateMeteredPipeline(const stereo::CameraOptions& o,
                                                                  double* busy_s,
                                                                  double* delivered_at_s) {
   return std::make_unique<stereo::DisparityPipeline>(
       std::make_unique<MeteredSource>(stereo::CreateFrameSource(o), busy_s, delivered_at_s),
-      PipelineOptions(o));
+      stereo::PipelineOptionsFor(o));
 }
 
 double MeanMs(double total_s, std::uint64_t count) {

@@ -12,32 +12,30 @@ std::optional<OptionProblem> Prefixed(const std::string& prefix,
   return problem;
 }
 
-// The section of the chosen source with the shared rate and loop applied.
+// The section of the chosen source with the shared rate and loop applied
+// (a video device keeps its own pace, so it takes only loop).
+template <typename Section>
+Section WithRateAndLoop(Section s, const CameraOptions& o) {
+  s.rate_hz = o.rate_hz;
+  s.loop = o.loop;
+  return s;
+}
 SceneSourceOptions SceneSection(const CameraOptions& o) {
-  SceneSourceOptions s = o.scene_source;
-  s.rate_hz = o.rate_hz;
-  s.loop = o.loop;
-  return s;
+  return WithRateAndLoop(o.scene_source, o);
 }
-ImagePairSourceOptions FilesSection(const CameraOptions& o) {
-  ImagePairSourceOptions s = o.files;
-  s.rate_hz = o.rate_hz;
-  s.loop = o.loop;
-  return s;
-}
+ImagePairSourceOptions FilesSection(const CameraOptions& o) { return WithRateAndLoop(o.files, o); }
 VideoSourceOptions VideoSection(const CameraOptions& o) {
   VideoSourceOptions s = o.video;
   s.loop = o.loop;
   return s;
 }
 DisparityReplayOptions ReplaySection(const CameraOptions& o) {
-  DisparityReplayOptions s = o.replay;
-  s.rate_hz = o.rate_hz;
-  s.loop = o.loop;
-  return s;
+  return WithRateAndLoop(o.replay, o);
 }
 
-DisparityPipelineOptions PipelineSection(const CameraOptions& o) {
+}  // namespace
+
+DisparityPipelineOptions PipelineOptionsFor(const CameraOptions& o) {
   DisparityPipelineOptions p = o.pipeline;
   if (o.source_type == SourceType::kScene) {
     p.camera = o.scene.camera;
@@ -45,8 +43,6 @@ DisparityPipelineOptions PipelineSection(const CameraOptions& o) {
   }
   return p;
 }
-
-}  // namespace
 
 std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& o) {
   if (!(o.rate_hz > 0.0) || !std::isfinite(o.rate_hz)) {
@@ -111,7 +107,7 @@ std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& o) {
 }
 
 std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& o) {
-  return std::make_unique<DisparityPipeline>(CreateFrameSource(o), PipelineSection(o));
+  return std::make_unique<DisparityPipeline>(CreateFrameSource(o), PipelineOptionsFor(o));
 }
 
 }  // namespace xhmap::stereo

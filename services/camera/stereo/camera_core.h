@@ -51,6 +51,11 @@ std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& options);
 // The configured source followed by rectification and matching.
 std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& options);
 
+// The matching options CreateDisparityPipeline uses: a scene source brings
+// its own rectified camera and needs no calibration. For callers that wrap
+// the source before building the pipeline themselves.
+DisparityPipelineOptions PipelineOptionsFor(const CameraOptions& options);
+
 }  // namespace xhmap::stereo
 
 #endif  // XHMAP_STEREO_CAMERA_CORE_H_
