@@ -1,5 +1,7 @@
 #include "services/obstacle/xh/floor_calibration.h"
 
+#include "services/obstacle/xh/demo_camera_testing.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -10,19 +12,18 @@ namespace {
 
 constexpr double kPrecision = 1e-9;
 
-FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
 constexpr double kHeight = 0.6;
 constexpr double kPitch = 0.1;
 
 double ExactRow(double d) {
-  const FrameGeometry g = Geometry();
+  const FrameGeometry g = DemoGeometry();
   return g.cy_px - g.focal_px * std::tan(kPitch) + d * kHeight / (g.baseline_m * std::cos(kPitch));
 }
 
 // A flat floor (optionally with a wall standing on it), disparity noise and
 // dropouts; 8-bit frames are rounded.
 cv::Mat FloorFrame(std::uint64_t seed, int type, bool wall = false, double sigma = 0.3) {
-  const FrameGeometry g = Geometry();
+  const FrameGeometry g = DemoGeometry();
   cv::RNG rng(seed);
   cv::Mat f(480, 640, CV_32FC1);
   const double wall_d = 11.0;
@@ -87,7 +88,7 @@ TEST_P(FloorCalibratorTest, RecoversTheExactFloorLine) {
   const int type = GetParam();
   FloorCalibrator c(Options());
   for (std::uint64_t seed = 1; seed <= 3; ++seed) c.AddFrame(FloorFrame(seed, type));
-  const CalibrationResult r = c.Finish(Geometry(), Tilt{0.01, kPitch});
+  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{0.01, kPitch});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   const FloorCalibration& cal = r.calibration;
   EXPECT_NEAR(cal.band.reference_disparity_px, 9.0, kPrecision);
@@ -122,7 +123,7 @@ TEST_P(FloorCalibratorTest, RecoversTheExactFloorLine) {
 TEST_P(FloorCalibratorTest, AWallDoesNotPullTheFit) {
   FloorCalibrator c(Options());
   c.AddFrame(FloorFrame(3, GetParam(), true));
-  const CalibrationResult r = c.Finish(Geometry(), Tilt{});
+  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   EXPECT_NEAR(r.calibration.band.base_row_px, ExactRow(9.0), 1.0);
   EXPECT_NEAR(FloorRow(r.calibration.band, 40.0), ExactRow(40.0), 1.0);
@@ -136,13 +137,13 @@ TEST(FloorCalibratorRefusalTest, FramesWithoutFloor) {
   {
     FloorCalibrator c(Options());
     c.AddFrame(cv::Mat(480, 640, CV_32FC1, cv::Scalar(0.0f)));
-    EXPECT_EQ(c.Finish(Geometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
+    EXPECT_EQ(c.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
   }
   // A wall straight ahead: one disparity everywhere.
   {
     FloorCalibrator c(Options());
     c.AddFrame(cv::Mat(480, 640, CV_32FC1, cv::Scalar(20.0f)));
-    const CalibrationResult r = c.Finish(Geometry(), Tilt{});
+    const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{});
     EXPECT_EQ(r.status, CalibrationStatus::kNoFloor);
     EXPECT_FALSE(r.message.empty());
   }
@@ -153,7 +154,7 @@ TEST(FloorCalibratorRefusalTest, FramesWithoutFloor) {
     rng.fill(noise, cv::RNG::UNIFORM, 1.0, 60.0);
     FloorCalibrator c(Options());
     c.AddFrame(noise);
-    EXPECT_EQ(c.Finish(Geometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
+    EXPECT_EQ(c.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
   }
   // A ceiling (rows mirrored): slope of the wrong sign.
   {
@@ -161,10 +162,10 @@ TEST(FloorCalibratorRefusalTest, FramesWithoutFloor) {
     cv::flip(FloorFrame(1, CV_32FC1), ceiling, 0);
     FloorCalibrator c(Options());
     c.AddFrame(ceiling);
-    EXPECT_EQ(c.Finish(Geometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
+    EXPECT_EQ(c.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
   }
   FloorCalibrator none(Options());
-  EXPECT_EQ(none.Finish(Geometry(), Tilt{}).status, CalibrationStatus::kNoFrames);
+  EXPECT_EQ(none.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFrames);
 }
 
 TEST(FloorCalibratorRefusalTest, FramesMustShareTheirSize) {

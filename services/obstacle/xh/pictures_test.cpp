@@ -1,4 +1,5 @@
 #include "services/obstacle/xh/pictures.h"
+#include "services/obstacle/xh/demo_camera_testing.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -12,22 +13,10 @@
 namespace xhmap::xh {
 namespace {
 
-FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
-
-FloorBand ExactBand() {
-  const FrameGeometry g = Geometry();
-  FloorBand b;
-  b.reference_disparity_px = 9.0;
-  b.increment_rows_per_px = 0.6 / (g.baseline_m * std::cos(0.1));
-  b.base_row_px = g.cy_px - g.focal_px * std::tan(0.1) + 9.0 * b.increment_rows_per_px;
-  b.spread_rows = 6.0;
-  return b;
-}
-
 // Floor with one block 2.4 m ahead, right of the axis.
 cv::Mat Frame() {
   cv::RNG rng(3);
-  const FloorBand floor = ExactBand();
+  const FloorBand floor = DemoFloorBand();
   cv::Mat f(480, 640, CV_32FC1);
   for (int v = 0; v < 480; ++v) {
     const double floor_d = FloorDisparityAtRow(floor, v);
@@ -51,7 +40,7 @@ class PicturesTest : public ::testing::Test {
  protected:
   void SetUp() override {
     options_.camera_height_m = 0.6;
-    options_.calibration.band = ExactBand();
+    options_.calibration.band = DemoFloorBand();
     options_.calibration.pitch_rad = 0.1;
     options_.reference_stages = true;  // keeps the images for the overlay
   }
@@ -60,7 +49,7 @@ class PicturesTest : public ::testing::Test {
 
 TEST_F(PicturesTest, GridShowsRobotObstacleAndFreeSpace) {
   Pipeline p(options_);
-  const PipelineResult& r = p.Process(Frame(), Geometry(), Tilt{0.0, 0.1});
+  const PipelineResult& r = p.Process(Frame(), DemoGeometry(), Tilt{0.0, 0.1});
   ASSERT_EQ(r.detections.size(), 1u);
   const int cell = 6;
   const cv::Mat image = RenderOccupancyGrid(r.grid, r.detections, cell);
@@ -97,7 +86,7 @@ TEST_F(PicturesTest, GridShowsRobotObstacleAndFreeSpace) {
 TEST_F(PicturesTest, XhMapAndOverlay) {
   Pipeline p(options_);
   const cv::Mat frame = Frame();
-  const PipelineResult& r = p.Process(frame, Geometry(), Tilt{0.0, 0.1});
+  const PipelineResult& r = p.Process(frame, DemoGeometry(), Tilt{0.0, 0.1});
   const cv::Mat xh = RenderXhMap(r.xh_map, 18);
   EXPECT_EQ(xh.cols, 64 + 20 * 18 + 90);
   EXPECT_EQ(xh.rows, 34 + 32 * 18 + 44);
@@ -108,7 +97,7 @@ TEST_F(PicturesTest, XhMapAndOverlay) {
 
   // The overlay needs the reference stage's images: run it directly.
   ReferenceXhStage stage;
-  const XhStageParams params = p.StageParams(frame.size(), Geometry(), Tilt{0.0, 0.1});
+  const XhStageParams params = p.StageParams(frame.size(), DemoGeometry(), Tilt{0.0, 0.1});
   XhMap map;
   XhStageStats stats;
   stage.Run(frame, params, map, stats);
@@ -127,7 +116,7 @@ TEST_F(PicturesTest, VDisparityShowsTheFit) {
   o.max_disparity_px = 48.0;
   FloorCalibrator c(o);
   c.AddFrame(Frame());
-  const CalibrationResult r = c.Finish(Geometry(), Tilt{0.0, 0.1});
+  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{0.0, 0.1});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   const cv::Mat image = RenderVDisparity(c.vdisparity(), r, 6);
   EXPECT_EQ(image.rows, 34 + 480 + 44);

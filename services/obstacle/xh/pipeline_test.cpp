@@ -1,5 +1,7 @@
 #include "services/obstacle/xh/pipeline.h"
 
+#include "services/obstacle/xh/demo_camera_testing.h"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -29,23 +31,11 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace xhmap::xh {
 namespace {
 
-FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
-
-FloorBand ExactBand() {
-  const FrameGeometry g = Geometry();
-  FloorBand b;
-  b.reference_disparity_px = 9.0;
-  b.increment_rows_per_px = 0.6 / (g.baseline_m * std::cos(0.1));
-  b.base_row_px = g.cy_px - g.focal_px * std::tan(0.1) + 9.0 * b.increment_rows_per_px;
-  b.spread_rows = 6.0;
-  return b;
-}
-
 PipelineOptions Options(FloorMode mode) {
   PipelineOptions o;
   o.camera_height_m = 0.6;
   o.floor_mode = mode;
-  o.calibration.band = ExactBand();
+  o.calibration.band = DemoFloorBand();
   o.calibration.pitch_rad = 0.1;
   o.online.min_disparity_px = 9.0;
   o.online.max_disparity_px = 40.0;
@@ -55,7 +45,7 @@ PipelineOptions Options(FloorMode mode) {
 // Floor with one block 2.4 m ahead (d = 24.3) right of the axis.
 cv::Mat Frame(int type) {
   cv::RNG rng(3);
-  const FloorBand floor = ExactBand();
+  const FloorBand floor = DemoFloorBand();
   cv::Mat f(480, 640, CV_32FC1);
   for (int v = 0; v < 480; ++v) {
     const double floor_d = FloorDisparityAtRow(floor, v);
@@ -76,7 +66,7 @@ cv::Mat Frame(int type) {
 TEST(PipelineTest, FindsTheBlock) {
   for (const int type : {CV_32FC1, CV_8UC1}) {
     Pipeline p(Options(FloorMode::kCalibrated));
-    const PipelineResult& r = p.Process(Frame(type), Geometry(), Tilt{0.0, 0.1});
+    const PipelineResult& r = p.Process(Frame(type), DemoGeometry(), Tilt{0.0, 0.1});
     ASSERT_EQ(r.detections.size(), 1u);
     const Detection& d = r.detections[0];
     const double z = 486.0 * 0.12 / 24.3;
@@ -101,8 +91,8 @@ TEST(PipelineTest, ReferenceStagesGiveTheSameResult) {
   o.reference_stages = true;
   Pipeline reference(o);
   const cv::Mat frame = Frame(CV_32FC1);
-  const PipelineResult a = fused.Process(frame, Geometry(), Tilt{0.0, 0.12});
-  const PipelineResult& b = reference.Process(frame, Geometry(), Tilt{0.0, 0.12});
+  const PipelineResult a = fused.Process(frame, DemoGeometry(), Tilt{0.0, 0.12});
+  const PipelineResult& b = reference.Process(frame, DemoGeometry(), Tilt{0.0, 0.12});
   EXPECT_EQ(a.xh_map.counts, b.xh_map.counts);
   EXPECT_EQ(a.xh_map.floor_counts, b.xh_map.floor_counts);
   EXPECT_EQ(a.grid.data, b.grid.data);
@@ -111,17 +101,17 @@ TEST(PipelineTest, ReferenceStagesGiveTheSameResult) {
 
 TEST(PipelineTest, OnlineModeEstimatesTheFloor) {
   Pipeline p(Options(FloorMode::kOnline));
-  const PipelineResult& r = p.Process(Frame(CV_32FC1), Geometry(), Tilt{0.0, 0.1});
+  const PipelineResult& r = p.Process(Frame(CV_32FC1), DemoGeometry(), Tilt{0.0, 0.1});
   EXPECT_TRUE(r.stats.ground_estimated);
   EXPECT_TRUE(r.stats.floor_removed);
-  EXPECT_NEAR(FloorRow(r.stats.floor, 30.0), FloorRow(ExactBand(), 30.0), 1.0);
+  EXPECT_NEAR(FloorRow(r.stats.floor, 30.0), FloorRow(DemoFloorBand(), 30.0), 1.0);
   EXPECT_EQ(r.detections.size(), 1u);
 }
 
 TEST(PipelineTest, PitchMovesTheCalibratedBand) {
   Pipeline p(Options(FloorMode::kCalibrated));
-  const PipelineResult& r = p.Process(Frame(CV_32FC1), Geometry(), Tilt{0.0, 0.15});
-  EXPECT_NEAR(FloorRow(r.stats.floor, 9.0) - FloorRow(ExactBand(), 9.0),
+  const PipelineResult& r = p.Process(Frame(CV_32FC1), DemoGeometry(), Tilt{0.0, 0.15});
+  EXPECT_NEAR(FloorRow(r.stats.floor, 9.0) - FloorRow(DemoFloorBand(), 9.0),
               -486.0 * (std::tan(0.15) - std::tan(0.1)), 0.5);
 }
 
@@ -130,12 +120,12 @@ TEST(PipelineTest, ProcessDoesNotAllocateAfterTheFirstFrame) {
     for (const int type : {CV_32FC1, CV_8UC1}) {
       Pipeline p(Options(mode));
       const cv::Mat frame = Frame(type);
-      p.Process(frame, Geometry(), Tilt{0.0, 0.1});
+      p.Process(frame, DemoGeometry(), Tilt{0.0, 0.1});
       g_allocations = 0;
       g_counting = true;
       for (const double roll : {0.0, 0.05, -0.1}) {
         for (const double pitch : {0.1, 0.12, 0.05})
-          p.Process(frame, Geometry(), Tilt{roll, pitch});
+          p.Process(frame, DemoGeometry(), Tilt{roll, pitch});
       }
       g_counting = false;
       EXPECT_EQ(g_allocations.load(), 0) << "mode " << static_cast<int>(mode) << " type " << type;
@@ -146,11 +136,12 @@ TEST(PipelineTest, ProcessDoesNotAllocateAfterTheFirstFrame) {
 TEST(PipelineTest, RefusesBadFramesAndOptions) {
   Pipeline p(Options(FloorMode::kCalibrated));
   const cv::Mat frame = Frame(CV_32FC1);
-  EXPECT_THROW(p.Process(cv::Mat(), Geometry(), Tilt{}), std::invalid_argument);
-  EXPECT_THROW(p.Process(cv::Mat(480, 640, CV_16UC1), Geometry(), Tilt{}), std::invalid_argument);
+  EXPECT_THROW(p.Process(cv::Mat(), DemoGeometry(), Tilt{}), std::invalid_argument);
+  EXPECT_THROW(p.Process(cv::Mat(480, 640, CV_16UC1), DemoGeometry(), Tilt{}),
+               std::invalid_argument);
   EXPECT_THROW(p.Process(frame, FrameGeometry{0.0, 0.12, 319.5, 239.5}, Tilt{}),
                std::invalid_argument);
-  EXPECT_THROW(p.Process(frame, Geometry(), Tilt{std::nan(""), 0.0}), std::invalid_argument);
+  EXPECT_THROW(p.Process(frame, DemoGeometry(), Tilt{std::nan(""), 0.0}), std::invalid_argument);
   PipelineOptions o = Options(FloorMode::kCalibrated);
   o.calibration.band.increment_rows_per_px = -1.0;
   EXPECT_THROW(Pipeline{o}, std::invalid_argument);

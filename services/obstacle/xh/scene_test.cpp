@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "services/camera/scene/scene.h"
+#include "services/obstacle/xh/demo_camera_testing.h"
 #include "services/obstacle/xh/pictures.h"
 #include "services/obstacle/xh/pipeline.h"
 
@@ -24,8 +25,6 @@ constexpr double kHeightM = 0.6;
 constexpr double kCalibrationPitch = 0.1;
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 constexpr double kGridCellM = 0.1;
-
-FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
 
 scene::SceneOptions BaseScene(double roll, double pitch, double sigma, double dropout) {
   scene::SceneOptions o;
@@ -108,7 +107,7 @@ FloorCalibration Calibrate(double sigma) {
   o.max_disparity_px = 48.0;
   FloorCalibrator c(o);
   for (int i = 0; i < 4; ++i) c.AddFrame(empty.Render(0.1 * i).disparity);
-  const CalibrationResult r = c.Finish(Geometry(), Tilt{0.0, kCalibrationPitch});
+  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{0.0, kCalibrationPitch});
   EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   return r.calibration;
 }
@@ -137,7 +136,7 @@ class CalibrationFromSceneTest : public ::testing::Test {};
 
 TEST_F(CalibrationFromSceneTest, RecoversTheExactFloorLine) {
   const FloorCalibration cal = Calibrate(0.25);
-  const FrameGeometry g = Geometry();
+  const FrameGeometry g = DemoGeometry();
   // v_floor(d) = cy - f tan(theta) + d h / (B cos(theta)); the ray through
   // a pixel's centre hits the floor, so the line holds at pixel centres.
   const double increment = kHeightM / (g.baseline_m * std::cos(kCalibrationPitch));
@@ -171,7 +170,7 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
   const Tilt tilt{c.roll, c.pitch};
   PipelineOptions options = Options(*calibration_);
   Pipeline pipeline(options);
-  const PipelineResult& r = pipeline.Process(frame.disparity, Geometry(), tilt);
+  const PipelineResult& r = pipeline.Process(frame.disparity, DemoGeometry(), tilt);
 
   // Every obstacle in range (1.5 .. 6 m ahead) is detected within one grid
   // cell of its footprint, and its grid cell is occupied.
@@ -222,7 +221,7 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
   floor_only.setTo(0.0f, frame.label != scene::kLabelFloor);
   options.height_band.metric_enabled = false;
   Pipeline floor_pipeline(options);
-  const PipelineResult& f = floor_pipeline.Process(floor_only, Geometry(), tilt);
+  const PipelineResult& f = floor_pipeline.Process(floor_only, DemoGeometry(), tilt);
   const XhMapLayout& l = f.xh_map.layout;
   // Floor pixels in range in the used part of the compensated frame: all of
   // them are either removed as floor or counted.
@@ -248,7 +247,7 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
     WritePng(dir + "/scene_" + name + "_grid.png", RenderOccupancyGrid(r.grid, r.detections));
     WritePng(dir + "/scene_" + name + "_xhmap.png", RenderXhMap(r.xh_map));
     ReferenceXhStage stage;
-    const XhStageParams params = pipeline.StageParams(frame.disparity.size(), Geometry(), tilt);
+    const XhStageParams params = pipeline.StageParams(frame.disparity.size(), DemoGeometry(), tilt);
     XhMap map;
     XhStageStats stats;
     stage.Run(frame.disparity, params, map, stats);
@@ -307,9 +306,9 @@ TEST(RollSignTest, FusedCompensationMatchesTheLevelXhMap) {
   level.mounting.roll_rad = 0.0;
   PipelineOptions o = Options(Calibrate(0.0));
   Pipeline pa(o), pb(o);
-  const PipelineResult a = pa.Process(scene::Scene(rolled).Render(0.0).disparity, Geometry(),
+  const PipelineResult a = pa.Process(scene::Scene(rolled).Render(0.0).disparity, DemoGeometry(),
                                       Tilt{roll, kCalibrationPitch});
-  const PipelineResult& b = pb.Process(scene::Scene(level).Render(0.0).disparity, Geometry(),
+  const PipelineResult& b = pb.Process(scene::Scene(level).Render(0.0).disparity, DemoGeometry(),
                                        Tilt{0.0, kCalibrationPitch});
   ASSERT_GT(b.xh_map.TotalCount(), 5000u);
   const double total = static_cast<double>(b.xh_map.TotalCount());

@@ -1,5 +1,7 @@
 #include "services/obstacle/xh/xh_stage.h"
 
+#include "services/obstacle/xh/demo_camera_testing.h"
+
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -11,19 +13,6 @@ namespace {
 
 constexpr double kPrecision = 1e-6;
 
-FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
-
-// A floor seen by a camera 0.6 m up, pitched 0.1 rad.
-FloorBand ExactBand(double spread) {
-  const FrameGeometry g = Geometry();
-  FloorBand b;
-  b.reference_disparity_px = 9.0;
-  b.increment_rows_per_px = 0.6 / (g.baseline_m * std::cos(0.1));
-  b.base_row_px = g.cy_px - g.focal_px * std::tan(0.1) + 9.0 * b.increment_rows_per_px;
-  b.spread_rows = spread;
-  return b;
-}
-
 XhStageParams Params(int width, int rows, int bands) {
   XhMapOptions o;
   o.band_count = bands;
@@ -33,11 +22,11 @@ XhStageParams Params(int width, int rows, int bands) {
   XhStageParams p;
   p.layout = XhMapLayout(o, width);
   p.floor_enabled = true;
-  p.floor = ExactBand(6.0);
+  p.floor = DemoFloorBand(6.0);
   HeightBandOptions h;
   h.min_height_m = 0.1;
   h.max_height_m = 1.5;
-  p.metric = MakeMetricBand(h, Geometry(), 0.6, 0.1);
+  p.metric = MakeMetricBand(h, DemoGeometry(), 0.6, 0.1);
   p.first_row = FirstUsedRow(1.0 / 3.0, rows);
   return p;
 }
@@ -46,7 +35,7 @@ XhStageParams Params(int width, int rows, int bands) {
 // and (for float) NaN, Inf and negative values.
 cv::Mat TestFrame(int width, int rows, int type, std::uint64_t seed) {
   cv::RNG rng(seed);
-  const FloorBand floor = ExactBand(0.0);
+  const FloorBand floor = DemoFloorBand(0.0);
   cv::Mat f(rows, width, CV_32FC1);
   for (int v = 0; v < rows; ++v) {
     float* row = f.ptr<float>(v);
