@@ -1,2 +1,3 @@
 add_subdirectory(grid_viewer)
 add_subdirectory(grid_demo)
+add_subdirectory(python)

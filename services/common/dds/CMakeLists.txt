@@ -3,6 +3,8 @@
 # environment variables, and stop on SIGINT/SIGTERM.
 add_library(xhmap_dds STATIC participant.cpp events.cpp environment.cpp stop_signal.cpp)
 target_link_libraries(xhmap_dds PUBLIC xhmap_geometry fastrtps fastcdr Threads::Threads)
+# Position independent: the Python listeners' shared library links it.
+set_target_properties(xhmap_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_dds)
 
 if(BUILD_TESTING)

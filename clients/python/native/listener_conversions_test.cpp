@@ -1,0 +1,204 @@
+#include "clients/python/native/listener_conversions.h"
+
+#include <cstdint>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace xhmap::listener {
+namespace {
+
+constexpr double kPrecision = 1e-12;
+
+template <typename Header>
+void SetHeader(Header& h, int32_t sec, uint32_t nanosec, const std::string& frame_id) {
+  h.stamp().sec(sec);
+  h.stamp().nanosec(nanosec);
+  h.frame_id(frame_id);
+}
+
+TEST(ListenerConversionsTest, GridCopiesEveryFieldAndBorrowsTheCells) {
+  GridSample s;
+  auto& m = s.message;
+  SetHeader(m.header(), 1234, 567890u, "base_link");
+  m.info().map_load_time().sec(1200);
+  m.info().map_load_time().nanosec(7u);
+  m.info().resolution(0.05f);
+  m.info().width(3);
+  m.info().height(2);
+  m.info().origin().position().x(-0.5);
+  m.info().origin().position().y(-0.6);
+  m.info().origin().position().z(0.25);
+  m.info().origin().orientation().x(0.1);
+  m.info().origin().orientation().y(0.2);
+  m.info().origin().orientation().z(0.3);
+  m.info().origin().orientation().w(0.9);
+  m.data() = {static_cast<uint8_t>(-1), 0, 1, 50, 100, static_cast<uint8_t>(-1)};
+  Flatten(s);
+  const xhmap_listener_grid& v = s.view;
+  EXPECT_EQ(v.header.stamp.sec, 1234);
+  EXPECT_EQ(v.header.stamp.nanosec, 567890u);
+  EXPECT_STREQ(v.header.frame_id, "base_link");
+  EXPECT_EQ(v.map_load_time.sec, 1200);
+  EXPECT_EQ(v.map_load_time.nanosec, 7u);
+  EXPECT_EQ(v.resolution_m, 0.05f);
+  EXPECT_EQ(v.width, 3u);
+  EXPECT_EQ(v.height, 2u);
+  EXPECT_NEAR(v.origin_position_m[0], -0.5, kPrecision);
+  EXPECT_NEAR(v.origin_position_m[1], -0.6, kPrecision);
+  EXPECT_NEAR(v.origin_position_m[2], 0.25, kPrecision);
+  EXPECT_NEAR(v.origin_orientation[0], 0.1, kPrecision);
+  EXPECT_NEAR(v.origin_orientation[1], 0.2, kPrecision);
+  EXPECT_NEAR(v.origin_orientation[2], 0.3, kPrecision);
+  EXPECT_NEAR(v.origin_orientation[3], 0.9, kPrecision);
+  ASSERT_EQ(v.data_size, 6u);
+  EXPECT_EQ(v.data[0], -1);
+  EXPECT_EQ(v.data[1], 0);
+  EXPECT_EQ(v.data[3], 50);
+  EXPECT_EQ(v.data[4], 100);
+  EXPECT_EQ(v.data[5], -1);
+  EXPECT_EQ(static_cast<const void*>(v.data), static_cast<const void*>(m.data().data()));
+}
+
+TEST(ListenerConversionsTest, TracksCopyEachObstacle) {
+  TracksSample s;
+  SetHeader(s.message.header(), 10, 20u, "base_link");
+  s.message.obstacles().resize(2);
+  auto& o = s.message.obstacles()[1];
+  o.id(42);
+  o.detection_count(7);
+  o.position().x(2.0);
+  o.position().y(-0.5);
+  o.position().z(0.1);
+  for (int i = 0; i < 9; ++i) {
+    o.position_covariance()[i] = 0.01 * (i + 1);
+    o.velocity_covariance()[i] = -0.02 * (i + 1);
+  }
+  o.velocity().x(0.3);
+  o.velocity().y(-0.4);
+  o.velocity().z(0.5);
+  o.size().x(0.6);
+  o.size().y(0.7);
+  o.size().z(0.8);
+  o.age(3.5);
+  Flatten(s);
+  EXPECT_EQ(s.view.header.stamp.sec, 10);
+  EXPECT_EQ(s.view.header.stamp.nanosec, 20u);
+  EXPECT_STREQ(s.view.header.frame_id, "base_link");
+  ASSERT_EQ(s.view.obstacle_count, 2u);
+  const xhmap_listener_obstacle& f = s.view.obstacles[1];
+  EXPECT_EQ(f.id, 42u);
+  EXPECT_EQ(f.detection_count, 7u);
+  EXPECT_NEAR(f.position_m[0], 2.0, kPrecision);
+  EXPECT_NEAR(f.position_m[1], -0.5, kPrecision);
+  EXPECT_NEAR(f.position_m[2], 0.1, kPrecision);
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(f.position_covariance[i], 0.01 * (i + 1), kPrecision) << i;
+    EXPECT_NEAR(f.velocity_covariance[i], -0.02 * (i + 1), kPrecision) << i;
+  }
+  EXPECT_NEAR(f.velocity_mps[0], 0.3, kPrecision);
+  EXPECT_NEAR(f.velocity_mps[1], -0.4, kPrecision);
+  EXPECT_NEAR(f.velocity_mps[2], 0.5, kPrecision);
+  EXPECT_NEAR(f.size_m[0], 0.6, kPrecision);
+  EXPECT_NEAR(f.size_m[1], 0.7, kPrecision);
+  EXPECT_NEAR(f.size_m[2], 0.8, kPrecision);
+  EXPECT_NEAR(f.age_s, 3.5, kPrecision);
+  EXPECT_EQ(s.view.obstacles[0].id, 0u);
+}
+
+TEST(ListenerConversionsTest, TracksShrinkWhenFewerObstaclesArrive) {
+  TracksSample s;
+  s.message.obstacles().resize(3);
+  Flatten(s);
+  EXPECT_EQ(s.view.obstacle_count, 3u);
+  s.message.obstacles().clear();
+  Flatten(s);
+  EXPECT_EQ(s.view.obstacle_count, 0u);
+}
+
+TEST(ListenerConversionsTest, DiagnosticsKeepEachStatusWithItsOwnValues) {
+  DiagnosticsSample s;
+  SetHeader(s.message.header(), 5, 6u, "");
+  s.message.status().resize(2);
+  auto& a = s.message.status()[0];
+  a.level(1);
+  a.name("xhmap_tilt");
+  a.message("samples refused");
+  a.hardware_id("tilt/simulated");
+  a.values().resize(2);
+  a.values()[0].key("rate_hz");
+  a.values()[0].value("50");
+  a.values()[1].key("published");
+  a.values()[1].value("1000");
+  auto& b = s.message.status()[1];
+  b.level(3);
+  b.name("xhmap_camera");
+  b.values().resize(1);
+  b.values()[0].key("frames");
+  b.values()[0].value("12");
+  Flatten(s);
+  EXPECT_EQ(s.view.header.stamp.sec, 5);
+  EXPECT_STREQ(s.view.header.frame_id, "");
+  ASSERT_EQ(s.view.status_count, 2u);
+  const auto& fa = s.view.status[0];
+  EXPECT_EQ(fa.level, 1);
+  EXPECT_STREQ(fa.name, "xhmap_tilt");
+  EXPECT_STREQ(fa.message, "samples refused");
+  EXPECT_STREQ(fa.hardware_id, "tilt/simulated");
+  ASSERT_EQ(fa.value_count, 2u);
+  EXPECT_STREQ(fa.values[0].key, "rate_hz");
+  EXPECT_STREQ(fa.values[0].value, "50");
+  EXPECT_STREQ(fa.values[1].key, "published");
+  EXPECT_STREQ(fa.values[1].value, "1000");
+  const auto& fb = s.view.status[1];
+  EXPECT_EQ(fb.level, 3);
+  EXPECT_STREQ(fb.name, "xhmap_camera");
+  EXPECT_STREQ(fb.message, "");
+  ASSERT_EQ(fb.value_count, 1u);
+  EXPECT_STREQ(fb.values[0].key, "frames");
+  EXPECT_STREQ(fb.values[0].value, "12");
+}
+
+TEST(ListenerConversionsTest, ImuCopiesQuaternionVectorsAndCovariances) {
+  ImuSample s;
+  auto& m = s.message;
+  SetHeader(m.header(), 7, 8u, "base_link");
+  m.orientation().x(0.01);
+  m.orientation().y(0.05);
+  m.orientation().z(-0.02);
+  m.orientation().w(0.998);
+  for (int i = 0; i < 9; ++i) {
+    m.orientation_covariance()[i] = i + 0.5;
+    m.angular_velocity_covariance()[i] = -(i + 0.25);
+    m.linear_acceleration_covariance()[i] = 10.0 * i;
+  }
+  m.angular_velocity().x(0.1);
+  m.angular_velocity().y(0.2);
+  m.angular_velocity().z(0.3);
+  m.linear_acceleration().x(-0.98);
+  m.linear_acceleration().y(0.0);
+  m.linear_acceleration().z(9.76);
+  Flatten(s);
+  const xhmap_listener_imu& v = s.view;
+  EXPECT_EQ(v.header.stamp.sec, 7);
+  EXPECT_EQ(v.header.stamp.nanosec, 8u);
+  EXPECT_STREQ(v.header.frame_id, "base_link");
+  EXPECT_NEAR(v.orientation[0], 0.01, kPrecision);
+  EXPECT_NEAR(v.orientation[1], 0.05, kPrecision);
+  EXPECT_NEAR(v.orientation[2], -0.02, kPrecision);
+  EXPECT_NEAR(v.orientation[3], 0.998, kPrecision);
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(v.orientation_covariance[i], i + 0.5, kPrecision) << i;
+    EXPECT_NEAR(v.angular_velocity_covariance[i], -(i + 0.25), kPrecision) << i;
+    EXPECT_NEAR(v.linear_acceleration_covariance[i], 10.0 * i, kPrecision) << i;
+  }
+  EXPECT_NEAR(v.angular_velocity_radps[0], 0.1, kPrecision);
+  EXPECT_NEAR(v.angular_velocity_radps[1], 0.2, kPrecision);
+  EXPECT_NEAR(v.angular_velocity_radps[2], 0.3, kPrecision);
+  EXPECT_NEAR(v.linear_acceleration_mps2[0], -0.98, kPrecision);
+  EXPECT_NEAR(v.linear_acceleration_mps2[1], 0.0, kPrecision);
+  EXPECT_NEAR(v.linear_acceleration_mps2[2], 9.76, kPrecision);
+}
+
+}  // namespace
+}  // namespace xhmap::listener
