@@ -49,6 +49,12 @@ domain=$(( (RANDOM % 100) + 100 ))
 "$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)
 "$build/services/camera/xhmap-camera" --config config/camera.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)
 sleep 6
+# Resident = anonymous (heap, stacks) + file-backed (program and shared
+# libraries) + shared memory (the Fast DDS SHM segment, shared with peers).
 for p in "${pids[@]}"; do
-  ps -o rss=,comm= -p "$p" | awk '{printf "%-16s %6.1f MB resident (target <= 64 MB)\n", $2, $1 / 1024}'
+  if [ ! -r "/proc/$p/status" ]; then echo "process $p ended before the measurement"; continue; fi
+  awk -v name="$(ps -o comm= -p "$p")" '
+    /^VmRSS:/ { rss = $2 } /^RssAnon:/ { anon = $2 } /^RssFile:/ { file = $2 } /^RssShmem:/ { shm = $2 }
+    END { printf "%-16s %6.1f MB resident (target <= 64 MB): anon %.1f, file %.1f, shmem %.1f MB\n",
+                 name, rss / 1024, anon / 1024, file / 1024, shm / 1024 }' "/proc/$p/status"
 done

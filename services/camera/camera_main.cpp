@@ -1,14 +1,18 @@
 // xhmap-camera: publishes stereo disparity maps as stereo_msgs/DisparityImage.
-#include <utility>
-
 #include "services/camera/camera_node.h"
 #include "services/camera/camera_service_options.h"
+#include "services/camera/media_module.h"
 #include "services/camera/stereo/camera_options.h"
 #include "services/common/service/service_main.h"
 
 namespace {
 
-using CameraFile = std::pair<xhmap::stereo::CameraOptions, xhmap::camera::CameraServiceOptions>;
+struct CameraFile {
+  xhmap::stereo::CameraOptions camera;
+  xhmap::camera::CameraServiceOptions service;
+  // Loaded only for file and device sources: the scene runs without it.
+  const xhmap::stereo::MediaSources* media = nullptr;
+};
 
 }  // namespace
 
@@ -27,12 +31,18 @@ int main(int argc, char** argv) {
       argc, argv, spec,
       [](const xhmap::config::Dictionary& config, const xhmap::service::CommandLine&) {
         // Relative paths in the camera section are taken from the file's folder.
-        return CameraFile{xhmap::stereo::CreateCameraOptions(config.GetDictionary("camera")),
-                          xhmap::camera::CreateCameraServiceOptions(config)};
+        CameraFile file{xhmap::stereo::CreateCameraOptions(config.GetDictionary("camera")),
+                        xhmap::camera::CreateCameraServiceOptions(config)};
+        // A missing or broken module is a configuration the program cannot
+        // serve: exit status 2 with the reason.
+        if (xhmap::stereo::NeedsMediaSources(file.camera.source_type)) {
+          file.media = &xhmap::camera::LoadMediaModule();
+        }
+        return file;
       },
       [](const xhmap::service::DdsOptions& dds, const CameraFile& options,
          const xhmap::service::CommandLine&, xhmap::dds::StopSignal& stop) {
-        xhmap::camera::CameraNode node(dds, options.first, options.second);
+        xhmap::camera::CameraNode node(dds, options.camera, options.service, options.media);
         return node.Run(stop);
       });
 }

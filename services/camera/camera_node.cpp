@@ -53,10 +53,11 @@ class MeteredSource : public stereo::FrameSource {
 };
 
 std::unique_ptr<stereo::DisparityPipeline> CreateMeteredPipeline(const stereo::CameraOptions& o,
+                                                                 const stereo::MediaSources* media,
                                                                  double* busy_s,
                                                                  double* delivered_at_s) {
   return std::make_unique<stereo::DisparityPipeline>(
-      std::make_unique<MeteredSource>(stereo::CreateFrameSource(o), busy_s, delivered_at_s),
+      std::make_unique<MeteredSource>(stereo::CreateFrameSource(o, media), busy_s, delivered_at_s),
       stereo::PipelineOptionsFor(o));
 }
 
@@ -67,11 +68,11 @@ double MeanMs(double total_s, std::uint64_t count) {
 }  // namespace
 
 CameraNode::CameraNode(const service::DdsOptions& dds, const stereo::CameraOptions& camera,
-                       const CameraServiceOptions& options)
+                       const CameraServiceOptions& options, const stereo::MediaSources* media)
     : camera_(camera),
       options_(options),
       source_kind_(ToString(camera.source_type)),
-      pipeline_(CreateMeteredPipeline(camera, &source_busy_s_, &delivered_at_s_)),
+      pipeline_(CreateMeteredPipeline(camera, media, &source_busy_s_, &delivered_at_s_)),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_camera")),
       disparity_writer_(participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"),
                         "sensor_data"),

@@ -28,9 +28,10 @@ namespace xhmap::camera {
 class CameraNode {
  public:
   // Opens the source (throws stereo::SourceError when it cannot be opened)
-  // and creates every DDS entity (throws dds::DdsError).
+  // and creates every DDS entity (throws dds::DdsError). 'media' opens file
+  // and device sources (may be null for the scene; see media_module.h).
   CameraNode(const service::DdsOptions& dds, const stereo::CameraOptions& camera,
-             const CameraServiceOptions& options);
+             const CameraServiceOptions& options, const stereo::MediaSources* media);
 
   // Runs until 'stop' or until a finite, non-looping source ends. Returns the
   // exit status.

@@ -1,22 +1,45 @@
-# Camera core: frame sources (synthetic scene, image files, video devices,
-# disparity replay), rectification and StereoBM/SGBM matching into CV_32FC1
-# disparities. No YAML and no DDS here; xhmap_camera_options reads the
-# configuration.
+# Options of the file and device sources and the file sequences they read.
+# No image codec and no video I/O here: the core and the configuration reader
+# check these options without loading either. Position-independent because
+# the camera's media module links it.
+add_library(xhmap_stereo_media_options STATIC
+  file_sequence.cpp
+  media_source_options.cpp)
+target_link_libraries(xhmap_stereo_media_options
+  PUBLIC xhmap_geometry xhmap_disparity_format OpenCV::core)
+set_target_properties(xhmap_stereo_media_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
+xhmap_target_warnings(xhmap_stereo_media_options)
+
+# Camera core: the synthetic-scene source, rectification and StereoBM/SGBM
+# matching into CV_32FC1 disparities. File and device sources are reached
+# through MediaSources (media_sources.h), so the core does not link OpenCV's
+# imgcodecs or videoio. No YAML and no DDS here; xhmap_camera_options reads
+# the configuration.
 add_library(xhmap_stereo STATIC
   camera_core.cpp
   disparity_pipeline.cpp
-  disparity_replay_source.cpp
-  file_sequence.cpp
-  image_pair_source.cpp
   rectifier.cpp
   scene_source.cpp
-  stereo_matcher.cpp
-  video_source.cpp)
+  stereo_matcher.cpp)
 target_link_libraries(xhmap_stereo
-  PUBLIC xhmap_geometry xhmap_scene xhmap_disparity_io
-         OpenCV::core OpenCV::calib3d OpenCV::videoio
-  PRIVATE OpenCV::imgproc OpenCV::imgcodecs)
+  PUBLIC xhmap_geometry xhmap_scene xhmap_stereo_media_options
+         OpenCV::core OpenCV::calib3d
+  PRIVATE OpenCV::imgproc)
 xhmap_target_warnings(xhmap_stereo)
+
+# The file and device sources: image pairs (imgcodecs), video devices
+# (videoio) and disparity replay (disparity_io), with LinkedMediaSources().
+# Position-independent because the camera's media module links it.
+add_library(xhmap_stereo_media STATIC
+  disparity_replay_source.cpp
+  image_pair_source.cpp
+  linked_media_sources.cpp
+  video_source.cpp)
+target_link_libraries(xhmap_stereo_media
+  PUBLIC xhmap_stereo_media_options OpenCV::core OpenCV::videoio
+  PRIVATE xhmap_disparity_io OpenCV::imgproc OpenCV::imgcodecs)
+set_target_properties(xhmap_stereo_media PROPERTIES POSITION_INDEPENDENT_CODE ON)
+xhmap_target_warnings(xhmap_stereo_media)
 
 # Typed camera options from YAML (through config::Dictionary), including ROS
 # camera_info calibration files.
@@ -40,10 +63,11 @@ if(BUILD_TESTING)
       scene_source_test.cpp
       stereo_matcher_test.cpp
       video_source_test.cpp
-    LIBRARIES xhmap_stereo OpenCV::imgproc OpenCV::imgcodecs)
+    LIBRARIES xhmap_stereo xhmap_stereo_media xhmap_disparity_io OpenCV::imgproc
+              OpenCV::imgcodecs)
   xhmap_add_gtest(NAME xhmap_camera_options_test
     SOURCES camera_info_test.cpp camera_options_test.cpp
-    LIBRARIES xhmap_camera_options)
+    LIBRARIES xhmap_camera_options xhmap_stereo_media)
 endif()
 
 if(XHMAP_BUILD_BENCHMARKS)

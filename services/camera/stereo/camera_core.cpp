@@ -89,25 +89,33 @@ std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& o) {
   return std::nullopt;
 }
 
-std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& o) {
+bool NeedsMediaSources(SourceType type) { return type != SourceType::kScene; }
+
+std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& o, const MediaSources* media) {
   if (const auto problem = FindCameraOptionsProblem(o)) {
     throw std::invalid_argument("camera option " + problem->ToString());
+  }
+  if (NeedsMediaSources(o.source_type) && media == nullptr) {
+    throw SourceError(
+        "source.type: image files, video devices and disparity replay are not available in "
+        "this program (no media sources were given)");
   }
   switch (o.source_type) {
     case SourceType::kScene:
       return std::make_unique<SceneSource>(o.scene, SceneSection(o));
     case SourceType::kFiles:
-      return std::make_unique<ImagePairSource>(FilesSection(o));
+      return media->open_image_pairs(FilesSection(o));
     case SourceType::kVideo:
-      return std::make_unique<VideoSource>(VideoSection(o));
+      return media->open_video(VideoSection(o));
     case SourceType::kReplay:
-      return std::make_unique<DisparityReplaySource>(ReplaySection(o));
+      return media->open_disparity_replay(ReplaySection(o));
   }
   throw std::invalid_argument("camera option source.type: unknown source type");
 }
 
-std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& o) {
-  return std::make_unique<DisparityPipeline>(CreateFrameSource(o), PipelineOptionsFor(o));
+std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& o,
+                                                           const MediaSources* media) {
+  return std::make_unique<DisparityPipeline>(CreateFrameSource(o, media), PipelineOptionsFor(o));
 }
 
 }  // namespace xhmap::stereo

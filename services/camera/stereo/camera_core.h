@@ -6,12 +6,11 @@
 
 #include "services/camera/scene/scene.h"
 #include "services/camera/stereo/disparity_pipeline.h"
-#include "services/camera/stereo/disparity_replay_source.h"
 #include "services/camera/stereo/frame_source.h"
-#include "services/camera/stereo/image_pair_source.h"
+#include "services/camera/stereo/media_source_options.h"
+#include "services/camera/stereo/media_sources.h"
 #include "services/camera/stereo/option_problem.h"
 #include "services/camera/stereo/scene_source.h"
-#include "services/camera/stereo/video_source.h"
 
 namespace xhmap::stereo {
 
@@ -44,12 +43,21 @@ struct CameraOptions {
 // in the configuration file ("source.files.rate_hz", "matcher.block_size").
 std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& options);
 
-// Opens the configured source. Throws SourceError (missing device or file)
-// and std::invalid_argument (bad options).
-std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& options);
+// True for the source types CreateFrameSource opens through MediaSources
+// (files, video, replay); the scene is built in.
+bool NeedsMediaSources(SourceType type);
 
-// The configured source followed by rectification and matching.
-std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& options);
+// Opens the configured source. 'media' opens the file and device sources; it
+// may be null when the options select the scene. Throws SourceError (missing
+// device or file, or a file or device source without 'media') and
+// std::invalid_argument (bad options).
+std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& options,
+                                               const MediaSources* media);
+
+// The configured source followed by rectification and matching; 'media' as
+// for CreateFrameSource.
+std::unique_ptr<DisparityPipeline> CreateDisparityPipeline(const CameraOptions& options,
+                                                           const MediaSources* media);
 
 // The matching options CreateDisparityPipeline uses: a scene source brings
 // its own rectified camera and needs no calibration. For callers that wrap

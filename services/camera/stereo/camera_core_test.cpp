@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "services/camera/stereo/linked_media_sources.h"
 #include "services/camera/stereo/stereo_test_util.h"
 
 namespace xhmap::stereo {
@@ -24,7 +25,7 @@ std::string KeyOf(const CameraOptions& o) {
 TEST(CameraCoreTest, SceneOptionsBuildAMatchingPipeline) {
   const CameraOptions o = SceneOptions();
   EXPECT_EQ(KeyOf(o), "");
-  auto pipeline = CreateDisparityPipeline(o);
+  auto pipeline = CreateDisparityPipeline(o, nullptr);
   DisparityFrame a, b;
   ASSERT_TRUE(pipeline->Next(&a));
   ASSERT_TRUE(pipeline->Next(&b));
@@ -40,7 +41,7 @@ TEST(CameraCoreTest, GroundTruthModeSkipsMatching) {
   o.scene_source.mode = SceneSourceMode::kGroundTruth;
   o.scene_source.num_frames = 1;
   o.loop = false;
-  auto pipeline = CreateDisparityPipeline(o);
+  auto pipeline = CreateDisparityPipeline(o, nullptr);
   DisparityFrame frame;
   ASSERT_TRUE(pipeline->Next(&frame));
   const scene::Frame truth = scene::Scene(o.scene).Render(0.0);
@@ -67,7 +68,7 @@ TEST(CameraCoreTest, ProblemsCarryTheirSectionPath) {
   o.files.left.pattern = "left.png";
   o.files.right.pattern = "right_%d.png";
   EXPECT_EQ(KeyOf(o), "source.files.left.pattern");
-  EXPECT_THROW(CreateFrameSource(o), std::invalid_argument);
+  EXPECT_THROW(CreateFrameSource(o, &LinkedMediaSources()), std::invalid_argument);
   o = SceneOptions();
   o.source_type = SourceType::kFiles;
   o.files.left.pattern = "l_%d.png";
@@ -82,10 +83,27 @@ TEST(CameraCoreTest, MissingInputsAreSourceErrors) {
   o.source_type = SourceType::kVideo;
   o.video.layout = VideoLayout::kSideBySide;
   o.video.left_device = "/nonexistent/xhmap_camera";
-  EXPECT_THROW(CreateFrameSource(o), SourceError);
+  EXPECT_THROW(CreateFrameSource(o, &LinkedMediaSources()), SourceError);
   o.source_type = SourceType::kReplay;
   o.replay.files.pattern = "/nonexistent/disp_%06d.pfm";
-  EXPECT_THROW(CreateFrameSource(o), SourceError);
+  EXPECT_THROW(CreateFrameSource(o, &LinkedMediaSources()), SourceError);
+}
+
+TEST(CameraCoreTest, OnlyFileAndDeviceSourcesNeedMediaSources) {
+  EXPECT_FALSE(NeedsMediaSources(SourceType::kScene));
+  EXPECT_TRUE(NeedsMediaSources(SourceType::kFiles));
+  EXPECT_TRUE(NeedsMediaSources(SourceType::kVideo));
+  EXPECT_TRUE(NeedsMediaSources(SourceType::kReplay));
+  CameraOptions o = SceneOptions();
+  EXPECT_NE(CreateFrameSource(o, nullptr), nullptr);
+  o.source_type = SourceType::kReplay;
+  o.replay.files.pattern = "/nonexistent/disp_%06d.pfm";
+  try {
+    CreateFrameSource(o, nullptr);
+    FAIL() << "expected a SourceError";
+  } catch (const SourceError& e) {
+    EXPECT_NE(std::string(e.what()).find("not available"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

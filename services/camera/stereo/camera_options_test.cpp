@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "services/camera/stereo/linked_media_sources.h"
 #include "services/camera/stereo/stereo_test_util.h"
 
 namespace xhmap::stereo {
@@ -54,7 +55,7 @@ TEST(CameraOptionsTest, ShippedDemoLoadsAndRuns) {
   EXPECT_EQ(o.pipeline.matcher.algorithm, MatcherAlgorithm::kBlockMatching);
   EXPECT_EQ(o.scene.camera.width, 640);
   EXPECT_FALSE(o.pipeline.calibration);
-  auto pipeline = CreateDisparityPipeline(o);
+  auto pipeline = CreateDisparityPipeline(o, nullptr);
   DisparityFrame frame;
   ASSERT_TRUE(pipeline->Next(&frame));
   EXPECT_EQ(frame.disparity.size(), cv::Size(640, 480));
@@ -80,7 +81,7 @@ TEST(CameraOptionsTest, ShippedFilesExampleLoads) {
   EXPECT_EQ(o.files.left.pattern, ConfigDir() + "/pairs/left_%06d.png");
   // The example folder of pairs is not shipped: opening says which file.
   try {
-    CreateFrameSource(o);
+    CreateFrameSource(o, &LinkedMediaSources());
     FAIL() << "expected a SourceError";
   } catch (const SourceError& e) {
     EXPECT_NE(std::string(e.what()).find("left_%06d.png"), std::string::npos) << e.what();

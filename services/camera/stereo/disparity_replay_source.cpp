@@ -1,11 +1,12 @@
 #include "services/camera/stereo/disparity_replay_source.h"
 
 #include <cctype>
-#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
+
+#include "services/common/disparity_io/disparity_io.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -23,30 +24,6 @@ std::string Lower(std::string s) {
 }
 
 }  // namespace
-
-std::optional<OptionProblem> FindDisparityReplayOptionsProblem(const DisparityReplayOptions& o) {
-  if (o.files.pattern.empty() == o.files.files.empty()) {
-    return OptionProblem{"files", "give either a pattern or a list of files, not both or neither"};
-  }
-  if (o.files.start_index < 0) {
-    return OptionProblem{"start_index",
-                         "got " + std::to_string(o.files.start_index) + ", expected >= 0"};
-  }
-  if (!o.files.pattern.empty()) {
-    try {
-      NumberedPattern pattern(o.files.pattern);
-    } catch (const std::invalid_argument& e) {
-      return OptionProblem{"pattern", e.what()};
-    }
-  }
-  if (!(o.scale16 > 0.0) || !std::isfinite(o.scale16)) {
-    return OptionProblem{"scale16", "got " + std::to_string(o.scale16) + ", expected > 0"};
-  }
-  if (!(o.rate_hz > 0.0) || !std::isfinite(o.rate_hz)) {
-    return OptionProblem{"rate_hz", "got " + std::to_string(o.rate_hz) + ", expected > 0"};
-  }
-  return std::nullopt;
-}
 
 io::DisparityFormat ResolveDisparityFormat(const std::string& path, io::DisparityFormat format) {
   if (format != io::DisparityFormat::kAuto) return format;

@@ -2,27 +2,15 @@
 #define XHMAP_STEREO_DISPARITY_REPLAY_SOURCE_H_
 
 #include <cstddef>
-#include <optional>
+#include <cstdint>
 #include <string>
 
 #include "services/camera/stereo/file_sequence.h"
 #include "services/camera/stereo/frame_source.h"
-#include "services/camera/stereo/option_problem.h"
-#include "services/common/disparity_io/disparity_io.h"
+#include "services/camera/stereo/media_source_options.h"
+#include "services/common/disparity_io/disparity_format.h"
 
 namespace xhmap::stereo {
-
-struct DisparityReplayOptions {
-  FileSequenceSpec files;  // e.g. pattern "disp_%06d.pfm" or files ["kitti/*_10.png"]
-  io::DisparityFormat format = io::DisparityFormat::kAuto;
-  double scale16 = 1.0 / 256.0;  // [px per count] of plain 16-bit files
-  double rate_hz = 15.0;         // [Hz] frame i has time_s = i / rate_hz
-  bool loop = false;             // start again after the last file
-};
-
-// Keys: "files" (exactly one of pattern and list), "start_index",
-// "scale16" and "rate_hz" (positive).
-std::optional<OptionProblem> FindDisparityReplayOptionsProblem(const DisparityReplayOptions& o);
 
 // The format a file is read as: 'format' itself unless kAuto, else by the
 // file (.pfm -> kPfm, 8-bit image -> kPlain8, 16-bit image -> kKitti16).

@@ -1,30 +1,11 @@
 #include "services/camera/stereo/image_pair_source.h"
 
-#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
 namespace xhmap::stereo {
 namespace {
-
-std::optional<OptionProblem> FindSpecProblem(const std::string& key, const FileSequenceSpec& s) {
-  if (s.pattern.empty() == s.files.empty()) {
-    return OptionProblem{key, "give either a pattern or a list of files, not both or neither"};
-  }
-  if (s.start_index < 0) {
-    return OptionProblem{key + ".start_index",
-                         "got " + std::to_string(s.start_index) + ", expected >= 0"};
-  }
-  if (!s.pattern.empty()) {
-    try {
-      NumberedPattern pattern(s.pattern);
-    } catch (const std::invalid_argument& e) {
-      return OptionProblem{key + ".pattern", e.what()};
-    }
-  }
-  return std::nullopt;
-}
 
 cv::Mat ReadGrey(const std::string& path) {
   cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -35,22 +16,6 @@ cv::Mat ReadGrey(const std::string& path) {
 std::string SizeText(cv::Size s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
-
-}  // namespace
-
-std::optional<OptionProblem> FindImagePairSourceOptionsProblem(const ImagePairSourceOptions& o) {
-  if (!(o.rate_hz > 0.0) || !std::isfinite(o.rate_hz)) {
-    return OptionProblem{"rate_hz", "got " + std::to_string(o.rate_hz) + ", expected > 0"};
-  }
-  if (auto p = FindSpecProblem("left", o.left)) return p;
-  if (auto p = FindSpecProblem("right", o.right)) return p;
-  if (o.left.pattern.empty() != o.right.pattern.empty()) {
-    return OptionProblem{"right", "left and right must both be patterns or both be lists"};
-  }
-  return std::nullopt;
-}
-
-namespace {
 
 const ImagePairSourceOptions& Checked(const ImagePairSourceOptions& o) {
   if (const auto problem = FindImagePairSourceOptionsProblem(o)) {

@@ -2,25 +2,13 @@
 #define XHMAP_STEREO_IMAGE_PAIR_SOURCE_H_
 
 #include <cstddef>
-#include <optional>
 #include <string>
 
 #include "services/camera/stereo/file_sequence.h"
 #include "services/camera/stereo/frame_source.h"
-#include "services/camera/stereo/option_problem.h"
+#include "services/camera/stereo/media_source_options.h"
 
 namespace xhmap::stereo {
-
-struct ImagePairSourceOptions {
-  FileSequenceSpec left;   // e.g. pattern "left_%06d.png"
-  FileSequenceSpec right;  // e.g. pattern "right_%06d.png"
-  double rate_hz = 15.0;   // [Hz] frame i has time_s = i / rate_hz
-  bool loop = false;       // start again after the last pair
-};
-
-// Keys: "rate_hz" (must be positive), "left" / "right" (a spec needs exactly
-// one of pattern and files), "start_index".
-std::optional<OptionProblem> FindImagePairSourceOptionsProblem(const ImagePairSourceOptions& o);
 
 // Stereo pairs from image files, read as 8-bit grey. Both sides of a pair
 // must exist and have one size, the same for the whole sequence.

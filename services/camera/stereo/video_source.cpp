@@ -1,7 +1,6 @@
 #include "services/camera/stereo/video_source.h"
 
 #include <cctype>
-#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -43,29 +42,6 @@ const VideoSourceOptions& Checked(const VideoSourceOptions& o) {
 }
 
 }  // namespace
-
-std::optional<OptionProblem> FindVideoSourceOptionsProblem(const VideoSourceOptions& o) {
-  if (o.left_device.empty()) return OptionProblem{"left_device", "must not be empty"};
-  if (o.layout == VideoLayout::kTwoDevices) {
-    if (o.right_device.empty()) return OptionProblem{"right_device", "must not be empty"};
-    if (o.right_device == o.left_device) {
-      return OptionProblem{"right_device", "is the same device as left_device"};
-    }
-  }
-  if (o.width < 0)
-    return OptionProblem{"width", "got " + std::to_string(o.width) + ", expected >= 0"};
-  if (o.height < 0) {
-    return OptionProblem{"height", "got " + std::to_string(o.height) + ", expected >= 0"};
-  }
-  if (o.layout == VideoLayout::kSideBySide && o.width % 2 != 0) {
-    return OptionProblem{
-        "width", "got " + std::to_string(o.width) + ", a side-by-side frame needs an even width"};
-  }
-  if (!(o.fps >= 0.0) || !std::isfinite(o.fps)) {
-    return OptionProblem{"fps", "got " + std::to_string(o.fps) + ", expected >= 0"};
-  }
-  return std::nullopt;
-}
 
 void ToGrey8(const cv::Mat& frame, cv::Mat* grey) {
   cv::Mat eight_bit;

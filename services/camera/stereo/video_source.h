@@ -2,37 +2,16 @@
 #define XHMAP_STEREO_VIDEO_SOURCE_H_
 
 #include <chrono>
-#include <optional>
+#include <cstdint>
 #include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "services/camera/stereo/frame_source.h"
-#include "services/camera/stereo/option_problem.h"
+#include "services/camera/stereo/media_source_options.h"
 
 namespace xhmap::stereo {
-
-enum class VideoLayout {
-  kTwoDevices,  // one device per camera
-  kSideBySide,  // one device whose frames hold left | right
-};
-
-struct VideoSourceOptions {
-  VideoLayout layout = VideoLayout::kTwoDevices;
-  // A device index ("0") or anything cv::VideoCapture opens by name (a
-  // /dev/video path, a video file, a URL).
-  std::string left_device = "0";
-  std::string right_device = "1";  // two devices only
-  int width = 0;                   // [px] capture width asked of each device; 0 = its default
-  int height = 0;                  // [px] capture height; 0 = its default
-  double fps = 0.0;                // [Hz] frame rate asked of each device; 0 = its default
-  bool loop = false;               // video files: start again at the end
-};
-
-// Keys: "left_device", "right_device" (not empty), "width", "height", "fps"
-// (>= 0); a side-by-side width must be even.
-std::optional<OptionProblem> FindVideoSourceOptionsProblem(const VideoSourceOptions& o);
 
 // Converts a grabbed frame (grey, BGR or BGRA; 8 or 16 bit) to CV_8UC1.
 void ToGrey8(const cv::Mat& frame, cv::Mat* grey);

@@ -1,9 +1,19 @@
+# Both libraries are position-independent: the camera's media module (a
+# shared object loaded at run time) links them.
+
+# Disparity file format names, without any image codec: what options need.
+add_library(xhmap_disparity_format STATIC disparity_format.cpp)
+target_link_libraries(xhmap_disparity_format PUBLIC xhmap_geometry)
+set_target_properties(xhmap_disparity_format PROPERTIES POSITION_INDEPENDENT_CODE ON)
+xhmap_target_warnings(xhmap_disparity_format)
+
 # Reading and writing disparity maps: 8-bit PNG/PGM, 16-bit PNG (plain with a
 # scale, or KITTI's value / 256) and PFM.
 add_library(xhmap_disparity_io STATIC disparity_io.cpp)
 target_link_libraries(xhmap_disparity_io
-  PUBLIC xhmap_geometry OpenCV::core
+  PUBLIC xhmap_disparity_format xhmap_geometry OpenCV::core
   PRIVATE OpenCV::imgcodecs)
+set_target_properties(xhmap_disparity_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_disparity_io)
 
 if(BUILD_TESTING)

@@ -6,20 +6,14 @@
 
 #include <opencv2/core.hpp>
 
+#include "services/common/disparity_io/disparity_format.h"
+
 namespace xhmap::io {
 
 // A disparity file that cannot be read or written; the message names the file.
 class DisparityIoError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-enum class DisparityFormat {
-  kAuto,     // by extension and depth: .pfm -> kPfm, 8-bit -> kPlain8, 16-bit -> kKitti16
-  kPlain8,   // 8-bit PNG/PGM, value = disparity [px] (Bumblebee-style), 0 = no match
-  kPlain16,  // 16-bit PNG, disparity [px] = value * scale16, 0 = no match
-  kKitti16,  // 16-bit PNG, value = disparity * 256 [px], 0 = no match (KITTI)
-  kPfm,      // little- or big-endian float PFM; NaN/Inf/negative -> 0
 };
 
 // Reads a disparity file into CV_32FC1 [px]; 0 marks no match. PFM rows are
@@ -37,10 +31,6 @@ cv::Mat ReadDisparity(const std::string& path, DisparityFormat format = Disparit
 // Throws DisparityIoError naming the file.
 void WriteDisparity(const std::string& path, const cv::Mat& disparity,
                     DisparityFormat format = DisparityFormat::kAuto, double scale16 = 1.0 / 256.0);
-
-// Parses a format name used on command lines and in config files:
-// "auto", "plain8", "plain16", "kitti", "pfm". Throws std::invalid_argument.
-DisparityFormat ParseDisparityFormat(const std::string& name);
 
 }  // namespace xhmap::io
 
