@@ -15,13 +15,26 @@ if(BUILD_TESTING)
                   LIBRARIES xhmap_obstacle_conversions)
 endif()
 
-# The service: options, the DDS node and main.
+# The service: options, the per-frame work (no DDS entities), the DDS node
+# and main.
 add_library(xhmap_obstacle_options STATIC obstacle_options.cpp)
 target_link_libraries(xhmap_obstacle_options
   PUBLIC xhmap_xh xhmap_tracking PRIVATE xhmap_xh_options xhmap_tracking_options xhmap_config)
 xhmap_target_warnings(xhmap_obstacle_options)
 
+add_library(xhmap_obstacle_frame STATIC frame_processor.cpp)
+target_link_libraries(xhmap_obstacle_frame
+  PUBLIC xhmap_obstacle_conversions PRIVATE xhmap_service)
+xhmap_target_warnings(xhmap_obstacle_frame)
+
+if(BUILD_TESTING)
+  # Replaces the global allocation functions to count them; test only.
+  xhmap_add_gtest(NAME xhmap_obstacle_frame_test
+                  SOURCES frame_processor_test.cpp
+                  LIBRARIES xhmap_obstacle_frame xhmap_service)
+endif()
+
 add_executable(xhmap-obstacles obstacle_main.cpp obstacle_node.cpp)
 target_link_libraries(xhmap-obstacles PRIVATE
-  xhmap_obstacle_conversions xhmap_obstacle_options xhmap_xh_options xhmap_service)
+  xhmap_obstacle_frame xhmap_obstacle_options xhmap_xh_options xhmap_service)
 xhmap_target_warnings(xhmap-obstacles)

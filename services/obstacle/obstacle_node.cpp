@@ -1,5 +1,6 @@
 #include "services/obstacle/obstacle_node.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -8,24 +9,9 @@
 
 namespace xhmap::obstacle {
 
-namespace {
-
-tracking::Detection ToTrackerDetection(const xh::Detection& d) {
-  tracking::Detection t;
-  t.u_px = d.u_px;
-  t.d_px = d.disparity_px;
-  t.width_m = d.width_m;
-  t.depth_m = d.depth_extent_m;
-  t.pixel_count = static_cast<int>(d.pixel_count);
-  return t;
-}
-
-}  // namespace
-
 ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleServiceOptions& options)
     : options_(options),
-      pipeline_(options.pipeline),
-      tracker_(options.tracking),
+      processor_(options),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_obstacles")),
       disparity_reader_(participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"),
                         "sensor_data"),
@@ -36,10 +22,7 @@ ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleService
                      "default"),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"),
                    "xhmap_obstacles", "obstacles"),
-      last_report_(std::chrono::steady_clock::now()) {
-  header_.frame_id(options.frame_id);
-  detections_.reserve(static_cast<std::size_t>(options.tracking.max_detections));
-}
+      last_report_(std::chrono::steady_clock::now()) {}
 
 void ObstacleNode::CountBad(BadSample kind, const char* topic) {
   auto& counts = std::string(topic) == "imu" ? bad_imu_ : bad_disparity_;
@@ -58,7 +41,7 @@ void ObstacleNode::DrainImu() {
       CountBad(bad, "imu");
       continue;
     }
-    tilt_history_.Add(stamp, tilt);
+    processor_.AddTilt(stamp, tilt);
   }
 }
 
@@ -91,48 +74,13 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double&
 void ObstacleNode::ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& geometry,
                                 double stamp_s) {
   const auto start = std::chrono::steady_clock::now();
-  xh::Tilt tilt;
-  double tilt_stamp = 0.0;
-  const xh::FloorCalibration& cal = options_.pipeline.calibration;
-  if (tilt_history_.At(stamp_s, tilt, tilt_stamp) &&
-      stamp_s - tilt_stamp <= options_.tilt_timeout_s) {
-    last_tilt_age_s_ = stamp_s - tilt_stamp;
-    last_tilt_stale_ = false;
-  } else {
-    // No usable IMU: run on the tilt the floor was calibrated at.
-    tilt = xh::Tilt{cal.roll_rad, cal.pitch_rad};
-    last_tilt_age_s_ = tilt_history_.size() > 0 ? stamp_s - tilt_stamp : -1.0;
-    last_tilt_stale_ = true;
-    ++stale_tilt_frames_;
-  }
-  const xh::PipelineResult* result = nullptr;
-  try {
-    result = &pipeline_.Process(view, geometry, tilt);
-  } catch (const std::exception& e) {
-    ++pipeline_errors_;
-    dds::Log().Warn("pipeline", std::string("frame refused by the pipeline: ") + e.what());
+  if (processor_.Process(view, geometry, stamp_s) == FrameOutcome::kRefused) {
+    dds::Log().Warn("pipeline", "frame refused by the pipeline: " + processor_.refusal());
     return;
   }
-  service::SetStamp(header_.stamp(), stamp_s);
-  ToOccupancyGridMessage(result->grid, header_, grid_msg_);
-  grid_writer_.Write(grid_msg_);
-  if (options_.publish_xhmap) {
-    ToXHMapMessage(result->xh_map, geometry, header_, xhmap_msg_);
-    xhmap_writer_.Write(xhmap_msg_);
-  }
-  detections_.clear();
-  for (const auto& d : result->detections) {
-    if (detections_.size() == detections_.capacity()) break;
-    detections_.push_back(ToTrackerDetection(d));
-  }
-  tracker_.Step(stamp_s,
-                ukf::StereoIntrinsics{geometry.focal_px, geometry.baseline_m, geometry.cx_px},
-                detections_);
-  if (options_.publish_tracks) {
-    ToObstacleArrayMessage(tracker_.tracks(), header_, tracks_msg_);
-    tracks_writer_.Write(tracks_msg_);
-  }
-  ++frames_;
+  grid_writer_.Write(processor_.grid_message());
+  if (options_.publish_xhmap) xhmap_writer_.Write(processor_.xhmap_message());
+  if (options_.publish_tracks) tracks_writer_.Write(processor_.tracks_message());
   const auto end = std::chrono::steady_clock::now();
   processing_sum_s_ += std::chrono::duration<double>(end - start).count();
   latency_sum_s_ += service::WallTime() - stamp_s;
@@ -154,25 +102,55 @@ int ObstacleNode::Run(dds::StopSignal& stop) {
   return 0;
 }
 
+namespace {
+
+// How long --calibrate waits for a tilt stream before its first frame. A
+// tilt service can be discovered seconds after the camera (participants
+// announce themselves every 3 s by default); without the wait its samples
+// would miss the first frames, or all of them.
+constexpr std::chrono::milliseconds kTiltDiscoveryWait{4000};
+
+}  // namespace
+
 int ObstacleNode::Calibrate(dds::StopSignal& stop) {
-  stop.OnStop([this] { disparity_reader_.Interrupt(); });
+  stop.OnStop([this] {
+    disparity_reader_.Interrupt();
+    imu_reader_.Interrupt();
+  });
   const auto& run = options_.calibration;
+  std::fprintf(stderr, "waiting up to %.0f s for a tilt stream on rt/tilt/imu\n",
+               kTiltDiscoveryWait.count() / 1000.0);
+  const auto tilt_deadline = std::chrono::steady_clock::now() + kTiltDiscoveryWait;
+  while (!stop.stopped() && processor_.tilt_samples() == 0 &&
+         std::chrono::steady_clock::now() < tilt_deadline) {
+    imu_reader_.Wait(std::chrono::milliseconds(100));
+    DrainImu();
+  }
+  std::fprintf(stderr, "%s\n",
+               processor_.tilt_samples() > 0 ? "tilt stream found"
+                                             : "no tilt stream: calibrating without one");
   xh::FloorCalibrator calibrator(run.fit);
   cv::Mat view;
   xh::FrameGeometry geometry;
   double stamp = 0.0;
-  xh::Tilt tilt;
-  double tilt_sum_roll = 0.0, tilt_sum_pitch = 0.0;
-  int tilt_count = 0;
+  double roll_sum_rad = 0.0, pitch_sum_rad = 0.0;
+  int paired = 0, skipped = 0;
   while (!stop.stopped() && calibrator.frames() < run.frames) {
     disparity_reader_.Wait(std::chrono::milliseconds(200));
     DrainImu();
     if (!TakeFrame(view, geometry, stamp)) continue;
-    double tilt_stamp = 0.0;
-    if (tilt_history_.At(stamp, tilt, tilt_stamp)) {
-      tilt_sum_roll += tilt.roll_rad;
-      tilt_sum_pitch += tilt.pitch_rad;
-      ++tilt_count;
+    const TiltPairing tilt = processor_.PairTilt(stamp);
+    // With a tilt stream, a frame taken before its first sample is skipped
+    // rather than used unpaired (at most 'frames' of them, so that clocks
+    // that disagree cannot stall the calibration).
+    if (tilt.age_s < 0.0 && processor_.tilt_samples() > 0 && skipped < run.frames) {
+      ++skipped;
+      continue;
+    }
+    if (tilt.live) {
+      roll_sum_rad += tilt.tilt.roll_rad;
+      pitch_sum_rad += tilt.tilt.pitch_rad;
+      ++paired;
     }
     calibrator.AddFrame(view);
     const int done = calibrator.frames();
@@ -181,14 +159,18 @@ int ObstacleNode::Calibrate(dds::StopSignal& stop) {
                  "========================================", width - filled, "", done, run.frames);
   }
   std::fprintf(stderr, "\n");
+  if (skipped > 0) {
+    std::fprintf(stderr, "skipped %d frames older than the first tilt sample\n", skipped);
+  }
   if (calibrator.frames() < run.frames) {
     std::cerr << "xhmap-obstacles: calibration stopped after " << calibrator.frames()
               << " frames\n";
     return 1;
   }
-  const xh::Tilt at = tilt_count > 0
-                          ? xh::Tilt{tilt_sum_roll / tilt_count, tilt_sum_pitch / tilt_count}
-                          : xh::Tilt{};
+  // Level when no frame had a live IMU sample: the pipeline then runs on
+  // this tilt and never compensates.
+  const xh::Tilt at =
+      paired > 0 ? xh::Tilt{roll_sum_rad / paired, pitch_sum_rad / paired} : xh::Tilt{};
   const xh::CalibrationResult result = calibrator.Finish(geometry, at);
   if (result.status != xh::CalibrationStatus::kOk) {
     std::cerr << "xhmap-obstacles: calibration failed: " << result.message << "\n";
@@ -197,12 +179,21 @@ int ObstacleNode::Calibrate(dds::StopSignal& stop) {
   const auto& c = result.calibration;
   std::printf(
       "floor: base %.2f rows at d = %.2f px, increment %.3f rows/px, spread %.2f rows\n"
-      "quality: %d of %d levels on the line (%.0f%%), rms %.2f rows, floor pixels %.0f%%\n"
-      "tilt at calibration: roll %.2f deg, pitch %.2f deg (%s)\n",
+      "quality: %d of %d levels on the line (%.0f%%), rms %.2f rows, floor pixels %.0f%%\n",
       c.band.base_row_px, c.band.reference_disparity_px, c.band.increment_rows_per_px,
       c.band.spread_rows, c.inlier_levels, c.levels_used, 100.0 * c.inlier_fraction,
-      c.rms_residual_rows, 100.0 * c.floor_pixel_fraction, at.roll_rad * 180.0 / M_PI,
-      at.pitch_rad * 180.0 / M_PI, tilt_count > 0 ? "from the IMU" : "no IMU: assumed level");
+      c.rms_residual_rows, 100.0 * c.floor_pixel_fraction);
+  if (paired > 0) {
+    std::printf(
+        "tilt at calibration: roll %.3f deg, pitch %.3f deg, measured: mean IMU tilt of %d of "
+        "%d frames\n",
+        c.roll_rad * 180.0 / M_PI, c.pitch_rad * 180.0 / M_PI, paired, calibrator.frames());
+  } else {
+    std::printf(
+        "tilt at calibration: roll %.3f deg, pitch %.3f deg, assumed level: no live IMU sample "
+        "on rt/tilt/imu\n",
+        c.roll_rad * 180.0 / M_PI, c.pitch_rad * 180.0 / M_PI);
+  }
   xh::SaveFloorCalibration(run.output_path, c);
   std::printf("wrote %s\n", run.output_path.c_str());
   return 0;
@@ -211,14 +202,21 @@ int ObstacleNode::Calibrate(dds::StopSignal& stop) {
 void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) {
   const double dt = std::chrono::duration<double>(now - last_report_).count();
   service::Status s;
-  s.Add("rate_hz", dt > 0 ? (frames_ - frames_at_report_) / dt : 0.0);
-  s.Add("frames", frames_);
+  const std::uint64_t frames = processor_.frames();
+  const TiltPairing& tilt = processor_.tilt();
+  s.Add("rate_hz", dt > 0 ? (frames - frames_at_report_) / dt : 0.0);
+  s.Add("frames", frames);
   s.Add("dropped_frames", dropped_);
   s.Add("latency_ms", latency_count_ ? 1e3 * latency_sum_s_ / latency_count_ : 0.0);
   s.Add("processing_ms", latency_count_ ? 1e3 * processing_sum_s_ / latency_count_ : 0.0);
-  s.Add("tilt_age_s", last_tilt_age_s_);
-  s.Add("tilt", last_tilt_stale_ ? "stale: using calibrated tilt" : "live");
-  s.Add("stale_tilt_frames", stale_tilt_frames_);
+  // Of the last frame: the tilt it was processed with and the roll
+  // rotation that gave (measured minus calibrated roll).
+  s.Add("tilt_age_s", tilt.age_s);
+  s.Add("tilt", tilt.live ? "live" : "stale: using calibrated tilt");
+  s.Add("roll_deg", tilt.tilt.roll_rad * 180.0 / M_PI);
+  s.Add("pitch_deg", tilt.tilt.pitch_rad * 180.0 / M_PI);
+  s.Add("roll_compensation_deg", processor_.roll_compensation_rad() * 180.0 / M_PI);
+  s.Add("stale_tilt_frames", processor_.stale_tilt_frames());
   std::uint64_t bad_total = 0;
   for (int k = 1; k < static_cast<int>(BadSample::kCount); ++k) {
     const auto kind = static_cast<BadSample>(k);
@@ -227,14 +225,15 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
     bad_total += bad_disparity_[k] + bad_imu_[k];
   }
   s.Add("bad_samples", bad_total);
-  s.Add("pipeline_errors", pipeline_errors_);
+  s.Add("pipeline_errors", processor_.refused_frames());
+  s.Add("tracker_refused_frames", processor_.tracker_refused_frames());
   s.Add("samples_lost", participant_.events().samples_lost.load());
   s.Add("incompatible_qos", participant_.events().incompatible_qos.load());
-  if (last_tilt_stale_) s.Raise(service::Level::kWarn, "tilt stale or missing: calibrated tilt");
+  if (!tilt.live) s.Raise(service::Level::kWarn, "tilt stale or missing: calibrated tilt");
   if (bad_total > 0) s.Raise(service::Level::kWarn, "bad samples dropped");
-  if (frames_ == frames_at_report_) s.Raise(service::Level::kError, "no frames");
+  if (frames == frames_at_report_) s.Raise(service::Level::kError, "no frames");
   diagnostics_.Publish(s, now);
-  frames_at_report_ = frames_;
+  frames_at_report_ = frames;
   latency_sum_s_ = processing_sum_s_ = 0.0;
   latency_count_ = 0;
   last_report_ = now;

@@ -4,7 +4,6 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
-#include <vector>
 
 #include "DisparityImagePubSubTypes.h"
 #include "ImuPubSubTypes.h"
@@ -15,18 +14,16 @@
 #include "services/common/dds/stop_signal.h"
 #include "services/common/service/diagnostics.h"
 #include "services/common/service/service_options.h"
+#include "services/obstacle/frame_processor.h"
 #include "services/obstacle/obstacle_conversions.h"
 #include "services/obstacle/obstacle_options.h"
-#include "services/obstacle/tilt_history.h"
-#include "services/obstacle/tracking/tracker.h"
-#include "services/obstacle/xh/pipeline.h"
 
 namespace xhmap::obstacle {
 
 // The DDS side of the obstacle service. Reads rt/stereo/disparity and
-// rt/tilt/imu (sensor_data), validates every sample, pairs each frame with
-// the IMU sample nearest in time not after it, runs the XH-map pipeline and
-// the tracker, and publishes rt/obstacles/grid (map), rt/obstacles/xhmap and
+// rt/tilt/imu (sensor_data), validates every sample, hands each valid frame
+// to the FrameProcessor (tilt pairing, XH-map pipeline, tracker, messages),
+// and publishes rt/obstacles/grid (map), rt/obstacles/xhmap and
 // rt/obstacles/tracks (default) and rt/diagnostics at 1 Hz. All processing
 // runs on the caller's thread.
 class ObstacleNode {
@@ -37,8 +34,11 @@ class ObstacleNode {
   int Run(dds::StopSignal& stop);
 
   // Collects 'frames' valid disparity frames, fits the floor band, writes
-  // it to options.calibration.output_path. Returns the exit status (0 ok,
-  // 1 no floor or stopped early).
+  // it to options.calibration.output_path. First waits a few seconds for a
+  // tilt stream to be discovered. The tilt recorded is the mean IMU tilt of
+  // the frames paired with a live sample (as Run pairs them), or level when
+  // no frame had one; stdout says which. Returns the exit status (0 ok, 1 no
+  // floor or stopped early).
   int Calibrate(dds::StopSignal& stop);
 
  private:
@@ -50,8 +50,7 @@ class ObstacleNode {
   void ReportDiagnostics(std::chrono::steady_clock::time_point now);
 
   ObstacleServiceOptions options_;
-  xh::Pipeline pipeline_;
-  tracking::Tracker tracker_;
+  FrameProcessor processor_;
   dds::Participant participant_;
   dds::Reader<stereo_msgs::msg::dds_::DisparityImage_PubSubType> disparity_reader_;
   dds::Reader<sensor_msgs::msg::dds_::Imu_PubSubType> imu_reader_;
@@ -60,27 +59,16 @@ class ObstacleNode {
   dds::Writer<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_writer_;
   service::DiagnosticsPublisher diagnostics_;
 
-  // Message buffers, reused every frame.
+  // Incoming message buffers, reused every frame.
   stereo_msgs::msg::dds_::DisparityImage_ disparity_[2];
   int current_ = 0;  // which of disparity_ holds the newest valid frame
   sensor_msgs::msg::dds_::Imu_ imu_;
-  nav_msgs::msg::dds_::OccupancyGrid_ grid_msg_;
-  xhmap_msgs::msg::dds_::XHMap_ xhmap_msg_;
-  xhmap_msgs::msg::dds_::ObstacleArray_ tracks_msg_;
-  std_msgs::msg::dds_::Header_ header_;
-  std::vector<tracking::Detection> detections_;
-  TiltHistory tilt_history_;
 
-  // Counters for diagnostics.
-  std::uint64_t frames_ = 0;
+  // Counters for diagnostics (the per-frame ones are the processor's).
   std::uint64_t frames_at_report_ = 0;
   std::uint64_t dropped_ = 0;  // valid frames superseded before processing
-  std::uint64_t stale_tilt_frames_ = 0;
-  std::uint64_t pipeline_errors_ = 0;
   std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_disparity_{};
   std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_imu_{};
-  double last_tilt_age_s_ = -1.0;  // -1: no IMU sample yet
-  bool last_tilt_stale_ = true;
   double latency_sum_s_ = 0.0;
   double processing_sum_s_ = 0.0;
   std::uint64_t latency_count_ = 0;

@@ -29,4 +29,19 @@ bool TiltHistory::At(double time_s, xh::Tilt& tilt, double& stamp_s) const {
   return false;
 }
 
+TiltPairing PairTilt(const TiltHistory& history, double time_s, double timeout_s,
+                     const xh::Tilt& fallback) {
+  TiltPairing p;
+  p.tilt = fallback;
+  xh::Tilt measured;
+  double stamp = 0.0;
+  if (!history.At(time_s, measured, stamp)) return p;
+  p.age_s = time_s - stamp;
+  if (p.age_s <= timeout_s) {
+    p.tilt = measured;
+    p.live = true;
+  }
+  return p;
+}
+
 }  // namespace xhmap::obstacle

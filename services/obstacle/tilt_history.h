@@ -38,6 +38,18 @@ class TiltHistory {
   Entry& Get(std::size_t i) { return ring_[(begin_ + i) % kCapacity]; }
 };
 
+// The tilt one disparity frame is processed with.
+struct TiltPairing {
+  xh::Tilt tilt;        // the IMU's when live, else the fallback (the calibrated tilt)
+  bool live = false;    // an IMU sample at most the timeout older than the frame
+  double age_s = -1.0;  // [s] frame minus sample stamp; -1 when no sample is at or before it
+};
+
+// Pairs a frame stamped 'time_s' with the newest sample not after it; that
+// sample is live when it is at most 'timeout_s' older. Otherwise 'fallback'.
+TiltPairing PairTilt(const TiltHistory& history, double time_s, double timeout_s,
+                     const xh::Tilt& fallback);
+
 }  // namespace xhmap::obstacle
 
 #endif  // XHMAP_OBSTACLE_TILT_HISTORY_H_

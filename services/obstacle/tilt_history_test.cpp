@@ -46,5 +46,38 @@ TEST(TiltHistoryTest, KeepsTheNewestWhenFull) {
   EXPECT_EQ(stamp, static_cast<double>(TiltHistory::kCapacity + 9));
 }
 
+TEST(PairTiltTest, LiveWithinTheTimeout) {
+  TiltHistory h;
+  h.Add(10.0, xh::Tilt{0.05, 0.1});
+  const TiltPairing p = PairTilt(h, 10.3, 0.5, xh::Tilt{0.0, 0.2});
+  EXPECT_TRUE(p.live);
+  EXPECT_EQ(p.tilt.roll_rad, 0.05);
+  EXPECT_EQ(p.tilt.pitch_rad, 0.1);
+  EXPECT_NEAR(p.age_s, 0.3, 1e-9);
+}
+
+TEST(PairTiltTest, StaleSampleGivesTheFallbackAndItsAge) {
+  TiltHistory h;
+  h.Add(10.0, xh::Tilt{0.05, 0.1});
+  const TiltPairing p = PairTilt(h, 10.8, 0.5, xh::Tilt{0.0, 0.2});
+  EXPECT_FALSE(p.live);
+  EXPECT_EQ(p.tilt.roll_rad, 0.0);
+  EXPECT_EQ(p.tilt.pitch_rad, 0.2);
+  EXPECT_NEAR(p.age_s, 0.8, 1e-9);
+}
+
+TEST(PairTiltTest, NoSampleAtOrBeforeTheFrame) {
+  TiltHistory h;
+  const TiltPairing empty = PairTilt(h, 10.0, 0.5, xh::Tilt{0.01, 0.02});
+  EXPECT_FALSE(empty.live);
+  EXPECT_EQ(empty.age_s, -1.0);
+  EXPECT_EQ(empty.tilt.roll_rad, 0.01);
+  h.Add(11.0, xh::Tilt{0.05, 0.1});  // only a sample after the frame
+  const TiltPairing later = PairTilt(h, 10.0, 0.5, xh::Tilt{0.01, 0.02});
+  EXPECT_FALSE(later.live);
+  EXPECT_EQ(later.age_s, -1.0);
+  EXPECT_EQ(later.tilt.pitch_rad, 0.02);
+}
+
 }  // namespace
 }  // namespace xhmap::obstacle

@@ -9,13 +9,20 @@ xhmap_service_probe and checks one scenario:
               track sits at each obstacle and keeps its id
   tilt        stop the tilt service: grids go on and diagnostics report stale
               tilt; restart it: diagnostics report live tilt again
+  tilt_kill   the same with SIGKILL, then past the killed participant's lease:
+              grids and diagnostics keep flowing; only the killed process's
+              shared-memory files may remain, and they are removed
+  tilt_kill_rolled
+              tilt_kill with the camera rolled 4 degrees: compensation stops
+              with the tilt (the floor shows as obstacles) and resumes with it
   restart     restart the obstacle service, stop the camera, and a probe that
               joins afterwards still receives the last grid (transient local)
   cyclone     a Cyclone DDS reader receives the live grid
   hostile     malformed disparity and IMU samples are counted on diagnostics
               and good frames keep being served
   calibrate   xhmap-obstacles --calibrate on an empty floor writes a floor band
-              that matches the exact line of the scene
+              that matches the exact line of the scene, with the tilt recorded
+              as level without a tilt stream and as measured with one
 
 usage: run_services.py --bin BUILD_DIR --config DIR --scenario NAME
 Prints the processes' output on failure. Exit 0 pass, 1 fail.
@@ -25,6 +32,7 @@ import math
 import os
 import random
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -44,6 +52,59 @@ FREE = [(1.8, 0.0), (3.0, -0.3), (2.6, -1.5)]
 TRACK_TOLERANCE_M = 0.4
 
 
+# Fast DDS's files in /dev/shm: segments and ports ("fastrtps_...") and the
+# named semaphores guarding the ports ("sem.fastrtps_port<N>_mutex").
+SHM_PREFIXES = ("fastrtps_", "sem.fastrtps_")
+
+
+def shm_files():
+    """Fast DDS shared-memory files present now."""
+    if not os.path.isdir("/dev/shm"):
+        return set()
+    return {f for f in os.listdir("/dev/shm") if f.startswith(SHM_PREFIXES)}
+
+
+def shm_files_of(pid):
+    """Fast DDS shared-memory files process 'pid' has open or mapped."""
+    files = set()
+    try:
+        for fd in os.listdir("/proc/%d/fd" % pid):
+            try:
+                files.add(os.readlink("/proc/%d/fd/%s" % (pid, fd)))
+            except OSError:
+                pass
+        with open("/proc/%d/maps" % pid) as maps:
+            for line in maps:
+                fields = line.split(None, 5)
+                if len(fields) == 6:
+                    files.add(fields[5].strip())
+    except OSError:
+        return set()
+    return {os.path.basename(f) for f in files
+            if f.startswith("/dev/shm/") and os.path.basename(f).startswith(SHM_PREFIXES)}
+
+
+def shm_files_in_use():
+    """Fast DDS shared-memory files any readable process has open or mapped."""
+    used = set()
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            used |= shm_files_of(int(entry))
+    return used
+
+
+def domain_port_files(names, domain):
+    """The shared-memory port files of 'domain' among 'names' (Fast DDS
+    numbers the ports of domain D from 7400 + 250 D, 250 of them)."""
+    base = 7400 + 250 * domain
+    out = set()
+    for name in names:
+        m = re.match(r"(?:sem\.)?fastrtps_port(\d+)", name)
+        if m and base <= int(m.group(1)) < base + 250:
+            out.add(name)
+    return out
+
+
 class Proc:
     """A child process whose output lines are collected."""
 
@@ -52,6 +113,9 @@ class Proc:
         self.argv = argv
         self.lines = []
         self.lock = threading.Lock()
+        self.shm = set()     # its shared-memory files when it was stopped
+        self.sent = None     # the signal stop() sent
+        self.forced = False  # it ignored that signal and was killed
         self.p = subprocess.Popen(argv, env=env, stdout=subprocess.PIPE,
                                   stderr=subprocess.STDOUT, text=True, start_new_session=True)
         self.reader = threading.Thread(target=self._read, daemon=True)
@@ -68,10 +132,13 @@ class Proc:
 
     def stop(self, sig=signal.SIGTERM, timeout=10):
         if self.p.poll() is None:
+            self.shm = shm_files_of(self.p.pid)
+            self.sent = sig
             self.p.send_signal(sig)
             try:
                 self.p.wait(timeout)
             except subprocess.TimeoutExpired:
+                self.forced = True
                 self.p.kill()
                 self.p.wait()
         self.reader.join(2)
@@ -88,29 +155,37 @@ class Run:
         self.env["CYCLONEDDS_URI"] = args.cyclone_config or ""
         self.procs = []
         self.failed = False
-        self.shm_before = self.shm_files()
+        # Shared-memory files a SIGKILLed service held: it cannot remove
+        # them, so the clean-stop check accounts for them (see finish).
+        self.killed_shm = set()
+        self.shm_before = shm_files()
+        # Files this run's processes have held, sampled while they run.
+        self.seen_shm = set()
+        self.sampling = True
+        self.sampler = threading.Thread(target=self._sample_shm, daemon=True)
+        self.sampler.start()
         print("run_services: scenario %s on domain %d" % (args.scenario, self.domain))
 
-    @staticmethod
-    def shm_files():
-        """Fast DDS shared-memory files present now."""
-        if not os.path.isdir("/dev/shm"):
-            return set()
-        return {f for f in os.listdir("/dev/shm") if f.startswith("fastrtps_")}
+    def _sample_shm(self):
+        while self.sampling:
+            for p in list(self.procs):
+                if p.p.poll() is None:
+                    self.seen_shm |= shm_files_of(p.p.pid)
+            time.sleep(0.2)
 
     def bin(self, rel):
         return os.path.join(self.args.bin, rel)
 
-    def start(self, name):
-        b, c, d = self.bin, self.args.config, str(self.domain)
-        commands = {
-            "camera": [b("services/camera/xhmap-camera"), "--config", c + "/camera.yaml",
-                       "--domain", d],
-            "tilt": [b("services/tilt/xhmap-tilt"), "--config", c + "/tilt.yaml", "--domain", d],
-            "obstacles": [b("services/obstacle/xhmap-obstacles"), "--config",
-                          c + "/obstacle.yaml", "--domain", d],
-        }
-        p = Proc(name, commands[name], self.env)
+    def start(self, name, config=None):
+        """Starts a service with a configuration file of the configuration
+        folder (default: the service's own)."""
+        programs = {"camera": ("services/camera/xhmap-camera", "camera.yaml"),
+                    "tilt": ("services/tilt/xhmap-tilt", "tilt.yaml"),
+                    "obstacles": ("services/obstacle/xhmap-obstacles", "obstacle.yaml")}
+        program, default_config = programs[name]
+        config = os.path.join(self.args.config, config or default_config)
+        p = Proc(name, [self.bin(program), "--config", config, "--domain", str(self.domain)],
+                 self.env)
         self.procs.append(p)
         return p
 
@@ -146,12 +221,39 @@ class Run:
     def finish(self):
         for p in reversed(self.procs):
             rc = p.stop()
-            if p.name in ("camera", "tilt", "obstacles") and rc not in (0, -9, None):
+            if p.name not in ("camera", "tilt", "obstacles") or p.sent == signal.SIGKILL:
+                continue
+            if p.forced:
+                self.check(False, "%s did not stop within 10 s of SIGTERM" % p.name)
+            elif rc != 0:
                 self.check(False, "%s exited with status %s on SIGTERM" % (p.name, rc))
+        self.sampling = False
+        self.sampler.join(2)
         time.sleep(0.5)
-        leftovers = sorted(self.shm_files() - self.shm_before)
-        self.check(not leftovers, "no shared-memory files left after a clean stop %s"
-                   % (leftovers or ""))
+        # Only files of this run count: others may run DDS on this machine.
+        ours = set().union(self.seen_shm, self.killed_shm, *(p.shm for p in self.procs))
+        new = shm_files() - self.shm_before
+        leftovers = (new & ours) | domain_port_files(new, self.domain)
+        if self.killed_shm:
+            # A SIGKILLed participant never releases its segment and its
+            # ports, so those files may stay; every other file must go.
+            # Those no live process still uses are removed here.
+            others = sorted(leftovers - self.killed_shm)
+            self.check(not others, "no shared-memory files left but the killed process's %s"
+                       % (others or ""))
+            left = leftovers & self.killed_shm
+            unused = sorted(left - shm_files_in_use())
+            for f in unused:
+                try:
+                    os.remove(os.path.join("/dev/shm", f))
+                except OSError:
+                    pass
+            print("run_services: the killed process held %s; left behind %s; removed (no process "
+                  "uses them) %s" % (" ".join(sorted(self.killed_shm)) or "none",
+                                     " ".join(sorted(left)) or "none", " ".join(unused) or "none"))
+        else:
+            self.check(not leftovers, "no shared-memory files left after a clean stop %s"
+                       % (sorted(leftovers) or ""))
         if self.failed:
             for p in self.procs:
                 print("--- %s: %s" % (p.name, " ".join(p.argv)))
@@ -233,7 +335,7 @@ def scenario_tilt(run):
     tilt.stop(signal.SIGTERM)
     mark = len(probe.snapshot())
     run.check(run.wait_for(probe, r"DIAG name=xhmap_obstacles level=1 tilt=stale", 6, mark)
-              is not None, "after killing the tilt service diagnostics warn of stale tilt")
+              is not None, "after stopping the tilt service diagnostics warn of stale tilt")
     mark2 = len(probe.snapshot())
     run.check(wait_good_grids(run, probe, 5, 20, mark2),
               "grids go on without tilt and still mark the obstacles and the floor")
@@ -241,6 +343,165 @@ def scenario_tilt(run):
     mark3 = len(probe.snapshot())
     run.check(run.wait_for(probe, r"DIAG name=xhmap_obstacles .*tilt=live", 8, mark3)
               is not None, "after restarting the tilt service compensation resumes (live)")
+
+
+DIAG_VALUE = re.compile(r" (\w+)=(\S*)")
+
+
+def diag_values(line):
+    """The key=value pairs the probe prints after '|' on a DIAG line."""
+    return dict(DIAG_VALUE.findall(line.split("|", 1)[1])) if line and "|" in line else {}
+
+
+def diag_float(line, key):
+    try:
+        return float(diag_values(line).get(key, "nan"))
+    except ValueError:
+        return float("nan")
+
+
+GRID_FIELDS = re.compile(r"^GRID n=(\d+) stamp=([\d.]+) occupied=(\d+)/(\d+) free=(\d+)/(\d+) "
+                         r"size=\S+ outside=(\d+)")
+
+
+def grid_records(lines):
+    """Per GRID line: (stamp [s], obstacles and floor right, cells occupied
+    outside the obstacles)."""
+    out = []
+    for line in lines:
+        m = GRID_FIELDS.match(line)
+        if m:
+            out.append((float(m.group(2)), m.group(3) == m.group(4) and m.group(5) == m.group(6),
+                        int(m.group(7))))
+    return out
+
+
+# Roll of tests/services/rolled_scene.yaml and tilt_rolled.yaml [deg].
+ROLLED_SCENE_ROLL_DEG = 4.0
+# Fast DDS's default participant lease [s]: a SIGKILLed participant is
+# dropped by its peers when it runs out.
+LEASE_DURATION_S = 20.0
+
+
+def median(values):
+    v = sorted(values)
+    return v[len(v) // 2] if v else float("nan")
+
+
+def check_grids_flow(run, records, seconds, what):
+    """Grids kept coming during the last 'seconds': at least one per second,
+    stamps increasing, no gap over 2 s."""
+    stamps = [r[0] for r in records]
+    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+    run.check(len(stamps) >= seconds and all(g > 0 for g in gaps) and max(gaps or [0]) < 2.0,
+              "%s: %d grids in %.0f s, stamps increasing, largest gap %.2f s"
+              % (what, len(stamps), seconds, max(gaps or [0])))
+
+
+# Tilt the shipped floor calibration (config/floor_calibration.yaml) was
+# made at [deg]: what the obstacle service runs on when the tilt is stale.
+CALIBRATED_ROLL_DEG = 0.0
+CALIBRATED_PITCH_DEG = math.degrees(0.1)
+# Pitch the tilt services of tilt.yaml and tilt_rolled.yaml report [deg].
+MOUNTING_PITCH_DEG = 5.7296
+
+
+def check_applied_tilt(run, line, roll_deg, pitch_deg, tolerance_deg, what):
+    """The tilt the obstacle service's DIAG 'line' says it applied, and the
+    roll compensation that gave (roll minus the calibrated roll)."""
+    got = [diag_float(line, k) for k in ("roll_deg", "pitch_deg", "roll_compensation_deg")]
+    want = [roll_deg, pitch_deg, roll_deg - CALIBRATED_ROLL_DEG]
+    run.check(all(abs(g - w) <= tolerance_deg for g, w in zip(got, want)),
+              "%s: roll %.3f, pitch %.3f, roll compensation %.3f deg (expected %.3f, %.3f, %.3f)"
+              % tuple([what] + got + want))
+
+
+def scenario_tilt_kill(run, rolled):
+    """SIGKILL the tilt service mid-run and restart it. Level camera: the
+    grids stay right on the calibrated tilt. Camera rolled 4 degrees: the
+    roll compensation stops with the tilt (false floor obstacles appear) and
+    resumes with it."""
+    tilt_config = "tilt_rolled.yaml" if rolled else "tilt.yaml"
+    tilt = run.start("tilt", tilt_config)
+    run.start("obstacles")
+    run.start("camera", "camera_rolled.yaml" if rolled else "camera.yaml")
+    probe = run.probe(LEASE_DURATION_S + 60)
+    live = r"DIAG name=xhmap_obstacles .*tilt=live"
+    expected_deg = ROLLED_SCENE_ROLL_DEG if rolled else 0.0
+
+    def last_diag(pattern, start):
+        lines = [l for l in probe.snapshot()[start:] if re.search(pattern, l)]
+        return lines[-1] if lines else None
+
+    # Live tilt.
+    run.check(run.wait_for(probe, live, 30) is not None, "diagnostics report live tilt")
+    run.check(wait_good_grids(run, probe, 5, 30), "with live tilt 5 grids in a row mark the "
+              "obstacles and the floor")
+    mark = len(probe.snapshot())
+    time.sleep(3)
+    check_applied_tilt(run, last_diag(live, mark), expected_deg, MOUNTING_PITCH_DEG, 0.3,
+                       "it applies the measured tilt")
+    live_outside = median([r[2] for r in grid_records(probe.snapshot()[mark:])])
+
+    # SIGKILL: no chance to leave the domain or release shared memory. Its
+    # files are those it has open or mapped, and the semaphores of its ports.
+    held = shm_files_of(tilt.p.pid)
+    ports = {m.group(1) for m in (re.match(r"fastrtps_(port\d+)$", f) for f in held) if m}
+    run.killed_shm = held | {"sem.fastrtps_%s_mutex" % port for port in ports}
+    tilt.stop(signal.SIGKILL)
+    killed_at = time.time()
+    run.check(tilt.p.returncode == -signal.SIGKILL,
+              "the tilt service is SIGKILLed (status %s)" % tilt.p.returncode)
+    mark = len(probe.snapshot())
+    stale = r"DIAG name=xhmap_obstacles level=1 tilt=stale"
+    run.check(run.wait_for(probe, stale, 6, mark) is not None,
+              "after the kill diagnostics warn of stale tilt")
+    mark_stale = len(probe.snapshot())
+    check_applied_tilt(run, last_diag(stale, mark), CALIBRATED_ROLL_DEG,
+                       CALIBRATED_PITCH_DEG, 1e-3, "it applies the calibrated tilt")
+    if rolled:
+        time.sleep(6)
+        records = grid_records(probe.snapshot()[mark_stale:])
+        check_grids_flow(run, records, 6, "the obstacle service keeps publishing")
+        stale_outside = median([r[2] for r in records])
+        run.check(stale_outside >= live_outside + 50,
+                  "uncompensated, the rolled floor shows as obstacles: median %s cells outside "
+                  "the obstacles against %s with live tilt" % (stale_outside, live_outside))
+    else:
+        run.check(wait_good_grids(run, probe, 5, 20, mark_stale),
+                  "grids go on without tilt and still mark the obstacles and the floor")
+        time.sleep(3)
+        check_grids_flow(run, grid_records(probe.snapshot()[mark_stale:]), 3,
+                         "the obstacle service keeps publishing")
+
+    # Restart while the killed participant is still within its lease.
+    tilt = run.start("tilt", tilt_config)
+    mark = len(probe.snapshot())
+    run.check(run.wait_for(probe, live, 10, mark) is not None,
+              "after restarting the tilt service diagnostics report live tilt again")
+    run.check(wait_good_grids(run, probe, 5, 20, mark),
+              "5 grids in a row mark the obstacles and the floor again")
+    mark = len(probe.snapshot())
+    time.sleep(3)
+    check_applied_tilt(run, last_diag(live, mark), expected_deg, MOUNTING_PITCH_DEG, 0.3,
+                       "compensation resumes with the measured tilt")
+    if rolled:
+        outside = median([r[2] for r in grid_records(probe.snapshot()[mark:])])
+        run.check(outside <= live_outside + 10, "and the false floor obstacles are gone: median "
+                  "%s cells outside the obstacles (%s before the kill)" % (outside, live_outside))
+
+    # The killed participant's lease runs out: its peers drop it. Every
+    # reader must keep receiving (a probe once went silent after a kill).
+    time.sleep(max(0.0, killed_at + LEASE_DURATION_S + 3 - time.time()))
+    mark = len(probe.snapshot())
+    time.sleep(4)
+    tail = probe.snapshot()[mark:]
+    check_grids_flow(run, grid_records(tail), 4, "after the killed participant's lease, grids")
+    senders = {m.group(1) for m in (re.match(r"DIAG name=(\S+)", l) for l in tail) if m}
+    run.check({"xhmap_obstacles", "xhmap_camera", "xhmap_tilt"} <= senders,
+              "and diagnostics of all three services: %s" % sorted(senders))
+    run.check(last_diag(live, mark) is not None and last_diag(stale, mark) is None,
+              "the tilt stays live")
 
 
 def scenario_restart(run):
@@ -305,44 +566,100 @@ EXACT_BASE_ROW = 239.5 - 486.0 * math.tan(0.1) + 9.0 * 0.6 / (0.12 * math.cos(0.
 EXACT_INCREMENT = 0.6 / (0.12 * math.cos(0.1))
 
 
+# Tilt the tilt service reports during the calibrate scenario [deg]: the
+# empty-floor camera's pitch, and a roll as of an IMU mounted 3 degrees off
+# the camera (the floor itself is level in the frames).
+CALIBRATE_TILT_ROLL_DEG = 3.0
+CALIBRATE_TILT_PITCH_DEG = 5.7296
+
+
 def scenario_calibrate(run):
+    """--calibrate twice on the empty floor: with no tilt stream (the tilt is
+    recorded as level), then with the tilt service running (its tilt is)."""
     folder = tempfile.mkdtemp(prefix="xhmap_calibrate_")
-    output = os.path.join(folder, "floor.yaml")
+    try:
+        calibrate_in(run, folder)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def calibrate_in(run, folder):
     root = os.path.abspath(os.path.join(run.args.config, "..", ".."))
     scene = os.path.join(root, "config", "scenes", "empty_floor.yaml")
     pipeline = os.path.join(root, "config", "pipeline.yaml")
     with open(os.path.join(folder, "camera.yaml"), "w") as f:
         f.write("dds: {transport: localhost}\ncamera:\n  rate_hz: 10.0\n  source:\n"
                 "    type: scene\n    scene: {file: %s, mode: stereo_pair}\n" % scene)
-    with open(os.path.join(folder, "obstacle.yaml"), "w") as f:
-        f.write("dds: {transport: localhost}\nobstacle:\n  pipeline_file: %s\n"
-                "  calibration: {frames: 10, output: %s, min_disparity_px: 9, "
-                "max_disparity_px: 40}\n" % (pipeline, output))
-    run.args.config, tests_config = folder, run.args.config
-    run.start("camera")
-    run.args.config = tests_config
-    cal = Proc("calibrate", [run.bin("services/obstacle/xhmap-obstacles"), "--config",
-                             os.path.join(folder, "obstacle.yaml"), "--domain", str(run.domain),
-                             "--calibrate", "10"], run.env)
-    run.procs.append(cal)
-    try:
-        cal.p.wait(60)
-    except subprocess.TimeoutExpired:
-        pass
-    cal.reader.join(2)
-    run.check(cal.p.returncode == 0, "--calibrate 10 finished with status 0")
-    text = open(output).read() if os.path.exists(output) else ""
-    base = re.search(r"base_row_px: ([-\d.]+)", text)
-    inc = re.search(r"increment_rows_per_px: ([-\d.]+)", text)
-    run.check(base is not None and abs(float(base.group(1)) - EXACT_BASE_ROW) < 1.0,
-              "calibrated base row %s is within 1 row of the exact %.2f"
-              % (base.group(1) if base else "?", EXACT_BASE_ROW))
-    run.check(inc is not None and abs(float(inc.group(1)) - EXACT_INCREMENT) < 0.1,
-              "calibrated increment %s is within 0.1 of the exact %.3f rows/px"
-              % (inc.group(1) if inc else "?", EXACT_INCREMENT))
+    with open(os.path.join(folder, "tilt.yaml"), "w") as f:
+        f.write("dds: {transport: localhost}\ntilt:\n  rate_hz: 50\n  source: simulated\n"
+                "  simulated:\n    roll: {offset_deg: %g, amplitude_deg: 0}\n"
+                "    pitch: {offset_deg: %g, amplitude_deg: 0}\n    noise_deg: 0.05\n"
+                "    seed: 5\n" % (CALIBRATE_TILT_ROLL_DEG, CALIBRATE_TILT_PITCH_DEG))
+    run.start("camera", os.path.join(folder, "camera.yaml"))
+
+    def calibrate(tag):
+        """Runs --calibrate 10; returns (stdout lines, written YAML text)."""
+        output = os.path.join(folder, tag + "_floor.yaml")
+        config = os.path.join(folder, tag + "_obstacle.yaml")
+        with open(config, "w") as f:
+            f.write("dds: {transport: localhost}\nobstacle:\n  pipeline_file: %s\n"
+                    "  calibration: {frames: 10, output: %s, min_disparity_px: 9, "
+                    "max_disparity_px: 40}\n" % (pipeline, output))
+        cal = Proc("calibrate_" + tag, [run.bin("services/obstacle/xhmap-obstacles"), "--config",
+                                        config, "--domain", str(run.domain), "--calibrate",
+                                        "10"], run.env)
+        run.procs.append(cal)
+        try:
+            cal.p.wait(60)
+        except subprocess.TimeoutExpired:
+            pass
+        cal.reader.join(2)
+        run.check(cal.p.returncode == 0, "%s: --calibrate 10 finished with status 0" % tag)
+        text = open(output).read() if os.path.exists(output) else ""
+        base = re.search(r"base_row_px: ([-\d.]+)", text)
+        inc = re.search(r"increment_rows_per_px: ([-\d.]+)", text)
+        run.check(base is not None and abs(float(base.group(1)) - EXACT_BASE_ROW) < 1.0,
+                  "%s: calibrated base row %s is within 1 row of the exact %.2f"
+                  % (tag, base.group(1) if base else "?", EXACT_BASE_ROW))
+        run.check(inc is not None and abs(float(inc.group(1)) - EXACT_INCREMENT) < 0.1,
+                  "%s: calibrated increment %s is within 0.1 of the exact %.3f rows/px"
+                  % (tag, inc.group(1) if inc else "?", EXACT_INCREMENT))
+        return cal.snapshot(), text
+
+    def recorded_tilt_deg(text):
+        roll = re.search(r"^\s*roll_rad: (\S+)", text, re.M)
+        pitch = re.search(r"^\s*pitch_rad: (\S+)", text, re.M)
+        if not roll or not pitch:
+            return float("nan"), float("nan")
+        return math.degrees(float(roll.group(1))), math.degrees(float(pitch.group(1)))
+
+    lines, text = calibrate("level")
+    said = [l for l in lines if l.startswith("tilt at calibration:")]
+    run.check(len(said) == 1 and "assumed level" in said[0],
+              "no tilt stream: it says the tilt is assumed level: %s" % (said or "?"))
+    roll, pitch = recorded_tilt_deg(text)
+    run.check(roll == 0.0 and pitch == 0.0,
+              "and records roll %.3f deg, pitch %.3f deg" % (roll, pitch))
+
+    # Started together: --calibrate waits for the tilt stream to be
+    # discovered, and skips frames older than its first sample.
+    run.start("tilt", os.path.join(folder, "tilt.yaml"))
+    lines, text = calibrate("imu")
+    said = [l for l in lines if l.startswith("tilt at calibration:")]
+    run.check(len(said) == 1 and "measured: mean IMU tilt of 10 of 10 frames" in said[0],
+              "with the tilt service: it says the tilt is measured on all 10 frames: %s"
+              % (said or "?"))
+    roll, pitch = recorded_tilt_deg(text)
+    run.check(abs(roll - CALIBRATE_TILT_ROLL_DEG) < 0.1 and
+              abs(pitch - CALIBRATE_TILT_PITCH_DEG) < 0.1,
+              "and records roll %.3f deg, pitch %.3f deg against the tilt service's %.3f, %.3f"
+              % (roll, pitch, CALIBRATE_TILT_ROLL_DEG, CALIBRATE_TILT_PITCH_DEG))
 
 
-SCENARIOS = {"calibrate": scenario_calibrate, "grid": scenario_grid, "tilt": scenario_tilt, "restart": scenario_restart,
+SCENARIOS = {"calibrate": scenario_calibrate, "grid": scenario_grid, "tilt": scenario_tilt,
+             "tilt_kill": lambda run: scenario_tilt_kill(run, rolled=False),
+             "tilt_kill_rolled": lambda run: scenario_tilt_kill(run, rolled=True),
+             "restart": scenario_restart,
              "cyclone": scenario_cyclone, "hostile": scenario_hostile}
 
 

@@ -3,9 +3,11 @@
 // grid checked against expected occupied discs and free points.
 //
 //   xhmap_service_probe --domain N [--duration S] [--max-grids K]
-//       [--occupied X,Y,R]... [--free X,Y]...
+//       [--occupied X,Y,R]... [--free X,Y]... [--margin M]
 // Lines:
-//   GRID n=K stamp=T occupied=A/B free=C/D size=WxH
+//   GRID n=K stamp=T occupied=A/B free=C/D size=WxH outside=E
+//     (E: occupied cells, value >= 50, farther than 'margin' from every
+//     expected disc: false obstacles, e.g. floor left in the grid)
 //   TRACKS n=K id:x:y ...
 //   DIAG name=NAME level=L tilt=... bad=N rate=R
 // Exit: 0 after the duration or K grids, 2 bad arguments, 4 DDS error.
@@ -62,6 +64,29 @@ int CellAt(const nav_msgs::msg::dds_::OccupancyGrid_& g, double x, double y) {
   return static_cast<int8_t>(g.data()[static_cast<std::size_t>(row) * g.info().width() + col]);
 }
 
+// Occupied cells (value >= 50) whose centre is farther than r + margin_m
+// from the centre of every disc.
+int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vector<Disc>& discs,
+                    double margin_m) {
+  const double res = g.info().resolution();
+  const double x0 = g.info().origin().position().x(), y0 = g.info().origin().position().y();
+  int count = 0;
+  for (std::uint32_t row = 0; row < g.info().height(); ++row) {
+    for (std::uint32_t col = 0; col < g.info().width(); ++col) {
+      const int v =
+          static_cast<int8_t>(g.data()[static_cast<std::size_t>(row) * g.info().width() + col]);
+      if (v < 50) continue;
+      const double x = x0 + (col + 0.5) * res, y = y0 + (row + 0.5) * res;
+      bool near = false;
+      for (const auto& d : discs) {
+        near = near || std::hypot(x - d.x, y - d.y) <= d.r + margin_m;
+      }
+      count += near ? 0 : 1;
+    }
+  }
+  return count;
+}
+
 bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   const double res = g.info().resolution();
   for (double dx = -d.r; dx <= d.r; dx += res / 2) {
@@ -77,6 +102,7 @@ bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
 int main(int argc, char** argv) {
   int domain = -1, max_grids = 0;
   double duration_s = 30.0;
+  double margin_m = 0.2;
   std::vector<Disc> occupied;
   std::vector<Disc> free_points;
   for (int i = 1; i < argc; ++i) {
@@ -93,6 +119,8 @@ int main(int argc, char** argv) {
       duration_s = v[0];
     } else if (key == "--max-grids" && ParseNumbers(value, v) && v.size() == 1) {
       max_grids = static_cast<int>(v[0]);
+    } else if (key == "--margin" && ParseNumbers(value, v) && v.size() == 1) {
+      margin_m = v[0];
     } else if (key == "--occupied" && ParseNumbers(value, v) && v.size() == 3) {
       occupied.push_back({v[0], v[1], v[2]});
     } else if (key == "--free" && ParseNumbers(value, v) && v.size() == 2) {
@@ -131,10 +159,10 @@ int main(int argc, char** argv) {
         int occ_ok = 0, free_ok = 0;
         for (const auto& d : occupied) occ_ok += DiscOccupied(grid, d);
         for (const auto& p : free_points) free_ok += CellAt(grid, p.x, p.y) == 0;
-        std::printf("GRID n=%d stamp=%d.%09u occupied=%d/%zu free=%d/%zu size=%ux%u\n",
+        std::printf("GRID n=%d stamp=%d.%09u occupied=%d/%zu free=%d/%zu size=%ux%u outside=%d\n",
                     ++grid_count, grid.header().stamp().sec(), grid.header().stamp().nanosec(),
                     occ_ok, occupied.size(), free_ok, free_points.size(), grid.info().width(),
-                    grid.info().height());
+                    grid.info().height(), OccupiedOutside(grid, occupied, margin_m));
         std::fflush(stdout);
         if (max_grids > 0 && grid_count >= max_grids) return 0;
       }

@@ -1,0 +1,76 @@
+#include "services/obstacle/frame_processor.h"
+
+#include <exception>
+
+#include "services/common/service/diagnostics.h"
+
+namespace xhmap::obstacle {
+
+namespace {
+
+tracking::Detection ToTrackerDetection(const xh::Detection& d) {
+  tracking::Detection t;
+  t.u_px = d.u_px;
+  t.d_px = d.disparity_px;
+  t.width_m = d.width_m;
+  t.depth_m = d.depth_extent_m;
+  t.pixel_count = static_cast<int>(d.pixel_count);
+  return t;
+}
+
+}  // namespace
+
+FrameProcessor::FrameProcessor(const ObstacleServiceOptions& options)
+    : publish_xhmap_(options.publish_xhmap),
+      publish_tracks_(options.publish_tracks),
+      tilt_timeout_s_(options.tilt_timeout_s),
+      calibrated_tilt_{options.pipeline.calibration.roll_rad,
+                       options.pipeline.calibration.pitch_rad},
+      pipeline_(options.pipeline),
+      tracker_(options.tracking) {
+  header_.frame_id(options.frame_id);
+  detections_.reserve(static_cast<std::size_t>(options.tracking.max_detections));
+  // At most max_tracks are confirmed at once; reserving them keeps a new
+  // obstacle from growing the sequence mid-run.
+  tracks_msg_.obstacles().reserve(static_cast<std::size_t>(options.tracking.max_tracks));
+  refusal_.reserve(256);
+}
+
+TiltPairing FrameProcessor::PairTilt(double stamp_s) const {
+  return obstacle::PairTilt(tilt_history_, stamp_s, tilt_timeout_s_, calibrated_tilt_);
+}
+
+FrameOutcome FrameProcessor::Process(const cv::Mat& disparity, const xh::FrameGeometry& geometry,
+                                     double stamp_s) {
+  tilt_ = PairTilt(stamp_s);
+  if (!tilt_.live) ++stale_tilt_frames_;
+  const xh::PipelineResult* result = nullptr;
+  try {
+    result = &pipeline_.Process(disparity, geometry, tilt_.tilt);
+  } catch (const std::exception& e) {
+    // Only a frame the pipeline cannot use gets here, off the normal path
+    // (the exception itself is allocated).
+    ++refused_frames_;
+    refusal_ = e.what();
+    return FrameOutcome::kRefused;
+  }
+  roll_compensation_rad_ = result->stats.roll_compensation_rad;
+  service::SetStamp(header_.stamp(), stamp_s);
+  ToOccupancyGridMessage(result->grid, header_, grid_msg_);
+  if (publish_xhmap_) ToXHMapMessage(result->xh_map, geometry, header_, xhmap_msg_);
+
+  detections_.clear();
+  for (const auto& d : result->detections) {
+    if (detections_.size() == detections_.capacity()) break;
+    detections_.push_back(ToTrackerDetection(d));
+  }
+  tracker_result_ = tracker_.Step(
+      stamp_s, ukf::StereoIntrinsics{geometry.focal_px, geometry.baseline_m, geometry.cx_px},
+      detections_);
+  if (tracker_result_.status != tracking::FrameStatus::kOk) ++tracker_refused_frames_;
+  if (publish_tracks_) ToObstacleArrayMessage(tracker_.tracks(), header_, tracks_msg_);
+  ++frames_;
+  return FrameOutcome::kPublished;
+}
+
+}  // namespace xhmap::obstacle

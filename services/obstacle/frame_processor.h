@@ -1,0 +1,96 @@
+#ifndef XHMAP_OBSTACLE_FRAME_PROCESSOR_H_
+#define XHMAP_OBSTACLE_FRAME_PROCESSOR_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ObstacleArrayPubSubTypes.h"
+#include "OccupancyGridPubSubTypes.h"
+#include "XHMapPubSubTypes.h"
+#include "services/obstacle/obstacle_conversions.h"
+#include "services/obstacle/obstacle_options.h"
+#include "services/obstacle/tilt_history.h"
+#include "services/obstacle/tracking/tracker.h"
+#include "services/obstacle/xh/pipeline.h"
+
+namespace xhmap::obstacle {
+
+enum class FrameOutcome {
+  kPublished,  // the messages hold this frame
+  kRefused,    // the pipeline refused the frame; the messages are unchanged
+};
+
+// The per-frame work of the obstacle service, without DDS: pairs each
+// validated disparity frame with the tilt, runs the XH-map pipeline and the
+// tracker and fills the grid, XH-map and tracks messages, reusing their
+// buffers. After the first frames of a size (the warm-up), Process does not
+// allocate: every work array and message sequence is reserved or reused.
+class FrameProcessor {
+ public:
+  // Throws std::invalid_argument for pipeline or tracker options they refuse.
+  explicit FrameProcessor(const ObstacleServiceOptions& options);
+
+  // A validated IMU sample.
+  void AddTilt(double stamp_s, const xh::Tilt& tilt) { tilt_history_.Add(stamp_s, tilt); }
+  // IMU samples held for pairing (at most TiltHistory::kCapacity).
+  std::size_t tilt_samples() const { return tilt_history_.size(); }
+
+  // The tilt a frame stamped 'stamp_s' is processed with: the newest IMU
+  // sample not after it if at most tilt_timeout_s older, else the tilt the
+  // floor was calibrated at.
+  TiltPairing PairTilt(double stamp_s) const;
+
+  // Runs one frame ('disparity' as ViewDisparity gives it). The XH-map and
+  // tracks messages are filled only when publish_xhmap / publish_tracks.
+  FrameOutcome Process(const cv::Mat& disparity, const xh::FrameGeometry& geometry, double stamp_s);
+
+  const nav_msgs::msg::dds_::OccupancyGrid_& grid_message() const { return grid_msg_; }
+  const xhmap_msgs::msg::dds_::XHMap_& xhmap_message() const { return xhmap_msg_; }
+  const xhmap_msgs::msg::dds_::ObstacleArray_& tracks_message() const { return tracks_msg_; }
+
+  // Of the last Process call.
+  const TiltPairing& tilt() const { return tilt_; }
+  // Roll rotation the pipeline applied [rad] (measured minus calibrated).
+  double roll_compensation_rad() const { return roll_compensation_rad_; }
+  const tracking::FrameResult& tracker_result() const { return tracker_result_; }
+  // Why the last refused frame was refused.
+  const std::string& refusal() const { return refusal_; }
+
+  // Counts since construction.
+  std::uint64_t frames() const { return frames_; }
+  std::uint64_t stale_tilt_frames() const { return stale_tilt_frames_; }
+  std::uint64_t refused_frames() const { return refused_frames_; }
+  // Frames the tracker did not take (time going back, bad camera).
+  std::uint64_t tracker_refused_frames() const { return tracker_refused_frames_; }
+
+ private:
+  bool publish_xhmap_;
+  bool publish_tracks_;
+  double tilt_timeout_s_;
+  xh::Tilt calibrated_tilt_;
+  xh::Pipeline pipeline_;
+  tracking::Tracker tracker_;
+  TiltHistory tilt_history_;
+
+  std_msgs::msg::dds_::Header_ header_;
+  nav_msgs::msg::dds_::OccupancyGrid_ grid_msg_;
+  xhmap_msgs::msg::dds_::XHMap_ xhmap_msg_;
+  xhmap_msgs::msg::dds_::ObstacleArray_ tracks_msg_;
+  std::vector<tracking::Detection> detections_;
+
+  TiltPairing tilt_;
+  double roll_compensation_rad_ = 0.0;
+  tracking::FrameResult tracker_result_;
+  std::string refusal_;
+  std::uint64_t frames_ = 0;
+  std::uint64_t stale_tilt_frames_ = 0;
+  std::uint64_t refused_frames_ = 0;
+  std::uint64_t tracker_refused_frames_ = 0;
+};
+
+}  // namespace xhmap::obstacle
+
+#endif  // XHMAP_OBSTACLE_FRAME_PROCESSOR_H_

@@ -1,0 +1,19 @@
+# Camera service for the tilt-kill scenario: the rolled static scene,
+# rendered and matched with StereoBM at 10 Hz.
+dds:
+  transport: localhost
+frame_id: stereo_left
+publish_left_image: false
+camera:
+  rate_hz: 10.0
+  loop: true
+  source:
+    type: scene
+    scene:
+      file: rolled_scene.yaml
+      mode: stereo_pair
+      num_frames: 0
+  matcher:
+    algorithm: bm
+    num_disparities: 64
+    block_size: 15
