@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -29,7 +30,7 @@ namespace {
 constexpr float kFloatMax = std::numeric_limits<float>::max();
 constexpr float kFloatInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxRows = 65535;     // per-column counters are 16 bit
-constexpr int kMaxColumns = 32767;  // compensated columns are stored in 16 bit
+constexpr int kMaxColumns = 32767;  // keeps column sums of a row well inside int
 constexpr double kHalfPi = 1.57079632679489661923;
 
 // Smallest float f with f >= t, so that for any float d: d >= t <=> d >= f.
@@ -259,11 +260,113 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
 
 #endif
 
+#if XHMAP_XH_X86
+#define XHMAP_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl,avx512dq")))
+// GCC 12 warns about its own AVX-512 intrinsics (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+// AVX-512 versions of the upright kernels: compares give lane masks that
+// chain into the next compare, and counts are popcounts of the masks.
+XHMAP_AVX512 void ClassifyUprightRowF32Avx512(const float* __restrict row, int n,
+                                              const UprightRowF32& p, std::uint8_t* __restrict slot,
+                                              std::uint16_t* __restrict floor_col,
+                                              RowCounts& counts) {
+  const __m512 zero = _mm512_setzero_ps(), fmax = _mm512_set1_ps(kFloatMax);
+  const __m512 flo = _mm512_set1_ps(p.floor_lo), fhi = _mm512_set1_ps(p.floor_hi);
+  const __m512 klo = _mm512_set1_ps(p.keep_lo), khi = _mm512_set1_ps(p.keep_hi);
+  const __m512 rlo = _mm512_set1_ps(p.range_lo), rhi = _mm512_set1_ps(p.range_hi);
+  const __m512 inv_w = _mm512_set1_ps(p.inv_bin_width);
+  const __m512i last = _mm512_set1_epi32(p.last_bin), reject = _mm512_set1_epi32(p.reject);
+  const __m512i one = _mm512_set1_epi16(1);
+  std::int64_t valid_count = 0, in_range_count = 0;
+  int u = 0;
+  for (; u + 32 <= n; u += 32) {
+    __mmask16 floor[2];
+    for (int j = 0; j < 2; ++j) {
+      const __m512 d = _mm512_loadu_ps(row + u + 16 * j);
+      __mmask16 valid = _mm512_cmp_ps_mask(d, zero, _CMP_GT_OQ);
+      valid = _mm512_mask_cmp_ps_mask(valid, d, fmax, _CMP_LE_OQ);
+      __mmask16 f = _mm512_mask_cmp_ps_mask(valid, d, flo, _CMP_GE_OQ);
+      f = _mm512_mask_cmp_ps_mask(f, d, fhi, _CMP_LE_OQ);
+      // Keep bounds lie inside the range, so kept pixels are in range.
+      __mmask16 in_range = _mm512_mask_cmp_ps_mask(static_cast<__mmask16>(~f), d, rlo, _CMP_GE_OQ);
+      in_range = _mm512_mask_cmp_ps_mask(in_range, d, rhi, _CMP_LT_OQ);
+      __mmask16 keep = _mm512_mask_cmp_ps_mask(in_range, d, klo, _CMP_GE_OQ);
+      keep = _mm512_mask_cmp_ps_mask(keep, d, khi, _CMP_LE_OQ);
+      __m512i bin = _mm512_cvttps_epi32(_mm512_mul_ps(_mm512_sub_ps(d, rlo), inv_w));
+      bin = _mm512_min_epi32(bin, last);
+      const __m512i s = _mm512_mask_blend_epi32(keep, reject, bin);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(slot + u + 16 * j), _mm512_cvtepi32_epi8(s));
+      valid_count += __builtin_popcount(valid);
+      in_range_count += __builtin_popcount(in_range);
+      floor[j] = f;
+    }
+    const __mmask32 f32 =
+        static_cast<__mmask32>(floor[0]) | (static_cast<__mmask32>(floor[1]) << 16);
+    __m512i* c = reinterpret_cast<__m512i*>(floor_col + u);
+    const __m512i columns = _mm512_loadu_si512(c);
+    _mm512_storeu_si512(c, _mm512_mask_add_epi16(columns, f32, columns, one));
+  }
+  counts.valid += valid_count;
+  counts.in_range += in_range_count;
+  ClassifyUprightRowF32Generic(row, u, n, p, slot, floor_col, counts);
+}
+
+XHMAP_AVX512 void ClassifyUprightRowU8Avx512(const std::uint8_t* __restrict row, int n,
+                                             const UprightRowU8& p, std::uint8_t* __restrict slot,
+                                             std::uint16_t* __restrict floor_col,
+                                             RowCounts& counts) {
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i flo = _mm512_set1_epi8(static_cast<char>(p.floor_lo));
+  const __m512i fhi = _mm512_set1_epi8(static_cast<char>(p.floor_hi));
+  const __m512i klo = _mm512_set1_epi8(static_cast<char>(p.keep_lo));
+  const __m512i khi = _mm512_set1_epi8(static_cast<char>(p.keep_hi));
+  const __m512i rlo = _mm512_set1_epi8(static_cast<char>(p.range_lo));
+  const __m512i rhi = _mm512_set1_epi8(static_cast<char>(p.range_hi));
+  const __m512i reject = _mm512_set1_epi8(static_cast<char>(p.reject));
+  const __m512i one = _mm512_set1_epi16(1);
+  std::int64_t valid_count = 0, in_range_count = 0;
+  int u = 0;
+  for (; u + 64 <= n; u += 64) {
+    const __m512i d = _mm512_loadu_si512(row + u);
+    // Bounds are >= 1, so 0 (no match) is never floor, in range or kept;
+    // keep bounds lie inside the range.
+    const __mmask64 floor = _mm512_mask_cmple_epu8_mask(_mm512_cmpge_epu8_mask(d, flo), d, fhi);
+    const __mmask64 in_range = _mm512_mask_cmple_epu8_mask(
+        _mm512_mask_cmpge_epu8_mask(static_cast<__mmask64>(~floor), d, rlo), d, rhi);
+    const __mmask64 keep =
+        _mm512_mask_cmple_epu8_mask(_mm512_mask_cmpge_epu8_mask(in_range, d, klo), d, khi);
+    _mm512_storeu_si512(slot + u, _mm512_mask_blend_epi8(keep, reject, _mm512_sub_epi8(d, rlo)));
+    valid_count += __builtin_popcountll(_mm512_cmpneq_epu8_mask(d, zero));
+    in_range_count += __builtin_popcountll(in_range);
+    __m512i* c0 = reinterpret_cast<__m512i*>(floor_col + u);
+    __m512i* c1 = reinterpret_cast<__m512i*>(floor_col + u + 32);
+    const __m512i a = _mm512_loadu_si512(c0);
+    const __m512i b = _mm512_loadu_si512(c1);
+    _mm512_storeu_si512(c0, _mm512_mask_add_epi16(a, static_cast<__mmask32>(floor), a, one));
+    _mm512_storeu_si512(c1, _mm512_mask_add_epi16(b, static_cast<__mmask32>(floor >> 32), b, one));
+  }
+  counts.valid += valid_count;
+  counts.in_range += in_range_count;
+  ClassifyUprightRowU8Generic(row, u, n, p, slot, floor_col, counts);
+}
+#pragma GCC diagnostic pop
+#endif
+
 std::atomic<internal::Kernels> g_kernels{internal::Kernels::kBest};
 
 #if XHMAP_XH_X86
 bool HaveAvx2() {
   static const bool have = __builtin_cpu_supports("avx2");
+  const internal::Kernels k = g_kernels.load(std::memory_order_relaxed);
+  return have && (k == internal::Kernels::kBest || k == internal::Kernels::kAvx2);
+}
+
+bool HaveAvx512() {
+  static const bool have = __builtin_cpu_supports("avx512f") &&
+                           __builtin_cpu_supports("avx512bw") &&
+                           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
   return have && g_kernels.load(std::memory_order_relaxed) == internal::Kernels::kBest;
 }
 #endif
@@ -274,6 +377,7 @@ bool UseSse2() { return g_kernels.load(std::memory_order_relaxed) != internal::K
 void ClassifyUprightRow(const float* row, int n, const UprightRowF32& p, std::uint8_t* slot,
                         std::uint16_t* floor_col, RowCounts& counts) {
 #if XHMAP_XH_X86
+  if (HaveAvx512()) return ClassifyUprightRowF32Avx512(row, n, p, slot, floor_col, counts);
   if (HaveAvx2()) return ClassifyUprightRowF32Avx2(row, n, p, slot, floor_col, counts);
 #endif
   ClassifyUprightRowF32Generic(row, 0, n, p, slot, floor_col, counts);
@@ -282,180 +386,10 @@ void ClassifyUprightRow(const float* row, int n, const UprightRowF32& p, std::ui
 void ClassifyUprightRow(const std::uint8_t* row, int n, const UprightRowU8& p, std::uint8_t* slot,
                         std::uint16_t* floor_col, RowCounts& counts) {
 #if XHMAP_XH_X86
+  if (HaveAvx512()) return ClassifyUprightRowU8Avx512(row, n, p, slot, floor_col, counts);
   if (HaveAvx2()) return ClassifyUprightRowU8Avx2(row, n, p, slot, floor_col, counts);
 #endif
   ClassifyUprightRowU8Generic(row, 0, n, p, slot, floor_col, counts);
-}
-
-// One source row under rotation: pixel u lands at column floor(tu) and row
-// floor(tv) of the compensated frame, tu = au + c u, tv = av + s u (the
-// half pixel of rounding is folded into au and av).
-struct RotatedRow {
-  float au, av, c, s;
-  float width, first_row, rows;
-  float floor_k, increment, spread;  // floor when |r - floor_k - increment d| <= spread
-  float s0, s1, a, b;                // kept when a d <= s0 + s1 r <= b d
-  float range_lo, range_hi, inv_bin_width;
-  int last_bin;
-  int reject;
-};
-
-template <typename T>
-inline void ClassifyRotated(const T* __restrict row, int u0, int u1, const RotatedRow& p,
-                            std::uint8_t* __restrict slot, std::int16_t* __restrict dest,
-                            std::uint8_t* __restrict floor_mask, RowCounts& counts) {
-  const float au = p.au, av = p.av, c = p.c, s = p.s;
-  const float width = p.width, first = p.first_row, rows = p.rows;
-  const float fk = p.floor_k, inc = p.increment, spread = p.spread;
-  const float s0 = p.s0, s1 = p.s1, a = p.a, b = p.b;
-  const float rlo = p.range_lo, rhi = p.range_hi, inv_w = p.inv_bin_width;
-  const int last = p.last_bin;
-  const int reject = p.reject;
-  int valid_count = 0;
-  int in_range_count = 0;
-  for (int u = u0; u < u1; ++u) {
-    const float fu = static_cast<float>(u);
-    const float tu = au + c * fu;
-    const float tv = av + s * fu;
-    const int inside = int(tu >= 0.0f) & int(tu < width) & int(tv >= first) & int(tv < rows);
-    const int q = static_cast<int>(tu);
-    const float r = static_cast<float>(static_cast<int>(tv));
-    const float d = static_cast<float>(row[u]);
-    const int valid = inside & int(d > 0.0f) & int(d <= kFloatMax);
-    const float e = r - fk - inc * d;
-    const int floor = valid & int(e >= -spread) & int(e <= spread);
-    const float sv = s0 + s1 * r;
-    const int in_band = int(a * d <= sv) & int(sv <= b * d);
-    const int in_range = inside & int(d >= rlo) & int(d < rhi) & (floor ^ 1);
-    const int keep = in_range & in_band;
-    float x = d > rlo ? d : rlo;
-    x = x < rhi ? x : rlo;
-    int bin = static_cast<int>((x - rlo) * inv_w);
-    bin = bin < last ? bin : last;
-    slot[u] = static_cast<std::uint8_t>((bin & -keep) | (reject & (keep - 1)));
-    dest[u] = static_cast<std::int16_t>(q);
-    floor_mask[u] = static_cast<std::uint8_t>(floor);
-    valid_count += valid;
-    in_range_count += in_range;
-  }
-  counts.valid += valid_count;
-  counts.in_range += in_range_count;
-}
-
-#if XHMAP_XH_X86
-// AVX2 version of ClassifyRotated, 16 pixels per step with the same float
-// operations in the same order (so both give the same result).
-template <typename T>
-__attribute__((target("avx2"), always_inline)) inline __m256 LoadAsFloat(const T* p) {
-  if constexpr (std::is_same_v<T, float>) {
-    return _mm256_loadu_ps(p);
-  } else {
-    const __m128i bytes = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
-    return _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(bytes));
-  }
-}
-
-// kInside: the caller knows every pixel lands inside the used part of the
-// compensated frame, so that test is left out.
-template <bool kInside, typename T>
-__attribute__((target("avx2"))) void ClassifyRotatedAvx2(
-    const T* __restrict row, int u0, int u1, const RotatedRow& p, std::uint8_t* __restrict slot,
-    std::int16_t* __restrict dest, std::uint8_t* __restrict floor_mask, RowCounts& counts) {
-  const __m256 au = _mm256_set1_ps(p.au), av = _mm256_set1_ps(p.av);
-  const __m256 c = _mm256_set1_ps(p.c), s = _mm256_set1_ps(p.s);
-  const __m256 zero = _mm256_setzero_ps(), fmax = _mm256_set1_ps(kFloatMax);
-  const __m256 width = _mm256_set1_ps(p.width), first = _mm256_set1_ps(p.first_row);
-  const __m256 rows = _mm256_set1_ps(p.rows);
-  const __m256 fk = _mm256_set1_ps(p.floor_k), inc = _mm256_set1_ps(p.increment);
-  const __m256 spread = _mm256_set1_ps(p.spread), minus_spread = _mm256_set1_ps(-p.spread);
-  const __m256 s0 = _mm256_set1_ps(p.s0), s1 = _mm256_set1_ps(p.s1);
-  const __m256 a = _mm256_set1_ps(p.a), b = _mm256_set1_ps(p.b);
-  const __m256 rlo = _mm256_set1_ps(p.range_lo), rhi = _mm256_set1_ps(p.range_hi);
-  const __m256 inv_w = _mm256_set1_ps(p.inv_bin_width);
-  const __m256i last = _mm256_set1_epi32(p.last_bin), reject = _mm256_set1_epi32(p.reject);
-  const __m256 iota = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256i one = _mm256_set1_epi32(1);
-  __m256i valid_acc = _mm256_setzero_si256(), in_range_acc = _mm256_setzero_si256();
-  int u = u0;
-  for (; u + 16 <= u1; u += 16) {
-    __m256i sl[2], q[2], fl[2];
-    for (int j = 0; j < 2; ++j) {
-      const __m256 fu = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(u + 8 * j)), iota);
-      const __m256 tu = _mm256_add_ps(au, _mm256_mul_ps(c, fu));
-      const __m256 tv = _mm256_add_ps(av, _mm256_mul_ps(s, fu));
-      const __m256 inside = kInside
-                                ? _mm256_castsi256_ps(_mm256_set1_epi32(-1))
-                                : _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(tu, zero, _CMP_GE_OQ),
-                                                              _mm256_cmp_ps(tu, width, _CMP_LT_OQ)),
-                                                _mm256_and_ps(_mm256_cmp_ps(tv, first, _CMP_GE_OQ),
-                                                              _mm256_cmp_ps(tv, rows, _CMP_LT_OQ)));
-      q[j] = _mm256_cvttps_epi32(tu);
-      const __m256 r = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(tv));
-      const __m256 d = LoadAsFloat(row + u + 8 * j);
-      const __m256 valid = _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(d, zero, _CMP_GT_OQ),
-                                                               _mm256_cmp_ps(d, fmax, _CMP_LE_OQ)));
-      const __m256 e = _mm256_sub_ps(_mm256_sub_ps(r, fk), _mm256_mul_ps(inc, d));
-      const __m256 floor =
-          _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(e, minus_spread, _CMP_GE_OQ),
-                                             _mm256_cmp_ps(e, spread, _CMP_LE_OQ)));
-      const __m256 sv = _mm256_add_ps(s0, _mm256_mul_ps(s1, r));
-      const __m256 in_band = _mm256_and_ps(_mm256_cmp_ps(_mm256_mul_ps(a, d), sv, _CMP_LE_OQ),
-                                           _mm256_cmp_ps(sv, _mm256_mul_ps(b, d), _CMP_LE_OQ));
-      const __m256 in_range = _mm256_andnot_ps(
-          floor, _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(d, rlo, _CMP_GE_OQ),
-                                                     _mm256_cmp_ps(d, rhi, _CMP_LT_OQ))));
-      const __m256 keep = _mm256_and_ps(in_range, in_band);
-      valid_acc = _mm256_sub_epi32(valid_acc, _mm256_castps_si256(valid));
-      in_range_acc = _mm256_sub_epi32(in_range_acc, _mm256_castps_si256(in_range));
-      // Same clamp as the generic kernel: x = d > rlo ? d : rlo, then x < rhi ? x : rlo.
-      __m256 x = _mm256_blendv_ps(rlo, d, _mm256_cmp_ps(d, rlo, _CMP_GT_OQ));
-      x = _mm256_blendv_ps(rlo, x, _mm256_cmp_ps(x, rhi, _CMP_LT_OQ));
-      __m256i bin = _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_sub_ps(x, rlo), inv_w));
-      bin = _mm256_min_epi32(bin, last);
-      sl[j] = _mm256_blendv_epi8(reject, bin, _mm256_castps_si256(keep));
-      fl[j] = _mm256_and_si256(_mm256_castps_si256(floor), one);
-    }
-    // 2 x 8 int32 -> 16 int16 in order -> 16 bytes.
-    const __m256i s16 = _mm256_permute4x64_epi64(_mm256_packs_epi32(sl[0], sl[1]), 0xd8);
-    const __m256i q16 = _mm256_permute4x64_epi64(_mm256_packs_epi32(q[0], q[1]), 0xd8);
-    const __m256i f16 = _mm256_permute4x64_epi64(_mm256_packs_epi32(fl[0], fl[1]), 0xd8);
-    _mm_storeu_si128(
-        reinterpret_cast<__m128i*>(slot + u),
-        _mm_packus_epi16(_mm256_castsi256_si128(s16), _mm256_extracti128_si256(s16, 1)));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dest + u), q16);
-    _mm_storeu_si128(
-        reinterpret_cast<__m128i*>(floor_mask + u),
-        _mm_packus_epi16(_mm256_castsi256_si128(f16), _mm256_extracti128_si256(f16, 1)));
-  }
-  alignas(32) std::int32_t lanes[8];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), valid_acc);
-  for (int k = 0; k < 8; ++k) counts.valid += lanes[k];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), in_range_acc);
-  for (int k = 0; k < 8; ++k) counts.in_range += lanes[k];
-  ClassifyRotated(row, u, u1, p, slot, dest, floor_mask, counts);
-}
-#endif
-
-// Pixels [i0, i1) of [u0, u1) are known to land inside.
-template <typename T>
-void ClassifyRotatedRow(const T* row, int u0, int i0, int i1, int u1, const RotatedRow& p,
-                        std::uint8_t* slot, std::int16_t* dest, std::uint8_t* floor_mask,
-                        RowCounts& counts) {
-#if XHMAP_XH_X86
-  if (HaveAvx2()) {
-    ClassifyRotatedAvx2<false>(row, u0, i0, p, slot, dest, floor_mask, counts);
-    ClassifyRotatedAvx2<true>(row, i0, i1, p, slot, dest, floor_mask, counts);
-    ClassifyRotatedAvx2<false>(row, i1, u1, p, slot, dest, floor_mask, counts);
-    return;
-  }
-#endif
-  ClassifyRotated(row, u0, u1, p, slot, dest, floor_mask, counts);
-}
-
-// ceil for values well inside the int range (no library call).
-int CeilToInt(double x) {
-  const int i = static_cast<int>(x);
-  return i + (static_cast<double>(i) < x ? 1 : 0);
 }
 
 // Per (band, level) sums of the kept pixels: count, sum of (u - band
@@ -626,117 +560,337 @@ void ScatterUpright(const std::uint8_t* slot, const T* row, int bands, const int
   }
 }
 
-// Floor evidence of one rotated row: each band's floor pixels go to the
-// floor bin of the compensated row in the middle of the band's stretch.
-struct RotatedFloorEvidence {
-  const std::uint8_t* mask;  // per source pixel, 1 = floor
-  double av;                 // tv = av + sin_a u
-  double sin_a;
-  int first_row;
-  int rows;
-  const int* floor_bin_of_row;
-  std::uint32_t* floor_counts;  // the XH-map's, [band * bins + bin]
-  int bins;
-  std::int64_t* total;
+// Nearest-neighbour roll compensation one compensated row at a time, as
+// CompensateRoll does it: pixel (u, v) takes the source pixel at
+// (lround(us), lround(vs)) of ImageRotation::Inverse. Along a row both are
+// linear in u, us = P + c u and vs = Q - s u, so the row is a chain of
+// segments of consecutive source pixels: a segment ends where the source
+// row lround(vs) steps or the column offset lround(us) - u does. Both step
+// along arithmetic progressions, computed per row; a step that falls
+// within rounding error of a pixel is settled with the exact formula.
+//
+// value(u) = lround(base - slope u) along one compensated row.
+struct SampleLine {
+  SampleLine(double b, double m, int width)
+      : base(b),
+        slope(m),
+        inv_slope(m != 0.0 ? 1.0 / m : 0.0),
+        tolerance(m != 0.0 ? 1e-9 / std::abs(m) + 1e-9 : 0.0),
+        max_steps(m != 0.0 ? static_cast<int>(std::abs(m) * width) + 2 : 0) {}
+  double base;
+  double slope;
+  double inv_slope;
+  double tolerance;  // [px] steps this close to a pixel are checked exactly
+  int max_steps;     // no more steps than this fit in a row
 };
 
-// As ScatterUpright for a rotated row: pixel u goes to column dest[u]. The
-// source row is walked in the stretches that map to one compensated band
-// (column q = floor(au + c u) starts band b at u = ceil((begin(b) - au) / c));
-// 16 pixels whose columns are consecutive and in that band take the chunk
-// path, others (band edges, the rare column skip) go pixel by pixel with
-// their own column. The stretches also give the floor evidence.
-template <typename T>
-void ScatterRotated(const std::uint8_t* slot, const std::int16_t* dest, const T* row, int u0,
-                    int u1, double au, double inv_cos, int width, int bands,
-                    const std::uint8_t* band_of_column, const int* band_begin, std::uint8_t reject,
-                    const CellSums& cells, const RotatedFloorEvidence& floor) {
-  auto one = [&](int u) {
-    const std::uint8_t s = slot[u];
-    if (s == reject) return;
-    const int q = dest[u];
-    const int band = band_of_column[q];
-    AddPixel(cells, band, s, q - band_begin[band], static_cast<double>(row[u]));
+// out[k] = floor(x_k) + 1, the first pixel past the k-th step of a line
+// at x_k = (base - (from + step k)) / slope, clamped to [-1, limit];
+// returns whether some x_k below 'width' lies within 'tolerance' of a pixel.
+bool StepPixelsGeneric(const SampleLine& line, double from, double step, int k0, int width,
+                       int* out) {
+  const double limit = width + 1.0;
+  int close_calls = 0;
+  for (int k = k0; k < line.max_steps; ++k) {
+    double x = (line.base - (from + step * k)) * line.inv_slope;
+    x = x > -1.0 ? x : -1.0;
+    x = x < limit ? x : limit;
+    const int below = static_cast<int>(x + 1.0);
+    const double fraction = x + 1.0 - below;
+    const double distance = fraction < 0.5 ? fraction : 1.0 - fraction;
+    close_calls += static_cast<int>(distance <= line.tolerance) & static_cast<int>(x < width);
+    out[k] = below;
+  }
+  return close_calls > 0;
+}
+
+#if XHMAP_XH_X86
+__attribute__((target("avx2"))) bool StepPixelsAvx2(const SampleLine& line, double from,
+                                                    double step, int width, int* out) {
+  const __m256d base = _mm256_set1_pd(line.base), inv = _mm256_set1_pd(line.inv_slope);
+  const __m256d start = _mm256_set1_pd(from), stride = _mm256_set1_pd(step);
+  const __m256d low = _mm256_set1_pd(-1.0), high = _mm256_set1_pd(width + 1.0);
+  const __m256d w = _mm256_set1_pd(width), tolerance = _mm256_set1_pd(line.tolerance);
+  const __m256d one = _mm256_set1_pd(1.0), sign = _mm256_set1_pd(-0.0);
+  __m256d k = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+  const __m256d four = _mm256_set1_pd(4.0);
+  int close_calls = 0;
+  int i = 0;
+  for (; i + 4 <= line.max_steps; i += 4, k = _mm256_add_pd(k, four)) {
+    __m256d x =
+        _mm256_mul_pd(_mm256_sub_pd(base, _mm256_add_pd(start, _mm256_mul_pd(stride, k))), inv);
+    x = _mm256_min_pd(_mm256_max_pd(x, low), high);
+    const __m256d nearest = _mm256_round_pd(x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    const __m256d distance = _mm256_andnot_pd(sign, _mm256_sub_pd(x, nearest));
+    const __m256d close = _mm256_and_pd(_mm256_cmp_pd(distance, tolerance, _CMP_LE_OQ),
+                                        _mm256_cmp_pd(x, w, _CMP_LT_OQ));
+    close_calls |= _mm256_movemask_pd(close);
+    const __m128i below = _mm256_cvttpd_epi32(_mm256_add_pd(x, one));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), below);
+  }
+  return StepPixelsGeneric(line, from, step, i, width, out) || close_calls != 0;
+}
+#endif
+
+class RowSampler {
+ public:
+  static constexpr int kPad = 16;  // spare elements after a row buffer
+
+  // How many rows the row table needs before and after the frame's rows:
+  // every source row a compensated pixel of the frame (or the two rows
+  // after it) can ask for, from the frame's corners.
+  struct Margins {
+    int before = 0;
+    int after = 0;
   };
-  int u = u0;
-  for (int band = 0; band < bands && u < u1; ++band) {
-    const int start = u;
-    const int end =
-        band + 1 == bands ? u1 : std::min(u1, CeilToInt((band_begin[band + 1] - au) * inv_cos));
-    unsigned floor_pixels = 0;
-#if defined(__SSE2__)
-    __m128i floor_sum = _mm_setzero_si128();
-    for (; UseSse2() && u + 16 <= end; u += 16) {
-      floor_sum = _mm_add_epi64(
-          floor_sum, _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(floor.mask + u)),
-                                  _mm_setzero_si128()));
-      unsigned kept = 0;
-      const __m128i v = LoadSlots(slot + u, reject, kept);
-      if (kept == 0) continue;
-      const int q0 = dest[u];
-      const int q15 = dest[u + 15];
-      if (q15 - q0 == 15 && q0 >= 0 && q15 < width && band_of_column[q0] == band &&
-          band_of_column[q15] == band) {
-        ScatterChunk(v, kept, slot + u, row + u, band, q0 - band_begin[band], cells);
-      } else {
-        for (int k = 0; k < 16; ++k) one(u + k);
+  static Margins TableMargins(const ImageRotation& r, int width, int rows) {
+    double lo = 0.0, hi = 0.0;
+    bool first = true;
+    for (const int u : {0, width - 1}) {
+      for (const int v : {0, rows - 1}) {
+        double us = 0.0, vs = 0.0;
+        r.Inverse(u, v, us, vs);
+        lo = first ? vs : std::min(lo, vs);
+        hi = first ? vs : std::max(hi, vs);
+        first = false;
       }
     }
-    floor_pixels +=
-        static_cast<unsigned>(_mm_cvtsi128_si32(floor_sum) + _mm_extract_epi16(floor_sum, 4));
-#endif
-    for (; u < end; ++u) {
-      floor_pixels += floor.mask[u];
-      one(u);
+    Margins m;
+    m.before = std::max(0, static_cast<int>(-std::floor(lo)) + 4);
+    m.after = std::max(0, static_cast<int>(std::ceil(hi)) - rows + 5);
+    return m;
+  }
+
+  // 'steps' has room for 2 (width + 8) ints; 'row_table' for rows plus the
+  // margins' pointers, filled here: the start of each source row, and
+  // 'zeros' (width + kPad elements of 0) for rows outside the frame.
+  // 'last_row' (width + kPad elements) takes a copy of the frame's last
+  // row, which may end where the frame's memory does: every row in the
+  // table can be read kPad elements past its end.
+  RowSampler(const ImageRotation& r, const cv::Mat& src, const Margins& margins, int* steps,
+             const void** row_table, const void* zeros, void* last_row)
+      : r_(r),
+        width_(src.cols),
+        row_steps_(steps),
+        offset_steps_(steps + src.cols + 8),
+        rows_(row_table + margins.before) {
+    for (int i = 0; i < margins.before; ++i) row_table[i] = zeros;
+    for (int v = 0; v + 1 < src.rows; ++v) rows_[v] = src.ptr(v);
+    if (src.rows > 0) {
+      std::memcpy(last_row, src.ptr(src.rows - 1), src.cols * src.elemSize());
+      rows_[src.rows - 1] = last_row;
     }
-    if (floor_pixels == 0) continue;
-    *floor.total += floor_pixels;
-    const int mid_row = static_cast<int>(floor.av + floor.sin_a * 0.5 * (start + end - 1));
-    if (mid_row < floor.first_row || mid_row >= floor.rows) continue;
-    const int bin = floor.floor_bin_of_row[mid_row];
-    if (bin >= 0)
-      floor.floor_counts[static_cast<std::size_t>(band) * floor.bins + bin] += floor_pixels;
+    for (int i = 0; i < margins.after; ++i) rows_[src.rows + i] = zeros;
   }
-  for (; u < u1; ++u) {
-    *floor.total += floor.mask[u];
-    one(u);
-  }
-}
 
-// u range (clamped to [0, width)) where lo <= p + q u < hi, with one pixel
-// of margin; the kernels test every pixel exactly.
-void SolveRange(double p, double q, double lo, double hi, int width, int& u0, int& u1) {
-  double a = 0.0;
-  double b = width;
-  if (q > 0.0) {
-    a = (lo - p) / q;
-    b = (hi - p) / q;
-  } else if (q < 0.0) {
-    a = (hi - p) / q;
-    b = (lo - p) / q;
-  } else if (!(p >= lo && p < hi)) {
-    u0 = u1 = 0;
-    return;
+  // Fills out[0, width) with compensated row v; 'out' has kPad spare
+  // elements after width.
+  template <typename T>
+  void Sample(int v, T* out) const {
+    const double dv = v - r_.cy_px;
+    // vs(u) = q - s u and offset(u) = lround(us(u)) - u = lround(p - (1 - c) u).
+    const SampleLine rows(r_.cy_px + r_.sin_a * r_.cx_px + r_.cos_a * dv, r_.sin_a, width_);
+    const SampleLine offsets(r_.cx_px - r_.cos_a * r_.cx_px + r_.sin_a * dv, 1.0 - r_.cos_a,
+                             width_);
+    Walk w;
+    w.row = SourceRow(0, v);
+    w.offset = SourceColumn(0, v);
+    const int row_steps = Steps(rows, w.row, v, true, row_steps_);
+    const int offset_steps = Steps(offsets, w.offset, v, false, offset_steps_);
+    // Sentinels past the row: no further step.
+    row_steps_[row_steps] = row_steps_[row_steps + 1] = width_ + 1;
+    offset_steps_[offset_steps] = width_ + 1;
+    w.row_step = rows.slope > 0.0 ? -1 : 1;
+    w.offset_step = offsets.slope > 0.0 ? -1 : 1;
+    w.next_row = row_steps_;
+    w.next_offset = offset_steps_;
+#if XHMAP_XH_X86
+    // Below 1/8 rows per pixel 16 pixels span at most three source rows.
+    if (HaveAvx512() && std::abs(rows.slope) < 0.124) return SampleGroupsAvx512(w, out);
+    if (HaveAvx2()) return SampleSegmentsAvx2(w, out);
+#endif
+    SampleSegments(w, out);
   }
-  u0 = std::max(u0, static_cast<int>(std::floor(std::max(a, -1.0))) - 1);
-  u1 = std::min(u1, static_cast<int>(std::ceil(std::min(b, width + 1.0))) + 1);
-}
 
-// Shrinks [i0, i1) to the u where lo + m <= p + q u <= hi - m: those land
-// inside for sure (m covers the float rounding of the kernels).
-void InnerRange(double p, double q, double lo, double hi, int& i0, int& i1) {
-  constexpr double m = 0.01;
-  if (q == 0.0) {
-    if (!(p >= lo + m && p <= hi - m)) i1 = i0;
-    return;
+ private:
+  // Where a row's walk stands: the source row and column offset, how they
+  // step, and the pixels where they step next.
+  struct Walk {
+    long row = 0;
+    long offset = 0;
+    long row_step = 0;
+    long offset_step = 0;
+    const int* next_row = nullptr;
+    const int* next_offset = nullptr;
+  };
+
+  long SourceRow(int u, int v) const {
+    double us = 0.0, vs = 0.0;
+    r_.Inverse(u, v, us, vs);
+    return std::lround(vs);
   }
-  double a = (lo + m - p) / q;
-  double b = (hi - m - p) / q;
-  if (q < 0.0) std::swap(a, b);
-  i0 = std::max(i0, static_cast<int>(std::ceil(std::max(a, -1e9))));
-  i1 = std::min(i1, static_cast<int>(std::floor(std::min(b, 1e9))) + 1);
-  if (i1 < i0) i1 = i0;
-}
+  long SourceColumn(int u, int v) const {
+    double us = 0.0, vs = 0.0;
+    r_.Inverse(u, v, us, vs);
+    return std::lround(us) - u;
+  }
+
+  // The pixels in (0, width) where the line's value steps on from
+  // value(0) = 'first', ascending, into out; returns how many. The k-th
+  // step leaves first -/+ k at first -/+ (k + 1/2) (falling / rising).
+  int Steps(const SampleLine& line, long first, int v, bool is_row, int* out) const {
+    if (line.slope == 0.0) return 0;
+    const double step = line.slope > 0.0 ? -1.0 : 1.0;
+    const double from = static_cast<double>(first) + 0.5 * step;
+#if XHMAP_XH_X86
+    const bool close_call = HaveAvx2() ? StepPixelsAvx2(line, from, step, width_, out)
+                                       : StepPixelsGeneric(line, from, step, 0, width_, out);
+#else
+    const bool close_call = StepPixelsGeneric(line, from, step, 0, width_, out);
+#endif
+    if (close_call) {
+      // Settle the steps near a pixel with the per-pixel formula.
+      int previous = 0;
+      for (int k = 0; k < line.max_steps; ++k) {
+        const double x = (line.base - (from + step * k)) * line.inv_slope;
+        if (!(x < width_)) break;
+        const int nearest = static_cast<int>(std::max(x, 0.0) + 0.5);
+        int next = out[k];
+        if (std::abs(x - nearest) <= line.tolerance) {
+          const long before = first + static_cast<long>(step) * k;
+          const long at = is_row ? SourceRow(nearest, v) : SourceColumn(nearest, v);
+          next = at == before ? nearest + 1 : nearest;
+        }
+        next = std::max(next, previous + 1);
+        out[k] = next;
+        previous = next;
+      }
+    }
+    int count = 0;
+    while (count < line.max_steps && out[count] < width_) ++count;
+    return count;
+  }
+
+  // out[u0, u1) segment by segment, moving the walk on; 'copy' moves kPad
+  // elements. The walk must live in the caller's locals: the copies may
+  // alias any memory, so state kept in memory would be reloaded after each.
+  template <typename T, typename Copy>
+  inline __attribute__((always_inline)) void CopyRange(Walk& w, int u0, int u1, T* out,
+                                                       Copy copy) const {
+    const int width = width_;
+    const void* const* rows = rows_;
+    int u = u0;
+    while (u < u1) {
+      // One run of a constant column offset. Segments that start at or
+      // after 'lo' and end at or before 'hi' lie inside the frame and copy
+      // whole blocks.
+      const int run_end = std::min(*w.next_offset, u1);
+      const long lo = -w.offset;
+      const long hi = width - w.offset;
+      while (u < run_end) {
+        const int end = std::min(*w.next_row, run_end);
+        const T* in = static_cast<const T*>(rows[w.row]);
+        if (u >= lo && end <= hi) {
+          int k = u;
+          do {
+            copy(out + k, in + k + w.offset);
+            k += kPad;
+          } while (k < end);
+        } else {
+          for (int k = u; k < end; ++k) {
+            const long c = k + w.offset;
+            out[k] = c >= 0 && c < width ? in[c] : T(0);
+          }
+        }
+        if (end == *w.next_row) {
+          w.row += w.row_step;
+          ++w.next_row;
+        }
+        u = end;
+      }
+      if (u == *w.next_offset) {
+        w.offset += w.offset_step;
+        ++w.next_offset;
+      }
+    }
+  }
+
+  template <typename T>
+  static inline __attribute__((always_inline)) void CopyBlock(T* dst, const T* src) {
+    std::memcpy(dst, src, kPad * sizeof(T));
+  }
+
+  template <typename T>
+  void SampleSegments(Walk walk, T* out) const {
+    CopyRange(walk, 0, width_, out, CopyBlock<T>);
+  }
+
+#if XHMAP_XH_X86
+  // The same with 32-byte moves.
+  template <typename T>
+  __attribute__((target("avx2"))) void SampleSegmentsAvx2(Walk walk, T* out) const {
+    CopyRange(
+        walk, 0, width_, out, [](T * dst, const T* src) __attribute__((target("avx2"))) {
+          if constexpr (kPad * sizeof(T) == 64) {
+            const char* from = reinterpret_cast<const char*>(src);
+            char* to = reinterpret_cast<char*>(dst);
+            const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(from));
+            const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(from + 32));
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(to), a);
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(to + 32), b);
+          } else {
+            std::memcpy(dst, src, kPad * sizeof(T));
+          }
+        });
+  }
+
+  // 16 pixels at a time from up to three source rows at one column offset:
+  // a load and two masked loads over it. The few groups that hold an
+  // offset step or reach past the frame's sides go segment by segment.
+  template <typename T>
+  XHMAP_AVX512 void SampleGroupsAvx512(Walk w, T* out) const {
+    const int width = width_;
+    const void* const* rows = rows_;
+    int u = 0;
+    for (; u + 16 <= width; u += 16) {
+      const long c = u + w.offset;
+      if (*w.next_offset < u + 16 || c < 0 || c + 16 > width) {
+        CopyRange(w, u, u + 16, out, CopyBlock<T>);
+        continue;
+      }
+      const int p1 = std::min(w.next_row[0] - u, 16);
+      const int p2 = std::min(w.next_row[1] - u, 16);
+      // Lanes at and after a step read the next source row.
+      const __mmask16 m1 = static_cast<__mmask16>(0xffffu << p1);
+      const __mmask16 m2 = static_cast<__mmask16>(0xffffu << p2);
+      const T* r0 = static_cast<const T*>(rows[w.row]) + c;
+      const T* r1 = static_cast<const T*>(rows[w.row + w.row_step]) + c;
+      const T* r2 = static_cast<const T*>(rows[w.row + 2 * w.row_step]) + c;
+      if constexpr (std::is_same_v<T, float>) {
+        __m512 v = _mm512_loadu_ps(r0);
+        v = _mm512_mask_loadu_ps(v, m1, r1);
+        v = _mm512_mask_loadu_ps(v, m2, r2);
+        _mm512_storeu_ps(out + u, v);
+      } else {
+        __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r0));
+        v = _mm_mask_loadu_epi8(v, m1, r1);
+        v = _mm_mask_loadu_epi8(v, m2, r2);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), v);
+      }
+      const int steps = static_cast<int>(p1 < 16) + static_cast<int>(p2 < 16);
+      w.row += w.row_step * steps;
+      w.next_row += steps;
+    }
+    CopyRange(w, u, width, out, CopyBlock<T>);
+  }
+#endif
+
+  ImageRotation r_;
+  int width_;
+  int* row_steps_;
+  int* offset_steps_;
+  const void** rows_;  // row v of the frame at rows_[v], zeros around
+};
 
 }  // namespace
 
@@ -749,20 +903,23 @@ void XhStage::Prepare(const XhMapLayout& layout, int rows, int levels) {
     levels_ = levels;
     bands_ = layout.bands();
     slot_.assign(static_cast<std::size_t>(width), 0);
-    floor_mask_.assign(static_cast<std::size_t>(width), 0);
-    dest_column_.assign(static_cast<std::size_t>(width), 0);
     floor_column_.assign(static_cast<std::size_t>(width), 0);
     bin_of_level_.assign(static_cast<std::size_t>(levels), 0);
+    compensated_row_.assign(static_cast<std::size_t>(width) + RowSampler::kPad, 0.0f);
+    segment_steps_.assign(2 * (static_cast<std::size_t>(width) + 8), 0);
+    zero_row_.assign(static_cast<std::size_t>(width) + RowSampler::kPad, 0.0f);
+    last_row_.assign(static_cast<std::size_t>(width) + RowSampler::kPad, 0.0f);
     const std::size_t cells = static_cast<std::size_t>(bands_) * std::max(levels, 1);
     cell_count_.assign(cells, 0);
     cell_offset_.assign(cells, 0);
     cell_disparity_.assign(cells, 0.0);
-    band_of_column_.assign(static_cast<std::size_t>(width), 0);
     band_begin_.assign(static_cast<std::size_t>(bands_) + 1, 0);
   }
-  for (int u = 0; u < width; ++u) band_of_column_[u] = static_cast<std::uint8_t>(layout.BandOf(u));
   for (int b = 0; b <= bands_; ++b) band_begin_[b] = layout.BandBegin(b);
   if (static_cast<int>(floor_bin_of_row_.size()) < rows) floor_bin_of_row_.resize(rows);
+  // Enough for any roll with the principal point inside the frame.
+  const std::size_t table = 3 * static_cast<std::size_t>(rows) + 2 * width + 16;
+  if (row_table_.size() < table) row_table_.resize(table);
 }
 
 void XhStage::Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
@@ -812,11 +969,9 @@ void XhStage::Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& 
   internal::RowCounts counts;
   const bool rotate = params.rotate && !IsIdentity(params.rotation, disparity.cols, disparity.rows);
   if (type == CV_32FC1) {
-    rotate ? RunRotated<float>(disparity, params, map, stats, counts)
-           : RunUpright<float>(disparity, params, map, stats, counts);
+    RunRows<float>(disparity, params, rotate, map, stats, counts);
   } else {
-    rotate ? RunRotated<std::uint8_t>(disparity, params, map, stats, counts)
-           : RunUpright<std::uint8_t>(disparity, params, map, stats, counts);
+    RunRows<std::uint8_t>(disparity, params, rotate, map, stats, counts);
   }
   Reduce(type == CV_8UC1, map);
   stats.valid_pixels = counts.valid;
@@ -826,11 +981,21 @@ void XhStage::Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& 
 }
 
 template <typename T>
-void XhStage::RunUpright(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
-                         XhStageStats& stats, RowCounts& counts) {
+void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, bool rotate,
+                      XhMap& map, XhStageStats& stats, RowCounts& counts) {
   constexpr bool kFloat = std::is_same_v<T, float>;
   const XhMapLayout& l = params.layout;
   const int width = disparity.cols;
+  std::optional<RowSampler> sampler;
+  if (rotate) {
+    const RowSampler::Margins m = RowSampler::TableMargins(params.rotation, width, disparity.rows);
+    const std::size_t table = static_cast<std::size_t>(disparity.rows) + m.before + m.after;
+    // Only a principal point far outside the frame needs more than Prepare made.
+    if (row_table_.size() < table) row_table_.resize(table);
+    sampler.emplace(params.rotation, disparity, m, segment_steps_.data(), row_table_.data(),
+                    zero_row_.data(), last_row_.data());
+  }
+  T* compensated = reinterpret_cast<T*>(compensated_row_.data());
   const std::uint8_t reject = static_cast<std::uint8_t>(levels_);
   const CellSums cells{cell_count_.data(), cell_offset_.data(), cell_disparity_.data(), levels_};
 
@@ -857,6 +1022,10 @@ void XhStage::RunUpright(const cv::Mat& disparity, const XhStageParams& params, 
         params.floor_enabled ? FloorDisparityInterval(params.floor, v) : DisparityInterval::Empty();
     const DisparityInterval keep = MetricBandInterval(params.metric, v);
     const T* row = disparity.ptr<T>(v);
+    if (rotate) {
+      sampler->Sample(v, compensated);
+      row = compensated;
+    }
     if constexpr (kFloat) {
       UprightRowF32 p;
       p.floor_lo = FloatAtLeast(floor.lo);
@@ -889,87 +1058,6 @@ void XhStage::RunUpright(const cv::Mat& disparity, const XhStageParams& params, 
     ScatterUpright(slot_.data(), row, bands_, band_begin_.data(), reject, cells);
   }
   if (group_bin != -2) flush_floor(group_bin);
-}
-
-template <typename T>
-void XhStage::RunRotated(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
-                         XhStageStats& stats, RowCounts& counts) {
-  constexpr bool kFloat = std::is_same_v<T, float>;
-  const XhMapLayout& l = params.layout;
-  const ImageRotation& r = params.rotation;
-  const int width = disparity.cols;
-  const int rows = disparity.rows;
-  const std::uint8_t reject = static_cast<std::uint8_t>(levels_);
-  const CellSums cells{cell_count_.data(), cell_offset_.data(), cell_disparity_.data(), levels_};
-
-  RotatedRow p;
-  p.c = static_cast<float>(r.cos_a);
-  p.s = static_cast<float>(r.sin_a);
-  p.width = static_cast<float>(width);
-  p.first_row = static_cast<float>(stats.first_row);
-  p.rows = static_cast<float>(rows);
-  if (params.floor_enabled) {
-    p.floor_k =
-        static_cast<float>(params.floor.base_row_px - params.floor.increment_rows_per_px *
-                                                          params.floor.reference_disparity_px);
-    p.increment = static_cast<float>(params.floor.increment_rows_per_px);
-    p.spread = static_cast<float>(params.floor.spread_rows);
-  } else {
-    p.floor_k = 0.0f;
-    p.increment = 0.0f;
-    p.spread = -1.0f;  // never floor
-  }
-  if (params.metric.enabled) {
-    p.s0 = static_cast<float>(params.metric.s0);
-    p.s1 = static_cast<float>(params.metric.s1);
-    p.a = static_cast<float>(params.metric.a);
-    p.b = static_cast<float>(params.metric.b);
-  } else {
-    p.s0 = p.s1 = 0.0f;
-    p.a = -kFloatInf;
-    p.b = kFloatInf;
-  }
-  if constexpr (kFloat) {
-    p.range_lo = l.RangeLow();
-    p.range_hi = l.RangeHigh();
-    p.inv_bin_width = l.inv_bin_width();
-    p.last_bin = l.bins() - 1;
-  } else {
-    // Levels are integer disparities; level = d - offset.
-    p.range_lo = static_cast<float>(level_offset_);
-    p.range_hi = static_cast<float>(level_offset_ + levels_);
-    p.inv_bin_width = 1.0f;
-    p.last_bin = std::max(0, levels_ - 1);
-  }
-  p.reject = reject;
-  const double inv_cos = 1.0 / r.cos_a;
-
-  for (int v = 0; v < rows; ++v) {
-    // tu = u' + 1/2 and tv = v' + 1/2, linear along the source row.
-    const double au = r.cx_px - r.cos_a * r.cx_px - r.sin_a * (v - r.cy_px) + 0.5;
-    const double av = r.cy_px - r.sin_a * r.cx_px + r.cos_a * (v - r.cy_px) + 0.5;
-    int u0 = 0;
-    int u1 = width;
-    SolveRange(au, r.cos_a, 0.0, width, width, u0, u1);
-    SolveRange(av, r.sin_a, stats.first_row, rows, width, u0, u1);
-    u0 = std::max(u0, 0);
-    u1 = std::min(u1, width);
-    if (u0 >= u1) continue;
-    p.au = static_cast<float>(au);
-    p.av = static_cast<float>(av);
-    const T* row = disparity.ptr<T>(v);
-    int i0 = u0;
-    int i1 = u1;
-    InnerRange(au, r.cos_a, 0.0, width, i0, i1);
-    InnerRange(av, r.sin_a, stats.first_row, rows, i0, i1);
-    ClassifyRotatedRow(row, u0, i0, i1, u1, p, slot_.data(), dest_column_.data(),
-                       floor_mask_.data(), counts);
-    const RotatedFloorEvidence floor{floor_mask_.data(),      av,       r.sin_a,
-                                     stats.first_row,         rows,     floor_bin_of_row_.data(),
-                                     map.floor_counts.data(), l.bins(), &stats.floor_pixels};
-    ScatterRotated(slot_.data(), dest_column_.data(), row, u0, u1, au, inv_cos, width, bands_,
-                   band_of_column_.data(), band_begin_.data(), reject, cells, floor);
-  }
 }
 
 void XhStage::Reduce(bool integer_levels, XhMap& map) {

@@ -43,18 +43,20 @@ struct RowCounts {
   std::int64_t in_range = 0;
 };
 
-// Which row kernels XhStage uses: the best the CPU has (default), SSE2 at
-// most, or the portable loops. For tests that check they all agree.
-enum class Kernels { kBest, kSse2, kPortable };
+// Which row kernels XhStage uses: the best the CPU has (default, AVX-512
+// where present), AVX2 at most, SSE2 at most, or the portable loops. For
+// tests that check they all agree.
+enum class Kernels { kBest, kAvx2, kSse2, kPortable };
 void SetKernelsForTesting(Kernels kernels);
 }  // namespace internal
 
 // The fast implementation: one pass over the disparity image per frame.
 // The floor band and the metric band become per-row disparity intervals;
-// rows above first_row are never read; roll is folded in by forward-mapping
-// each pixel to its compensated position (nearest pixel), so no rotated
-// image is made. Buffers are kept between frames: after the first frame of
-// a size, Run does not allocate.
+// rows above first_row are never read. Roll is compensated one row at a
+// time into a small buffer, sampling exactly as CompensateRoll does, so no
+// rotated image is made and the result equals the reference stages'.
+// Buffers are kept between frames: after the first frame of a size, Run
+// does not allocate.
 class XhStage {
  public:
   // 'disparity' is CV_32FC1 or CV_8UC1 (0, negative, NaN and Inf are no
@@ -63,12 +65,10 @@ class XhStage {
   void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map, XhStageStats& stats);
 
  private:
+  // Classifies and histograms the used rows, upright or roll compensated.
   template <typename T>
-  void RunUpright(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
-                  XhStageStats& stats, internal::RowCounts& counts);
-  template <typename T>
-  void RunRotated(const cv::Mat& disparity, const XhStageParams& params, XhMap& map,
-                  XhStageStats& stats, internal::RowCounts& counts);
+  void RunRows(const cv::Mat& disparity, const XhStageParams& params, bool rotate, XhMap& map,
+               XhStageStats& stats, internal::RowCounts& counts);
   void Prepare(const XhMapLayout& layout, int rows, int levels);
   // Moves the per (band, level) sums into 'map' and zeroes them.
   void Reduce(bool integer_levels, XhMap& map);
@@ -79,11 +79,13 @@ class XhStage {
   int level_offset_ = 0;  // 8-bit input: disparity of level 0
   std::vector<int> bin_of_level_;
   std::vector<std::uint8_t> slot_;
-  std::vector<std::uint8_t> floor_mask_;
-  std::vector<std::int16_t> dest_column_;
+  std::vector<float> compensated_row_;  // one roll-compensated row (float or bytes)
+  std::vector<int> segment_steps_;      // where that row's source row or column offset steps
+  std::vector<float> zero_row_;         // zeros: what pixels outside the frame sample
+  std::vector<float> last_row_;         // padded copy of the frame's last row
+  std::vector<const void*> row_table_;  // start of each source row, zeros around
   std::vector<std::uint16_t> floor_column_;
   std::vector<int> floor_bin_of_row_;
-  std::vector<std::uint8_t> band_of_column_;
   std::vector<int> band_begin_;
   std::vector<std::uint32_t> cell_count_;   // [band * levels + level]
   std::vector<std::uint64_t> cell_offset_;  // sum of (u - band begin)

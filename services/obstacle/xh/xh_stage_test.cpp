@@ -82,11 +82,13 @@ void ExpectSameStats(const XhStageStats& a, const XhStageStats& b) {
   EXPECT_EQ(a.accepted_pixels, b.accepted_pixels);
 }
 
-constexpr internal::Kernels kAllKernels[] = {internal::Kernels::kBest, internal::Kernels::kSse2,
+constexpr internal::Kernels kAllKernels[] = {internal::Kernels::kBest, internal::Kernels::kAvx2,
+                                             internal::Kernels::kSse2,
                                              internal::Kernels::kPortable};
 
 const char* KernelName(internal::Kernels k) {
   return k == internal::Kernels::kBest   ? "best kernels"
+         : k == internal::Kernels::kAvx2 ? "AVX2 kernels"
          : k == internal::Kernels::kSse2 ? "SSE2 kernels"
                                          : "portable kernels";
 }
@@ -212,12 +214,13 @@ TEST(XhStageTest, IdentityRotationTakesTheUprightPath) {
   ExpectSameStats(sr, su);
 }
 
-// Forward-mapped roll (fused) against rotate-then-classify (reference):
-// both sample to the nearest pixel but in opposite directions, so single
-// pixels differ along edges; the maps agree to a few percent.
-class RotatedStageTest : public ::testing::TestWithParam<std::tuple<double, int>> {};
+// Roll compensated row by row (fused) against rotate-then-classify
+// (reference): both sample the same source pixel for every compensated
+// pixel, so maps and counts are equal, with every kernel set.
+class RotatedStageTest
+    : public ::testing::TestWithParam<std::tuple<double, int, internal::Kernels>> {};
 
-TEST_P(RotatedStageTest, ForwardMappingAgreesWithRotatedImage) {
+TEST_P(RotatedStageTest, RowByRowCompensationEqualsRotatedImage) {
   const double angle = std::get<0>(GetParam());
   const int type = std::get<1>(GetParam());
   XhStageParams p = Params(640, 480, 20);
@@ -227,39 +230,61 @@ TEST_P(RotatedStageTest, ForwardMappingAgreesWithRotatedImage) {
   const cv::Mat frame = TestFrame(640, 480, type, 4);
   XhStage fused;
   ReferenceXhStage reference;
-  XhMap a, b, portable;
-  XhStageStats sa, sb, sp;
-  internal::SetKernelsForTesting(internal::Kernels::kPortable);
-  fused.Run(frame, p, portable, sp);
-  internal::SetKernelsForTesting(internal::Kernels::kBest);
+  XhMap a, b;
+  XhStageStats sa, sb;
+  internal::SetKernelsForTesting(std::get<2>(GetParam()));
   fused.Run(frame, p, a, sa);
+  internal::SetKernelsForTesting(internal::Kernels::kBest);
   reference.Run(frame, p, b, sb);
-  // The vector kernels do the portable loops' float operations in order.
-  ExpectSameMaps(a, portable);
-  ExpectSameStats(sa, sp);
   ASSERT_GT(sb.accepted_pixels, 1000);
-  EXPECT_NEAR(static_cast<double>(sa.accepted_pixels), static_cast<double>(sb.accepted_pixels),
-              0.03 * sb.accepted_pixels);
-  EXPECT_NEAR(static_cast<double>(sa.floor_pixels), static_cast<double>(sb.floor_pixels),
-              0.03 * sb.floor_pixels);
-  EXPECT_NEAR(static_cast<double>(sa.valid_pixels), static_cast<double>(sb.valid_pixels),
-              0.03 * sb.valid_pixels);
-  std::uint64_t floor_a = 0, floor_b = 0;
-  for (std::size_t i = 0; i < a.counts.size(); ++i) {
-    // Cells with real evidence agree; tiny cells may differ by a few pixels.
-    EXPECT_NEAR(a.counts[i], b.counts[i], 10.0 + 0.1 * b.counts[i]) << "cell " << i;
-    if (a.counts[i] > 50) {
-      EXPECT_NEAR(a.column_sum[i] / a.counts[i], b.column_sum[i] / b.counts[i], 2.0);
-    }
-    floor_a += a.floor_counts[i];
-    floor_b += b.floor_counts[i];
-  }
-  EXPECT_NEAR(static_cast<double>(floor_a), static_cast<double>(floor_b), 0.05 * floor_b);
+  ExpectSameMaps(a, b);
+  ExpectSameStats(sa, sb);
 }
 
-INSTANTIATE_TEST_SUITE_P(Angles, RotatedStageTest,
-                         ::testing::Combine(::testing::Values(0.0873, -0.0873, 0.26, -0.26, 0.02),
-                                            ::testing::Values(CV_32FC1, CV_8UC1)));
+INSTANTIATE_TEST_SUITE_P(
+    Angles, RotatedStageTest,
+    ::testing::Combine(::testing::Values(0.0873, -0.0873, 0.26, -0.26, 0.02, 0.0025, 1.2, -1.5),
+                       ::testing::Values(CV_32FC1, CV_8UC1), ::testing::ValuesIn(kAllKernels)));
+
+// Frames whose values name the source column, then the source row: with
+// one band per compensated column and one bin per value, each cell counts
+// the pixels of one source column (row) that landed in one compensated
+// column, and those counts equal the reference's.
+TEST(XhStageTest, CompensatedPixelsComeFromTheReferencePixels) {
+  constexpr int kWidth = 64;
+  constexpr int kRows = 48;
+  for (const bool by_row : {false, true}) {
+    cv::Mat frame(kRows, kWidth, CV_32FC1);
+    for (int v = 0; v < kRows; ++v) {
+      for (int u = 0; u < kWidth; ++u) frame.at<float>(v, u) = 1.0f + (by_row ? v : u);
+    }
+    XhMapOptions o;
+    o.band_count = kWidth;
+    o.min_disparity_px = 1.0;
+    o.max_disparity_px = 1.0 + kWidth;
+    o.bin_width_px = 1.0;
+    XhStageParams p;
+    p.layout = XhMapLayout(o, kWidth);
+    p.floor_enabled = false;
+    p.rotate = true;
+    for (const double angle : {0.3, -0.7, 0.05, -0.12}) {
+      p.rotation = RollCompensation(angle, 0.0, 31.5, 23.5);
+      for (const internal::Kernels k : kAllKernels) {
+        XhStage fused;
+        ReferenceXhStage reference;
+        XhMap a, b;
+        XhStageStats sa, sb;
+        internal::SetKernelsForTesting(k);
+        fused.Run(frame, p, a, sa);
+        internal::SetKernelsForTesting(internal::Kernels::kBest);
+        reference.Run(frame, p, b, sb);
+        ASSERT_GT(sb.accepted_pixels, kWidth * kRows / 2) << angle;
+        ExpectSameMaps(a, b);
+        ExpectSameStats(sa, sb);
+      }
+    }
+  }
+}
 
 TEST(XhStageTest, RefusesWrongInput) {
   XhStageParams p = Params(64, 48, 4);
