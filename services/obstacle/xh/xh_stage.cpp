@@ -705,8 +705,6 @@ class RowSampler {
     w.next_row = row_steps_;
     w.next_offset = offset_steps_;
 #if XHMAP_XH_X86
-    // Below 1/8 rows per pixel 16 pixels span at most three source rows.
-    if (HaveAvx512() && std::abs(rows.slope) < 0.124) return SampleGroupsAvx512(w, out);
     if (HaveAvx2()) return SampleSegmentsAvx2(w, out);
 #endif
     SampleSegments(w, out);
@@ -724,15 +722,21 @@ class RowSampler {
     const int* next_offset = nullptr;
   };
 
+  // lround without the library call: x - trunc(x) is exact.
+  static long RoundHalfAway(double x) {
+    const long t = static_cast<long>(x);
+    const double f = x - static_cast<double>(t);
+    return t + static_cast<long>(f >= 0.5) - static_cast<long>(f <= -0.5);
+  }
   long SourceRow(int u, int v) const {
     double us = 0.0, vs = 0.0;
     r_.Inverse(u, v, us, vs);
-    return std::lround(vs);
+    return RoundHalfAway(vs);
   }
   long SourceColumn(int u, int v) const {
     double us = 0.0, vs = 0.0;
     r_.Inverse(u, v, us, vs);
-    return std::lround(us) - u;
+    return RoundHalfAway(us) - u;
   }
 
   // The pixels in (0, width) where the line's value steps on from
@@ -766,9 +770,7 @@ class RowSampler {
         previous = next;
       }
     }
-    int count = 0;
-    while (count < line.max_steps && out[count] < width_) ++count;
-    return count;
+    return static_cast<int>(std::lower_bound(out, out + line.max_steps, width_) - out);
   }
 
   // out[u0, u1) segment by segment, moving the walk on; 'copy' moves kPad
@@ -781,33 +783,52 @@ class RowSampler {
     const void* const* rows = rows_;
     int u = u0;
     while (u < u1) {
-      // One run of a constant column offset. Segments that start at or
-      // after 'lo' and end at or before 'hi' lie inside the frame and copy
-      // whole blocks.
+      // One run of a constant column offset. Its pixels whose source
+      // column lies in the frame, [inner_begin, inner_end), copy whole
+      // blocks per segment (every table row can be read kPad elements past
+      // its end); the few others, at the frame's sides, go one by one.
       const int run_end = std::min(*w.next_offset, u1);
-      const long lo = -w.offset;
-      const long hi = width - w.offset;
-      while (u < run_end) {
-        const int end = std::min(*w.next_row, run_end);
-        const T* in = static_cast<const T*>(rows[w.row]);
-        if (u >= lo && end <= hi) {
-          int k = u;
-          do {
-            copy(out + k, in + k + w.offset);
-            k += kPad;
-          } while (k < end);
-        } else {
-          for (int k = u; k < end; ++k) {
-            const long c = k + w.offset;
-            out[k] = c >= 0 && c < width ? in[c] : T(0);
+      const long offset = w.offset;
+      const int inner_begin = static_cast<int>(std::clamp<long>(-offset, u, run_end));
+      const int inner_end =
+          static_cast<int>(std::clamp<long>(width - offset, inner_begin, run_end));
+      auto one_by_one = [&](int from, int to) {
+        for (int k = from; k < to; ++k) {
+          if (k == *w.next_row) {
+            w.row += w.row_step;
+            ++w.next_row;
           }
+          const long c = k + offset;
+          out[k] = c >= 0 && c < width ? static_cast<const T*>(rows[w.row])[c] : T(0);
         }
-        if (end == *w.next_row) {
-          w.row += w.row_step;
-          ++w.next_row;
-        }
-        u = end;
+      };
+      one_by_one(u, inner_begin);
+      // A step at inner_begin itself starts the first segment.
+      if (inner_begin < inner_end && *w.next_row == inner_begin) {
+        w.row += w.row_step;
+        ++w.next_row;
       }
+      long row = w.row;
+      const int* next_row = w.next_row;
+      int k = inner_begin;
+      while (k < inner_end) {
+        const int end = std::min(*next_row, inner_end);
+        const T* in = static_cast<const T*>(rows[row]) + offset;
+        int b = k;
+        do {
+          copy(out + b, in + b);
+          b += kPad;
+        } while (b < end);
+        if (end == *next_row) {
+          row += w.row_step;
+          ++next_row;
+        }
+        k = end;
+      }
+      w.row = row;
+      w.next_row = next_row;
+      one_by_one(inner_end, run_end);
+      u = run_end;
       if (u == *w.next_offset) {
         w.offset += w.offset_step;
         ++w.next_offset;
@@ -844,45 +865,6 @@ class RowSampler {
         });
   }
 
-  // 16 pixels at a time from up to three source rows at one column offset:
-  // a load and two masked loads over it. The few groups that hold an
-  // offset step or reach past the frame's sides go segment by segment.
-  template <typename T>
-  XHMAP_AVX512 void SampleGroupsAvx512(Walk w, T* out) const {
-    const int width = width_;
-    const void* const* rows = rows_;
-    int u = 0;
-    for (; u + 16 <= width; u += 16) {
-      const long c = u + w.offset;
-      if (*w.next_offset < u + 16 || c < 0 || c + 16 > width) {
-        CopyRange(w, u, u + 16, out, CopyBlock<T>);
-        continue;
-      }
-      const int p1 = std::min(w.next_row[0] - u, 16);
-      const int p2 = std::min(w.next_row[1] - u, 16);
-      // Lanes at and after a step read the next source row.
-      const __mmask16 m1 = static_cast<__mmask16>(0xffffu << p1);
-      const __mmask16 m2 = static_cast<__mmask16>(0xffffu << p2);
-      const T* r0 = static_cast<const T*>(rows[w.row]) + c;
-      const T* r1 = static_cast<const T*>(rows[w.row + w.row_step]) + c;
-      const T* r2 = static_cast<const T*>(rows[w.row + 2 * w.row_step]) + c;
-      if constexpr (std::is_same_v<T, float>) {
-        __m512 v = _mm512_loadu_ps(r0);
-        v = _mm512_mask_loadu_ps(v, m1, r1);
-        v = _mm512_mask_loadu_ps(v, m2, r2);
-        _mm512_storeu_ps(out + u, v);
-      } else {
-        __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r0));
-        v = _mm_mask_loadu_epi8(v, m1, r1);
-        v = _mm_mask_loadu_epi8(v, m2, r2);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u), v);
-      }
-      const int steps = static_cast<int>(p1 < 16) + static_cast<int>(p2 < 16);
-      w.row += w.row_step * steps;
-      w.next_row += steps;
-    }
-    CopyRange(w, u, width, out, CopyBlock<T>);
-  }
 #endif
 
   ImageRotation r_;
