@@ -33,12 +33,24 @@ constexpr int kMaxRows = 65535;     // per-column counters are 16 bit
 constexpr int kMaxColumns = 32767;  // keeps column sums of a row well inside int
 constexpr double kHalfPi = 1.57079632679489661923;
 
+// The next float above / below a finite f, by its bits (no library call:
+// these run for every row).
+float NextUp(float f) {
+  if (f == 0.0f) return std::numeric_limits<float>::denorm_min();
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &f, sizeof bits);
+  bits = f > 0.0f ? bits + 1 : bits - 1;
+  std::memcpy(&f, &bits, sizeof bits);
+  return f;
+}
+float NextDown(float f) { return -NextUp(-f); }
+
 // Smallest float f with f >= t, so that for any float d: d >= t <=> d >= f.
 float FloatAtLeast(double t) {
   if (!(t <= static_cast<double>(kFloatMax))) return kFloatInf;
   if (t < -static_cast<double>(kFloatMax)) return -kFloatInf;
   float f = static_cast<float>(t);
-  if (static_cast<double>(f) < t) f = std::nextafter(f, kFloatInf);
+  if (static_cast<double>(f) < t) f = NextUp(f);
   return f;
 }
 
@@ -47,7 +59,7 @@ float FloatAtMost(double t) {
   if (!(t >= -static_cast<double>(kFloatMax))) return -kFloatInf;
   if (t > static_cast<double>(kFloatMax)) return kFloatInf;
   float f = static_cast<float>(t);
-  if (static_cast<double>(f) > t) f = std::nextafter(f, -kFloatInf);
+  if (static_cast<double>(f) > t) f = NextDown(f);
   return f;
 }
 
@@ -60,11 +72,16 @@ struct ByteInterval {
 ByteInterval ToByteInterval(const DisparityInterval& i) {
   ByteInterval b;
   if (i.empty()) return b;
-  const double lo = std::ceil(std::max(i.lo, 1.0));
-  const double hi = std::floor(std::min(i.hi, 255.0));
-  if (lo > hi) return b;
-  b.lo = static_cast<int>(lo);
-  b.hi = static_cast<int>(hi);
+  const double lo = std::max(i.lo, 1.0);
+  const double hi = std::min(i.hi, 255.0);
+  if (!(lo <= hi)) return b;  // also NaN
+  // Both lie in [1, 255] now: truncation is floor.
+  int c = static_cast<int>(lo);
+  c += static_cast<double>(c) < lo ? 1 : 0;
+  const int f = static_cast<int>(hi);
+  if (c > f) return b;
+  b.lo = c;
+  b.hi = f;
   return b;
 }
 
@@ -978,6 +995,7 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
                     zero_row_.data(), last_row_.data());
   }
   T* compensated = reinterpret_cast<T*>(compensated_row_.data());
+  const float below_range_hi = NextDown(l.RangeHigh());  // kept d < range high
   const std::uint8_t reject = static_cast<std::uint8_t>(levels_);
   const CellSums cells{cell_count_.data(), cell_offset_.data(), cell_disparity_.data(), levels_};
 
@@ -1015,7 +1033,7 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
       p.range_lo = l.RangeLow();
       p.range_hi = l.RangeHigh();
       p.keep_lo = std::max(FloatAtLeast(keep.lo), p.range_lo);
-      p.keep_hi = std::min(FloatAtMost(keep.hi), std::nextafter(p.range_hi, -kFloatInf));
+      p.keep_hi = std::min(FloatAtMost(keep.hi), below_range_hi);
       p.inv_bin_width = l.inv_bin_width();
       p.last_bin = l.bins() - 1;
       p.reject = reject;
