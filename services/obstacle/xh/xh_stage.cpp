@@ -519,23 +519,17 @@ __attribute__((target("avx2"))) void ScatterChunk32(__m256i v, unsigned left,
   }
 }
 
-// ScatterUpright with 32-pixel chunks.
-template <typename T>
-__attribute__((target("avx2"))) void ScatterUprightAvx2(const std::uint8_t* slot, const T* row,
-                                                        int bands, const int* band_begin,
-                                                        std::uint8_t reject,
-                                                        const CellSums& cells) {
-  const __m256i rejected = _mm256_set1_epi8(static_cast<char>(reject));
+// ScatterUpright's band loop with 32-pixel chunks, 'chunk32' adding one
+// (AVX2 or AVX-512; inlined into each).
+template <typename T, typename Chunk32>
+inline __attribute__((always_inline)) void ScatterUprightWith(
+    const std::uint8_t* slot, const T* row, int bands, const int* band_begin, std::uint8_t reject,
+    const CellSums& cells, Chunk32 chunk32) {
   for (int band = 0; band < bands; ++band) {
     const int u0 = band_begin[band];
     const int u1 = band_begin[band + 1];
     int u = u0;
-    for (; u + 32 <= u1; u += 32) {
-      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot + u));
-      const unsigned kept =
-          ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(v, rejected)));
-      if (kept != 0) ScatterChunk32(v, kept, slot + u, row + u, band, u - u0, cells);
-    }
+    for (; u + 32 <= u1; u += 32) chunk32(slot + u, row + u, band, u - u0);
     for (; u + 16 <= u1; u += 16) {
       unsigned kept = 0;
       const __m128i v = LoadSlots(slot + u, reject, kept);
@@ -547,6 +541,72 @@ __attribute__((target("avx2"))) void ScatterUprightAvx2(const std::uint8_t* slot
     }
   }
 }
+
+template <typename T>
+__attribute__((target("avx2"))) void ScatterUprightAvx2(const std::uint8_t* slot, const T* row,
+                                                        int bands, const int* band_begin,
+                                                        std::uint8_t reject,
+                                                        const CellSums& cells) {
+  const __m256i rejected = _mm256_set1_epi8(static_cast<char>(reject));
+  ScatterUprightWith(
+      slot, row, bands, band_begin, reject, cells,
+      [&](const std::uint8_t* s, const T* r, int band, int offset) __attribute__((target("avx2"))) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s));
+        const unsigned kept =
+            ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(v, rejected)));
+        if (kept != 0) ScatterChunk32(v, kept, s, r, band, offset, cells);
+      });
+}
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// ScatterChunk32 with mask registers: a compare gives the lanes of one
+// slot value, popcount their number, and masked loads their disparities.
+template <typename T>
+XHMAP_AVX512 inline void ScatterChunk32Avx512(__m256i v, __mmask32 left, const std::uint8_t* slot,
+                                              const T* row, int band, int offset,
+                                              const CellSums& cells) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i lane = _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
+                                        17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
+  while (left != 0) {
+    const std::uint8_t s = slot[__builtin_ctz(left)];
+    const __mmask32 eq = _mm256_cmpeq_epi8_mask(v, _mm256_set1_epi8(static_cast<char>(s)));
+    left &= ~eq;
+    const int n = __builtin_popcount(eq);
+    const __m256i k4 = _mm256_sad_epu8(_mm256_maskz_mov_epi8(eq, lane), zero);
+    const __m128i k2 = _mm_add_epi64(_mm256_castsi256_si128(k4), _mm256_extracti128_si256(k4, 1));
+    const int k =
+        static_cast<int>(_mm_cvtsi128_si64(_mm_add_epi64(k2, _mm_unpackhi_epi64(k2, k2))));
+    const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
+    cells.count[i] += static_cast<std::uint32_t>(n);
+    cells.offset[i] += static_cast<std::uint64_t>(k + n * offset);
+    if constexpr (std::is_same_v<T, float>) {
+      const __m512 sum =
+          _mm512_add_ps(_mm512_maskz_loadu_ps(static_cast<__mmask16>(eq), row),
+                        _mm512_maskz_loadu_ps(static_cast<__mmask16>(eq >> 16), row + 16));
+      __m256 h8 = _mm256_add_ps(_mm512_castps512_ps256(sum), _mm512_extractf32x8_ps(sum, 1));
+      __m128 h = _mm_add_ps(_mm256_castps256_ps128(h8), _mm256_extractf128_ps(h8, 1));
+      h = _mm_add_ps(h, _mm_movehl_ps(h, h));
+      h = _mm_add_ss(h, _mm_shuffle_ps(h, h, 1));
+      cells.disparity[i] += _mm_cvtss_f32(h);
+    }
+  }
+}
+
+template <typename T>
+XHMAP_AVX512 void ScatterUprightAvx512(const std::uint8_t* slot, const T* row, int bands,
+                                       const int* band_begin, std::uint8_t reject,
+                                       const CellSums& cells) {
+  const __m256i rejected = _mm256_set1_epi8(static_cast<char>(reject));
+  ScatterUprightWith(slot, row, bands, band_begin, reject, cells,
+                     [&](const std::uint8_t* s, const T* r, int band, int offset) XHMAP_AVX512 {
+                       const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s));
+                       const __mmask32 kept = _mm256_cmpneq_epi8_mask(v, rejected);
+                       if (kept != 0) ScatterChunk32Avx512(v, kept, s, r, band, offset, cells);
+                     });
+}
+#pragma GCC diagnostic pop
 #endif
 
 // Adds the kept pixels of one upright row, band by band (16 rejected
@@ -555,6 +615,7 @@ template <typename T>
 void ScatterUpright(const std::uint8_t* slot, const T* row, int bands, const int* band_begin,
                     std::uint8_t reject, const CellSums& cells) {
 #if XHMAP_XH_X86
+  if (HaveAvx512()) return ScatterUprightAvx512(slot, row, bands, band_begin, reject, cells);
   if (HaveAvx2()) return ScatterUprightAvx2(slot, row, bands, band_begin, reject, cells);
 #endif
   for (int band = 0; band < bands; ++band) {
