@@ -416,6 +416,10 @@ struct CellSums {
   std::uint64_t* offset;
   double* disparity;
   int levels;
+  // 32 per-lane counts per cell, [cell * 32 + lane], for chunks that start
+  // a band (AVX-512 kernels): their count and column offsets are summed
+  // once per frame.
+  std::uint16_t* lanes;
 };
 
 inline void AddPixel(const CellSums& c, int band, int level, int offset, double d) {
@@ -573,14 +577,21 @@ XHMAP_AVX512 inline void ScatterChunk32Avx512(__m256i v, __mmask32 left, const s
     const std::uint8_t s = slot[__builtin_ctz(left)];
     const __mmask32 eq = _mm256_cmpeq_epi8_mask(v, _mm256_set1_epi8(static_cast<char>(s)));
     left &= ~eq;
-    const int n = __builtin_popcount(eq);
-    const __m256i k4 = _mm256_sad_epu8(_mm256_maskz_mov_epi8(eq, lane), zero);
-    const __m128i k2 = _mm_add_epi64(_mm256_castsi256_si128(k4), _mm256_extracti128_si256(k4, 1));
-    const int k =
-        static_cast<int>(_mm_cvtsi128_si64(_mm_add_epi64(k2, _mm_unpackhi_epi64(k2, k2))));
     const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
-    cells.count[i] += static_cast<std::uint32_t>(n);
-    cells.offset[i] += static_cast<std::uint64_t>(k + n * offset);
+    if (offset == 0) {
+      // One masked add of 32 lane counts.
+      __m512i* c = reinterpret_cast<__m512i*>(cells.lanes + 32 * i);
+      const __m512i counts = _mm512_loadu_si512(c);
+      _mm512_storeu_si512(c, _mm512_mask_add_epi16(counts, eq, counts, _mm512_set1_epi16(1)));
+    } else {
+      const int n = __builtin_popcount(eq);
+      const __m256i k4 = _mm256_sad_epu8(_mm256_maskz_mov_epi8(eq, lane), zero);
+      const __m128i k2 = _mm_add_epi64(_mm256_castsi256_si128(k4), _mm256_extracti128_si256(k4, 1));
+      const int k =
+          static_cast<int>(_mm_cvtsi128_si64(_mm_add_epi64(k2, _mm_unpackhi_epi64(k2, k2))));
+      cells.count[i] += static_cast<std::uint32_t>(n);
+      cells.offset[i] += static_cast<std::uint64_t>(k + n * offset);
+    }
     if constexpr (std::is_same_v<T, float>) {
       const __m512 sum =
           _mm512_add_ps(_mm512_maskz_loadu_ps(static_cast<__mmask16>(eq), row),
@@ -605,6 +616,25 @@ XHMAP_AVX512 void ScatterUprightAvx512(const std::uint8_t* slot, const T* row, i
                        const __mmask32 kept = _mm256_cmpneq_epi8_mask(v, rejected);
                        if (kept != 0) ScatterChunk32Avx512(v, kept, s, r, band, offset, cells);
                      });
+}
+
+// Moves the per-lane counts into the cells' count and column offset sums
+// (lane = offset from the band's first column) and zeroes them.
+XHMAP_AVX512 void FoldLaneCounts(std::uint16_t* lanes, std::size_t cells, std::uint32_t* count,
+                                 std::uint64_t* offset) {
+  const __m512i ones = _mm512_set1_epi16(1);
+  const __m512i lane =
+      _mm512_setr_epi32(0x00010000, 0x00030002, 0x00050004, 0x00070006, 0x00090008, 0x000b000a,
+                        0x000d000c, 0x000f000e, 0x00110010, 0x00130012, 0x00150014, 0x00170016,
+                        0x00190018, 0x001b001a, 0x001d001c, 0x001f001e);
+  for (std::size_t i = 0; i < cells; ++i) {
+    __m512i* c = reinterpret_cast<__m512i*>(lanes + 32 * i);
+    const __m512i v = _mm512_loadu_si512(c);
+    if (_mm512_test_epi16_mask(v, v) == 0) continue;
+    count[i] += static_cast<std::uint32_t>(_mm512_reduce_add_epi32(_mm512_madd_epi16(v, ones)));
+    offset[i] += static_cast<std::uint64_t>(_mm512_reduce_add_epi32(_mm512_madd_epi16(v, lane)));
+    _mm512_storeu_si512(c, _mm512_setzero_si512());
+  }
 }
 #pragma GCC diagnostic pop
 #endif
@@ -636,6 +666,14 @@ void ScatterUpright(const std::uint8_t* slot, const T* row, int bands, const int
       if (s != reject) AddPixel(cells, band, s, u - u0, static_cast<double>(row[u]));
     }
   }
+}
+
+// Sum of n 16-bit column counts, in a loop the compiler vectorises (the
+// pointer and count are plain locals, so nothing aliases them).
+std::uint32_t SumColumns(const std::uint16_t* __restrict columns, int n) {
+  std::uint32_t sum = 0;
+  for (int u = 0; u < n; ++u) sum += columns[u];
+  return sum;
 }
 
 // Nearest-neighbour roll compensation one compensated row at a time, as
@@ -973,6 +1011,7 @@ void XhStage::Prepare(const XhMapLayout& layout, int rows, int levels) {
     cell_count_.assign(cells, 0);
     cell_offset_.assign(cells, 0);
     cell_disparity_.assign(cells, 0.0);
+    lane_count_.assign(32 * cells, 0);
     band_begin_.assign(static_cast<std::size_t>(bands_) + 1, 0);
   }
   for (int b = 0; b <= bands_; ++b) band_begin_[b] = layout.BandBegin(b);
@@ -1058,19 +1097,21 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
   T* compensated = reinterpret_cast<T*>(compensated_row_.data());
   const float below_range_hi = NextDown(l.RangeHigh());  // kept d < range high
   const std::uint8_t reject = static_cast<std::uint8_t>(levels_);
-  const CellSums cells{cell_count_.data(), cell_offset_.data(), cell_disparity_.data(), levels_};
+  const CellSums cells{cell_count_.data(), cell_offset_.data(), cell_disparity_.data(), levels_,
+                       lane_count_.data()};
 
   // Floor pixels are summed per column while consecutive rows share the
   // floor line's bin, then handed to the bands.
   int group_bin = -2;
   auto flush_floor = [&](int bin) {
+    const std::uint16_t* columns = floor_column_.data();
     for (int band = 0; band < l.bands(); ++band) {
-      std::uint32_t sum = 0;
-      for (int u = band_begin_[band]; u < band_begin_[band + 1]; ++u) sum += floor_column_[u];
+      const int u0 = band_begin_[band];
+      const std::uint32_t sum = SumColumns(columns + u0, band_begin_[band + 1] - u0);
       stats.floor_pixels += sum;
       if (bin >= 0) map.floor_counts[l.Index(band, bin)] += sum;
     }
-    std::fill(floor_column_.begin(), floor_column_.end(), std::uint16_t{0});
+    std::memset(floor_column_.data(), 0, floor_column_.size() * sizeof(std::uint16_t));
   };
 
   for (int v = stats.first_row; v < disparity.rows; ++v) {
@@ -1123,6 +1164,11 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
 
 void XhStage::Reduce(bool integer_levels, XhMap& map) {
   const XhMapLayout& l = map.layout;
+#if XHMAP_XH_X86
+  if (HaveAvx512()) {
+    FoldLaneCounts(lane_count_.data(), cell_count_.size(), cell_count_.data(), cell_offset_.data());
+  }
+#endif
   for (int band = 0; band < bands_; ++band) {
     const double u0 = band_begin_[band];
     for (int level = 0; level < levels_; ++level) {

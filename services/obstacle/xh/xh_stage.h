@@ -90,6 +90,7 @@ class XhStage {
   std::vector<std::uint32_t> cell_count_;   // [band * levels + level]
   std::vector<std::uint64_t> cell_offset_;  // sum of (u - band begin)
   std::vector<double> cell_disparity_;      // sum of d (float input)
+  std::vector<std::uint16_t> lane_count_;   // [cell * 32 + lane] (AVX-512 kernels)
 };
 
 // Reference implementation of the same stage, one plain pass per step:
