@@ -7,3 +7,7 @@ add_subdirectory(config)
 add_subdirectory(dds)
 add_subdirectory(disparity_io)
 add_subdirectory(service)
+
+if(BUILD_TESTING)
+  add_subdirectory(testing)
+endif()

@@ -31,7 +31,7 @@ if(BUILD_TESTING)
   # Replaces the global allocation functions to count them; test only.
   xhmap_add_gtest(NAME xhmap_obstacle_frame_test
                   SOURCES frame_processor_test.cpp
-                  LIBRARIES xhmap_obstacle_frame xhmap_service)
+                  LIBRARIES xhmap_obstacle_frame xhmap_service xhmap_allocation_counter)
 endif()
 
 add_executable(xhmap-obstacles obstacle_main.cpp obstacle_node.cpp)

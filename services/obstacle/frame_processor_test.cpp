@@ -10,103 +10,15 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/allocation_counter.h"
+
 #include "services/common/service/diagnostics.h"
 #include "services/tilt/core/orientation.h"
 
-// Counts every heap allocation while enabled: the global operator new (all
-// forms) and the C allocation functions, which OpenCV (cv::Mat) and C
-// libraries call directly. The C functions forward to glibc's own entry
-// points, so memory from either side is freed by the usual free().
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;
-void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-void* __libc_realloc(void* p, std::size_t size) noexcept;
-void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
-}
-
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-void* NewOrThrow(std::size_t size, std::size_t alignment) {
-  Count();
-  void* p = alignment > alignof(std::max_align_t) ? __libc_memalign(alignment, size ? size : 1)
-                                                  : __libc_malloc(size ? size : 1);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-// Starts counting in the constructor, stops in the destructor.
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-  CountAllocations(const CountAllocations&) = delete;
-  CountAllocations& operator=(const CountAllocations&) = delete;
-  long count() const { return g_allocations.load(); }
-};
-
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  Count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  Count();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  Count();
-  return __libc_realloc(p, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
-
-void* operator new(std::size_t size) { return NewOrThrow(size, 0); }
-void* operator new[](std::size_t size) { return NewOrThrow(size, 0); }
-void* operator new(std::size_t size, std::align_val_t a) {
-  return NewOrThrow(size, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return NewOrThrow(size, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
 namespace xhmap::obstacle {
 namespace {
+
+using xhmap::testing::CountAllocations;
 
 constexpr double kPrecision = 1e-9;
 constexpr double kPitchRad = 0.1;  // the demo camera's mounting

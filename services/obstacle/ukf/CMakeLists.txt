@@ -27,14 +27,9 @@ target_link_libraries(xhmap-ukf-sim PRIVATE xhmap_ukf_tools xhmap_ukf_plot OpenC
 xhmap_target_warnings(xhmap-ukf-sim)
 
 if(BUILD_TESTING)
-  # Replaces the global operator new to count allocations; test programs only.
-  add_library(xhmap_ukf_allocation_counter OBJECT testing/allocation_counter.cpp)
-  target_link_libraries(xhmap_ukf_allocation_counter PUBLIC xhmap_geometry)
-  xhmap_target_warnings(xhmap_ukf_allocation_counter)
-
   xhmap_add_gtest(NAME xhmap_ukf_test
     SOURCES sigma_points_test.cpp stereo_models_test.cpp unscented_kalman_filter_test.cpp
-    LIBRARIES xhmap_ukf xhmap_ukf_allocation_counter)
+    LIBRARIES xhmap_ukf xhmap_allocation_counter)
 
   xhmap_add_gtest(NAME xhmap_ukf_tools_test
     SOURCES filter_csv_test.cpp paper_experiment_test.cpp plot_test.cpp

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 
+#include "services/common/testing/allocation_counter.h"
 #include "services/obstacle/ukf/stereo_models.h"
-#include "services/obstacle/ukf/testing/allocation_counter.h"
 
 namespace xhmap::ukf {
 namespace {
@@ -249,17 +249,20 @@ TEST(UnscentedKalmanFilterTest, PredictAndUpdateDoNotAllocate) {
   h.camera = {486.0, 0.12, 319.5};
   const Eigen::Matrix4d Q = ConstantVelocityProcessNoise(0.066, 1.0, 1.0);
   const Eigen::Matrix2d R = Eigen::Vector2d(0.25, 1.0).asDiagonal();
-  const long before = testing::AllocationCount();
   Status status = Status::kOk;
-  for (int i = 0; i < 10; ++i) {
-    const Status p = ukf.Predict(ConstantVelocityModel{}, 0.066, Q);
-    const Status u = ukf.Update(h, Eigen::Vector2d(14.6, 335.0), R);
-    if (p != Status::kOk) status = p;
-    if (u != Status::kOk) status = u;
+  long allocations = 0;
+  {
+    const xhmap::testing::CountAllocations counter;
+    for (int i = 0; i < 10; ++i) {
+      const Status p = ukf.Predict(ConstantVelocityModel{}, 0.066, Q);
+      const Status u = ukf.Update(h, Eigen::Vector2d(14.6, 335.0), R);
+      if (p != Status::kOk) status = p;
+      if (u != Status::kOk) status = u;
+    }
+    allocations = counter.count();
   }
-  const long after = testing::AllocationCount();
   EXPECT_EQ(status, Status::kOk);
-  EXPECT_EQ(after - before, 0);
+  EXPECT_EQ(allocations, 0);
 }
 
 // Two-sided 95% bounds of a chi-square variable with k degrees of freedom,

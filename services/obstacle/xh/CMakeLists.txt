@@ -65,8 +65,8 @@ if(BUILD_TESTING)
     LIBRARIES xhmap_xh_options)
   target_compile_definitions(xhmap_xh_options_test PRIVATE
     XHMAP_CONFIG_DIR="${XHMAP_CONFIG_DIR}")
-  # Replaces operator new to count allocations, so it runs on its own.
+  # Links the allocation counter (replaces the allocation functions).
   xhmap_add_gtest(NAME xhmap_xh_pipeline_test
     SOURCES pipeline_test.cpp
-    LIBRARIES xhmap_xh)
+    LIBRARIES xhmap_xh xhmap_allocation_counter)
 endif()

@@ -2,31 +2,12 @@
 
 #include "services/obstacle/xh/demo_camera_testing.h"
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-// Counts heap allocations made through operator new while enabled; the
-// pipeline promises none after its first frame.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "services/common/testing/allocation_counter.h"
 
 namespace xhmap::xh {
 namespace {
@@ -121,14 +102,16 @@ TEST(PipelineTest, ProcessDoesNotAllocateAfterTheFirstFrame) {
       Pipeline p(Options(mode));
       const cv::Mat frame = Frame(type);
       p.Process(frame, DemoGeometry(), Tilt{0.0, 0.1});
-      g_allocations = 0;
-      g_counting = true;
-      for (const double roll : {0.0, 0.05, -0.1}) {
-        for (const double pitch : {0.1, 0.12, 0.05})
-          p.Process(frame, DemoGeometry(), Tilt{roll, pitch});
+      long allocations = 0;
+      {
+        const xhmap::testing::CountAllocations counter;
+        for (const double roll : {0.0, 0.05, -0.1}) {
+          for (const double pitch : {0.1, 0.12, 0.05})
+            p.Process(frame, DemoGeometry(), Tilt{roll, pitch});
+        }
+        allocations = counter.count();
       }
-      g_counting = false;
-      EXPECT_EQ(g_allocations.load(), 0) << "mode " << static_cast<int>(mode) << " type " << type;
+      EXPECT_EQ(allocations, 0) << "mode " << static_cast<int>(mode) << " type " << type;
     }
   }
 }
