@@ -13,7 +13,7 @@ xhmap_target_warnings(xhmap_tracking_options)
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_tracking_test
     SOURCES assignment_test.cpp tracker_test.cpp
-    LIBRARIES xhmap_tracking xhmap_ukf_allocation_counter)
+    LIBRARIES xhmap_tracking xhmap_allocation_counter)
   xhmap_add_gtest(NAME xhmap_tracking_options_test
     SOURCES tracker_options_test.cpp
     LIBRARIES xhmap_tracking_options)

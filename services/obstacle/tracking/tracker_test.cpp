@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "services/obstacle/ukf/testing/allocation_counter.h"
+#include "services/common/testing/allocation_counter.h"
 
 namespace xhmap::tracking {
 namespace {
@@ -340,10 +340,13 @@ TEST(TrackerTest, NoAllocationAfterWarmUp) {
     return tracker.Step(k * kDt, TestCamera(), detections);
   };
   for (int k = 0; k < 20; ++k) frame(k);
-  const long before = ukf::testing::AllocationCount();
-  for (int k = 20; k < 60; ++k) frame(k);
-  const long after = ukf::testing::AllocationCount();
-  EXPECT_EQ(after - before, 0);
+  long allocations = 0;
+  {
+    const xhmap::testing::CountAllocations counter;
+    for (int k = 20; k < 60; ++k) frame(k);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
   EXPECT_GE(tracker.tracks().size(), 20u);
 }
 
