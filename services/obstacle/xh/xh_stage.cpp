@@ -163,18 +163,38 @@ void ClassifyUprightRowU8Generic(const std::uint8_t* __restrict row, int u0, int
 }
 
 #if XHMAP_XH_X86
+// The bits of a float as an int32.
+std::int32_t FloatBits(float f) {
+  std::int32_t bits = 0;
+  std::memcpy(&bits, &f, sizeof bits);
+  return bits;
+}
+
 // AVX2 versions of the two kernels above, 32 pixels per step; the rest of
 // the row goes to the generic kernel.
+//
+// The float kernel compares the disparities' bits as int32, which spreads
+// the compares over all vector ALUs: for floats above 0 the bits order as
+// the values do, every negative float (and -0) has negative bits, and a
+// NaN's bits lie above +Inf's. Each interval below has a lower bound above
+// 0 and a finite upper bound, so 'bits within [lo, hi]' is exactly 'd
+// within [lo, hi]', and a floor match is a valid pixel.
 __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __restrict row, int n,
                                                                const UprightRowF32& p,
                                                                std::uint8_t* __restrict slot,
                                                                std::uint16_t* __restrict floor_col,
                                                                RowCounts& counts) {
-  const __m256 zero = _mm256_setzero_ps();
-  const __m256 fmax = _mm256_set1_ps(kFloatMax);
-  const __m256 flo = _mm256_set1_ps(p.floor_lo), fhi = _mm256_set1_ps(p.floor_hi);
-  const __m256 klo = _mm256_set1_ps(p.keep_lo), khi = _mm256_set1_ps(p.keep_hi);
-  const __m256 rlo = _mm256_set1_ps(p.range_lo), rhi = _mm256_set1_ps(p.range_hi);
+  // d >= lo  <=>  bits > bits(lo) - 1;  d <= hi  <=>  bits(hi) + 1 > bits.
+  const float denorm_min = std::numeric_limits<float>::denorm_min();
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i inf = _mm256_set1_epi32(FloatBits(kFloatInf));
+  const __m256i flo = _mm256_set1_epi32(FloatBits(std::max(p.floor_lo, denorm_min)) - 1);
+  const __m256i fhi = _mm256_set1_epi32(FloatBits(std::min(p.floor_hi, kFloatMax)) + 1);
+  const __m256i klo = _mm256_set1_epi32(FloatBits(p.keep_lo) - 1);
+  const __m256i khi = _mm256_set1_epi32(FloatBits(p.keep_hi) + 1);
+  const __m256i rlo = _mm256_set1_epi32(FloatBits(p.range_lo) - 1);
+  const __m256i rhi = _mm256_set1_epi32(FloatBits(p.range_hi));  // d < hi
+  const __m256 range_lo = _mm256_set1_ps(p.range_lo);
   const __m256 inv_w = _mm256_set1_ps(p.inv_bin_width);
   const __m256i last = _mm256_set1_epi32(p.last_bin);
   const __m256i reject = _mm256_set1_epi32(p.reject);
@@ -187,22 +207,22 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
     __m256i f[4];
     for (int j = 0; j < 4; ++j) {
       const __m256 d = _mm256_loadu_ps(row + u + 8 * j);
-      const __m256 valid =
-          _mm256_and_ps(_mm256_cmp_ps(d, zero, _CMP_GT_OQ), _mm256_cmp_ps(d, fmax, _CMP_LE_OQ));
-      const __m256 floor = _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(d, flo, _CMP_GE_OQ),
-                                                              _mm256_cmp_ps(d, fhi, _CMP_LE_OQ)));
-      const __m256 in_range = _mm256_andnot_ps(
-          floor,
-          _mm256_and_ps(_mm256_cmp_ps(d, rlo, _CMP_GE_OQ), _mm256_cmp_ps(d, rhi, _CMP_LT_OQ)));
-      const __m256 keep = _mm256_andnot_ps(floor, _mm256_and_ps(_mm256_cmp_ps(d, klo, _CMP_GE_OQ),
-                                                                _mm256_cmp_ps(d, khi, _CMP_LE_OQ)));
-      valid_acc = _mm256_sub_epi32(valid_acc, _mm256_castps_si256(valid));
-      in_range_acc = _mm256_sub_epi32(in_range_acc, _mm256_castps_si256(in_range));
-      const __m256 x = _mm256_blendv_ps(rlo, d, keep);
-      __m256i bin = _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_sub_ps(x, rlo), inv_w));
+      const __m256i bits = _mm256_castps_si256(d);
+      const __m256i valid =
+          _mm256_and_si256(_mm256_cmpgt_epi32(bits, zero), _mm256_cmpgt_epi32(inf, bits));
+      const __m256i floor =
+          _mm256_and_si256(_mm256_cmpgt_epi32(bits, flo), _mm256_cmpgt_epi32(fhi, bits));
+      const __m256i in_range = _mm256_andnot_si256(
+          floor, _mm256_and_si256(_mm256_cmpgt_epi32(bits, rlo), _mm256_cmpgt_epi32(rhi, bits)));
+      const __m256i keep = _mm256_andnot_si256(
+          floor, _mm256_and_si256(_mm256_cmpgt_epi32(bits, klo), _mm256_cmpgt_epi32(khi, bits)));
+      valid_acc = _mm256_sub_epi32(valid_acc, valid);
+      in_range_acc = _mm256_sub_epi32(in_range_acc, in_range);
+      // Only kept pixels' bins are used, and those lie in the range.
+      __m256i bin = _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_sub_ps(d, range_lo), inv_w));
       bin = _mm256_min_epi32(bin, last);
-      s[j] = _mm256_blendv_epi8(reject, bin, _mm256_castps_si256(keep));
-      f[j] = _mm256_castps_si256(floor);
+      s[j] = _mm256_blendv_epi8(reject, bin, keep);
+      f[j] = floor;
     }
     // 4 x 8 int32 -> 32 bytes; packs work per 128-bit lane, so reorder.
     const __m256i s01 = _mm256_packs_epi32(s[0], s[1]);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <ostream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -147,6 +148,60 @@ INSTANTIATE_TEST_SUITE_P(Frames, UprightStageTest,
                                            Case{640, 480, 20, CV_32FC1, false, true},
                                            Case{640, 480, 20, CV_8UC1, true, false},
                                            Case{101, 97, 5, CV_32FC1, false, false}));
+
+// Every row holds the floats at and one step either side of its own floor,
+// metric band and range bounds, and every special value: NaN of both signs,
+// infinities, zeros, denormals, the largest floats. All kernels must
+// classify each exactly as the reference stages do.
+TEST(XhStageTest, BoundsAndSpecialValuesMatchReference) {
+  const int width = 640, rows = 480;
+  XhStageParams p = Params(width, rows, 20);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const float denorm = std::numeric_limits<float>::denorm_min();
+  const float max = std::numeric_limits<float>::max();
+  cv::RNG rng(7);
+  cv::Mat frame(rows, width, CV_32FC1);
+  for (int v = 0; v < rows; ++v) {
+    std::vector<float> values = {nan, -nan, inf, -inf, 0.0f, -0.0f, denorm, -denorm, max, -max,
+                                 std::numeric_limits<float>::min()};
+    auto around = [&values, inf](double bound) {
+      if (!std::isfinite(bound)) return;
+      const float f = static_cast<float>(bound);
+      values.push_back(f);
+      values.push_back(std::nextafter(f, inf));
+      values.push_back(std::nextafter(f, -inf));
+    };
+    const DisparityInterval floor = FloorDisparityInterval(p.floor, v);
+    const DisparityInterval keep = MetricBandInterval(p.metric, v);
+    for (const double b : {floor.lo, floor.hi, keep.lo, keep.hi}) around(b);
+    around(p.layout.RangeLow());
+    around(p.layout.RangeHigh());
+    float* row = frame.ptr<float>(v);
+    for (int u = 0; u < width; ++u) {
+      row[u] = values[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(values.size())))];
+    }
+  }
+  ReferenceXhStage reference;
+  XhMap b;
+  XhStageStats sb;
+  reference.Run(frame, p, b, sb);
+  EXPECT_GT(sb.accepted_pixels, 0);
+  EXPECT_GT(sb.floor_pixels, 0);
+  EXPECT_GT(sb.band_pixels, 0);
+  EXPECT_GT(sb.out_of_range_pixels, 0);
+  XhStage fused;
+  for (const auto kernels : kAllKernels) {
+    SCOPED_TRACE(KernelName(kernels));
+    internal::SetKernelsForTesting(kernels);
+    XhMap a;
+    XhStageStats sa;
+    fused.Run(frame, p, a, sa);
+    ExpectSameMaps(a, b);
+    ExpectSameStats(sa, sb);
+  }
+  internal::SetKernelsForTesting(internal::Kernels::kBest);
+}
 
 TEST(XhStageTest, EmptyRangeForBytesAcceptsNothing) {
   XhMapOptions o;
