@@ -94,6 +94,9 @@ struct UprightRowF32 {
   float inv_bin_width;
   int last_bin;
   int reject;
+  // Per 32-column chunk floor counts (chunk u / 32), or null: per column.
+  // Only the AVX2 kernels use them; every kernel may use the columns.
+  std::uint32_t* floor_chunk = nullptr;
 };
 
 struct UprightRowU8 {
@@ -101,6 +104,7 @@ struct UprightRowU8 {
   std::uint8_t keep_lo, keep_hi;
   std::uint8_t range_lo, range_hi;
   std::uint8_t reject;
+  std::uint32_t* floor_chunk = nullptr;  // as in UprightRowF32
 };
 
 // Classification of one upright row: slot[u] is the pixel's level when it
@@ -229,6 +233,18 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
     const __m256i s23 = _mm256_packs_epi32(s[2], s[3]);
     const __m256i bytes = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(s01, s23), order);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), bytes);
+    if (p.floor_chunk != nullptr) {
+      // One popcount for the chunk, on the scalar units.
+      const unsigned m = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[0]))) |
+                         static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[1])))
+                             << 8 |
+                         static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[2])))
+                             << 16 |
+                         static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[3])))
+                             << 24;
+      p.floor_chunk[u >> 5] += static_cast<std::uint32_t>(__builtin_popcount(m));
+      continue;
+    }
     // Floor masks (-1) as 16-bit lanes, subtracted from the column counts.
     const __m256i f01 = _mm256_permute4x64_epi64(_mm256_packs_epi32(f[0], f[1]), 0xd8);
     const __m256i f23 = _mm256_permute4x64_epi64(_mm256_packs_epi32(f[2], f[3]), 0xd8);
@@ -280,6 +296,11 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
     valid_acc = _mm256_add_epi64(valid_acc, _mm256_sad_epu8(valid, zero));
     in_range_acc =
         _mm256_add_epi64(in_range_acc, _mm256_sad_epu8(_mm256_and_si256(in_range, ones), zero));
+    if (p.floor_chunk != nullptr) {
+      p.floor_chunk[u >> 5] += static_cast<std::uint32_t>(
+          __builtin_popcount(static_cast<unsigned>(_mm256_movemask_epi8(floor))));
+      continue;
+    }
     const __m256i f0 = _mm256_cvtepi8_epi16(_mm256_castsi256_si128(floor));
     const __m256i f1 = _mm256_cvtepi8_epi16(_mm256_extracti128_si256(floor, 1));
     __m256i* c0 = reinterpret_cast<__m256i*>(floor_col + u);
@@ -1035,6 +1056,9 @@ void XhStage::Prepare(const XhMapLayout& layout, int rows, int levels) {
     band_begin_.assign(static_cast<std::size_t>(bands_) + 1, 0);
   }
   for (int b = 0; b <= bands_; ++b) band_begin_[b] = layout.BandBegin(b);
+  chunk_floor_ = true;
+  for (int b = 0; b < bands_; ++b) chunk_floor_ = chunk_floor_ && band_begin_[b] % 32 == 0;
+  floor_chunk_.assign(static_cast<std::size_t>(width) / 32 + 1, 0);
   if (static_cast<int>(floor_bin_of_row_.size()) < rows) floor_bin_of_row_.resize(rows);
   // Enough for any roll with the principal point inside the frame.
   const std::size_t table = 3 * static_cast<std::size_t>(rows) + 2 * width + 16;
@@ -1123,15 +1147,21 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
   // Floor pixels are summed per column while consecutive rows share the
   // floor line's bin, then handed to the bands.
   int group_bin = -2;
+  // Kernels that can count per 32-column chunk do when no chunk spans two
+  // bands; columns past the last whole chunk are always counted per column.
+  std::uint32_t* const floor_chunk = chunk_floor_ ? floor_chunk_.data() : nullptr;
   auto flush_floor = [&](int bin) {
     const std::uint16_t* columns = floor_column_.data();
     for (int band = 0; band < l.bands(); ++band) {
       const int u0 = band_begin_[band];
-      const std::uint32_t sum = SumColumns(columns + u0, band_begin_[band + 1] - u0);
+      const int u1 = band_begin_[band + 1];
+      std::uint32_t sum = SumColumns(columns + u0, u1 - u0);
+      for (int c = u0 / 32; c < u1 / 32; ++c) sum += floor_chunk_[c];
       stats.floor_pixels += sum;
       if (bin >= 0) map.floor_counts[l.Index(band, bin)] += sum;
     }
     std::memset(floor_column_.data(), 0, floor_column_.size() * sizeof(std::uint16_t));
+    std::memset(floor_chunk_.data(), 0, floor_chunk_.size() * sizeof(std::uint32_t));
   };
 
   for (int v = stats.first_row; v < disparity.rows; ++v) {
@@ -1159,6 +1189,7 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
       p.inv_bin_width = l.inv_bin_width();
       p.last_bin = l.bins() - 1;
       p.reject = reject;
+      p.floor_chunk = floor_chunk;
       ClassifyUprightRow(row, width, p, slot_.data(), floor_column_.data(), counts);
     } else {
       const ByteInterval f = ToByteInterval(floor);
@@ -1175,6 +1206,7 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
       p.range_lo = static_cast<std::uint8_t>(levels_ > 0 ? range.lo : 1);
       p.range_hi = static_cast<std::uint8_t>(levels_ > 0 ? range.hi : 0);
       p.reject = reject;
+      p.floor_chunk = floor_chunk;
       ClassifyUprightRow(row, width, p, slot_.data(), floor_column_.data(), counts);
     }
     ScatterUpright(slot_.data(), row, bands_, band_begin_.data(), reject, cells);

@@ -84,7 +84,9 @@ class XhStage {
   std::vector<float> zero_row_;         // zeros: what pixels outside the frame sample
   std::vector<float> last_row_;         // padded copy of the frame's last row
   std::vector<const void*> row_table_;  // start of each source row, zeros around
-  std::vector<std::uint16_t> floor_column_;
+  std::vector<std::uint16_t> floor_column_;  // floor pixels per column
+  std::vector<std::uint32_t> floor_chunk_;   // per 32 columns, when bands are whole chunks
+  bool chunk_floor_ = false;                 // every band begins at a multiple of 32
   std::vector<int> floor_bin_of_row_;
   std::vector<int> band_begin_;
   std::vector<std::uint32_t> cell_count_;   // [band * levels + level]
