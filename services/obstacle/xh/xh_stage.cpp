@@ -527,18 +527,16 @@ __attribute__((target("avx2"))) void ScatterChunk32(__m256i v, unsigned left,
                                                     const std::uint8_t* slot, const T* row,
                                                     int band, int offset, const CellSums& cells) {
   const __m256i zero = _mm256_setzero_si256();
-  const __m256i ones = _mm256_set1_epi8(1);
   const __m256i lane = _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
                                         17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
   while (left != 0) {
     const std::uint8_t s = slot[__builtin_ctz(left)];
     const __m256i eq = _mm256_cmpeq_epi8(v, _mm256_set1_epi8(static_cast<char>(s)));
-    left &= ~static_cast<unsigned>(_mm256_movemask_epi8(eq));
-    const __m256i n4 = _mm256_sad_epu8(_mm256_and_si256(eq, ones), zero);
+    const unsigned match = static_cast<unsigned>(_mm256_movemask_epi8(eq));
+    left &= ~match;
     const __m256i k4 = _mm256_sad_epu8(_mm256_and_si256(eq, lane), zero);
-    const __m128i n2 = _mm_add_epi64(_mm256_castsi256_si128(n4), _mm256_extracti128_si256(n4, 1));
     const __m128i k2 = _mm_add_epi64(_mm256_castsi256_si128(k4), _mm256_extracti128_si256(k4, 1));
-    const int n = _mm_cvtsi128_si32(n2) + _mm_extract_epi16(n2, 4);
+    const int n = __builtin_popcount(match);
     const int k = _mm_cvtsi128_si32(k2) + _mm_extract_epi16(k2, 4);
     const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
     cells.count[i] += static_cast<std::uint32_t>(n);
