@@ -87,6 +87,35 @@ ByteInterval ToByteInterval(const DisparityInterval& i) {
 
 using internal::RowCounts;
 
+// Per (band, level) sums of the kept pixels: count, sum of (u - band
+// begin), sum of d. Layout [band * levels + level].
+struct CellSums {
+  std::uint32_t* count;
+  std::uint64_t* offset;
+  double* disparity;
+  int levels;
+  // 32 per-lane counts per cell, [cell * 32 + lane], for chunks that start
+  // a band (AVX-512 kernels): their count and column offsets are summed
+  // once per frame.
+  std::uint16_t* lanes;
+};
+
+using internal::KeptChunk;
+
+// When no 32-column chunk spans two bands, the AVX2 kernels do a chunk's
+// whole work: floor pixels counted per chunk (chunk u / 32) while the
+// masks are in registers, and the kept pixels added to the cells in a
+// second pass over the chunks that have any. Other layouts, other kernels
+// and row tails count floor pixels per column and leave the kept pixels to
+// ScatterUpright.
+struct ChunkWork {
+  std::uint32_t* floor = nullptr;         // floor pixels per chunk
+  const std::uint8_t* band = nullptr;     // band of each chunk
+  const std::uint16_t* offset = nullptr;  // its first column minus the band's
+  KeptChunk* kept = nullptr;              // room for every chunk of a row
+  const CellSums* cells = nullptr;
+};
+
 struct UprightRowF32 {
   float floor_lo, floor_hi;
   float keep_lo, keep_hi;
@@ -94,9 +123,7 @@ struct UprightRowF32 {
   float inv_bin_width;
   int last_bin;
   int reject;
-  // Per 32-column chunk floor counts (chunk u / 32), or null: per column.
-  // Only the AVX2 kernels use them; every kernel may use the columns.
-  std::uint32_t* floor_chunk = nullptr;
+  const ChunkWork* chunks = nullptr;  // see ChunkWork
 };
 
 struct UprightRowU8 {
@@ -104,7 +131,7 @@ struct UprightRowU8 {
   std::uint8_t keep_lo, keep_hi;
   std::uint8_t range_lo, range_hi;
   std::uint8_t reject;
-  std::uint32_t* floor_chunk = nullptr;  // as in UprightRowF32
+  const ChunkWork* chunks = nullptr;  // see ChunkWork
 };
 
 // Classification of one upright row: slot[u] is the pixel's level when it
@@ -167,6 +194,80 @@ void ClassifyUprightRowU8Generic(const std::uint8_t* __restrict row, int u0, int
 }
 
 #if XHMAP_XH_X86
+template <typename T>
+__attribute__((target("avx2"))) void ScatterChunk32(__m256i v, unsigned left,
+                                                    const std::uint8_t* slot, const T* row,
+                                                    int band, int offset, const CellSums& cells);
+
+// One slot value of a kept chunk: its pixels' count, column offsets and (for
+// float input) disparities added to its cell; returns the mask of those
+// pixels. Slot 255 matches no pixel and adds zeros to a real cell, so the
+// caller need not test whether any pixels are left.
+template <typename T>
+__attribute__((target("avx2,bmi"), always_inline)) inline unsigned AddSlot(
+    std::uint8_t s, __m256i bytes, const __m256i* lanes, const T* row, std::size_t cell_row,
+    int offset, const CellSums& cells) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i lane = _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
+                                        17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
+  const __m256i eq = _mm256_cmpeq_epi8(bytes, _mm256_set1_epi8(static_cast<char>(s)));
+  const unsigned match = static_cast<unsigned>(_mm256_movemask_epi8(eq));
+  const __m256i k4 = _mm256_sad_epu8(_mm256_and_si256(eq, lane), zero);
+  const __m128i k2 = _mm_add_epi64(_mm256_castsi256_si128(k4), _mm256_extracti128_si256(k4, 1));
+  const int n = __builtin_popcount(match);
+  const int k = _mm_cvtsi128_si32(k2) + _mm_extract_epi16(k2, 4);
+  const int level = std::min<int>(s, cells.levels - 1);
+  const std::size_t i = cell_row + static_cast<std::size_t>(level);
+  cells.count[i] += static_cast<std::uint32_t>(n);
+  cells.offset[i] += static_cast<std::uint64_t>(k + n * offset);
+  if constexpr (std::is_same_v<T, float>) {
+    const __m256i s32 = _mm256_set1_epi32(s);
+    __m256 sum = _mm256_and_ps(_mm256_loadu_ps(row),
+                               _mm256_castsi256_ps(_mm256_cmpeq_epi32(lanes[0], s32)));
+    for (int j = 1; j < 4; ++j) {
+      sum = _mm256_add_ps(sum, _mm256_and_ps(_mm256_loadu_ps(row + 8 * j),
+                                             _mm256_castsi256_ps(_mm256_cmpeq_epi32(lanes[j], s32))));
+    }
+    __m128 h = _mm_add_ps(_mm256_castps256_ps128(sum), _mm256_extractf128_ps(sum, 1));
+    h = _mm_add_ps(h, _mm_movehl_ps(h, h));
+    h = _mm_add_ss(h, _mm_shuffle_ps(h, h, 1));
+    cells.disparity[i] += _mm_cvtss_f32(h);
+  }
+  return match;
+}
+
+// The second pass: the kept pixels of the 'count' chunks listed in
+// work.kept. Two slot values per chunk are taken without a test (most
+// chunks hold one or two: an obstacle's surface and its noise), so that
+// the branch predictor only meets the rarer chunks with more.
+template <typename T>
+__attribute__((target("avx2,bmi"))) void AddKeptChunks(const ChunkWork& work, int count,
+                                                       const T* row) {
+  const CellSums& cells = *work.cells;
+  for (int e = 0; e < count; ++e) {
+    const KeptChunk& kc = work.kept[e];
+    const int c = kc.chunk;
+    const T* r = row + 32 * c;
+    const std::size_t cell_row = static_cast<std::size_t>(work.band[c]) * cells.levels;
+    const int offset = work.offset[c];
+    const __m256i bytes = _mm256_load_si256(reinterpret_cast<const __m256i*>(kc.slots));
+    __m256i lanes[4];
+    if constexpr (std::is_same_v<T, float>) {
+      for (int j = 0; j < 4; ++j) {
+        lanes[j] = _mm256_cvtepu8_epi32(
+            _mm_loadl_epi64(reinterpret_cast<const __m128i*>(kc.slots + 8 * j)));
+      }
+    }
+    unsigned left = kc.mask;
+    // _tzcnt_u32(0) is 32: the 255 after the slots.
+    left &= ~AddSlot(kc.slots[_tzcnt_u32(left)], bytes, lanes, r, cell_row, offset, cells);
+    left &= ~AddSlot(kc.slots[_tzcnt_u32(left)], bytes, lanes, r, cell_row, offset, cells);
+    while (left != 0) {
+      left &= ~AddSlot(kc.slots[_tzcnt_u32(left)], bytes, lanes, r, cell_row, offset, cells);
+    }
+  }
+}
+
 // The bits of a float as an int32.
 std::int32_t FloatBits(float f) {
   std::int32_t bits = 0;
@@ -206,6 +307,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
   __m256i valid_acc = _mm256_setzero_si256();
   __m256i in_range_acc = _mm256_setzero_si256();
   int u = 0;
+  int kept_chunks = 0;
   for (; u + 32 <= n; u += 32) {
     __m256i s[4];
     __m256i f[4];
@@ -233,8 +335,8 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
     const __m256i s23 = _mm256_packs_epi32(s[2], s[3]);
     const __m256i bytes = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(s01, s23), order);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), bytes);
-    if (p.floor_chunk != nullptr) {
-      // One popcount for the chunk, on the scalar units.
+    if (p.chunks != nullptr) {
+      // One popcount for the chunk's floor, on the scalar units.
       const unsigned m = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[0]))) |
                          static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[1])))
                              << 8 |
@@ -242,7 +344,16 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
                              << 16 |
                          static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[3])))
                              << 24;
-      p.floor_chunk[u >> 5] += static_cast<std::uint32_t>(__builtin_popcount(m));
+      const int c = u >> 5;
+      p.chunks->floor[c] += static_cast<std::uint32_t>(__builtin_popcount(m));
+      const unsigned kept = ~static_cast<unsigned>(_mm256_movemask_epi8(
+          _mm256_cmpeq_epi8(bytes, _mm256_set1_epi8(static_cast<char>(p.reject)))));
+      // Listed without a branch: the next chunk overwrites an entry it did not keep.
+      KeptChunk& entry = p.chunks->kept[kept_chunks];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(entry.slots), bytes);
+      entry.mask = kept;
+      entry.chunk = c;
+      kept_chunks += kept != 0;
       continue;
     }
     // Floor masks (-1) as 16-bit lanes, subtracted from the column counts.
@@ -259,6 +370,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
   _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), in_range_acc);
   for (int k = 0; k < 8; ++k) counts.in_range += lanes[k];
   ClassifyUprightRowF32Generic(row, u, n, p, slot, floor_col, counts);
+  if (p.chunks != nullptr) AddKeptChunks(*p.chunks, kept_chunks, row);
 }
 
 // Bytes of x within [lo, hi], unsigned: x >= lo <=> max(x, lo) == x.
@@ -285,6 +397,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
   __m256i valid_acc = zero;
   __m256i in_range_acc = zero;
   int u = 0;
+  int kept_chunks = 0;
   for (; u + 32 <= n; u += 32) {
     const __m256i d = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + u));
     const __m256i floor = InsideU8(d, flo, fhi);
@@ -296,9 +409,17 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
     valid_acc = _mm256_add_epi64(valid_acc, _mm256_sad_epu8(valid, zero));
     in_range_acc =
         _mm256_add_epi64(in_range_acc, _mm256_sad_epu8(_mm256_and_si256(in_range, ones), zero));
-    if (p.floor_chunk != nullptr) {
-      p.floor_chunk[u >> 5] += static_cast<std::uint32_t>(
+    if (p.chunks != nullptr) {
+      const int c = u >> 5;
+      p.chunks->floor[c] += static_cast<std::uint32_t>(
           __builtin_popcount(static_cast<unsigned>(_mm256_movemask_epi8(floor))));
+      const unsigned kept =
+          ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(s, reject)));
+      KeptChunk& entry = p.chunks->kept[kept_chunks];  // as in the float kernel
+      _mm256_store_si256(reinterpret_cast<__m256i*>(entry.slots), s);
+      entry.mask = kept;
+      entry.chunk = c;
+      kept_chunks += kept != 0;
       continue;
     }
     const __m256i f0 = _mm256_cvtepi8_epi16(_mm256_castsi256_si128(floor));
@@ -314,6 +435,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
   _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), in_range_acc);
   for (int k = 0; k < 4; ++k) counts.in_range += lanes[k];
   ClassifyUprightRowU8Generic(row, u, n, p, slot, floor_col, counts);
+  if (p.chunks != nullptr) AddKeptChunks(*p.chunks, kept_chunks, row);
 }
 
 #endif
@@ -432,36 +554,40 @@ bool HaveAvx512() {
 // SSE2 is part of x86-64; the portable loops can still be chosen (tests).
 bool UseSse2() { return g_kernels.load(std::memory_order_relaxed) != internal::Kernels::kPortable; }
 
-void ClassifyUprightRow(const float* row, int n, const UprightRowF32& p, std::uint8_t* slot,
-                        std::uint16_t* floor_col, RowCounts& counts) {
+// Classifies one row; returns the first column whose kept pixels are still
+// to be added to the cells (0 unless a kernel did the chunks' work).
+int ClassifyUprightRow(const float* row, int n, const UprightRowF32& p, std::uint8_t* slot,
+                       std::uint16_t* floor_col, RowCounts& counts) {
 #if XHMAP_XH_X86
-  if (HaveAvx512()) return ClassifyUprightRowF32Avx512(row, n, p, slot, floor_col, counts);
-  if (HaveAvx2()) return ClassifyUprightRowF32Avx2(row, n, p, slot, floor_col, counts);
+  if (HaveAvx512()) {
+    ClassifyUprightRowF32Avx512(row, n, p, slot, floor_col, counts);
+    return 0;
+  }
+  if (HaveAvx2()) {
+    ClassifyUprightRowF32Avx2(row, n, p, slot, floor_col, counts);
+    return p.chunks != nullptr ? n / 32 * 32 : 0;
+  }
 #endif
   ClassifyUprightRowF32Generic(row, 0, n, p, slot, floor_col, counts);
+  return 0;
 }
 
-void ClassifyUprightRow(const std::uint8_t* row, int n, const UprightRowU8& p, std::uint8_t* slot,
-                        std::uint16_t* floor_col, RowCounts& counts) {
+int ClassifyUprightRow(const std::uint8_t* row, int n, const UprightRowU8& p, std::uint8_t* slot,
+                       std::uint16_t* floor_col, RowCounts& counts) {
 #if XHMAP_XH_X86
-  if (HaveAvx512()) return ClassifyUprightRowU8Avx512(row, n, p, slot, floor_col, counts);
-  if (HaveAvx2()) return ClassifyUprightRowU8Avx2(row, n, p, slot, floor_col, counts);
+  if (HaveAvx512()) {
+    ClassifyUprightRowU8Avx512(row, n, p, slot, floor_col, counts);
+    return 0;
+  }
+  if (HaveAvx2()) {
+    ClassifyUprightRowU8Avx2(row, n, p, slot, floor_col, counts);
+    return p.chunks != nullptr ? n / 32 * 32 : 0;
+  }
 #endif
   ClassifyUprightRowU8Generic(row, 0, n, p, slot, floor_col, counts);
+  return 0;
 }
 
-// Per (band, level) sums of the kept pixels: count, sum of (u - band
-// begin), sum of d. Layout [band * levels + level].
-struct CellSums {
-  std::uint32_t* count;
-  std::uint64_t* offset;
-  double* disparity;
-  int levels;
-  // 32 per-lane counts per cell, [cell * 32 + lane], for chunks that start
-  // a band (AVX-512 kernels): their count and column offsets are summed
-  // once per frame.
-  std::uint16_t* lanes;
-};
 
 inline void AddPixel(const CellSums& c, int band, int level, int offset, double d) {
   const std::size_t i = static_cast<std::size_t>(band) * c.levels + level;
@@ -566,12 +692,13 @@ __attribute__((target("avx2"))) void ScatterChunk32(__m256i v, unsigned left,
 // (AVX2 or AVX-512; inlined into each).
 template <typename T, typename Chunk32>
 inline __attribute__((always_inline)) void ScatterUprightWith(
-    const std::uint8_t* slot, const T* row, int bands, const int* band_begin, std::uint8_t reject,
-    const CellSums& cells, Chunk32 chunk32) {
+    const std::uint8_t* slot, const T* row, int from, int bands, const int* band_begin,
+    std::uint8_t reject, const CellSums& cells, Chunk32 chunk32) {
   for (int band = 0; band < bands; ++band) {
     const int u0 = band_begin[band];
     const int u1 = band_begin[band + 1];
-    int u = u0;
+    if (u1 <= from) continue;
+    int u = std::max(u0, from);
     for (; u + 32 <= u1; u += 32) chunk32(slot + u, row + u, band, u - u0);
     for (; u + 16 <= u1; u += 16) {
       unsigned kept = 0;
@@ -587,12 +714,13 @@ inline __attribute__((always_inline)) void ScatterUprightWith(
 
 template <typename T>
 __attribute__((target("avx2"))) void ScatterUprightAvx2(const std::uint8_t* slot, const T* row,
-                                                        int bands, const int* band_begin,
+                                                        int from, int bands,
+                                                        const int* band_begin,
                                                         std::uint8_t reject,
                                                         const CellSums& cells) {
   const __m256i rejected = _mm256_set1_epi8(static_cast<char>(reject));
   ScatterUprightWith(
-      slot, row, bands, band_begin, reject, cells,
+      slot, row, from, bands, band_begin, reject, cells,
       [&](const std::uint8_t* s, const T* r, int band, int offset) __attribute__((target("avx2"))) {
         const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s));
         const unsigned kept =
@@ -645,11 +773,11 @@ XHMAP_AVX512 inline void ScatterChunk32Avx512(__m256i v, __mmask32 left, const s
 }
 
 template <typename T>
-XHMAP_AVX512 void ScatterUprightAvx512(const std::uint8_t* slot, const T* row, int bands,
-                                       const int* band_begin, std::uint8_t reject,
+XHMAP_AVX512 void ScatterUprightAvx512(const std::uint8_t* slot, const T* row, int from,
+                                       int bands, const int* band_begin, std::uint8_t reject,
                                        const CellSums& cells) {
   const __m256i rejected = _mm256_set1_epi8(static_cast<char>(reject));
-  ScatterUprightWith(slot, row, bands, band_begin, reject, cells,
+  ScatterUprightWith(slot, row, from, bands, band_begin, reject, cells,
                      [&](const std::uint8_t* s, const T* r, int band, int offset) XHMAP_AVX512 {
                        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s));
                        const __mmask32 kept = _mm256_cmpneq_epi8_mask(v, rejected);
@@ -678,19 +806,20 @@ XHMAP_AVX512 void FoldLaneCounts(std::uint16_t* lanes, std::size_t cells, std::u
 #pragma GCC diagnostic pop
 #endif
 
-// Adds the kept pixels of one upright row, band by band (16 rejected
-// pixels, most of a frame, cost one comparison).
+// Adds the kept pixels of one upright row from column 'from' on, band by
+// band (16 rejected pixels, most of a frame, cost one comparison).
 template <typename T>
-void ScatterUpright(const std::uint8_t* slot, const T* row, int bands, const int* band_begin,
-                    std::uint8_t reject, const CellSums& cells) {
+void ScatterUpright(const std::uint8_t* slot, const T* row, int from, int bands,
+                    const int* band_begin, std::uint8_t reject, const CellSums& cells) {
 #if XHMAP_XH_X86
-  if (HaveAvx512()) return ScatterUprightAvx512(slot, row, bands, band_begin, reject, cells);
-  if (HaveAvx2()) return ScatterUprightAvx2(slot, row, bands, band_begin, reject, cells);
+  if (HaveAvx512()) return ScatterUprightAvx512(slot, row, from, bands, band_begin, reject, cells);
+  if (HaveAvx2()) return ScatterUprightAvx2(slot, row, from, bands, band_begin, reject, cells);
 #endif
   for (int band = 0; band < bands; ++band) {
     const int u0 = band_begin[band];
     const int u1 = band_begin[band + 1];
-    int u = u0;
+    if (u1 <= from) continue;
+    int u = std::max(u0, from);
 #if defined(__SSE2__)
     if (UseSse2()) {
       for (; u + 16 <= u1; u += 16) {
@@ -1054,9 +1183,20 @@ void XhStage::Prepare(const XhMapLayout& layout, int rows, int levels) {
     band_begin_.assign(static_cast<std::size_t>(bands_) + 1, 0);
   }
   for (int b = 0; b <= bands_; ++b) band_begin_[b] = layout.BandBegin(b);
-  chunk_floor_ = true;
-  for (int b = 0; b < bands_; ++b) chunk_floor_ = chunk_floor_ && band_begin_[b] % 32 == 0;
-  floor_chunk_.assign(static_cast<std::size_t>(width) / 32 + 1, 0);
+  whole_chunks_ = true;
+  for (int b = 0; b < bands_; ++b) whole_chunks_ = whole_chunks_ && band_begin_[b] % 32 == 0;
+  const std::size_t chunks = static_cast<std::size_t>(width) / 32 + 1;
+  floor_chunk_.assign(chunks, 0);
+  chunk_band_.assign(chunks, 0);
+  chunk_offset_.assign(chunks, 0);
+  if (kept_chunks_.size() < chunks) kept_chunks_.resize(chunks);
+  if (whole_chunks_) {
+    for (std::size_t c = 0; c + 1 < chunks; ++c) {
+      const int band = layout.BandOf(static_cast<int>(32 * c));
+      chunk_band_[c] = static_cast<std::uint8_t>(band);
+      chunk_offset_[c] = static_cast<std::uint16_t>(32 * c - band_begin_[band]);
+    }
+  }
   if (static_cast<int>(floor_bin_of_row_.size()) < rows) floor_bin_of_row_.resize(rows);
   // Enough for any roll with the principal point inside the frame.
   const std::size_t table = 3 * static_cast<std::size_t>(rows) + 2 * width + 16;
@@ -1145,9 +1285,10 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
   // Floor pixels are summed per column while consecutive rows share the
   // floor line's bin, then handed to the bands.
   int group_bin = -2;
-  // Kernels that can count per 32-column chunk do when no chunk spans two
-  // bands; columns past the last whole chunk are always counted per column.
-  std::uint32_t* const floor_chunk = chunk_floor_ ? floor_chunk_.data() : nullptr;
+  // Floor pixels of chunks (ChunkWork) or of columns, summed per band.
+  const ChunkWork chunk_work{floor_chunk_.data(), chunk_band_.data(), chunk_offset_.data(),
+                             kept_chunks_.data(), &cells};
+  const ChunkWork* const chunks = whole_chunks_ ? &chunk_work : nullptr;
   auto flush_floor = [&](int bin) {
     const std::uint16_t* columns = floor_column_.data();
     for (int band = 0; band < l.bands(); ++band) {
@@ -1172,6 +1313,7 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
         params.floor_enabled ? FloorDisparityInterval(params.floor, v) : DisparityInterval::Empty();
     const DisparityInterval keep = MetricBandInterval(params.metric, v);
     const T* row = disparity.ptr<T>(v);
+    int from = 0;  // kept pixels of columns from here on still to be added
     if (rotate) {
       sampler->Sample(v, compensated);
       row = compensated;
@@ -1187,8 +1329,8 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
       p.inv_bin_width = l.inv_bin_width();
       p.last_bin = l.bins() - 1;
       p.reject = reject;
-      p.floor_chunk = floor_chunk;
-      ClassifyUprightRow(row, width, p, slot_.data(), floor_column_.data(), counts);
+      p.chunks = chunks;
+      from = ClassifyUprightRow(row, width, p, slot_.data(), floor_column_.data(), counts);
     } else {
       const ByteInterval f = ToByteInterval(floor);
       const ByteInterval range{level_offset_, level_offset_ + levels_ - 1};
@@ -1204,10 +1346,10 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
       p.range_lo = static_cast<std::uint8_t>(levels_ > 0 ? range.lo : 1);
       p.range_hi = static_cast<std::uint8_t>(levels_ > 0 ? range.hi : 0);
       p.reject = reject;
-      p.floor_chunk = floor_chunk;
-      ClassifyUprightRow(row, width, p, slot_.data(), floor_column_.data(), counts);
+      p.chunks = chunks;
+      from = ClassifyUprightRow(row, width, p, slot_.data(), floor_column_.data(), counts);
     }
-    ScatterUpright(slot_.data(), row, bands_, band_begin_.data(), reject, cells);
+    ScatterUpright(slot_.data(), row, from, bands_, band_begin_.data(), reject, cells);
   }
   if (group_bin != -2) flush_floor(group_bin);
 }

@@ -43,6 +43,16 @@ struct RowCounts {
   std::int64_t in_range = 0;
 };
 
+// A 32-pixel chunk with kept pixels, for the AVX2 kernels' second pass
+// over a row: its slots, 255 after them (no slot has that value), and the
+// mask of the kept pixels.
+struct alignas(64) KeptChunk {
+  std::uint8_t slots[32] = {};
+  std::uint8_t none = 255;
+  std::uint32_t mask = 0;
+  int chunk = 0;
+};
+
 // Which row kernels XhStage uses: the best the CPU has (default, AVX-512
 // where present), AVX2 at most, SSE2 at most, or the portable loops. For
 // tests that check they all agree.
@@ -85,8 +95,13 @@ class XhStage {
   std::vector<float> last_row_;         // padded copy of the frame's last row
   std::vector<const void*> row_table_;  // start of each source row, zeros around
   std::vector<std::uint16_t> floor_column_;  // floor pixels per column
-  std::vector<std::uint32_t> floor_chunk_;   // per 32 columns, when bands are whole chunks
-  bool chunk_floor_ = false;                 // every band begins at a multiple of 32
+  // Whole 32-column chunks (every band begins at a multiple of 32): floor
+  // pixels per chunk, and each chunk's band and offset in it.
+  bool whole_chunks_ = false;
+  std::vector<std::uint32_t> floor_chunk_;
+  std::vector<std::uint8_t> chunk_band_;
+  std::vector<std::uint16_t> chunk_offset_;
+  std::vector<internal::KeptChunk> kept_chunks_;  // a row's chunks with kept pixels
   std::vector<int> floor_bin_of_row_;
   std::vector<int> band_begin_;
   std::vector<std::uint32_t> cell_count_;   // [band * levels + level]
