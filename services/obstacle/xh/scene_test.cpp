@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <utility>
@@ -175,6 +176,7 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
   // Every obstacle in range (1.5 .. 6 m ahead) is detected within one grid
   // cell of its footprint, and its grid cell is occupied.
   int in_range = 0;
+  double worst_m = 0.0;  // largest distance of a detection to its obstacle's footprint
   for (const scene::GroundTruthObstacle& o : frame.obstacles) {
     const double distance = o.center_m.norm();
     if (distance < 1.5 || distance > 6.0) continue;
@@ -189,6 +191,7 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
       }
     }
     ASSERT_NE(found, nullptr) << c.name << ": obstacle " << o.index << " not detected";
+    worst_m = std::max(worst_m, best);
     EXPECT_LE(best, kGridCellM) << c.name << ": obstacle " << o.index << " at (" << o.center_m.x()
                                 << ", " << o.center_m.y() << "), detection (" << found->x_m << ", "
                                 << found->y_m << ")";
@@ -236,6 +239,12 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
   EXPECT_TRUE(f.detections.empty()) << c.name;
   for (const auto v : f.grid.data) ASSERT_LT(v, kOccupancyOccupiedMin) << c.name;
   (void)l;
+  // The measured figures, for the record.
+  std::printf("scene '%s': %d obstacles detected, worst %.3f m from the footprint; "
+              "floor pixels left %.3f%%, largest floor cell %u\n",
+              c.name.c_str(), in_range, worst_m,
+              100.0 * static_cast<double>(f.stats.pixels.accepted_pixels) / in_range_floor,
+              max_cell);
 
   const std::string dir = PictureDir();
   if (!dir.empty()) {
