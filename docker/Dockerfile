@@ -1,12 +1,50 @@
-# One image for the three xhmap services, built from Debian's packages.
-# Build from the repository root:  docker-compose -f docker/compose.yaml build
-FROM debian:bookworm
+# The image of the three xhmap services, built from the source tree and
+# Debian's packages. Build from the repository root (scripts/compose.sh does):
+#   docker-compose -f docker/compose.yaml build
+#
+# Stage 'build' installs the build dependencies (scripts/setup.sh) and builds
+# only the service programs, without tests or benchmarks. The runtime stage
+# installs only the packages holding the shared libraries those programs load.
+# BASE_IMAGE is a Debian 12 image (scripts/compose.sh makes one locally with
+# debootstrap).
+
+ARG BASE_IMAGE=debian:bookworm
+FROM ${BASE_IMAGE} AS build
 WORKDIR /opt/xhmap
 COPY scripts/setup.sh scripts/setup.sh
-RUN bash scripts/setup.sh
-COPY . .
-RUN rm -rf build && cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+RUN bash scripts/setup.sh && rm -rf /var/lib/apt/lists/*
+COPY CMakeLists.txt ./
+COPY cmake cmake
+COPY idl idl
+COPY qos_profiles qos_profiles
+COPY config config
+COPY services services
+COPY clients clients
+RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DBUILD_TESTING=OFF -DXHMAP_BUILD_BENCHMARKS=OFF \
-    && cmake --build build --target xhmap-camera xhmap-tilt xhmap-obstacles xhmap-grid-viewer
+    && cmake --build build --target xhmap-camera xhmap-tilt xhmap-obstacles
+# The programs. XHMAP_CAMERA_MEDIA=1 adds any module the camera loads from its
+# own folder for image files, video devices or disparity replay, with the
+# libraries that brings in; the synthetic scene needs none.
+ARG XHMAP_CAMERA_MEDIA=0
+RUN mkdir -p /out/bin \
+    && cp build/services/camera/xhmap-camera build/services/tilt/xhmap-tilt \
+          build/services/obstacle/xhmap-obstacles /out/bin/ \
+    && if [ "$XHMAP_CAMERA_MEDIA" = 1 ]; then \
+         find build/services/camera -maxdepth 1 -name '*.so' -exec cp {} /out/bin/ ';'; \
+       fi
+COPY docker/runtime_packages.sh docker/runtime_packages.sh
+RUN bash docker/runtime_packages.sh /out/bin/* >/out/packages.txt
+
+FROM ${BASE_IMAGE}
+COPY --from=build /out/packages.txt /tmp/packages.txt
+RUN apt-get update -qq \
+    && xargs -a /tmp/packages.txt env DEBIAN_FRONTEND=noninteractive \
+         apt-get install -y -qq --no-install-recommends \
+    && rm -rf /var/lib/apt/lists/* /tmp/packages.txt
+WORKDIR /opt/xhmap
+COPY --from=build /out/bin bin
+COPY config config
+COPY qos_profiles qos_profiles
 ENV FASTRTPS_DEFAULT_PROFILES_FILE=/opt/xhmap/qos_profiles/xhmap_profiles.xml \
     ROS_LOCALHOST_ONLY=1

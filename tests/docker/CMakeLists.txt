@@ -1,0 +1,40 @@
+# The docker-compose deployment end to end (label docker): scripts/compose.sh
+# test builds the image (docker/Dockerfile), starts docker/compose.yaml on a
+# random domain, checks with xhmap_service_probe from the host that the grids
+# mark the default scene's obstacles (check_grids.py), stops it, and checks
+# that no container and no shared-memory file is left.
+#
+# XHMAP_TEST_DOCKER defaults to ON where docker or podman is installed or
+# apt can install podman (the script then installs it). OFF still registers
+# the test, disabled, so that ctest lists it as not run.
+find_program(XHMAP_CONTAINER_CLI NAMES docker podman)
+set(xhmap_docker_default OFF)
+set(xhmap_docker_why "neither docker nor podman is installed, and apt has no podman")
+if(XHMAP_CONTAINER_CLI)
+  set(xhmap_docker_default ON)
+  set(xhmap_docker_why "found ${XHMAP_CONTAINER_CLI}")
+else()
+  find_program(XHMAP_APT_CACHE NAMES apt-cache)
+  if(XHMAP_APT_CACHE)
+    execute_process(COMMAND ${XHMAP_APT_CACHE} policy podman
+      OUTPUT_VARIABLE xhmap_podman_policy ERROR_QUIET)
+    if(xhmap_podman_policy MATCHES "Candidate: [0-9]")
+      set(xhmap_docker_default ON)
+      set(xhmap_docker_why "apt can install podman")
+    endif()
+  endif()
+endif()
+option(XHMAP_TEST_DOCKER "Run the docker-compose deployment test (label docker)"
+       ${xhmap_docker_default})
+message(STATUS "xhmap: docker deployment test ${XHMAP_TEST_DOCKER} "
+               "(default ${xhmap_docker_default}: ${xhmap_docker_why})")
+
+add_test(NAME docker_compose
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/compose.sh test
+          --probe $<TARGET_FILE:xhmap_service_probe>)
+# The first run on a machine also makes the base image and compiles the
+# services inside the image; later runs reuse the engine's layer cache.
+set_tests_properties(docker_compose PROPERTIES LABELS docker TIMEOUT 3600 RUN_SERIAL TRUE)
+if(NOT XHMAP_TEST_DOCKER)
+  set_tests_properties(docker_compose PROPERTIES DISABLED TRUE)
+endif()
