@@ -1093,21 +1093,29 @@ class RowSampler {
         ++w.next_row;
       }
       long row = w.row;
+      const long row_step = w.row_step;
       const int* next_row = w.next_row;
-      int k = inner_begin;
-      while (k < inner_end) {
-        const int end = std::min(*next_row, inner_end);
+      if (inner_begin < inner_end) {
+        int k = inner_begin;
+        // Segments that end before inner_end, then the one that reaches it.
+        while (*next_row < inner_end) {
+          const int end = *next_row;
+          const T* in = static_cast<const T*>(rows[row]) + offset;
+          int b = k;
+          do {
+            copy(out + b, in + b);
+            b += kPad;
+          } while (b < end);
+          row += row_step;
+          ++next_row;
+          k = end;
+        }
         const T* in = static_cast<const T*>(rows[row]) + offset;
-        int b = k;
-        do {
-          copy(out + b, in + b);
-          b += kPad;
-        } while (b < end);
-        if (end == *next_row) {
-          row += w.row_step;
+        for (int b = k; b < inner_end; b += kPad) copy(out + b, in + b);
+        if (*next_row == inner_end) {
+          row += row_step;
           ++next_row;
         }
-        k = end;
       }
       w.row = row;
       w.next_row = next_row;
