@@ -369,7 +369,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
   for (int k = 0; k < 8; ++k) counts.valid += lanes[k];
   _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), in_range_acc);
   for (int k = 0; k < 8; ++k) counts.in_range += lanes[k];
-  ClassifyUprightRowF32Generic(row, u, n, p, slot, floor_col, counts);
+  if (u < n) ClassifyUprightRowF32Generic(row, u, n, p, slot, floor_col, counts);
   if (p.chunks != nullptr) AddKeptChunks(*p.chunks, kept_chunks, row);
 }
 
@@ -434,7 +434,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
   for (int k = 0; k < 4; ++k) counts.valid += lanes[k];
   _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), in_range_acc);
   for (int k = 0; k < 4; ++k) counts.in_range += lanes[k];
-  ClassifyUprightRowU8Generic(row, u, n, p, slot, floor_col, counts);
+  if (u < n) ClassifyUprightRowU8Generic(row, u, n, p, slot, floor_col, counts);
   if (p.chunks != nullptr) AddKeptChunks(*p.chunks, kept_chunks, row);
 }
 
@@ -1357,7 +1357,7 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
       p.chunks = chunks;
       from = ClassifyUprightRow(row, width, p, slot_.data(), floor_column_.data(), counts);
     }
-    ScatterUpright(slot_.data(), row, from, bands_, band_begin_.data(), reject, cells);
+    if (from < width) ScatterUpright(slot_.data(), row, from, bands_, band_begin_.data(), reject, cells);
   }
   if (group_bin != -2) flush_floor(group_bin);
 }
