@@ -490,7 +490,7 @@ XHMAP_AVX512 void ClassifyUprightRowF32Avx512(const float* __restrict row, int n
   }
   counts.valid += valid_count;
   counts.in_range += in_range_count;
-  ClassifyUprightRowF32Generic(row, u, n, p, slot, floor_col, counts);
+  if (u < n) ClassifyUprightRowF32Generic(row, u, n, p, slot, floor_col, counts);
 }
 
 XHMAP_AVX512 void ClassifyUprightRowU8Avx512(const std::uint8_t* __restrict row, int n,
@@ -529,7 +529,7 @@ XHMAP_AVX512 void ClassifyUprightRowU8Avx512(const std::uint8_t* __restrict row,
   }
   counts.valid += valid_count;
   counts.in_range += in_range_count;
-  ClassifyUprightRowU8Generic(row, u, n, p, slot, floor_col, counts);
+  if (u < n) ClassifyUprightRowU8Generic(row, u, n, p, slot, floor_col, counts);
 }
 #pragma GCC diagnostic pop
 #endif
