@@ -122,20 +122,33 @@ void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& project
     grid.data[i] = cell < 0 ? kOccupancyUnknown : cell_values_[static_cast<std::size_t>(cell)];
   }
 
+  // Near bins are shallower than a grid cell, so cell centres may miss
+  // them: every obstacle cell also marks the grid cells along its band's
+  // columns at its pixels' centroid depth (steps of half a grid cell).
   const double fb = projection.geometry.focal_px * projection.geometry.baseline_m;
   for (int i = 0; i < l.cells(); ++i) {
+    const std::int8_t cell_value = cell_values_[static_cast<std::size_t>(i)];
+    if (cell_value < kOccupancyOccupiedMin) continue;
     const std::uint32_t count = map.counts[static_cast<std::size_t>(i)];
-    if (cell_values_[static_cast<std::size_t>(i)] < kOccupancyOccupiedMin) continue;
-    const double u = map.column_sum[static_cast<std::size_t>(i)] / count;
-    const double d = map.disparity_sum[static_cast<std::size_t>(i)] / count;
-    double x = 0.0;
-    double y = 0.0;
-    projection.ToBase(u, fb / d, x, y);
-    int col = 0;
-    int row = 0;
-    if (!grid.CellOf(x, y, col, row)) continue;
-    std::int8_t& value = grid.data[static_cast<std::size_t>(row) * grid.width + col];
-    value = std::max(value, cell_values_[static_cast<std::size_t>(i)]);
+    const double depth = fb / (map.disparity_sum[static_cast<std::size_t>(i)] / count);
+    const int band = i / l.bins();
+    const double u0 = l.BandBegin(band);
+    const double u1 = l.BandEnd(band) - 1;
+    const double step_px = std::max(0.5 * grid.resolution_m * projection.geometry.focal_px / depth,
+                                    1e-3 * (u1 - u0 + 1.0));
+    const int steps = static_cast<int>(std::ceil((u1 - u0) / step_px));
+    // At one depth x is fixed and y linear in the column.
+    double x = 0.0, y0 = 0.0, y1 = 0.0;
+    projection.ToBase(u0, depth, x, y0);
+    projection.ToBase(u1, depth, x, y1);
+    for (int k = 0; k <= steps; ++k) {
+      const double y = steps > 0 ? y0 + (y1 - y0) * k / steps : y0;
+      int col = 0;
+      int row = 0;
+      if (!grid.CellOf(x, y, col, row)) continue;
+      std::int8_t& value = grid.data[static_cast<std::size_t>(row) * grid.width + col];
+      value = std::max(value, cell_value);
+    }
   }
 }
 

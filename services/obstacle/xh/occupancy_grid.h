@@ -56,8 +56,9 @@ inline double CellDisparity(const XhMap& map, int cell) {
 // Rasterises XH-map cells into the metric grid. Each grid cell takes the
 // value of the XH-map cell its centre falls in (band by column, bin by
 // disparity through Thales); cells outside the field of view or the
-// disparity range are unknown. Each obstacle cell also marks the grid cell
-// of its pixels' centroid, so narrow near cells are never lost.
+// disparity range are unknown. Each obstacle cell also marks the grid cells
+// along its band's columns at its pixels' centroid depth, so near cells,
+// shallower than a grid cell, are neither lost nor shrunk to one cell.
 class GridRasterizer {
  public:
   GridRasterizer(const GridOptions& grid, const EvidenceOptions& evidence);

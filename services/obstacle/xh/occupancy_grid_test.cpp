@@ -159,6 +159,33 @@ TEST(OccupancyGridTest, NarrowNearCellStillMarksItsCentroid) {
   EXPECT_GE(grid.At(col, row), kOccupancyOccupiedMin);
 }
 
+// A near bin shallower than a grid cell fills its band's whole width at
+// its depth, not only the cell of its centroid.
+TEST(OccupancyGridTest, NearCellMarksItsBandsWidth) {
+  XhMap m = SmallMap();
+  // Band 1 (columns 10..19), d = 14: Z = 1.4286 m, y from 0.036 (column 19)
+  // to 0.679 m (column 10). The bin spans Z 1.379..1.481 m; the grid cell
+  // centres at x = 1.375 m lie outside it.
+  SetCell(m, 1, 4, 100, 14.5, 14.0);
+  GridOptions g = Grid();
+  g.resolution_m = 0.25;
+  g.width_cells = 12;
+  g.height_cells = 16;
+  GridRasterizer r(g, Evidence());
+  OccupancyGrid grid;
+  r.Rasterize(m, Projection(), grid);
+  const double x = 20.0 / 14.0;
+  int col = 0, row = 0;
+  for (const double y : {0.1, 0.4, 0.6}) {
+    ASSERT_TRUE(grid.CellOf(x, y, col, row));
+    EXPECT_GE(grid.At(col, row), kOccupancyOccupiedMin) << "y " << y;
+  }
+  for (const double y : {-0.1, 0.8}) {  // the neighbouring bands' columns
+    ASSERT_TRUE(grid.CellOf(x, y, col, row));
+    EXPECT_LT(grid.At(col, row), kOccupancyOccupiedMin) << "y " << y;
+  }
+}
+
 TEST(OccupancyGridTest, PitchMovesCellsForward) {
   GroundProjection p = Projection();
   double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
