@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace xhmap::clients {
 
@@ -34,6 +35,16 @@ std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max
     lines[(grid.width - 1 - robot_x) / pool][(grid.height - 1 - robot_y) / pool] = '^';
   }
   return lines;
+}
+
+std::string FormatTrack(const TrackLine& t) {
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "#%-3u at x %5.2f y %+5.2f m  moving %4.2f m/s (vx %+5.2f vy %+5.2f)  %u hits in "
+                "%.1f s",
+                static_cast<unsigned>(t.id), t.x_m, t.y_m, std::hypot(t.vx_mps, t.vy_mps), t.vx_mps,
+                t.vy_mps, static_cast<unsigned>(t.detections), t.age_s);
+  return line;
 }
 
 }  // namespace xhmap::clients

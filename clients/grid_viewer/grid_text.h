@@ -25,6 +25,20 @@ struct GridView {
 // (base_link origin) when it lies inside the grid.
 std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max_rows);
 
+// A track as the terminal lists it (base_link, metres and seconds).
+struct TrackLine {
+  std::uint32_t id = 0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double vx_mps = 0.0;
+  double vy_mps = 0.0;
+  std::uint32_t detections = 0;
+  double age_s = 0.0;
+};
+
+// "#3  at x 2.05 y +0.48 m  moving 0.10 m/s (vx +0.00 vy +0.10)  45 hits in 3.0 s"
+std::string FormatTrack(const TrackLine& track);
+
 }  // namespace xhmap::clients
 
 #endif  // XHMAP_CLIENTS_GRID_TEXT_H_

@@ -32,5 +32,18 @@ TEST(GridTextTest, MarksRobotAndPoolsLargeGrids) {
   EXPECT_EQ(lines[99 / 2][(59 - 30) / 2], '^');
 }
 
+TEST(GridTextTest, FormatsATrack) {
+  TrackLine t;
+  t.id = 3;
+  t.x_m = 2.054;
+  t.y_m = 0.48;
+  t.vx_mps = 0.0;
+  t.vy_mps = -0.1;
+  t.detections = 45;
+  t.age_s = 3.04;
+  EXPECT_EQ(FormatTrack(t),
+            "#3   at x  2.05 y +0.48 m  moving 0.10 m/s (vx +0.00 vy -0.10)  45 hits in 3.0 s");
+}
+
 }  // namespace
 }  // namespace xhmap::clients

@@ -1,4 +1,5 @@
-// xhmap-grid-viewer: shows the live occupancy grid in the terminal.
+// xhmap-grid-viewer: shows the live occupancy grid and the tracks in the
+// terminal.
 //
 //   xhmap-grid-viewer [--topic rt/obstacles/grid] [--domain N]
 //                     [--transport localhost] [--profiles FILE]
@@ -10,9 +11,11 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
+#include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
 #include "clients/grid_viewer/grid_text.h"
@@ -42,12 +45,14 @@ int Usage(const std::string& problem) {
                "                         [--profiles FILE] [--frames N] [--timeout S] [--plain]\n"
                "                         [--snapshots DIR] [--snapshot-period S]\n"
                "Shows nav_msgs/OccupancyGrid samples as text: forward is up, '#' occupied,\n"
-               "'+' possibly occupied, '.' free, blank unknown, '^' the robot. With --snapshots,\n"
-               "writes DIR/grid.png and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n";
+               "'+' possibly occupied, '.' free, blank unknown, '^' the robot, and below it the\n"
+               "tracks of rt/obstacles/tracks. With --snapshots, writes DIR/grid.png (with the\n"
+               "tracks) and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n";
   return problem.empty() ? 0 : 2;
 }
 
-void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain) {
+void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain,
+          const xhmap_msgs::msg::dds_::ObstacleArray_* tracks) {
   xhmap::clients::GridView view;
   view.width = static_cast<int>(g.info().width());
   view.height = static_cast<int>(g.info().height());
@@ -68,6 +73,20 @@ void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain) {
                 g.info().height(), g.info().resolution(), g.header().frame_id().c_str());
   out += head;
   for (const auto& line : xhmap::clients::DrawGrid(view, 78, 40)) out += "|" + line + "|\n";
+  if (tracks != nullptr) {
+    out += "tracks (rt/obstacles/tracks): " + std::to_string(tracks->obstacles().size()) + "\n";
+    for (const auto& o : tracks->obstacles()) {
+      xhmap::clients::TrackLine t;
+      t.id = o.id();
+      t.x_m = o.position().x();
+      t.y_m = o.position().y();
+      t.vx_mps = o.velocity().x();
+      t.vy_mps = o.velocity().y();
+      t.detections = o.detection_count();
+      t.age_s = o.age();
+      out += "  " + xhmap::clients::FormatTrack(t) + "\n";
+    }
+  }
   std::cout << out << std::flush;
 }
 
@@ -124,6 +143,10 @@ int main(int argc, char** argv) {
     stop.OnStop([&reader] { reader.Interrupt(); });
     xhmap::dds::Reader<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_reader(
         participant, "rt/obstacles/xhmap", "default");
+    xhmap::dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(
+        participant, "rt/obstacles/tracks", "default");
+    xhmap_msgs::msg::dds_::ObstacleArray_ tracks;
+    bool have_tracks = false;
     xhmap_msgs::msg::dds_::XHMap_ xhmap_msg;
     xhmap::xh::XhMap xh_map;
     xhmap::xh::OccupancyGrid core_grid;
@@ -136,12 +159,16 @@ int main(int argc, char** argv) {
       reader.Wait(std::chrono::milliseconds(200));
       while (xhmap_reader.Take(xhmap_msg))
         have_map = xhmap::clients::FromXHMapMessage(xhmap_msg, xh_map);
+      while (tracks_reader.Take(tracks)) have_tracks = true;
       while (reader.Take(grid)) {
-        Show(grid, ++count, args.plain);
+        Show(grid, ++count, args.plain, have_tracks ? &tracks : nullptr);
         const auto now = std::chrono::steady_clock::now();
         if (!args.snapshots.empty() && now >= next_snapshot &&
             xhmap::clients::FromGridMessage(grid, core_grid)) {
-          xhmap::clients::WriteSnapshots(args.snapshots, core_grid, have_map ? &xh_map : nullptr);
+          xhmap::clients::WriteSnapshots(
+              args.snapshots, core_grid, have_map ? &xh_map : nullptr,
+              have_tracks ? xhmap::clients::FromTracksMessage(tracks)
+                          : std::vector<xhmap::xh::TrackMark>{});
           next_snapshot =
               now + std::chrono::milliseconds(static_cast<int>(args.snapshot_period_s * 1000));
         }

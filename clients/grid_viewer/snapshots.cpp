@@ -1,9 +1,9 @@
 #include "clients/grid_viewer/snapshots.h"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "services/obstacle/xh/pictures.h"
 
 namespace xhmap::clients {
 
@@ -42,6 +42,26 @@ bool FromXHMapMessage(const xhmap_msgs::msg::dds_::XHMap_& msg, xh::XhMap& out) 
   return true;
 }
 
+std::vector<xh::TrackMark> FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg) {
+  std::vector<xh::TrackMark> tracks;
+  for (const auto& o : msg.obstacles()) {
+    xh::TrackMark t;
+    t.id = o.id();
+    t.x_m = o.position().x();
+    t.y_m = o.position().y();
+    t.vx_mps = o.velocity().x();
+    t.vy_mps = o.velocity().y();
+    t.width_m = o.size().y();
+    if (!std::isfinite(t.x_m) || !std::isfinite(t.y_m) || !std::isfinite(t.vx_mps) ||
+        !std::isfinite(t.vy_mps)) {
+      continue;
+    }
+    if (!std::isfinite(t.width_m) || t.width_m < 0.0) t.width_m = 0.0;
+    tracks.push_back(t);
+  }
+  return tracks;
+}
+
 namespace {
 
 void WriteAtomically(const std::string& path, const cv::Mat& image) {
@@ -54,8 +74,9 @@ void WriteAtomically(const std::string& path, const cv::Mat& image) {
 
 }  // namespace
 
-void WriteSnapshots(const std::string& dir, const xh::OccupancyGrid& grid, const xh::XhMap* map) {
-  WriteAtomically(dir + "/grid.png", xh::RenderOccupancyGrid(grid, {}));
+void WriteSnapshots(const std::string& dir, const xh::OccupancyGrid& grid, const xh::XhMap* map,
+                    const std::vector<xh::TrackMark>& tracks) {
+  WriteAtomically(dir + "/grid.png", xh::RenderOccupancyGrid(grid, {}, 6, tracks));
   if (map != nullptr && map->layout.cells() > 0) {
     WriteAtomically(dir + "/xhmap.png", xh::RenderXhMap(*map));
   }

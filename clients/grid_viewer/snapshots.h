@@ -2,10 +2,13 @@
 #define XHMAP_CLIENTS_SNAPSHOTS_H_
 
 #include <string>
+#include <vector>
 
+#include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
 #include "services/obstacle/xh/occupancy_grid.h"
+#include "services/obstacle/xh/pictures.h"
 #include "services/obstacle/xh/xh_map.h"
 
 namespace xhmap::clients {
@@ -14,11 +17,14 @@ namespace xhmap::clients {
 // False when the message is inconsistent (sizes, ranges).
 bool FromGridMessage(const nav_msgs::msg::dds_::OccupancyGrid_& msg, xh::OccupancyGrid& out);
 bool FromXHMapMessage(const xhmap_msgs::msg::dds_::XHMap_& msg, xh::XhMap& out);
+// The tracks with a finite position and velocity; width is the extent along y.
+std::vector<xh::TrackMark> FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg);
 
 // Writes <dir>/grid.png and, when 'map' has cells, <dir>/xhmap.png (each
 // replaced atomically, so a viewer never sees half a file). Throws
 // std::runtime_error naming the file on failure.
-void WriteSnapshots(const std::string& dir, const xh::OccupancyGrid& grid, const xh::XhMap* map);
+void WriteSnapshots(const std::string& dir, const xh::OccupancyGrid& grid, const xh::XhMap* map,
+                    const std::vector<xh::TrackMark>& tracks = {});
 
 }  // namespace xhmap::clients
 

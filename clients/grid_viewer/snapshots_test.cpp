@@ -1,5 +1,7 @@
 #include "clients/grid_viewer/snapshots.h"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "services/obstacle/obstacle_conversions.h"
@@ -44,6 +46,27 @@ TEST(SnapshotsTest, GridSurvivesTheMessage) {
   EXPECT_NEAR(back.origin_y_m, -0.1, 1e-12);
   msg.info().width(4);
   EXPECT_FALSE(FromGridMessage(msg, back));
+}
+
+TEST(SnapshotsTest, TracksFromTheMessageSkipNonFinite) {
+  xhmap_msgs::msg::dds_::ObstacleArray_ msg;
+  xhmap_msgs::msg::dds_::Obstacle_ o;
+  o.id(7);
+  o.position().x(2.5);
+  o.position().y(-0.4);
+  o.velocity().y(0.1);
+  o.size().y(0.5);
+  msg.obstacles().push_back(o);
+  o.id(8);
+  o.position().x(std::numeric_limits<double>::quiet_NaN());
+  msg.obstacles().push_back(o);
+  const std::vector<xh::TrackMark> tracks = FromTracksMessage(msg);
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_EQ(tracks[0].id, 7u);
+  EXPECT_DOUBLE_EQ(tracks[0].x_m, 2.5);
+  EXPECT_DOUBLE_EQ(tracks[0].y_m, -0.4);
+  EXPECT_DOUBLE_EQ(tracks[0].vy_mps, 0.1);
+  EXPECT_DOUBLE_EQ(tracks[0].width_m, 0.5);
 }
 
 }  // namespace

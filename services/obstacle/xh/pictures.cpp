@@ -15,6 +15,7 @@ const cv::Scalar kBackground(255, 255, 255);
 const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kFaint(200, 200, 200);
 const cv::Scalar kRobot(0, 0, 220);
+const cv::Scalar kTrack(40, 160, 0);  // green (BGR)
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kSmall = 0.4;
 
@@ -48,7 +49,7 @@ cv::Vec3b OccupancyColour(std::int8_t v) {
 }  // namespace
 
 cv::Mat RenderOccupancyGrid(const OccupancyGrid& grid, const std::vector<Detection>& detections,
-                            int cell_px) {
+                            int cell_px, const std::vector<TrackMark>& tracks) {
   const int left = 56, right = 24, top = 34, bottom = 64;
   const int w = grid.height * cell_px;  // y across
   const int h = grid.width * cell_px;   // x up
@@ -99,6 +100,18 @@ cv::Mat RenderOccupancyGrid(const OccupancyGrid& grid, const std::vector<Detecti
          cv::Point(static_cast<int>(p.x) + r + 3, static_cast<int>(p.y) + 4), kSmall,
          cv::Scalar(220, 60, 0));
   }
+  // Tracks: a circle of the obstacle's width, its id, one second ahead.
+  for (const TrackMark& t : tracks) {
+    const cv::Point2d p = to_pixel(t.x_m, t.y_m);
+    const int r = std::max(4, static_cast<int>(0.5 * t.width_m / res * cell_px));
+    cv::circle(image, p, r, kTrack, 2, cv::LINE_AA);
+    const cv::Point2d ahead = to_pixel(t.x_m + t.vx_mps, t.y_m + t.vy_mps);
+    if (std::hypot(ahead.x - p.x, ahead.y - p.y) >= 2.0) {
+      cv::arrowedLine(image, p, ahead, kTrack, 2, cv::LINE_AA, 0, 0.3);
+    }
+    Text(image, Format("#%.0f", static_cast<double>(t.id)),
+         cv::Point(static_cast<int>(p.x) - r - 26, static_cast<int>(p.y) + 4), kSmall, kTrack);
+  }
   // Legend.
   const int ly = top + h + 44;
   int lx = left;
@@ -111,8 +124,15 @@ cv::Mat RenderOccupancyGrid(const OccupancyGrid& grid, const std::vector<Detecti
     Text(image, name, {lx + 16, ly + 11});
     lx += 84;
   }
-  cv::circle(image, {lx + 6, ly + 6}, 6, cv::Scalar(220, 60, 0), 2, cv::LINE_AA);
-  Text(image, "detection", {lx + 16, ly + 11});
+  if (!detections.empty()) {
+    cv::circle(image, {lx + 6, ly + 6}, 6, cv::Scalar(220, 60, 0), 2, cv::LINE_AA);
+    Text(image, "detection", {lx + 16, ly + 11});
+    lx += 96;
+  }
+  if (!tracks.empty()) {
+    cv::circle(image, {lx + 6, ly + 6}, 6, kTrack, 2, cv::LINE_AA);
+    Text(image, "track, 1 s ahead", {lx + 16, ly + 11});
+  }
   return image;
 }
 

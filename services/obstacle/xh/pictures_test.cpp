@@ -83,6 +83,40 @@ TEST_F(PicturesTest, GridShowsRobotObstacleAndFreeSpace) {
   EXPECT_EQ(cv::imread(path).size(), image.size());
 }
 
+TEST_F(PicturesTest, GridShowsTracksInGreen) {
+  OccupancyGrid grid;
+  grid.resolution_m = 0.1;
+  grid.width = 80;
+  grid.height = 80;
+  grid.origin_y_m = -4.0;
+  grid.data.assign(80 * 80, kOccupancyUnknown);
+  TrackMark t;
+  t.id = 12;
+  t.x_m = 4.25;  // off the metre lines
+  t.y_m = 1.25;
+  t.vy_mps = -0.5;
+  t.width_m = 0.6;
+  const int cell = 6, left = 56, top = 34;
+  const cv::Mat with = RenderOccupancyGrid(grid, {}, cell, {t});
+  const cv::Mat without = RenderOccupancyGrid(grid, {}, cell);
+  // The circle's edge 0.3 m beside the track is green, and grey without it.
+  const int px = static_cast<int>(left + (4.0 - (t.y_m + 0.3)) / 0.1 * cell);
+  const int py = static_cast<int>(top + (8.0 - t.x_m) / 0.1 * cell);
+  int green = 0;
+  for (int dx = -2; dx <= 2; ++dx) {
+    const cv::Vec3b v = with.at<cv::Vec3b>(py, px + dx);
+    green += v[1] > 120 && v[0] < 100 && v[2] < 100;
+  }
+  EXPECT_GT(green, 0);
+  EXPECT_EQ(without.at<cv::Vec3b>(py, px), cv::Vec3b(150, 150, 150));
+  // The arrow points where it will be in 1 s (0.5 m to the right).
+  const int ax = static_cast<int>(left + (4.0 - (t.y_m - 0.45)) / 0.1 * cell);
+  const cv::Vec3b a = with.at<cv::Vec3b>(py, ax);
+  EXPECT_GT(a[1], 120);
+  EXPECT_LT(a[2], 100);
+  WritePng(PictureDir() + "/xh_grid_tracks.png", with);
+}
+
 TEST_F(PicturesTest, XhMapAndOverlay) {
   Pipeline p(options_);
   const cv::Mat frame = Frame();
