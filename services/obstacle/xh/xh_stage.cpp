@@ -194,17 +194,12 @@ void ClassifyUprightRowU8Generic(const std::uint8_t* __restrict row, int u0, int
 }
 
 #if XHMAP_XH_X86
-template <typename T>
-__attribute__((target("avx2"))) void ScatterChunk32(__m256i v, unsigned left,
-                                                    const std::uint8_t* slot, const T* row,
-                                                    int band, int offset, const CellSums& cells);
-
 // One slot value of a kept chunk: its pixels' count, column offsets and (for
 // float input) disparities added to its cell; returns the mask of those
 // pixels. Slot 255 matches no pixel and adds zeros to a real cell, so the
 // caller need not test whether any pixels are left.
 template <typename T>
-__attribute__((target("avx2,bmi"), always_inline)) inline unsigned AddSlot(
+__attribute__((target("avx2"), always_inline)) inline unsigned AddSlot(
     std::uint8_t s, __m256i bytes, const __m256i* lanes, const T* row, std::size_t cell_row,
     int offset, const CellSums& cells) {
   const __m256i zero = _mm256_setzero_si256();
@@ -334,7 +329,6 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
     const __m256i s01 = _mm256_packs_epi32(s[0], s[1]);
     const __m256i s23 = _mm256_packs_epi32(s[2], s[3]);
     const __m256i bytes = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(s01, s23), order);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), bytes);
     if (p.chunks != nullptr) {
       // One popcount for the chunk's floor, on the scalar units.
       const unsigned m = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(f[0]))) |
@@ -356,6 +350,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
       kept_chunks += kept != 0;
       continue;
     }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), bytes);
     // Floor masks (-1) as 16-bit lanes, subtracted from the column counts.
     const __m256i f01 = _mm256_permute4x64_epi64(_mm256_packs_epi32(f[0], f[1]), 0xd8);
     const __m256i f23 = _mm256_permute4x64_epi64(_mm256_packs_epi32(f[2], f[3]), 0xd8);
@@ -404,7 +399,6 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
     const __m256i in_range = _mm256_andnot_si256(floor, InsideU8(d, rlo, rhi));
     const __m256i keep = _mm256_andnot_si256(floor, InsideU8(d, klo, khi));
     const __m256i s = _mm256_blendv_epi8(reject, _mm256_sub_epi8(d, rlo), keep);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), s);
     const __m256i valid = _mm256_andnot_si256(_mm256_cmpeq_epi8(d, zero), ones);
     valid_acc = _mm256_add_epi64(valid_acc, _mm256_sad_epu8(valid, zero));
     in_range_acc =
@@ -422,6 +416,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
       kept_chunks += kept != 0;
       continue;
     }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), s);
     const __m256i f0 = _mm256_cvtepi8_epi16(_mm256_castsi256_si128(floor));
     const __m256i f1 = _mm256_cvtepi8_epi16(_mm256_extracti128_si256(floor, 1));
     __m256i* c0 = reinterpret_cast<__m256i*>(floor_col + u);
@@ -647,44 +642,20 @@ inline __m128i LoadSlots(const std::uint8_t* slot, std::uint8_t reject, unsigned
 #endif
 
 #if XHMAP_XH_X86
-// The 32-pixel AVX2 form of ScatterChunk.
+// The 32-pixel AVX2 form of ScatterChunk: AddSlot for each slot value.
 template <typename T>
 __attribute__((target("avx2"))) void ScatterChunk32(__m256i v, unsigned left,
                                                     const std::uint8_t* slot, const T* row,
                                                     int band, int offset, const CellSums& cells) {
-  const __m256i zero = _mm256_setzero_si256();
-  const __m256i lane = _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
-                                        17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
-  while (left != 0) {
-    const std::uint8_t s = slot[__builtin_ctz(left)];
-    const __m256i eq = _mm256_cmpeq_epi8(v, _mm256_set1_epi8(static_cast<char>(s)));
-    const unsigned match = static_cast<unsigned>(_mm256_movemask_epi8(eq));
-    left &= ~match;
-    const __m256i k4 = _mm256_sad_epu8(_mm256_and_si256(eq, lane), zero);
-    const __m128i k2 = _mm_add_epi64(_mm256_castsi256_si128(k4), _mm256_extracti128_si256(k4, 1));
-    const int n = __builtin_popcount(match);
-    const int k = _mm_cvtsi128_si32(k2) + _mm_extract_epi16(k2, 4);
-    const std::size_t i = static_cast<std::size_t>(band) * cells.levels + s;
-    cells.count[i] += static_cast<std::uint32_t>(n);
-    cells.offset[i] += static_cast<std::uint64_t>(k + n * offset);
-    if constexpr (std::is_same_v<T, float>) {
-      const __m128i lo = _mm256_castsi256_si128(eq);
-      const __m128i hi = _mm256_extracti128_si256(eq, 1);
-      __m256 sum =
-          _mm256_and_ps(_mm256_loadu_ps(row), _mm256_castsi256_ps(_mm256_cvtepi8_epi32(lo)));
-      sum = _mm256_add_ps(
-          sum, _mm256_and_ps(_mm256_loadu_ps(row + 8),
-                             _mm256_castsi256_ps(_mm256_cvtepi8_epi32(_mm_srli_si128(lo, 8)))));
-      sum = _mm256_add_ps(sum, _mm256_and_ps(_mm256_loadu_ps(row + 16),
-                                             _mm256_castsi256_ps(_mm256_cvtepi8_epi32(hi))));
-      sum = _mm256_add_ps(
-          sum, _mm256_and_ps(_mm256_loadu_ps(row + 24),
-                             _mm256_castsi256_ps(_mm256_cvtepi8_epi32(_mm_srli_si128(hi, 8)))));
-      __m128 h = _mm_add_ps(_mm256_castps256_ps128(sum), _mm256_extractf128_ps(sum, 1));
-      h = _mm_add_ps(h, _mm_movehl_ps(h, h));
-      h = _mm_add_ss(h, _mm_shuffle_ps(h, h, 1));
-      cells.disparity[i] += _mm_cvtss_f32(h);
+  __m256i lanes[4];
+  if constexpr (std::is_same_v<T, float>) {
+    for (int j = 0; j < 4; ++j) {
+      lanes[j] = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(slot + 8 * j)));
     }
+  }
+  const std::size_t cell_row = static_cast<std::size_t>(band) * cells.levels;
+  while (left != 0) {
+    left &= ~AddSlot(slot[__builtin_ctz(left)], v, lanes, row, cell_row, offset, cells);
   }
 }
 
@@ -1188,21 +1159,22 @@ void XhStage::Prepare(const XhMapLayout& layout, int rows, int levels) {
     cell_offset_.assign(cells, 0);
     cell_disparity_.assign(cells, 0.0);
     lane_count_.assign(32 * cells, 0);
+    // Bands depend on the width and their number only.
     band_begin_.assign(static_cast<std::size_t>(bands_) + 1, 0);
-  }
-  for (int b = 0; b <= bands_; ++b) band_begin_[b] = layout.BandBegin(b);
-  whole_chunks_ = true;
-  for (int b = 0; b < bands_; ++b) whole_chunks_ = whole_chunks_ && band_begin_[b] % 32 == 0;
-  const std::size_t chunks = static_cast<std::size_t>(width) / 32 + 1;
-  floor_chunk_.assign(chunks, 0);
-  chunk_band_.assign(chunks, 0);
-  chunk_offset_.assign(chunks, 0);
-  if (kept_chunks_.size() < chunks) kept_chunks_.resize(chunks);
-  if (whole_chunks_) {
-    for (std::size_t c = 0; c + 1 < chunks; ++c) {
-      const int band = layout.BandOf(static_cast<int>(32 * c));
-      chunk_band_[c] = static_cast<std::uint8_t>(band);
-      chunk_offset_[c] = static_cast<std::uint16_t>(32 * c - band_begin_[band]);
+    for (int b = 0; b <= bands_; ++b) band_begin_[b] = layout.BandBegin(b);
+    whole_chunks_ = true;
+    for (int b = 0; b < bands_; ++b) whole_chunks_ = whole_chunks_ && band_begin_[b] % 32 == 0;
+    const std::size_t chunks = static_cast<std::size_t>(width) / 32 + 1;
+    floor_chunk_.assign(chunks, 0);
+    chunk_band_.assign(chunks, 0);
+    chunk_offset_.assign(chunks, 0);
+    kept_chunks_.assign(chunks, internal::KeptChunk{});
+    if (whole_chunks_) {
+      for (std::size_t c = 0; c + 1 < chunks; ++c) {
+        const int band = layout.BandOf(static_cast<int>(32 * c));
+        chunk_band_[c] = static_cast<std::uint8_t>(band);
+        chunk_offset_[c] = static_cast<std::uint16_t>(32 * c - band_begin_[band]);
+      }
     }
   }
   if (static_cast<int>(floor_bin_of_row_.size()) < rows) floor_bin_of_row_.resize(rows);
