@@ -4,7 +4,7 @@ xhmap_target_warnings(xhmap_grid_text)
 
 # Messages back to core types for the PNG snapshots.
 add_library(xhmap_grid_snapshots STATIC snapshots.cpp)
-target_link_libraries(xhmap_grid_snapshots PUBLIC xhmap_xh xhmap_xh_pictures xhmap_msgs)
+target_link_libraries(xhmap_grid_snapshots PUBLIC xhmap_xh xhmap_xh_pictures xhmap_grid_text xhmap_msgs)
 xhmap_target_warnings(xhmap_grid_snapshots)
 
 add_executable(xhmap-grid-viewer grid_viewer_main.cpp)

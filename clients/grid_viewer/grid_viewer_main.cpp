@@ -52,7 +52,7 @@ int Usage(const std::string& problem) {
 }
 
 void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain,
-          const xhmap_msgs::msg::dds_::ObstacleArray_* tracks) {
+          const std::vector<xhmap::clients::TrackLine>* tracks) {
   xhmap::clients::GridView view;
   view.width = static_cast<int>(g.info().width());
   view.height = static_cast<int>(g.info().height());
@@ -74,18 +74,8 @@ void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain,
   out += head;
   for (const auto& line : xhmap::clients::DrawGrid(view, 78, 40)) out += "|" + line + "|\n";
   if (tracks != nullptr) {
-    out += "tracks (rt/obstacles/tracks): " + std::to_string(tracks->obstacles().size()) + "\n";
-    for (const auto& o : tracks->obstacles()) {
-      xhmap::clients::TrackLine t;
-      t.id = o.id();
-      t.x_m = o.position().x();
-      t.y_m = o.position().y();
-      t.vx_mps = o.velocity().x();
-      t.vy_mps = o.velocity().y();
-      t.detections = o.detection_count();
-      t.age_s = o.age();
-      out += "  " + xhmap::clients::FormatTrack(t) + "\n";
-    }
+    out += "tracks (rt/obstacles/tracks): " + std::to_string(tracks->size()) + "\n";
+    for (const auto& t : *tracks) out += "  " + xhmap::clients::FormatTrack(t) + "\n";
   }
   std::cout << out << std::flush;
 }
@@ -146,6 +136,8 @@ int main(int argc, char** argv) {
     xhmap::dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(
         participant, "rt/obstacles/tracks", "default");
     xhmap_msgs::msg::dds_::ObstacleArray_ tracks;
+    std::vector<xhmap::xh::TrackMark> track_marks;
+    std::vector<xhmap::clients::TrackLine> track_lines;
     bool have_tracks = false;
     xhmap_msgs::msg::dds_::XHMap_ xhmap_msg;
     xhmap::xh::XhMap xh_map;
@@ -159,16 +151,19 @@ int main(int argc, char** argv) {
       reader.Wait(std::chrono::milliseconds(200));
       while (xhmap_reader.Take(xhmap_msg))
         have_map = xhmap::clients::FromXHMapMessage(xhmap_msg, xh_map);
-      while (tracks_reader.Take(tracks)) have_tracks = true;
+      bool new_tracks = false;
+      while (tracks_reader.Take(tracks)) new_tracks = true;
+      if (new_tracks) {
+        xhmap::clients::FromTracksMessage(tracks, track_marks, track_lines);
+        have_tracks = true;
+      }
       while (reader.Take(grid)) {
-        Show(grid, ++count, args.plain, have_tracks ? &tracks : nullptr);
+        Show(grid, ++count, args.plain, have_tracks ? &track_lines : nullptr);
         const auto now = std::chrono::steady_clock::now();
         if (!args.snapshots.empty() && now >= next_snapshot &&
             xhmap::clients::FromGridMessage(grid, core_grid)) {
-          xhmap::clients::WriteSnapshots(
-              args.snapshots, core_grid, have_map ? &xh_map : nullptr,
-              have_tracks ? xhmap::clients::FromTracksMessage(tracks)
-                          : std::vector<xhmap::xh::TrackMark>{});
+          xhmap::clients::WriteSnapshots(args.snapshots, core_grid,
+                                         have_map ? &xh_map : nullptr, track_marks);
           next_snapshot =
               now + std::chrono::milliseconds(static_cast<int>(args.snapshot_period_s * 1000));
         }

@@ -42,8 +42,10 @@ bool FromXHMapMessage(const xhmap_msgs::msg::dds_::XHMap_& msg, xh::XhMap& out) 
   return true;
 }
 
-std::vector<xh::TrackMark> FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg) {
-  std::vector<xh::TrackMark> tracks;
+void FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg,
+                       std::vector<xh::TrackMark>& marks, std::vector<TrackLine>& lines) {
+  marks.clear();
+  lines.clear();
   for (const auto& o : msg.obstacles()) {
     xh::TrackMark t;
     t.id = o.id();
@@ -57,9 +59,9 @@ std::vector<xh::TrackMark> FromTracksMessage(const xhmap_msgs::msg::dds_::Obstac
       continue;
     }
     if (!std::isfinite(t.width_m) || t.width_m < 0.0) t.width_m = 0.0;
-    tracks.push_back(t);
+    marks.push_back(t);
+    lines.push_back(TrackLine{t.id, t.x_m, t.y_m, t.vx_mps, t.vy_mps, o.detection_count(), o.age()});
   }
-  return tracks;
 }
 
 namespace {

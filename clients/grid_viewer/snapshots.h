@@ -7,6 +7,7 @@
 #include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
+#include "clients/grid_viewer/grid_text.h"
 #include "services/obstacle/xh/occupancy_grid.h"
 #include "services/obstacle/xh/pictures.h"
 #include "services/obstacle/xh/xh_map.h"
@@ -17,8 +18,10 @@ namespace xhmap::clients {
 // False when the message is inconsistent (sizes, ranges).
 bool FromGridMessage(const nav_msgs::msg::dds_::OccupancyGrid_& msg, xh::OccupancyGrid& out);
 bool FromXHMapMessage(const xhmap_msgs::msg::dds_::XHMap_& msg, xh::XhMap& out);
-// The tracks with a finite position and velocity; width is the extent along y.
-std::vector<xh::TrackMark> FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg);
+// The tracks with a finite position and velocity, once for the picture
+// (width is the extent along y) and once for the terminal list.
+void FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg,
+                       std::vector<xh::TrackMark>& marks, std::vector<TrackLine>& lines);
 
 // Writes <dir>/grid.png and, when 'map' has cells, <dir>/xhmap.png (each
 // replaced atomically, so a viewer never sees half a file). Throws
