@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages xhmap needs to build, test and run.
+# Installs the Debian 12 packages xhmap needs to build, test and run, or
+# the packages named as arguments instead (scripts/compose.sh does that).
 # Idempotent; run as root (or with sudo available).
 set -euo pipefail
 
@@ -13,6 +14,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   python3
 )
+if [ $# -gt 0 ]; then PACKAGES=("$@"); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
