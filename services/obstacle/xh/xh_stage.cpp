@@ -231,6 +231,21 @@ __attribute__((target("avx2"), always_inline)) inline unsigned AddSlot(
   return match;
 }
 
+// Lists chunk c for the second pass when any of its 32 slots is not
+// 'reject', without a branch: a chunk that keeps nothing leaves 'count' as
+// it is, and the next chunk overwrites its entry.
+__attribute__((target("avx2"), always_inline)) inline void ListChunk(const ChunkWork& work, int c,
+                                                                     __m256i slots, __m256i reject,
+                                                                     int& count) {
+  const unsigned kept =
+      ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(slots, reject)));
+  KeptChunk& entry = work.kept[count];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(entry.slots), slots);
+  entry.mask = kept;
+  entry.chunk = c;
+  count += kept != 0;
+}
+
 // The second pass: the kept pixels of the 'count' chunks listed in
 // work.kept. Two slot values per chunk are taken without a test (most
 // chunks hold one or two: an obstacle's surface and its noise), so that
@@ -340,14 +355,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowF32Avx2(const float* __re
                              << 24;
       const int c = u >> 5;
       p.chunks->floor[c] += static_cast<std::uint32_t>(__builtin_popcount(m));
-      const unsigned kept = ~static_cast<unsigned>(_mm256_movemask_epi8(
-          _mm256_cmpeq_epi8(bytes, _mm256_set1_epi8(static_cast<char>(p.reject)))));
-      // Listed without a branch: the next chunk overwrites an entry it did not keep.
-      KeptChunk& entry = p.chunks->kept[kept_chunks];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(entry.slots), bytes);
-      entry.mask = kept;
-      entry.chunk = c;
-      kept_chunks += kept != 0;
+      ListChunk(*p.chunks, c, bytes, _mm256_set1_epi8(static_cast<char>(p.reject)), kept_chunks);
       continue;
     }
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), bytes);
@@ -407,13 +415,7 @@ __attribute__((target("avx2"))) void ClassifyUprightRowU8Avx2(const std::uint8_t
       const int c = u >> 5;
       p.chunks->floor[c] += static_cast<std::uint32_t>(
           __builtin_popcount(static_cast<unsigned>(_mm256_movemask_epi8(floor))));
-      const unsigned kept =
-          ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(s, reject)));
-      KeptChunk& entry = p.chunks->kept[kept_chunks];  // as in the float kernel
-      _mm256_store_si256(reinterpret_cast<__m256i*>(entry.slots), s);
-      entry.mask = kept;
-      entry.chunk = c;
-      kept_chunks += kept != 0;
+      ListChunk(*p.chunks, c, s, reject, kept_chunks);
       continue;
     }
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + u), s);
