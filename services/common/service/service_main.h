@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "services/common/config/dictionary.h"
+#include "services/common/dds/shm_cleanup.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/service/service_options.h"
 
@@ -52,6 +53,7 @@ int ServiceMain(int argc, char** argv, const ServiceMainSpec& spec, ReadOptions 
   if (!cli.profiles_file.empty()) dds.profiles_file = cli.profiles_file;
   if (cli.domain_id >= 0) dds.domain_id = cli.domain_id;
   try {
+    dds::RemoveStaleSharedMemory();  // what killed participants left in /dev/shm
     return run(dds, options, cli, stop);
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": " << e.what() << "\n";
