@@ -35,8 +35,18 @@ struct Range {
 // This is the only place in the project that knows YAML.
 class Dictionary {
  public:
-  // Throws ConfigError if the file cannot be read, is not YAML, or its top
-  // level is not a mapping.
+  // What a file may hold, checked when it is loaded: levels of nesting below
+  // the top-level mapping, values (with every alias expanded) and bytes.
+  static constexpr int kMaxDepth = 64;
+  static constexpr std::size_t kMaxValues = 100000;
+  static constexpr std::size_t kMaxFileBytes = std::size_t{4} << 20;
+
+  // Throws ConfigError if the file cannot be read or holds more than
+  // kMaxFileBytes, is not YAML, its top level is not a mapping, or it breaks
+  // a rule the key paths rely on: every key a non-empty string without '.',
+  // '[' or ']', no key twice in one mapping, at most kMaxDepth levels and
+  // kMaxValues values. Messages give the file, the line and column, and the
+  // key path. No yaml-cpp exception leaves this class.
   static Dictionary LoadFile(const std::string& path);
   static Dictionary LoadString(const std::string& yaml, const std::string& source = "<string>");
 
