@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
     xhmap::dds::Participant participant(options);
     xhmap::dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(participant,
                                                                              args.topic, "map");
-    stop.OnStop([&reader] { reader.Interrupt(); });
+    const auto interrupt = stop.OnStop([&reader] { reader.Interrupt(); });
     xhmap::dds::Reader<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_reader(
         participant, "rt/obstacles/xhmap", "default");
     xhmap::dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(

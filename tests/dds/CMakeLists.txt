@@ -2,6 +2,21 @@
 # the localhost-only profile on a random domain per run.
 xhmap_add_gtest(NAME xhmap_type_names_test SOURCES type_names_test.cpp LIBRARIES xhmap_msgs)
 
+# Samples a hostile or broken peer sends, as bytes (tests and the hostile
+# publisher).
+add_library(xhmap_hostile_samples STATIC hostile_samples.cpp)
+target_link_libraries(xhmap_hostile_samples PUBLIC xhmap_dds xhmap_msgs)
+target_include_directories(xhmap_hostile_samples PUBLIC ${PROJECT_SOURCE_DIR})
+xhmap_target_warnings(xhmap_hostile_samples)
+
+xhmap_add_gtest(NAME xhmap_checked_reader_test SOURCES checked_reader_test.cpp
+                LIBRARIES xhmap_hostile_samples xhmap_allocation_counter LABELS dds)
+
+# Sends hostile samples (bytes as they are) to a topic.
+add_executable(xhmap_raw_publisher raw_publisher.cpp)
+target_link_libraries(xhmap_raw_publisher PRIVATE xhmap_hostile_samples)
+xhmap_target_warnings(xhmap_raw_publisher)
+
 add_executable(xhmap_fastdds_peer fastdds_peer.cpp)
 target_link_libraries(xhmap_fastdds_peer PRIVATE xhmap_dds xhmap_msgs)
 target_include_directories(xhmap_fastdds_peer PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,15 +1,18 @@
 # The RAII layer over Fast DDS shared by every service: participant, typed
 # writer and reader from XML profile names, status-event counting, ROS 2
 # environment variables, and stop on SIGINT/SIGTERM.
-add_library(xhmap_dds STATIC participant.cpp events.cpp environment.cpp stop_signal.cpp
-                             shm_cleanup.cpp)
-target_link_libraries(xhmap_dds PUBLIC xhmap_geometry fastrtps fastcdr Threads::Threads)
+add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
+                             sequence_checks.cpp shm_cleanup.cpp)
+target_link_libraries(xhmap_dds PUBLIC xhmap_geometry xhmap_msgs fastrtps fastcdr Threads::Threads)
 # Position independent: the Python listeners' shared library links it.
 set_target_properties(xhmap_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_dds)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_dds_environment_test SOURCES environment_test.cpp
+                  LIBRARIES xhmap_dds)
+  xhmap_add_gtest(NAME xhmap_dds_test
+                  SOURCES events_test.cpp stop_signal_test.cpp
                   LIBRARIES xhmap_dds)
   xhmap_add_gtest(NAME xhmap_dds_shm_cleanup_test SOURCES shm_cleanup_test.cpp
                   LIBRARIES xhmap_dds)

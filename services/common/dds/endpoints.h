@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -20,6 +21,27 @@
 #include "services/common/dds/participant.h"
 
 namespace xhmap::dds {
+
+// What one reader lets a remote writer make it hold.
+struct ReaderLimits {
+  // Largest serialized sample taken [bytes]; larger ones are dropped and
+  // counted as oversized.
+  std::uint32_t max_sample_bytes = 16u << 20;
+  // Samples kept in the history (KEEP_LAST depth and resource limits);
+  // 0 keeps the profile's depth.
+  int max_samples = 0;
+  // Remote writers matched at once.
+  int max_writers = 16;
+};
+
+// The serialized size of 'payload_bytes' of sequence data with 'extra_bytes'
+// for the rest of the message [bytes], saturated to what a reader limit holds.
+std::uint32_t SampleBytes(std::uint64_t payload_bytes, std::uint64_t extra_bytes = 64u << 10);
+
+// Applies 'limits' to a reader's QoS: history depth and resource limits,
+// matched writers, and payloads freed once a sample is taken (the
+// reallocating pool keeps the largest payload it ever received).
+void ApplyLimits(const ReaderLimits& limits, eprosima::fastdds::dds::DataReaderQos& qos);
 
 // A writer of one topic, created from a data_writer profile of the XML file
 // ("sensor_data", "default", "map"). Owns its publisher.
@@ -90,16 +112,22 @@ class Writer {
 
 // A reader of one topic, created from a data_reader profile. Samples are
 // taken by the owner's thread (Take / Wait), so processing never runs on a
-// DDS thread.
+// DDS thread. Bytes that do not deserialize and samples above the limits
+// never reach the owner: they are dropped and counted (malformed,
+// oversized), and payloads are freed once taken, so a burst of large
+// samples is not kept.
 template <typename PubSubType>
 class Reader {
  public:
   using Message = typename PubSubType::type;
 
-  Reader(Participant& participant, const std::string& topic, const std::string& qos_profile)
+  Reader(Participant& participant, const std::string& topic, const std::string& qos_profile,
+         const ReaderLimits& limits = ReaderLimits())
       : participant_(participant), events_(participant.events(), topic) {
     namespace edds = eprosima::fastdds::dds;
     edds::Topic* t = participant.GetTopic<PubSubType>(topic);
+    type_ = &participant.CheckedTypeOf<PubSubType>();
+    type_->AcceptUpTo(limits.max_sample_bytes);
     subscriber_ = participant.get()->create_subscriber(edds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber_ == nullptr) throw DdsError("cannot create a subscriber for '" + topic + "'");
     edds::DataReaderQos qos;
@@ -108,6 +136,7 @@ class Reader {
       participant.get()->delete_subscriber(subscriber_);
       throw DdsError("no data_reader profile '" + qos_profile + "' for topic '" + topic + "'");
     }
+    ApplyLimits(limits, qos);
     events_.set_on_data([this] {
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -168,6 +197,12 @@ class Reader {
     cv_.notify_all();
   }
 
+  // Samples dropped by this reader's type support (shared with other
+  // readers of the type on the participant).
+  std::uint64_t malformed() const { return type_->counters().malformed.load(); }
+  std::uint64_t oversized() const { return type_->counters().oversized.load(); }
+  std::uint32_t max_sample_bytes() const { return type_->max_bytes(); }
+
   int matched_writers() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus status;
     reader_->get_subscription_matched_status(status);
@@ -179,6 +214,7 @@ class Reader {
  private:
   Participant& participant_;
   ReaderEvents events_;
+  CheckedType<PubSubType>* type_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::mutex mutex_;

@@ -6,32 +6,26 @@ namespace xhmap::dds {
 
 namespace edds = eprosima::fastdds::dds;
 
-RateLimitedLog::RateLimitedLog(std::chrono::milliseconds interval) : interval_(interval) {}
+RateLimitedLog::RateLimitedLog(std::chrono::milliseconds interval, std::ostream* out)
+    : interval_(interval), out_(out) {}
 
 void RateLimitedLog::Warn(const std::string& kind, const std::string& message) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
-  Slot* slot = nullptr;
-  for (Slot& s : slots_) {
-    if (s.kind == kind) {
-      slot = &s;
-      break;
-    }
-    if (s.kind.empty() && slot == nullptr) slot = &s;
-  }
-  if (slot == nullptr) slot = &slots_[0];  // more kinds than slots: share one
-  if (slot->kind == kind && now - slot->last < interval_) {
-    ++slot->suppressed;
+  auto it = slots_.find(kind);
+  if (it == slots_.end() && slots_.size() < kMaxKinds) it = slots_.emplace(kind, Slot()).first;
+  Slot& slot = it != slots_.end() ? it->second : overflow_;
+  if (slot.used && now - slot.last < interval_) {
+    ++slot.suppressed;
     return;
   }
-  std::cerr << "warning: " << message;
-  if (slot->kind == kind && slot->suppressed > 0) {
-    std::cerr << " (" << slot->suppressed << " similar suppressed)";
-  }
-  std::cerr << std::endl;
-  slot->kind = kind;
-  slot->last = now;
-  slot->suppressed = 0;
+  std::ostream& out = out_ != nullptr ? *out_ : std::cerr;
+  out << "warning: " << message;
+  if (slot.suppressed > 0) out << " (" << slot.suppressed << " similar suppressed)";
+  out << std::endl;
+  slot.used = true;
+  slot.last = now;
+  slot.suppressed = 0;
 }
 
 RateLimitedLog& Log() {

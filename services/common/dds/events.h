@@ -3,10 +3,13 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -23,22 +26,29 @@ struct EventCounters {
   std::atomic<std::uint64_t> deadline_missed{0};
 };
 
-// Prints 'message' to stderr at most once per 'interval' for each 'kind',
-// with the number of repeats suppressed in between. Thread-safe.
+// Prints 'message' to 'out' at most once per 'interval' for each 'kind',
+// with the number of repeats suppressed in between. Kinds beyond the first
+// kMaxKinds share one limit (kinds can come from remote input, so their
+// number must not grow the log without bound). Thread-safe.
 class RateLimitedLog {
  public:
-  explicit RateLimitedLog(std::chrono::milliseconds interval = std::chrono::seconds(5));
+  static constexpr std::size_t kMaxKinds = 256;
+
+  explicit RateLimitedLog(std::chrono::milliseconds interval = std::chrono::seconds(5),
+                          std::ostream* out = nullptr);
   void Warn(const std::string& kind, const std::string& message);
 
  private:
-  std::chrono::milliseconds interval_;
-  std::mutex mutex_;
   struct Slot {
-    std::string kind;
     std::chrono::steady_clock::time_point last;
     std::uint64_t suppressed = 0;
+    bool used = false;
   };
-  Slot slots_[16];
+  std::chrono::milliseconds interval_;
+  std::ostream* out_;  // null: std::cerr
+  std::mutex mutex_;
+  std::unordered_map<std::string, Slot> slots_;
+  Slot overflow_;
 };
 
 // Shared by all services: the process-wide rate-limited warning log.

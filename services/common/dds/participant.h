@@ -11,6 +11,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "services/common/dds/checked_type.h"
 #include "services/common/dds/events.h"
 
 namespace xhmap::dds {
@@ -45,15 +46,25 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  // The topic 'name' of type PubSubType, registering the type and creating
-  // the topic on first use.
+  // The topic 'name' of type PubSubType, registering the type (as a
+  // CheckedType) and creating the topic on first use.
   template <typename PubSubType>
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new CheckedType<PubSubType>());
     return CreateTopic(name, type);
+  }
+
+  // The registered type support of PubSubType (GetTopic registers it).
+  template <typename PubSubType>
+  CheckedType<PubSubType>& CheckedTypeOf() {
+    const PubSubType probe;
+    auto* type =
+        dynamic_cast<CheckedType<PubSubType>*>(participant_->find_type(probe.getName()).get());
+    if (type == nullptr) throw DdsError(std::string("type not registered: ") + probe.getName());
+    return *type;
   }
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }

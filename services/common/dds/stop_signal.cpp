@@ -47,19 +47,36 @@ bool StopSignal::WaitFor(std::chrono::nanoseconds d) {
 }
 
 void StopSignal::Stop() {
-  std::function<void()> f;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopped_.exchange(true)) return;
-    f = on_stop_;
   }
   cv_.notify_all();
-  if (f) f();
+  std::lock_guard<std::mutex> lock(callback_mutex_);
+  if (on_stop_) on_stop_();
 }
 
-void StopSignal::OnStop(std::function<void()> f) {
-  std::lock_guard<std::mutex> lock(mutex_);
+StopSignal::Registration StopSignal::OnStop(std::function<void()> f) {
+  std::lock_guard<std::mutex> lock(callback_mutex_);
   on_stop_ = std::move(f);
+  if (stopped_.load() && on_stop_) on_stop_();
+  return Registration(this);
+}
+
+StopSignal::Registration& StopSignal::Registration::operator=(Registration&& other) noexcept {
+  if (this != &other) {
+    Reset();
+    owner_ = other.owner_;
+    other.owner_ = nullptr;
+  }
+  return *this;
+}
+
+void StopSignal::Registration::Reset() {
+  if (owner_ == nullptr) return;
+  std::lock_guard<std::mutex> lock(owner_->callback_mutex_);
+  owner_->on_stop_ = nullptr;
+  owner_ = nullptr;
 }
 
 }  // namespace xhmap::dds

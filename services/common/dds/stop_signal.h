@@ -26,13 +26,36 @@ class StopSignal {
   bool WaitFor(std::chrono::nanoseconds d);
   // Requests a stop as a signal would (also used by tests and on errors).
   void Stop();
-  // Called once, from the signal thread, when a stop is requested.
-  void OnStop(std::function<void()> f);
+  // Keeps a callback registered with OnStop; unregisters it when destroyed,
+  // after any call of it in progress has returned. Whatever the callback
+  // uses must outlive the Registration.
+  class Registration {
+   public:
+    Registration() = default;
+    explicit Registration(StopSignal* owner) : owner_(owner) {}
+    ~Registration() { Reset(); }
+    Registration(Registration&& other) noexcept : owner_(other.owner_) { other.owner_ = nullptr; }
+    Registration& operator=(Registration&& other) noexcept;
+    Registration(const Registration&) = delete;
+    Registration& operator=(const Registration&) = delete;
+    void Reset();
+
+   private:
+    StopSignal* owner_ = nullptr;
+  };
+
+  // 'f' is called once when a stop is requested (from the thread that
+  // requests it; at once if one already was), as long as the returned
+  // Registration lives. One callback at a time: a new one replaces the old.
+  [[nodiscard]] Registration OnStop(std::function<void()> f);
 
  private:
   std::atomic<bool> stopped_{false};
   std::mutex mutex_;
   std::condition_variable cv_;
+  // Guards on_stop_ and is held while it runs, so unregistering waits for
+  // a call in progress.
+  std::mutex callback_mutex_;
   std::function<void()> on_stop_;
   std::thread waiter_;
 };

@@ -19,15 +19,19 @@ namespace {
 
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
+std::atomic<std::size_t> g_largest{0};
 
-void Count() {
+void Count(std::size_t size) {
   if (g_counting.load(std::memory_order_relaxed)) {
     g_allocations.fetch_add(1, std::memory_order_relaxed);
+    std::size_t largest = g_largest.load(std::memory_order_relaxed);
+    while (size > largest && !g_largest.compare_exchange_weak(largest, size)) {
+    }
   }
 }
 
 void* NewOrThrow(std::size_t size, std::size_t alignment) {
-  Count();
+  Count(size);
   void* p = alignment > alignof(std::max_align_t) ? __libc_memalign(alignment, size ? size : 1)
                                                   : __libc_malloc(size ? size : 1);
   if (p == nullptr) throw std::bad_alloc();
@@ -40,6 +44,7 @@ namespace xhmap::testing {
 
 CountAllocations::CountAllocations() {
   g_allocations = 0;
+  g_largest = 0;
   g_counting = true;
 }
 
@@ -47,31 +52,33 @@ CountAllocations::~CountAllocations() { g_counting = false; }
 
 long CountAllocations::count() const { return g_allocations.load(); }
 
+std::size_t CountAllocations::largest_bytes() const { return g_largest.load(); }
+
 }  // namespace xhmap::testing
 
 extern "C" {
 void* malloc(std::size_t size) noexcept {
-  Count();
+  Count(size);
   return __libc_malloc(size);
 }
 void* calloc(std::size_t count, std::size_t size) noexcept {
-  Count();
+  Count(count * size);
   return __libc_calloc(count, size);
 }
 void* realloc(void* p, std::size_t size) noexcept {
-  Count();
+  Count(size);
   return __libc_realloc(p, size);
 }
 void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  Count();
+  Count(size);
   return __libc_memalign(alignment, size);
 }
 void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  Count();
+  Count(size);
   return __libc_memalign(alignment, size);
 }
 int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  Count();
+  Count(size);
   void* p = __libc_memalign(alignment, size);
   if (p == nullptr) return ENOMEM;
   *out = p;

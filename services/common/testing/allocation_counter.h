@@ -1,6 +1,8 @@
 #ifndef XHMAP_TESTING_ALLOCATION_COUNTER_H_
 #define XHMAP_TESTING_ALLOCATION_COUNTER_H_
 
+#include <cstddef>
+
 namespace xhmap::testing {
 
 // Counts heap allocations while it lives: the global operator new (every
@@ -18,6 +20,8 @@ class CountAllocations {
 
   // Allocations since construction.
   long count() const;
+  // The largest single allocation since construction [bytes].
+  std::size_t largest_bytes() const;
 };
 
 }  // namespace xhmap::testing

@@ -1,0 +1,131 @@
+#ifndef XHMAP_DDS_RAW_BYTES_TYPE_H_
+#define XHMAP_DDS_RAW_BYTES_TYPE_H_
+
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <chrono>
+#include <thread>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastrtps/types/TypesBase.h>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include "services/common/dds/participant.h"
+
+namespace xhmap::dds {
+
+// A sample that is already serialized (encapsulation included).
+struct RawSample {
+  std::vector<std::uint8_t> bytes;
+};
+
+// Type support that puts a RawSample's bytes on the wire as they are, under
+// any type name: what test tools need to send what no conforming writer
+// would (bad bool bytes, truncated sequences, ...). Matches readers of the
+// real type by name.
+class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  explicit RawBytesType(const std::string& type_name) {
+    setName(type_name.c_str());
+    m_typeSize = 4096;  // a first reservation; larger samples reallocate
+    m_isGetKeyDefined = false;
+  }
+
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& bytes = static_cast<RawSample*>(data)->bytes;
+    if (bytes.size() > payload->max_size) return false;
+    if (!bytes.empty()) std::memcpy(payload->data, bytes.data(), bytes.size());
+    payload->length = static_cast<std::uint32_t>(bytes.size());
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    auto& bytes = static_cast<RawSample*>(data)->bytes;
+    bytes.assign(payload->data, payload->data + payload->length);
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return
+        [data] { return static_cast<std::uint32_t>(static_cast<RawSample*>(data)->bytes.size()); };
+  }
+  void* createData() override { return new RawSample(); }
+  void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+// The bytes the generated type support puts on the wire for 'message'.
+template <typename PubSubType>
+std::vector<std::uint8_t> SerializeToBytes(const typename PubSubType::type& message) {
+  PubSubType type;
+  auto* data = const_cast<typename PubSubType::type*>(&message);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
+  if (!type.serialize(data, &payload)) return {};
+  return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
+
+// A writer of RawSamples on 'topic' under 'type_name', from a data_writer
+// profile. Its participant must not have the topic already (use a
+// participant of its own).
+class RawWriter {
+ public:
+  RawWriter(Participant& participant, const std::string& topic, const std::string& type_name,
+            const std::string& qos_profile)
+      : participant_(participant) {
+    namespace edds = eprosima::fastdds::dds;
+    using eprosima::fastrtps::types::ReturnCode_t;
+    auto* p = participant.get();
+    edds::TypeSupport type(new RawBytesType(type_name));
+    if (p->find_type(type_name).empty() && type.register_type(p) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot register raw type " + type_name);
+    }
+    topic_ = p->create_topic(topic, type_name, edds::TOPIC_QOS_DEFAULT);
+    if (topic_ == nullptr) throw DdsError("cannot create raw topic '" + topic + "'");
+    publisher_ = p->create_publisher(edds::PUBLISHER_QOS_DEFAULT);
+    edds::DataWriterQos qos;
+    if (publisher_ == nullptr ||
+        publisher_->get_datawriter_qos_from_profile(qos_profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError("no data_writer profile '" + qos_profile + "'");
+    }
+    writer_ = publisher_->create_datawriter(topic_, qos);
+    if (writer_ == nullptr) throw DdsError("cannot create a raw writer on '" + topic + "'");
+  }
+  ~RawWriter() {
+    publisher_->delete_contained_entities();
+    participant_.get()->delete_publisher(publisher_);
+    participant_.get()->delete_topic(topic_);
+  }
+  RawWriter(const RawWriter&) = delete;
+  RawWriter& operator=(const RawWriter&) = delete;
+
+  bool Write(const std::vector<std::uint8_t>& bytes) {
+    RawSample sample{bytes};
+    return writer_->write(&sample);
+  }
+
+  // Waits until at least 'count' readers are matched; false on timeout.
+  bool WaitForReaders(int count, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    while (writer_->get_publication_matched_status(status), status.current_count < count) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+
+ private:
+  Participant& participant_;
+  eprosima::fastdds::dds::Topic* topic_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+}  // namespace xhmap::dds
+
+#endif  // XHMAP_DDS_RAW_BYTES_TYPE_H_

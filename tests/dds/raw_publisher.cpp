@@ -1,0 +1,141 @@
+// xhmap_raw_publisher: sends hostile samples, as bytes, to a topic.
+//
+//   xhmap_raw_publisher --domain N --case NAME [--topic T] [--type disparity|imu]
+//                       [--count K] [--rate HZ] [--width W] [--height H]
+//                       [--profile P] [--wait S] [--linger S]
+//
+// Disparity cases: see ParseHostileCase (tests/dds/hostile_samples.h).
+// IMU cases: good, future, truncated, nan. Waits up to --wait seconds for a
+// reader, sends --count samples at --rate, prints "SENT <n>", lingers so
+// the last ones are delivered. Exit 0 sent, 1 no reader, 2 bad arguments.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "services/common/dds/environment.h"
+#include "services/common/dds/raw_bytes_type.h"
+#include "services/common/dds/stop_signal.h"
+#include "tests/dds/hostile_samples.h"
+
+namespace {
+
+struct Args {
+  int domain = -1;
+  std::string topic;
+  std::string type = "disparity";
+  std::string name = "bad_bool";
+  int count = 1;
+  double rate_hz = 10.0;
+  unsigned width = 64;
+  unsigned height = 48;
+  std::string profile = "sensor_data";
+  double wait_s = 20.0;
+  double linger_s = 1.0;
+};
+
+int Usage(const std::string& why) {
+  std::cerr << "xhmap_raw_publisher: " << why
+            << "\nusage: xhmap_raw_publisher --domain N --case NAME [--topic T] "
+               "[--type disparity|imu] [--count K] [--rate HZ] [--width W] [--height H] "
+               "[--profile P] [--wait S] [--linger S]\n";
+  return 2;
+}
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// The bytes of sample 'i' of the run.
+std::vector<std::uint8_t> Sample(const Args& a, xhmap::testing::HostileCase c) {
+  const double now = Now();
+  if (a.type == "disparity")
+    return xhmap::testing::HostileDisparityBytes(c, a.width, a.height, now);
+  if (a.name == "future") return xhmap::testing::ImuBytes(std::numeric_limits<std::int32_t>::max());
+  if (a.name == "nan") return xhmap::testing::ImuBytes(now, std::nan(""));
+  auto bytes = xhmap::testing::ImuBytes(now);
+  if (a.name == "truncated") bytes.resize(bytes.size() / 2);
+  return bytes;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  xhmap::dds::StopSignal stop;
+  Args a;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string key = argv[i];
+      if (i + 1 >= argc) return Usage("missing value after " + key);
+      const std::string value = argv[++i];
+      if (key == "--domain")
+        a.domain = std::stoi(value);
+      else if (key == "--topic")
+        a.topic = value;
+      else if (key == "--type")
+        a.type = value;
+      else if (key == "--case")
+        a.name = value;
+      else if (key == "--count")
+        a.count = std::stoi(value);
+      else if (key == "--rate")
+        a.rate_hz = std::stod(value);
+      else if (key == "--width")
+        a.width = static_cast<unsigned>(std::stoul(value));
+      else if (key == "--height")
+        a.height = static_cast<unsigned>(std::stoul(value));
+      else if (key == "--profile")
+        a.profile = value;
+      else if (key == "--wait")
+        a.wait_s = std::stod(value);
+      else if (key == "--linger")
+        a.linger_s = std::stod(value);
+      else
+        return Usage("unknown option " + key);
+    }
+  } catch (const std::exception&) {
+    return Usage("bad number in the arguments");
+  }
+  xhmap::testing::HostileCase c = xhmap::testing::HostileCase::kGood;
+  const bool imu = a.type == "imu";
+  if (a.type != "disparity" && !imu) return Usage("--type must be disparity or imu");
+  if (imu ? !(a.name == "good" || a.name == "future" || a.name == "truncated" || a.name == "nan")
+          : !xhmap::testing::ParseHostileCase(a.name, c)) {
+    return Usage("unknown case '" + a.name + "'");
+  }
+  if (a.domain < 0 || a.count < 0 || !(a.rate_hz > 0))
+    return Usage("need --domain, --count >= 0, --rate > 0");
+  if (a.topic.empty()) a.topic = imu ? "rt/tilt/imu" : "rt/stereo/disparity";
+  try {
+    xhmap::dds::ParticipantOptions options;
+    options.domain_id = a.domain;
+    options.transport_profile = "localhost";  // never off this machine
+    options.name = "xhmap_raw_publisher";
+    xhmap::dds::Participant participant(options);
+    xhmap::dds::RawWriter writer(
+        participant, a.topic,
+        imu ? "sensor_msgs::msg::dds_::Imu_" : "stereo_msgs::msg::dds_::DisparityImage_",
+        a.profile);
+    if (!writer.WaitForReaders(1, std::chrono::milliseconds(static_cast<int>(a.wait_s * 1e3)))) {
+      std::cerr << "xhmap_raw_publisher: no reader on " << a.topic << "\n";
+      return 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reader's side of discovery
+    int sent = 0;
+    const auto period = std::chrono::duration<double>(1.0 / a.rate_hz);
+    for (; sent < a.count && !stop.stopped(); ++sent) {
+      if (!writer.Write(Sample(a, c))) std::cerr << "xhmap_raw_publisher: write failed\n";
+      if (sent + 1 < a.count)
+        stop.WaitFor(std::chrono::duration_cast<std::chrono::nanoseconds>(period));
+    }
+    std::printf("SENT %d\n", sent);
+    std::fflush(stdout);
+    stop.WaitFor(std::chrono::milliseconds(static_cast<int>(a.linger_s * 1e3)));
+  } catch (const std::exception& e) {
+    std::cerr << "xhmap_raw_publisher: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
