@@ -24,6 +24,18 @@ obstacle:
     confirm_hits: 3          # M hits ...
     confirm_window: 5        # ... in N frames confirm a track
     max_misses: 5            # K misses delete it
+    reset_after_time_jump_s: 1.0   # a frame this far back in time restarts tracking [s]
+
+  # What a remote peer can make the service hold or believe. A frame above
+  # the size is dropped before it is deserialized (bad_disparity_oversized);
+  # with these values the service holds at most (max_queued_frames + 2)
+  # frames of 4096 x 4096 x 4 bytes for samples of any size.
+  limits:
+    max_frame_width_px: 4096
+    max_frame_height_px: 4096
+    max_queued_frames: 2     # disparity samples held before they are taken
+    max_writers: 16          # remote writers per topic
+    max_stamp_ahead_s: 5.0   # samples stamped further ahead of this clock are refused [s]
 
   # xhmap-obstacles --calibrate: frames of an empty floor, and where the
   # fitted band goes (point pipeline.yaml's floor.calibration_file at it).

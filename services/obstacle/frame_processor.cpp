@@ -68,6 +68,7 @@ FrameOutcome FrameProcessor::Process(const cv::Mat& disparity, const xh::FrameGe
       stamp_s, ukf::StereoIntrinsics{geometry.focal_px, geometry.baseline_m, geometry.cx_px},
       detections_);
   if (tracker_result_.status != tracking::FrameStatus::kOk) ++tracker_refused_frames_;
+  if (tracker_result_.reset) ++tracker_resets_;
   if (publish_tracks_) ToObstacleArrayMessage(tracker_.tracks(), header_, tracks_msg_);
   ++frames_;
   return FrameOutcome::kPublished;

@@ -65,6 +65,8 @@ class FrameProcessor {
   std::uint64_t refused_frames() const { return refused_frames_; }
   // Frames the tracker did not take (time going back, bad camera).
   std::uint64_t tracker_refused_frames() const { return tracker_refused_frames_; }
+  // Times the tracker started again after the clock jumped back.
+  std::uint64_t tracker_resets() const { return tracker_resets_; }
 
  private:
   bool publish_xhmap_;
@@ -89,6 +91,7 @@ class FrameProcessor {
   std::uint64_t stale_tilt_frames_ = 0;
   std::uint64_t refused_frames_ = 0;
   std::uint64_t tracker_refused_frames_ = 0;
+  std::uint64_t tracker_resets_ = 0;
 };
 
 }  // namespace xhmap::obstacle

@@ -306,6 +306,19 @@ TEST(FrameProcessorTest, TrackerRefusesTimeGoingBack) {
   ASSERT_EQ(processor.Process(disparity, Geometry(), 99.0), FrameOutcome::kPublished);
   EXPECT_EQ(processor.tracker_result().status, tracking::FrameStatus::kTimeWentBack);
   EXPECT_EQ(processor.tracker_refused_frames(), 1u);
+  EXPECT_EQ(processor.tracker_resets(), 0u);
+}
+
+TEST(FrameProcessorTest, TrackerStartsAgainAfterALargeJumpBack) {
+  FrameProcessor processor(Options());
+  const cv::Mat disparity = Frame({kBoxA}, 6);
+  ASSERT_EQ(processor.Process(disparity, Geometry(), 2147483647.0), FrameOutcome::kPublished);
+  ASSERT_EQ(processor.Process(disparity, Geometry(), 100.0), FrameOutcome::kPublished);
+  EXPECT_EQ(processor.tracker_result().status, tracking::FrameStatus::kOk);
+  EXPECT_EQ(processor.tracker_resets(), 1u);
+  ASSERT_EQ(processor.Process(disparity, Geometry(), 100.1), FrameOutcome::kPublished);
+  EXPECT_EQ(processor.tracker_result().status, tracking::FrameStatus::kOk);
+  EXPECT_EQ(processor.tracker_refused_frames(), 0u);
 }
 
 }  // namespace

@@ -23,6 +23,12 @@ const char* ToString(BadSample kind) {
       return "timestamp";
     case BadSample::kOrientation:
       return "orientation";
+    case BadSample::kFutureStamp:
+      return "future_stamp";
+    case BadSample::kMalformed:
+      return "malformed";
+    case BadSample::kOversized:
+      return "oversized";
     case BadSample::kCount:
       break;
   }
@@ -30,7 +36,8 @@ const char* ToString(BadSample kind) {
 }
 
 BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, double cx_px,
-                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry) {
+                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry,
+                        const FrameLimits& limits) {
   const auto& image = msg.image();
   double stamp = 0.0;
   if (StampSeconds(msg.header().stamp(), stamp) != BadSample::kNone) return BadSample::kTimestamp;
@@ -47,7 +54,9 @@ BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, doub
     return BadSample::kEncoding;
   }
   const unsigned w = image.width(), h = image.height();
-  if (w == 0 || h == 0 || w > kMaxImageSide || h > kMaxImageSide) return BadSample::kDimensions;
+  if (w == 0 || h == 0 || w > limits.max_width_px || h > limits.max_height_px) {
+    return BadSample::kDimensions;
+  }
   if (image.step() < w * pixel_bytes || image.step() % pixel_bytes != 0) {
     return BadSample::kDimensions;
   }

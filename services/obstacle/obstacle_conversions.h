@@ -10,6 +10,7 @@
 #include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
+#include "services/obstacle/input_limits.h"
 #include "services/obstacle/tracking/tracker.h"
 #include "services/obstacle/xh/occupancy_grid.h"
 #include "services/obstacle/xh/xh_map.h"
@@ -28,12 +29,12 @@ enum class BadSample {
   kGeometry,     // f or baseline not positive and finite
   kTimestamp,    // negative seconds or nanoseconds >= 1e9
   kOrientation,  // IMU quaternion not finite or not normalisable
+  kFutureStamp,  // stamped further ahead of this machine's clock than allowed
+  kMalformed,    // bytes that do not deserialize (counted by the reader)
+  kOversized,    // more bytes than the reader accepts (counted by the reader)
   kCount
 };
 const char* ToString(BadSample kind);
-
-// Largest accepted image side [px]; larger is taken for a corrupt header.
-constexpr unsigned kMaxImageSide = 8192;
 
 // Checks 'msg' and on success points 'view' at its pixels (no copy; valid
 // while 'msg' lives) and fills 'geometry' from f, t and the principal point
@@ -41,7 +42,8 @@ constexpr unsigned kMaxImageSide = 8192;
 // image centre. NaN/Inf pixels are not an error: the pipeline treats them
 // as no match.
 BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, double cx_px,
-                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry);
+                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry,
+                        const FrameLimits& limits = FrameLimits());
 
 // Roll and pitch of an Imu orientation (yaw ignored).
 BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, xh::Tilt& tilt);
@@ -52,6 +54,15 @@ BadSample StampSeconds(const Time& stamp, double& seconds) {
   if (stamp.sec() < 0 || stamp.nanosec() >= 1000000000u) return BadSample::kTimestamp;
   seconds = stamp.sec() + stamp.nanosec() * 1e-9;
   return BadSample::kNone;
+}
+
+// Seconds of a header stamp that is a valid time at most 'max_ahead_s'
+// after 'now_s' (this machine's clock): a sample from the future would make
+// every later real one look as if time went back.
+template <typename Time>
+BadSample StampNotAhead(const Time& stamp, double now_s, double max_ahead_s, double& seconds) {
+  if (StampSeconds(stamp, seconds) != BadSample::kNone) return BadSample::kTimestamp;
+  return seconds - now_s > max_ahead_s ? BadSample::kFutureStamp : BadSample::kNone;
 }
 
 // Copies the grid into a nav_msgs/OccupancyGrid in 'frame_id', reusing the

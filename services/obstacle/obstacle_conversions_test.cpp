@@ -41,6 +41,39 @@ TEST(ViewDisparityTest, ViewsPixelsAndGeometry) {
   EXPECT_EQ(g.cx_px, 300.0);
 }
 
+TEST(ViewDisparityTest, FrameLimitsAreInclusive) {
+  FrameLimits limits;
+  limits.max_width_px = 8;
+  limits.max_height_px = 4;
+  cv::Mat view;
+  xh::FrameGeometry g;
+  EXPECT_EQ(ViewDisparity(GoodDisparity(8, 4), -1, -1, view, g, limits), BadSample::kNone);
+  EXPECT_EQ(ViewDisparity(GoodDisparity(9, 4), -1, -1, view, g, limits), BadSample::kDimensions);
+  EXPECT_EQ(ViewDisparity(GoodDisparity(8, 5), -1, -1, view, g, limits), BadSample::kDimensions);
+  // The defaults: 4096 x 4096.
+  EXPECT_EQ(ViewDisparity(GoodDisparity(4096, 2), -1, -1, view, g), BadSample::kNone);
+  EXPECT_EQ(ViewDisparity(GoodDisparity(4097, 2), -1, -1, view, g), BadSample::kDimensions);
+  EXPECT_EQ(ViewDisparity(GoodDisparity(2, 4097), -1, -1, view, g), BadSample::kDimensions);
+}
+
+TEST(StampNotAheadTest, RefusesStampsBeyondTheAllowedSkew) {
+  builtin_interfaces::msg::dds_::Time_ t;
+  t.sec(1005);
+  double s = 0.0;
+  EXPECT_EQ(StampNotAhead(t, 1000.0, 5.0, s), BadSample::kNone);  // exactly at the bound
+  EXPECT_EQ(s, 1005.0);
+  t.nanosec(1000);
+  EXPECT_EQ(StampNotAhead(t, 1000.0, 5.0, s), BadSample::kFutureStamp);
+  t.sec(2147483647);
+  EXPECT_EQ(StampNotAhead(t, 1000.0, 5.0, s), BadSample::kFutureStamp);
+  t.sec(10);  // the past is fine: replayed data
+  EXPECT_EQ(StampNotAhead(t, 1000.0, 5.0, s), BadSample::kNone);
+  t.nanosec(1000000000u);
+  EXPECT_EQ(StampNotAhead(t, 1000.0, 5.0, s), BadSample::kTimestamp);
+  EXPECT_STREQ(ToString(BadSample::kFutureStamp), "future_stamp");
+  EXPECT_STREQ(ToString(BadSample::kMalformed), "malformed");
+}
+
 TEST(ViewDisparityTest, RefusesEachKindOfBadSample) {
   cv::Mat view;
   xh::FrameGeometry g;

@@ -9,13 +9,31 @@
 
 namespace xhmap::obstacle {
 
+dds::ReaderLimits DisparityReaderLimits(const InputLimits& limits) {
+  dds::ReaderLimits r;
+  // 4 bytes a pixel (32FC1) and a step of up to a row's padding more.
+  r.max_sample_bytes =
+      dds::SampleBytes(std::uint64_t{limits.frame.max_width_px} * limits.frame.max_height_px * 4);
+  r.max_samples = limits.max_queued_frames;
+  r.max_writers = limits.max_writers;
+  return r;
+}
+
+dds::ReaderLimits ImuReaderLimits(const InputLimits& limits) {
+  dds::ReaderLimits r;
+  r.max_sample_bytes = 64u << 10;  // fixed-size fields and a frame id
+  r.max_writers = limits.max_writers;
+  return r;
+}
+
 ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleServiceOptions& options)
     : options_(options),
       processor_(options),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_obstacles")),
       disparity_reader_(participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"),
-                        "sensor_data"),
-      imu_reader_(participant_, dds::TopicName(dds.ros_namespace, "tilt/imu"), "sensor_data"),
+                        "sensor_data", DisparityReaderLimits(options.limits)),
+      imu_reader_(participant_, dds::TopicName(dds.ros_namespace, "tilt/imu"), "sensor_data",
+                  ImuReaderLimits(options.limits)),
       grid_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/grid"), "map"),
       xhmap_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/xhmap"), "default"),
       tracks_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/tracks"),
@@ -24,18 +42,30 @@ ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleService
                    "xhmap_obstacles", "obstacles"),
       last_report_(std::chrono::steady_clock::now()) {}
 
-void ObstacleNode::CountBad(BadSample kind, const char* topic) {
+void ObstacleNode::CountBad(BadSample kind, const char* topic, std::uint64_t count) {
   auto& counts = std::string(topic) == "imu" ? bad_imu_ : bad_disparity_;
-  ++counts[static_cast<int>(kind)];
+  counts[static_cast<int>(kind)] += count;
   dds::Log().Warn(std::string("bad_") + topic + "_" + ToString(kind),
                   std::string("dropped a bad ") + topic + " sample: " + ToString(kind));
 }
 
+template <typename Reader>
+void ObstacleNode::CountDropped(const Reader& reader, const char* topic, ReaderDrops& seen) {
+  const std::uint64_t malformed = reader.malformed(), oversized = reader.oversized();
+  if (malformed > seen.malformed)
+    CountBad(BadSample::kMalformed, topic, malformed - seen.malformed);
+  if (oversized > seen.oversized)
+    CountBad(BadSample::kOversized, topic, oversized - seen.oversized);
+  seen = {malformed, oversized};
+}
+
 void ObstacleNode::DrainImu() {
+  const double now = service::WallTime();
   while (imu_reader_.Take(imu_)) {
     xh::Tilt tilt;
     double stamp = 0.0;
-    BadSample bad = StampSeconds(imu_.header().stamp(), stamp);
+    BadSample bad =
+        StampNotAhead(imu_.header().stamp(), now, options_.limits.max_stamp_ahead_s, stamp);
     if (bad == BadSample::kNone) bad = TiltFromImu(imu_, tilt);
     if (bad != BadSample::kNone) {
       CountBad(bad, "imu");
@@ -43,6 +73,7 @@ void ObstacleNode::DrainImu() {
     }
     processor_.AddTilt(stamp, tilt);
   }
+  CountDropped(imu_reader_, "imu", imu_drops_);
 }
 
 bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double& stamp_s) {
@@ -50,16 +81,21 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double&
   // Take everything waiting; keep the newest valid frame (the others are
   // dropped: processing the latest keeps latency bounded).
   int slot = 1 - current_;
+  const double now = service::WallTime();
   while (disparity_reader_.Take(disparity_[slot])) {
     double stamp = 0.0;
     xh::FrameGeometry g;
     cv::Mat v;
-    const BadSample bad = ViewDisparity(disparity_[slot], options_.cx_px, options_.cy_px, v, g);
+    BadSample bad = ViewDisparity(disparity_[slot], options_.cx_px, options_.cy_px, v, g,
+                                  options_.limits.frame);
+    if (bad == BadSample::kNone) {
+      bad = StampNotAhead(disparity_[slot].header().stamp(), now, options_.limits.max_stamp_ahead_s,
+                          stamp);
+    }
     if (bad != BadSample::kNone) {
       CountBad(bad, "disparity");
       continue;
     }
-    StampSeconds(disparity_[slot].header().stamp(), stamp);
     if (have) ++dropped_;
     have = true;
     view = v;
@@ -68,6 +104,7 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double&
     current_ = slot;
     slot = 1 - slot;
   }
+  CountDropped(disparity_reader_, "disparity", disparity_drops_);
   return have;
 }
 
@@ -88,7 +125,7 @@ void ObstacleNode::ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& ge
 }
 
 int ObstacleNode::Run(dds::StopSignal& stop) {
-  stop.OnStop([this] { disparity_reader_.Interrupt(); });
+  const auto interrupt = stop.OnStop([this] { disparity_reader_.Interrupt(); });
   cv::Mat view;
   xh::FrameGeometry geometry;
   double stamp = 0.0;
@@ -113,7 +150,7 @@ constexpr std::chrono::milliseconds kTiltDiscoveryWait{4000};
 }  // namespace
 
 int ObstacleNode::Calibrate(dds::StopSignal& stop) {
-  stop.OnStop([this] {
+  const auto interrupt = stop.OnStop([this] {
     disparity_reader_.Interrupt();
     imu_reader_.Interrupt();
   });
@@ -225,9 +262,17 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
     bad_total += bad_disparity_[k] + bad_imu_[k];
   }
   s.Add("bad_samples", bad_total);
+  // Of both topics, by kind; always present so a monitor can watch them.
+  for (const BadSample kind :
+       {BadSample::kMalformed, BadSample::kOversized, BadSample::kFutureStamp}) {
+    const int k = static_cast<int>(kind);
+    s.Add(std::string("bad_samples.") + ToString(kind), bad_disparity_[k] + bad_imu_[k]);
+  }
   s.Add("pipeline_errors", processor_.refused_frames());
   s.Add("tracker_refused_frames", processor_.tracker_refused_frames());
+  s.Add("tracker_resets", processor_.tracker_resets());
   s.Add("samples_lost", participant_.events().samples_lost.load());
+  s.Add("samples_rejected", participant_.events().samples_rejected.load());
   s.Add("incompatible_qos", participant_.events().incompatible_qos.load());
   if (!tilt.live) s.Raise(service::Level::kWarn, "tilt stale or missing: calibrated tilt");
   if (bad_total > 0) s.Raise(service::Level::kWarn, "bad samples dropped");

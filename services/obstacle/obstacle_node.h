@@ -20,6 +20,10 @@
 
 namespace xhmap::obstacle {
 
+// The limits of the service's readers, from the configuration.
+dds::ReaderLimits DisparityReaderLimits(const InputLimits& limits);
+dds::ReaderLimits ImuReaderLimits(const InputLimits& limits);
+
 // The DDS side of the obstacle service. Reads rt/stereo/disparity and
 // rt/tilt/imu (sensor_data), validates every sample, hands each valid frame
 // to the FrameProcessor (tilt pairing, XH-map pipeline, tracker, messages),
@@ -46,7 +50,15 @@ class ObstacleNode {
   // Takes the newest valid disparity frame into 'disparity_'; false if none.
   bool TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double& stamp_s);
   void ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& geometry, double stamp_s);
-  void CountBad(BadSample kind, const char* topic);
+  // Samples a reader's type support dropped, as counted at the last look.
+  struct ReaderDrops {
+    std::uint64_t malformed = 0;
+    std::uint64_t oversized = 0;
+  };
+  void CountBad(BadSample kind, const char* topic, std::uint64_t count = 1);
+  // Adds what 'reader' dropped since 'seen' to the bad samples of 'topic'.
+  template <typename Reader>
+  void CountDropped(const Reader& reader, const char* topic, ReaderDrops& seen);
   void ReportDiagnostics(std::chrono::steady_clock::time_point now);
 
   ObstacleServiceOptions options_;
@@ -69,6 +81,8 @@ class ObstacleNode {
   std::uint64_t dropped_ = 0;  // valid frames superseded before processing
   std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_disparity_{};
   std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_imu_{};
+  ReaderDrops disparity_drops_;
+  ReaderDrops imu_drops_;
   double latency_sum_s_ = 0.0;
   double processing_sum_s_ = 0.0;
   std::uint64_t latency_count_ = 0;

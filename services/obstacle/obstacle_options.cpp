@@ -45,6 +45,17 @@ ObstacleServiceOptions CreateObstacleServiceOptions(const config::Dictionary& d,
       throw c->Error("max_disparity_px", "must be above min_disparity_px");
     }
   }
+  if (const auto l = d.GetOptionalDictionary("limits")) {
+    o.limits.frame.max_width_px = static_cast<unsigned>(
+        l->GetInt("max_frame_width_px", static_cast<int>(o.limits.frame.max_width_px), {1, 16384}));
+    o.limits.frame.max_height_px = static_cast<unsigned>(l->GetInt(
+        "max_frame_height_px", static_cast<int>(o.limits.frame.max_height_px), {1, 16384}));
+    o.limits.max_queued_frames =
+        l->GetInt("max_queued_frames", o.limits.max_queued_frames, {1, 100});
+    o.limits.max_writers = l->GetInt("max_writers", o.limits.max_writers, {1, 1000});
+    o.limits.max_stamp_ahead_s =
+        l->GetDouble("max_stamp_ahead_s", o.limits.max_stamp_ahead_s, {0.0, 1e6});
+  }
   return o;
 }
 

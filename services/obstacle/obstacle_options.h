@@ -4,6 +4,7 @@
 #include <string>
 
 #include "services/common/config/dictionary.h"
+#include "services/obstacle/input_limits.h"
 #include "services/obstacle/tracking/tracker.h"
 #include "services/obstacle/xh/floor_calibration.h"
 #include "services/obstacle/xh/pipeline.h"
@@ -33,6 +34,7 @@ struct ObstacleServiceOptions {
   xh::PipelineOptions pipeline;
   tracking::TrackerOptions tracking;
   CalibrationRunOptions calibration;
+  InputLimits limits;
 };
 
 // Reads the obstacle section; 'config_dir' resolves relative paths. Loads

@@ -51,6 +51,14 @@ void CheckTrackerOptions(const TrackerOptions& o) {
   Require(positive(o.min_depth_m), "min_depth_m", "must be > 0");
   Require(o.max_tracks >= 1, "max_tracks", "must be >= 1");
   Require(o.max_detections >= 0, "max_detections", "must be >= 0");
+  Require(positive(o.reset_after_time_jump_s), "reset_after_time_jump_s", "must be > 0");
+}
+
+void Tracker::Reset() {
+  tracks_.clear();
+  output_.clear();
+  has_time_ = false;
+  last_time_s_ = 0.0;
 }
 
 const char* ToString(FrameStatus status) {
@@ -95,13 +103,17 @@ FrameResult Tracker::Step(double time_s, const ukf::StereoIntrinsics& camera,
     result.status = FrameStatus::kInvalidTime;
     return result;
   }
-  if (has_time_ && time_s < last_time_s_) {
-    result.status = FrameStatus::kTimeWentBack;
-    return result;
-  }
   if (!ukf::IsValid(camera)) {
     result.status = FrameStatus::kInvalidCamera;
     return result;
+  }
+  if (has_time_ && time_s < last_time_s_) {
+    if (last_time_s_ - time_s <= options_.reset_after_time_jump_s) {
+      result.status = FrameStatus::kTimeWentBack;
+      return result;
+    }
+    Reset();
+    result.reset = true;
   }
   const double dt = has_time_ ? time_s - last_time_s_ : 0.0;
   has_time_ = true;

@@ -40,6 +40,11 @@ struct TrackerOptions {
   double min_depth_m = 0.05;    // [m] depth below which the model refuses a state
   int max_tracks = 64;          // detections beyond it start no track
   int max_detections = 128;     // work arrays reserved for this many per frame
+  // [s] a frame more than this before the previous one is taken for a
+  // clock that jumped back (a restarted source, a replay that loops): every
+  // track is dropped and tracking starts again from it. Smaller steps back
+  // are refused (kTimeWentBack).
+  double reset_after_time_jump_s = 1.0;
 };
 
 // Throws std::invalid_argument naming the option and the rule it breaks.
@@ -81,6 +86,7 @@ struct FrameResult {
   int unassigned_in_gate = 0;   // unassociated, inside a track's gate: no birth
   int dropped_detections = 0;   // unassociated but no room for a new track
   int filter_failures = 0;      // filter steps refused (see ukf::Status)
+  bool reset = false;           // time jumped back: the tracks were dropped first
 };
 
 // Tracks obstacles across frames. Each frame: predict every track to the
@@ -101,6 +107,10 @@ class Tracker {
                    const std::vector<Detection>& detections) {
     return Step(time_s, camera, detections.data(), detections.size());
   }
+
+  // Drops every track; the next frame may have any time. Ids go on from
+  // where they were (never reused).
+  void Reset();
 
   // Every live track, tentative ones included, in increasing id order.
   const std::vector<TrackedObstacle>& tracks() const { return output_; }

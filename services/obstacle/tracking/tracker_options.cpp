@@ -52,6 +52,8 @@ TrackerOptions CreateTrackerOptions(const Dictionary& d) {
   o.min_depth_m = d.GetDouble("min_depth_m", defaults.min_depth_m, {kTiny, 100.0});
   o.max_tracks = d.GetInt("max_tracks", defaults.max_tracks, {1, 100000});
   o.max_detections = d.GetInt("max_detections", defaults.max_detections, {0, 100000});
+  o.reset_after_time_jump_s =
+      d.GetDouble("reset_after_time_jump_s", defaults.reset_after_time_jump_s, {1e-3, 1e6});
   CheckTrackerOptions(o);
   return o;
 }
