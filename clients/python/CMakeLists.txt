@@ -86,8 +86,9 @@ if(BUILD_TESTING)
     XHMAP_BUILD_DIR=${PROJECT_BINARY_DIR}
     XHMAP_QOS_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE}
     XHMAP_GRID_DEMO=$<TARGET_FILE:xhmap-grid-demo>
-    XHMAP_FASTDDS_PEER=$<TARGET_FILE:xhmap_fastdds_peer>)
-  foreach(name messages library_path grid_demo grid_peer services)
+    XHMAP_FASTDDS_PEER=$<TARGET_FILE:xhmap_fastdds_peer>
+    XHMAP_RAW_PUBLISHER=$<TARGET_FILE:xhmap_raw_publisher>)
+  foreach(name messages library_path grid_demo grid_peer hostile services)
     add_test(NAME python_listener_${name}
       COMMAND ${Python3_EXECUTABLE} -B -m unittest -v test_${name}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)

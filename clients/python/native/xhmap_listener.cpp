@@ -25,6 +25,7 @@
 struct xhmap_listener {
   virtual ~xhmap_listener() = default;
   virtual int32_t MatchedWriters() const = 0;
+  virtual void Dropped(std::uint64_t& malformed, std::uint64_t& oversized) const = 0;
   std::string topic;
 };
 
@@ -50,18 +51,41 @@ std::shared_ptr<dds::Participant> AcquireParticipant(const dds::ParticipantOptio
   return created;
 }
 
+dds::ReaderLimits Limits(std::uint32_t max_sample_bytes) {
+  dds::ReaderLimits limits;
+  limits.max_sample_bytes = max_sample_bytes;
+  return limits;
+}
+
+// The default size limit of each kind [bytes].
+std::uint32_t DefaultMaxSampleBytes(int32_t kind) {
+  switch (kind) {
+    case XHMAP_LISTENER_GRID:
+      return dds::SampleBytes(std::uint64_t{8192} * 8192);
+    case XHMAP_LISTENER_IMU:
+      return 64u << 10;
+    default:
+      return 1u << 20;
+  }
+}
+
 template <typename PubSubType, typename Sample>
 class TypedListener final : public xhmap_listener {
  public:
   using View = decltype(Sample::view);
 
   TypedListener(std::shared_ptr<dds::Participant> participant, const std::string& topic_name,
-                const std::string& qos_profile)
-      : participant_(std::move(participant)), reader_(*participant_, topic_name, qos_profile) {
+                const std::string& qos_profile, std::uint32_t max_sample_bytes)
+      : participant_(std::move(participant)),
+        reader_(*participant_, topic_name, qos_profile, Limits(max_sample_bytes)) {
     topic = topic_name;
   }
 
   int32_t MatchedWriters() const override { return reader_.matched_writers(); }
+  void Dropped(std::uint64_t& malformed, std::uint64_t& oversized) const override {
+    malformed = reader_.malformed();
+    oversized = reader_.oversized();
+  }
 
   int32_t Take(int32_t timeout_ms, const View** out) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -108,7 +132,8 @@ void WriteError(char* error, std::size_t error_size, const std::string& message)
 }
 
 xhmap_listener* Create(int32_t kind, int32_t domain_id, const char* ros_namespace,
-                       const char* transport_profile, const char* profiles_file) {
+                       const char* transport_profile, const char* profiles_file,
+                       std::uint32_t max_sample_bytes) {
   if (domain_id < -1) {
     throw std::invalid_argument("domain id " + std::to_string(domain_id) +
                                 ": expected 0..232, or -1 for ROS_DOMAIN_ID");
@@ -121,19 +146,21 @@ xhmap_listener* Create(int32_t kind, int32_t domain_id, const char* ros_namespac
   options.profiles_file = OrDefault(profiles_file, "");
   options.name = "xhmap_listener";
   const std::string ns = OrDefault(ros_namespace, "");
+  const std::uint32_t max_bytes =
+      max_sample_bytes > 0 ? max_sample_bytes : DefaultMaxSampleBytes(kind);
   switch (kind) {
     case XHMAP_LISTENER_GRID:
       return new GridListener(AcquireParticipant(options), dds::TopicName(ns, "obstacles/grid"),
-                              "map");
+                              "map", max_bytes);
     case XHMAP_LISTENER_TRACKS:
       return new TracksListener(AcquireParticipant(options), dds::TopicName(ns, "obstacles/tracks"),
-                                "default");
+                                "default", max_bytes);
     case XHMAP_LISTENER_DIAGNOSTICS:
       return new DiagnosticsListener(AcquireParticipant(options), dds::TopicName(ns, "diagnostics"),
-                                     "default");
+                                     "default", max_bytes);
     case XHMAP_LISTENER_IMU:
       return new ImuListener(AcquireParticipant(options), dds::TopicName(ns, "tilt/imu"),
-                             "sensor_data");
+                             "sensor_data", max_bytes);
     default:
       throw std::invalid_argument("unknown listener kind " + std::to_string(kind) +
                                   " (expected 0 grid, 1 tracks, 2 diagnostics, 3 imu)");
@@ -185,9 +212,18 @@ size_t xhmap_listener_struct_size(const char* name) {
 xhmap_listener* xhmap_listener_create(int32_t kind, int32_t domain_id, const char* ros_namespace,
                                       const char* transport_profile, const char* profiles_file,
                                       char* error, size_t error_size) {
+  return xhmap_listener_create_limited(kind, domain_id, ros_namespace, transport_profile,
+                                       profiles_file, 0, error, error_size);
+}
+
+xhmap_listener* xhmap_listener_create_limited(int32_t kind, int32_t domain_id,
+                                              const char* ros_namespace,
+                                              const char* transport_profile,
+                                              const char* profiles_file, uint32_t max_sample_bytes,
+                                              char* error, size_t error_size) {
   try {
-    xhmap_listener* listener =
-        xhmap::listener::Create(kind, domain_id, ros_namespace, transport_profile, profiles_file);
+    xhmap_listener* listener = xhmap::listener::Create(
+        kind, domain_id, ros_namespace, transport_profile, profiles_file, max_sample_bytes);
     xhmap::listener::WriteError(error, error_size, "");
     return listener;
   } catch (const std::exception& e) {
@@ -212,6 +248,16 @@ const char* xhmap_listener_topic_name(const xhmap_listener* listener) {
 
 int32_t xhmap_listener_matched_writers(const xhmap_listener* listener) {
   return listener != nullptr ? listener->MatchedWriters() : -1;
+}
+
+int32_t xhmap_listener_dropped(const xhmap_listener* listener, uint64_t* malformed,
+                               uint64_t* oversized) {
+  if (listener == nullptr) return XHMAP_LISTENER_INVALID_ARGUMENT;
+  std::uint64_t m = 0, o = 0;
+  listener->Dropped(m, o);
+  if (malformed != nullptr) *malformed = m;
+  if (oversized != nullptr) *oversized = o;
+  return XHMAP_LISTENER_OK;
 }
 
 int32_t xhmap_listener_take_grid(xhmap_listener* listener, int32_t timeout_ms,

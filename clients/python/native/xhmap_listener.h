@@ -48,7 +48,7 @@ extern "C" {
 #endif
 
 /* Changes whenever a struct or a signature below changes. */
-#define XHMAP_LISTENER_API_VERSION 1
+#define XHMAP_LISTENER_API_VERSION 2
 
 /* Listener kinds (the topic to subscribe to). */
 #define XHMAP_LISTENER_GRID 0
@@ -165,6 +165,23 @@ XHMAP_LISTENER_API xhmap_listener* xhmap_listener_create(int32_t kind, int32_t d
                                                          const char* transport_profile,
                                                          const char* profiles_file, char* error,
                                                          size_t error_size);
+
+/* As xhmap_listener_create, with the largest serialized sample the listener
+ * takes [bytes]; larger ones, and bytes that are not a valid sample, are
+ * dropped and counted (xhmap_listener_dropped). 0 takes the kind's default:
+ * grid 64 MiB (an 8192 x 8192 grid), tracks and diagnostics 1 MiB, imu
+ * 64 KiB. Sequences are bounded by the bytes that carry them, so a listener
+ * never holds much more than this for one sample. */
+XHMAP_LISTENER_API xhmap_listener* xhmap_listener_create_limited(
+    int32_t kind, int32_t domain_id, const char* ros_namespace, const char* transport_profile,
+    const char* profiles_file, uint32_t max_sample_bytes, char* error, size_t error_size);
+
+/* Samples dropped since the listener was created: bytes that did not
+ * deserialize ('*malformed') and samples above the size limit
+ * ('*oversized'). Either pointer may be NULL. Returns XHMAP_LISTENER_OK, or
+ * XHMAP_LISTENER_INVALID_ARGUMENT for a NULL listener. */
+XHMAP_LISTENER_API int32_t xhmap_listener_dropped(const xhmap_listener* listener,
+                                                  uint64_t* malformed, uint64_t* oversized);
 
 /* Deletes the reader (and the participant when no other listener uses it).
  * NULL is ignored. */

@@ -10,17 +10,17 @@ import ctypes
 import os
 import threading
 from array import array
-from ctypes import (POINTER, Structure, c_char, c_char_p, c_double, c_float, c_int8, c_int32,
-                    c_size_t, c_uint8, c_uint32, c_void_p)
+from ctypes import (POINTER, Structure, c_char, c_char_p, c_double, c_float, c_int32, c_int8,
+                    c_size_t, c_uint32, c_uint64, c_uint8, c_void_p)
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 from .messages import (DiagnosticArray, DiagnosticStatus, Header, Imu, KeyValue, Obstacle,
                        ObstacleArray, OccupancyGrid, Pose, Time)
 
 ENV_LIBRARY = "XHMAP_LISTENER_LIB"
 LIBRARY_FILE = "libxhmap_listener.so"
-API_VERSION = 1
+API_VERSION = 2
 
 # Listener kinds and take results (xhmap_listener.h).
 GRID, TRACKS, DIAGNOSTICS, IMU = 0, 1, 2, 3
@@ -189,9 +189,12 @@ class Native:
             if size != ctypes.sizeof(struct):
                 raise LibraryError("%s: struct %s is %d bytes in the library and %d here"
                                    % (path, name, size, ctypes.sizeof(struct)))
-        lib.xhmap_listener_create.restype = c_void_p
-        lib.xhmap_listener_create.argtypes = [c_int32, c_int32, c_char_p, c_char_p, c_char_p,
-                                              POINTER(c_char), c_size_t]
+        lib.xhmap_listener_create_limited.restype = c_void_p
+        lib.xhmap_listener_create_limited.argtypes = [c_int32, c_int32, c_char_p, c_char_p,
+                                                      c_char_p, c_uint32, POINTER(c_char),
+                                                      c_size_t]
+        lib.xhmap_listener_dropped.restype = c_int32
+        lib.xhmap_listener_dropped.argtypes = [c_void_p, POINTER(c_uint64), POINTER(c_uint64)]
         lib.xhmap_listener_destroy.restype = None
         lib.xhmap_listener_destroy.argtypes = [c_void_p]
         lib.xhmap_listener_topic_name.restype = c_char_p
@@ -205,11 +208,11 @@ class Native:
         self.lib = lib
 
     def create(self, kind: int, domain_id: int, ros_namespace: str, transport: str,
-               profiles_file: str) -> int:
+               profiles_file: str, max_sample_bytes: int = 0) -> int:
         error = ctypes.create_string_buffer(1024)
-        handle = self.lib.xhmap_listener_create(kind, domain_id, ros_namespace.encode(),
-                                                transport.encode(), profiles_file.encode(),
-                                                error, len(error))
+        handle = self.lib.xhmap_listener_create_limited(kind, domain_id, ros_namespace.encode(),
+                                                        transport.encode(), profiles_file.encode(),
+                                                        max_sample_bytes, error, len(error))
         if not handle:
             raise ListenerError(error.value.decode("utf-8", "replace"))
         return handle
@@ -222,6 +225,11 @@ class Native:
 
     def matched_writers(self, handle: int) -> int:
         return self.lib.xhmap_listener_matched_writers(handle)
+
+    def dropped(self, handle: int) -> Tuple[int, int]:
+        malformed, oversized = c_uint64(0), c_uint64(0)
+        self.lib.xhmap_listener_dropped(handle, ctypes.byref(malformed), ctypes.byref(oversized))
+        return malformed.value, oversized.value
 
     def take(self, kind: int, handle: int, timeout_ms: int):
         """The next message as a Python object, or None on timeout."""

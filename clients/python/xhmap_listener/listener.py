@@ -116,7 +116,8 @@ class Listener:
 
     def __init__(self, topic: str, domain_id: Optional[int] = None, *,
                  namespace: Optional[str] = None, transport: Optional[str] = None,
-                 profiles_file: Optional[str] = None, library: Optional[os.PathLike] = None):
+                 profiles_file: Optional[str] = None, library: Optional[os.PathLike] = None,
+                 max_sample_bytes: int = 0):
         self._handle = None
         self.topic, topic_namespace = resolve_topic(topic)
         if namespace is not None and topic_namespace is not None and \
@@ -135,8 +136,11 @@ class Listener:
             profiles_file = default_profiles_file()
         self._lock = threading.Lock()
         self._native = _native.load_library(library)
+        if not isinstance(max_sample_bytes, int) or not 0 <= max_sample_bytes < 2 ** 32:
+            raise ValueError("max_sample_bytes %r: expected an integer in [0, 2**32), 0 for the "
+                             "topic's default" % (max_sample_bytes,))
         self._handle = self._native.create(self.topic.kind, domain, ros_namespace,
-                                           transport or "", str(profiles_file))
+                                           transport or "", str(profiles_file), max_sample_bytes)
         self.topic_name = self._native.topic_name(self._handle)
         _open_listeners.add(self)
 
@@ -150,6 +154,13 @@ class Listener:
         with self._lock:
             self._check_open()
             return self._native.matched_writers(self._handle)
+
+    def dropped(self) -> Tuple[int, int]:
+        """Samples dropped so far: (malformed, oversized). Bytes that are not a
+        valid sample, and samples above max_sample_bytes, never reach take()."""
+        with self._lock:
+            self._check_open()
+            return self._native.dropped(self._handle)
 
     def take(self, timeout_s: Optional[float] = None):
         """The next message (oldest first), or None if none arrives within
