@@ -16,3 +16,11 @@ foreach(scenario grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile ca
             --scenario ${scenario})
   set_tests_properties(services_${scenario} PROPERTIES LABELS dds TIMEOUT 150 RUN_SERIAL TRUE)
 endforeach()
+
+# Ten SIGKILLs and restarts of the services, then the killed participants'
+# 20 s lease: about 2 minutes.
+add_test(NAME services_kill_cycle
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_services.py
+          --bin ${PROJECT_BINARY_DIR} --config ${CMAKE_CURRENT_SOURCE_DIR}
+          --profiles ${XHMAP_QOS_PROFILES_FILE} --scenario kill_cycle)
+set_tests_properties(services_kill_cycle PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE)

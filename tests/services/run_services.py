@@ -20,6 +20,12 @@ xhmap_service_probe and checks one scenario:
   cyclone     a Cyclone DDS reader receives the live grid
   hostile     malformed disparity and IMU samples are counted on diagnostics
               and good frames keep being served
+  kill_cycle  SIGKILL camera, tilt and obstacles in turn, 10 kills, each restarted
+              1 s later: grids resume (tilt: live on the next diagnostics),
+              recovery times are printed against the 1 s target (RECOVERY
+              line), past the leases grids keep flowing, a late probe gets
+              the last grid, and no shared-memory file a killed process
+              owned remains
   calibrate   xhmap-obstacles --calibrate on an empty floor writes a floor band
               that matches the exact line of the scene, with the tilt recorded
               as level without a tilt stream and as measured with one
@@ -656,11 +662,268 @@ def calibrate_in(run, folder):
               % (roll, pitch, CALIBRATE_TILT_ROLL_DEG, CALIBRATE_TILT_PITCH_DEG))
 
 
+# Kill and restart of every service (kill_cycle).
+
+# The services killed in turn, and how many kills a run makes.
+KILL_ORDER = ("camera", "tilt", "obstacles")
+KILL_COUNT = 10
+# How long a killed service stays dead before its restart [s]: longer than
+# the peers' 1 s shared-memory health check, so they have noticed the death.
+DEAD_TIME_S = 1.0
+# Restarted process start -> grids served again [s]: the target, reported
+# as how many kills met it, and the limit each kill is checked against.
+# Here, on 2 busy cores, recoveries took 0.2 to 3.3 s, the slow ones waiting
+# on the discovery of the restarted participant (see the RECOVERY line).
+GRID_RECOVERY_TARGET_S = 1.0
+GRID_RECOVERY_LIMIT_S = 5.0
+# A restarted tilt service shows on the obstacle service's diagnostics,
+# published once a second: one period more [s].
+TILT_RECOVERY_EXTRA_S = 1.0
+
+SEGMENT_LOCK = re.compile(r"(fastrtps_[0-9a-f]{16})_el$")
+PORT_LOCK = re.compile(r"(fastrtps_port\d+)_(?:el|sl)$")
+
+
+class TimedProc(Proc):
+    """A Proc that also notes when each line arrived (time.monotonic())."""
+
+    def __init__(self, name, argv, env):
+        self.times = []
+        Proc.__init__(self, name, argv, env)
+
+    def _read(self):
+        for line in self.p.stdout:
+            with self.lock:
+                self.lines.append(line.rstrip("\n"))
+                self.times.append(time.monotonic())
+
+    def timed(self, start=0):
+        """(arrival time, line) of the lines after index 'start'."""
+        with self.lock:
+            return list(zip(self.times[start:], self.lines[start:]))
+
+
+def timed_probe(run, duration):
+    """run.probe with the arrival time of every line."""
+    argv = [run.bin("tests/services/xhmap_service_probe"), "--domain", str(run.domain),
+            "--duration", str(duration)]
+    for o in OBSTACLES:
+        argv += ["--occupied", "%g,%g,%g" % (o["centre"][0], o["centre"][1], o["radius"])]
+    for f in FREE:
+        argv += ["--free", "%g,%g" % f]
+    p = TimedProc("probe", argv, run.env)
+    run.procs.append(p)
+    return p
+
+
+def owned_shm_files(pid):
+    """The Fast DDS shared-memory files process 'pid' owns, as name -> inode:
+    those its open lock files stand for (a segment and its _el lock; a port,
+    its lock and its mutex). The ports it only writes to are their readers'.
+    Inodes tell a file from a later one of the same name (a restarted
+    service may get the same port number)."""
+    locks = {}
+    try:
+        fds = os.listdir("/proc/%d/fd" % pid)
+    except OSError:
+        return {}
+    for fd in fds:
+        try:
+            target = os.readlink("/proc/%d/fd/%s" % (pid, fd))
+            inode = os.stat("/proc/%d/fd/%s" % (pid, fd)).st_ino
+        except OSError:
+            continue
+        if target.startswith("/dev/shm/"):
+            locks[os.path.basename(target)] = inode
+    owned = {}
+    for name, inode in locks.items():
+        segment, port = SEGMENT_LOCK.match(name), PORT_LOCK.match(name)
+        if segment:
+            owned[name] = inode
+            owned[segment.group(1)] = shm_inode(segment.group(1))
+        elif port:
+            owned[name] = inode
+            owned[port.group(1)] = shm_inode(port.group(1))
+            owned["sem.%s_mutex" % port.group(1)] = shm_inode("sem.%s_mutex" % port.group(1))
+    return {n: i for n, i in owned.items() if i is not None}
+
+
+def shm_inode(name):
+    try:
+        return os.stat(os.path.join("/dev/shm", name)).st_ino
+    except OSError:
+        return None
+
+
+def still_there(files):
+    """The files of 'files' (name -> inode) that exist now, as the same file."""
+    return sorted(n for n, i in files.items() if shm_inode(n) == i)
+
+
+def grid_stamp(line):
+    m = GRID_FIELDS.match(line)
+    return float(m.group(2)) if m else None
+
+
+def first_after(timed_lines, pattern, after_s=None):
+    """(time, line) of the first of 'timed_lines' matching 'pattern' (and
+    arriving after 'after_s'), or None."""
+    regex = re.compile(pattern)
+    for t, line in timed_lines:
+        if regex.search(line) and (after_s is None or t > after_s):
+            return t, line
+    return None
+
+
+def wait_recovery(probe, name, mark, started_s, last_stamp, timeout):
+    """Seconds from 'started_s' (the restarted service's start) to what shows
+    it serves again, or None: the obstacle service's first grid; for the
+    camera the first grid newer than 'last_stamp'; for the tilt service the
+    first grid after diagnostics report live tilt again."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        lines = probe.timed(mark)
+        if name == "tilt":
+            live = first_after(lines, r"^DIAG name=xhmap_obstacles .*tilt=live")
+            grid = live and first_after(lines, r"^GRID ", live[0])
+        elif name == "camera":
+            grid = next(((t, l) for t, l in lines if (grid_stamp(l) or 0) > last_stamp), None)
+        else:
+            grid = first_after(lines, r"^GRID ")
+        if grid:
+            return grid[0] - started_s
+        time.sleep(0.02)
+    return None
+
+
+def kill_and_restart(run, probe, services, name, owned):
+    """SIGKILLs service 'name', starts it again DEAD_TIME_S later, checks that
+    it recovers in time and that the killed process's own shared-memory
+    files are gone. Returns the recovery time [s] or None."""
+    victim = services[name]
+    held = owned_shm_files(victim.p.pid)
+    owned.update(held)
+    # Everything it had open or mapped, with its ports' mutexes: what the
+    # clean-stop check at the end may find left (see Run.finish).
+    run.killed_shm |= set(held) | shm_files_of(victim.p.pid) | {
+        "sem.%s_mutex" % f for f in shm_files_of(victim.p.pid) if re.match(r"fastrtps_port\d+$", f)}
+    stamps = [s for s in map(grid_stamp, probe.snapshot()) if s is not None]
+    victim.stop(signal.SIGKILL)
+    run.check(victim.p.returncode == -signal.SIGKILL,
+              "%s is SIGKILLed (status %s)" % (name, victim.p.returncode))
+    mark = len(probe.snapshot())
+    if name == "tilt":
+        run.check(run.wait_for(probe, r"DIAG name=xhmap_obstacles level=1 tilt=stale", 6, mark)
+                  is not None, "after the kill diagnostics warn of stale tilt")
+    time.sleep(DEAD_TIME_S)
+    mark = len(probe.snapshot())
+    started = time.monotonic()
+    services[name] = run.start(name)
+    extra = TILT_RECOVERY_EXTRA_S if name == "tilt" else 0.0
+    limit = GRID_RECOVERY_LIMIT_S + extra
+    recovery = wait_recovery(probe, name, mark, started, max(stamps or [0.0]), 10)
+    run.check(recovery is not None and recovery <= limit,
+              "restarted %s: served again %s s after its start (target %.1f s, limit %.1f s)"
+              % (name, "%.3f" % recovery if recovery is not None else "never",
+                 GRID_RECOVERY_TARGET_S + extra, limit))
+    run.check(wait_good_grids(run, probe, 3, 10, mark),
+              "then 3 grids in a row mark the obstacles and the floor")
+    # The restart removed, before creating its participant, what the killed
+    # process owned (unless its peers did first); files a live process owns
+    # again (a shared port) stay.
+    live = {}
+    for p in run.procs:
+        if p.p.poll() is None:
+            live.update(owned_shm_files(p.p.pid))
+    left = [f for f in still_there(held) if live.get(f) != held[f]]
+    said = run.wait_for(services[name], r"^removed stale Fast DDS shared-memory files", 1)
+    run.check(held and not left, "the killed %s's %d own files are gone %s(restart: %s)"
+              % (name, len(held), left or "", said.split(": ", 1)[1] if said else "nothing"))
+    return recovery
+
+
+def recovery_summary(recoveries):
+    """'kills=N median=M worst=W s' over (service, recovery [s] or None)
+    pairs, then the same per service."""
+    def stats(values):
+        got = sorted(v for v in values if v is not None)
+        return "kills=%d median=%.3f worst=%s s" % (
+            len(values), median(got), "%.3f" % got[-1] if len(got) == len(values) else "never")
+    parts = [stats([r for _, r in recoveries])]
+    for name in KILL_ORDER:
+        mine = [r for n, r in recoveries if n == name]
+        if mine:
+            parts.append("%s %s (%s)" % (name, stats(mine),
+                                          " ".join("%.3f" % r if r is not None else "-"
+                                                   for r in mine)))
+    return "; ".join(parts)
+
+
+def scenario_kill_cycle(run):
+    """KILL_COUNT SIGKILLs, cycling through camera, tilt and obstacles, each
+    service restarted DEAD_TIME_S later: grids resume in time, the killed
+    participants' leases run out without a reader going silent, a probe
+    that joins late gets the last grid, and after a clean stop no
+    shared-memory file of any killed process is left."""
+    services = {name: run.start(name) for name in ("tilt", "obstacles", "camera")}
+    probe = timed_probe(run, 170)
+    run.check(wait_good_grids(run, probe, 5, 30), "grids arrive and mark the obstacles and the "
+              "floor")
+    run.check(run.wait_for(probe, r"DIAG name=xhmap_obstacles .*tilt=live", 10) is not None,
+              "diagnostics report live tilt")
+    owned = {}
+    recoveries = []
+    killed_at = time.monotonic()
+    for k in range(KILL_COUNT):
+        name = KILL_ORDER[k % len(KILL_ORDER)]
+        recovery = kill_and_restart(run, probe, services, name, owned)
+        killed_at = time.monotonic()
+        recoveries.append((name, recovery))
+        time.sleep(1.0)
+    met = sum(1 for n, r in recoveries if r is not None and
+              r <= GRID_RECOVERY_TARGET_S + (TILT_RECOVERY_EXTRA_S if n == "tilt" else 0.0))
+    print("RECOVERY %s; %d of %d within the %.1f s target (tilt %.1f s)" % (
+        recovery_summary(recoveries), met, len(recoveries), GRID_RECOVERY_TARGET_S,
+        GRID_RECOVERY_TARGET_S + TILT_RECOVERY_EXTRA_S))
+
+    # Past the last killed participant's lease every reader still receives.
+    time.sleep(max(0.0, killed_at + LEASE_DURATION_S + 3 - time.monotonic()))
+    mark = len(probe.snapshot())
+    time.sleep(4)
+    tail = probe.snapshot()[mark:]
+    check_grids_flow(run, grid_records(tail), 4, "past the killed participants' leases, grids")
+    senders = {m.group(1) for m in (re.match(r"DIAG name=(\S+)", l) for l in tail) if m}
+    run.check({"xhmap_obstacles", "xhmap_camera", "xhmap_tilt"} <= senders,
+              "and diagnostics of all three services: %s" % sorted(senders))
+
+    # Transient local: with the camera stopped, a probe that joins gets the
+    # last grid the restarted obstacle service published.
+    services["camera"].stop()
+    time.sleep(1.5)
+    stamps = [s for s in map(grid_stamp, probe.snapshot()) if s is not None]
+    late = run.probe(10, ["--max-grids", "1"])
+    line = run.wait_for(late, r"^GRID", 10)
+    run.check(line is not None and stamps and grid_stamp(line) == stamps[-1] and
+              all(good_grids([line])),
+              "a probe that joins afterwards receives the last grid (stamp %s): %s"
+              % (stamps[-1] if stamps else "?", line))
+
+    # A clean stop of everything: nothing the killed processes held remains.
+    for p in reversed(run.procs):
+        p.stop()
+    time.sleep(0.5)
+    left = still_there(owned)
+    run.check(bool(owned) and not left,
+              "after the restarts and a clean stop no file of the %d killed processes remains "
+              "(%d files, left: %s)" % (KILL_COUNT, len(owned), " ".join(left) or "none"))
+
+
 SCENARIOS = {"calibrate": scenario_calibrate, "grid": scenario_grid, "tilt": scenario_tilt,
              "tilt_kill": lambda run: scenario_tilt_kill(run, rolled=False),
              "tilt_kill_rolled": lambda run: scenario_tilt_kill(run, rolled=True),
              "restart": scenario_restart,
-             "cyclone": scenario_cyclone, "hostile": scenario_hostile}
+             "cyclone": scenario_cyclone, "hostile": scenario_hostile,
+             "kill_cycle": scenario_kill_cycle}
 
 
 def main():
