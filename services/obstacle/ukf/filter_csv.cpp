@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <istream>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -28,6 +29,28 @@ bool ParseNumber(const std::string& text, double* value) {
   if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return false;
   *value = v;
   return true;
+}
+
+enum class LineRead { kLine, kEnd, kTooLong };
+
+// std::getline with a bound: a line longer than kMaxCsvLineChars (not
+// counting its "\n" or "\r\n") is not read into memory.
+LineRead ReadBoundedLine(std::istream& in, std::string* line) {
+  line->clear();
+  std::streambuf* buffer = in.rdbuf();
+  if (buffer == nullptr || !in.good()) return LineRead::kEnd;
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return line->empty() ? LineRead::kEnd : LineRead::kLine;
+    }
+    if (c == '\n') break;
+    line->push_back(static_cast<char>(c));
+    if (line->size() > kMaxCsvLineChars + 1) return LineRead::kTooLong;
+  }
+  const bool crlf = !line->empty() && line->back() == '\r';
+  return line->size() - (crlf ? 1 : 0) > kMaxCsvLineChars ? LineRead::kTooLong : LineRead::kLine;
 }
 
 std::vector<std::string> Split(const std::string& s, char separator) {
@@ -102,7 +125,15 @@ int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ost
   bool header_allowed = true;
   double previous_t = 0.0;
   std::string line;
-  for (int line_number = 1; std::getline(in, line); ++line_number) {
+  long long line_number = 0;
+  for (;;) {
+    const LineRead read = ReadBoundedLine(in, &line);
+    if (read == LineRead::kEnd) break;
+    ++line_number;
+    if (read == LineRead::kTooLong) {
+      throw InputError("line " + std::to_string(line_number) + ": longer than " +
+                       std::to_string(kMaxCsvLineChars) + " characters (not a 't,d,u' line)");
+    }
     const std::string trimmed = Trim(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     if (header_allowed) {
@@ -118,6 +149,13 @@ int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ost
         if (!Triangulate(o.camera, StereoMeasurement(m.d_px, m.u_px), R, &p)) {
           throw InputError("line " + std::to_string(line_number) +
                            ": cannot triangulate the first measurement");
+        }
+        if (!std::isfinite(p.z_m) || !std::isfinite(p.x_m)) {
+          std::ostringstream why;
+          why << "line " << line_number
+              << ": cannot triangulate the first measurement (d = " << m.d_px
+              << " px gives no finite position)";
+          throw InputError(why.str());
         }
         x0.setZero();
         x0[StateModel::kZ] = p.z_m;
@@ -147,7 +185,7 @@ int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ost
       stage = "update";
     }
     if (status != Status::kOk) {
-      ++refused;
+      if (refused < std::numeric_limits<int>::max()) ++refused;
       err << "line " << line_number << ": " << stage << " refused: " << ToString(status) << '\n';
     }
     out << FormatRow(m.t_s, filter.state().data(), kN, filter.covariance().data()) << '\n';
@@ -280,6 +318,12 @@ FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options) {
   const std::size_t n = static_cast<std::size_t>(StateDim(o.model));
   if (!(o.camera.focal_px > 0.0)) throw UsageError("--focal: must be > 0");
   if (!(o.camera.baseline_m > 0.0)) throw UsageError("--baseline: must be > 0");
+  if (!std::isfinite(o.camera.focal_px * o.camera.baseline_m)) {
+    std::ostringstream why;
+    why << "--focal, --baseline: focal * baseline is not finite (" << o.camera.focal_px << " px * "
+        << o.camera.baseline_m << " m)";
+    throw UsageError(why.str());
+  }
   CheckList("--q", o.q, n, Sign::kNonNegative, o.model);
   CheckList("--r", o.r, 2, Sign::kNonNegative, o.model);
   CheckList("--p0", o.p0, n, Sign::kPositive, o.model);
@@ -291,7 +335,7 @@ FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options) {
   return o;
 }
 
-CsvMeasurement ParseMeasurementLine(const std::string& line, int line_number) {
+CsvMeasurement ParseMeasurementLine(const std::string& line, long long line_number) {
   const std::string where = "line " + std::to_string(line_number) + ": ";
   const std::vector<std::string> fields = Split(Trim(line), ',');
   if (fields.size() != 3) {
@@ -304,6 +348,12 @@ CsvMeasurement ParseMeasurementLine(const std::string& line, int line_number) {
       throw InputError(where + kNames[i] + ": expected a finite number, got '" + Trim(fields[i]) +
                        "'");
     }
+  }
+  if (!(std::abs(values[0]) <= kMaxCsvTime_s)) {
+    std::ostringstream why;
+    why << where << "t: " << Trim(fields[0]) << " s is outside [" << -kMaxCsvTime_s << ", "
+        << kMaxCsvTime_s << "] s";
+    throw InputError(why.str());
   }
   if (!(values[1] > 0.0)) {
     throw InputError(where + "d: disparity must be > 0, got '" + Trim(fields[1]) + "'");

@@ -50,8 +50,13 @@ std::string FilterCsvUsage();
 bool ParseFilterCsvArguments(const std::vector<std::string>& args, FilterCsvOptions* options);
 
 // Fills empty q, r, p0 with the model's defaults and checks all sizes and
-// values. Throws UsageError.
+// values (focal * baseline must be finite). Throws UsageError.
 FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options);
+
+// What an input line may hold: times within +-kMaxCsvTime_s [s] (room for
+// epoch seconds, and every dt finite), at most kMaxCsvLineChars characters.
+inline constexpr double kMaxCsvTime_s = 1e10;
+inline constexpr std::size_t kMaxCsvLineChars = 4096;
 
 // One measurement line "t,d,u" (spaces around fields allowed).
 struct CsvMeasurement {
@@ -61,8 +66,8 @@ struct CsvMeasurement {
 };
 
 // Parses one non-empty line. Throws InputError naming 'line_number' unless
-// the line has three finite numbers and d > 0.
-CsvMeasurement ParseMeasurementLine(const std::string& line, int line_number);
+// the line has three finite numbers, |t| <= kMaxCsvTime_s and d > 0.
+CsvMeasurement ParseMeasurementLine(const std::string& line, long long line_number);
 
 std::string FilterCsvHeader(FilterModel model);
 
@@ -75,8 +80,10 @@ std::string FormatRow(double t_s, const double* state, int n, const double* cova
 // measurement is one predict + update, with dt the difference to the
 // previous measurement's t (0 for the first). A step the filter refuses is
 // reported on 'err' with its line number and its row holds the state the
-// filter kept. Returns the number of refused steps. Throws InputError on a
-// bad line (t decreasing included), UsageError on bad options.
+// filter kept. Returns the number of refused steps (saturating at INT_MAX).
+// Throws InputError on a bad line (t decreasing, a line longer than
+// kMaxCsvLineChars, a first measurement with no finite position included),
+// UsageError on bad options.
 int RunFilterCsv(const FilterCsvOptions& options, std::istream& in, std::ostream& out,
                  std::ostream& err);
 

@@ -252,6 +252,63 @@ TEST(FilterCsvTest, RefusedStepIsReportedAndStateKept) {
   EXPECT_NEAR(rows[0][2], 0.0, 1e-15);
 }
 
+TEST(FilterCsvTest, TimeIsBounded) {
+  const auto error = [](const std::string& line) {
+    return ErrorOf<InputError>([&] { ParseMeasurementLine(line, 4); });
+  };
+  EXPECT_EQ(error("1e10,2,3"), "");
+  EXPECT_EQ(error("-1e10,2,3"), "");
+  EXPECT_EQ(error("10000000000.001,2,3"),
+            "line 4: t: 10000000000.001 s is outside [-1e+10, 1e+10] s");
+  EXPECT_EQ(error("-1e308,2,3"), "line 4: t: -1e308 s is outside [-1e+10, 1e+10] s");
+  // Line numbers past the range of int are named as they are.
+  EXPECT_EQ(ErrorOf<InputError>([] { ParseMeasurementLine("x,2,3", 3000000000LL); }),
+            "line 3000000000: t: expected a finite number, got 'x'");
+}
+
+TEST(FilterCsvTest, RunRefusesAbsurdInput) {
+  const auto o = CompleteFilterCsvOptions(Parse({"--focal", "500", "--baseline", "0.1"}));
+  const auto run = [&](const std::string& csv) {
+    return ErrorOf<InputError>([&] {
+      std::istringstream in(csv);
+      std::ostringstream out;
+      std::ostringstream err;
+      RunFilterCsv(o, in, out, err);
+    });
+  };
+  // A dt of 2e308 s does not exist: the second time is refused.
+  EXPECT_EQ(run("-1e10,20,300\n1e308,20,300\n"), "line 2: t: 1e308 s is outside [-1e+10, 1e+10] s");
+  // The longest line allowed, then one character more.
+  const std::string row = "0,20,300";
+  const std::string longest = std::string(kMaxCsvLineChars - row.size(), ' ') + row;
+  EXPECT_EQ(run(longest + "\n"), "");
+  EXPECT_EQ(run(longest), "");  // no newline at the end
+  EXPECT_EQ(run("0,20,300\n " + longest + "\n"),
+            "line 2: longer than 4096 characters (not a 't,d,u' line)");
+  // Stops at the limit instead of reading a huge line into memory.
+  EXPECT_EQ(run(std::string(1 << 22, '1')),
+            "line 1: longer than 4096 characters (not a 't,d,u' line)");
+  // A first measurement that triangulates to no finite position.
+  const auto far = CompleteFilterCsvOptions(Parse({"--focal", "1e6", "--baseline", "1e3"}));
+  EXPECT_EQ(ErrorOf<InputError>([&] {
+              std::istringstream in("0,1e-300,300\n");
+              std::ostringstream out;
+              std::ostringstream err;
+              RunFilterCsv(far, in, out, err);
+            }),
+            "line 1: cannot triangulate the first measurement (d = 1e-300 px gives no finite "
+            "position)");
+}
+
+TEST(FilterCsvTest, CameraProductMustBeFinite) {
+  const auto complete = [](std::vector<std::string> args) {
+    return ErrorOf<UsageError>([&] { CompleteFilterCsvOptions(Parse(args)); });
+  };
+  EXPECT_EQ(complete({"--focal", "1e200", "--baseline", "1e200"}),
+            "--focal, --baseline: focal * baseline is not finite (1e+200 px * 1e+200 m)");
+  EXPECT_EQ(complete({"--focal", "1e200", "--baseline", "1e100"}), "");
+}
+
 // The built program gives the library's output and the documented exit codes.
 class FilterProgramTest : public ::testing::Test {
  protected:

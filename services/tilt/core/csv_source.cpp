@@ -43,6 +43,23 @@ bool ParseFinite(const std::string& text, double* value) {
   return ec == std::errc() && ptr == end && begin != end && std::isfinite(*value);
 }
 
+// What is wrong with a row's stamp after 'previous' (null for the first
+// row), or "". Bounded stamps at least kMinTiltLogStep_s apart keep every
+// difference, the loop period and the passes through the log finite and
+// well away from zero.
+std::string StampProblem(double stamp_s, const double* previous_s) {
+  std::ostringstream problem;
+  if (!(std::abs(stamp_s) <= kMaxTiltLogStamp_s)) {
+    problem << "is outside [" << -kMaxTiltLogStamp_s << ", " << kMaxTiltLogStamp_s << "] s";
+  } else if (previous_s != nullptr && !(stamp_s > *previous_s)) {
+    problem << "is not after the previous row's " << *previous_s << " s (stamps must increase)";
+  } else if (previous_s != nullptr && !(stamp_s - *previous_s >= kMinTiltLogStep_s)) {
+    problem << "is only " << stamp_s - *previous_s << " s after the previous row's " << *previous_s
+            << " s (rows must be at least " << kMinTiltLogStep_s << " s apart)";
+  }
+  return problem.str();
+}
+
 std::string Join(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ",") + n;
@@ -97,12 +114,9 @@ TiltLog ParseTiltCsv(std::istream& in, const std::string& name) {
     }
     TiltSample s;
     s.stamp_s = values[0];
-    if (!log.samples.empty() && !(s.stamp_s > log.samples.back().stamp_s)) {
-      std::ostringstream problem;
-      problem << "t: " << fields[0] << " s is not after the previous row's "
-              << log.samples.back().stamp_s << " s (stamps must increase)";
-      throw fail(line_number, problem.str());
-    }
+    const std::string stamp_problem =
+        StampProblem(s.stamp_s, log.samples.empty() ? nullptr : &log.samples.back().stamp_s);
+    if (!stamp_problem.empty()) throw fail(line_number, "t: " + fields[0] + " s " + stamp_problem);
     if (log.format == CsvFormat::kAngles) {
       s.roll_rad = values[1];
       s.pitch_rad = values[2];
@@ -145,10 +159,21 @@ CsvTiltSource::CsvTiltSource(const CsvSourceOptions& options)
 CsvTiltSource::CsvTiltSource(TiltLog log, bool loop) : log_(std::move(log)), loop_(loop) {
   const auto& rows = log_.samples;
   if (rows.empty()) throw TiltSourceError("tilt log: no rows to replay");
+  // A log built in code gets the checks ParseTiltCsv makes.
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string problem = StampProblem(rows[i].stamp_s, i ? &rows[i - 1].stamp_s : nullptr);
+    if (!problem.empty()) {
+      std::ostringstream message;
+      message << "tilt log: row " << i + 1 << ": t: " << rows[i].stamp_s << " s " << problem;
+      throw TiltSourceError(message.str());
+    }
+  }
   if (loop_) {
     if (rows.size() < 2) throw TiltSourceError("tilt log: looping needs at least two rows");
     const double span_s = rows.back().stamp_s - rows.front().stamp_s;
     cycle_s_ = span_s + span_s / static_cast<double>(rows.size() - 1);
+    // Past this many passes, pass * rows would not fit the row counter.
+    max_passes_ = std::ldexp(1.0, 62) / static_cast<double>(rows.size());
   }
 }
 
@@ -157,6 +182,7 @@ bool CsvTiltSource::Finished() const {
 }
 
 std::optional<TiltSample> CsvTiltSource::Next(double now_s) {
+  if (!std::isfinite(now_s)) return std::nullopt;
   if (!started_) {
     started_ = true;
     start_s_ = now_s;
@@ -164,13 +190,16 @@ std::optional<TiltSample> CsvTiltSource::Next(double now_s) {
   const auto& rows = log_.samples;
   const long long n = static_cast<long long>(rows.size());
   const double elapsed_s = now_s - start_s_ + kDueSlack_s;
-  if (elapsed_s < 0.0 || Finished()) return std::nullopt;
+  if (!(elapsed_s >= 0.0) || !std::isfinite(elapsed_s) || Finished()) return std::nullopt;
 
   long long pass = 0;
   double within_s = elapsed_s;
   if (loop_) {
-    pass = static_cast<long long>(std::floor(elapsed_s / cycle_s_));
-    within_s = elapsed_s - static_cast<double>(pass) * cycle_s_;
+    // fmod is exact, so within_s lies in [0, cycle_s_) whatever the clock.
+    within_s = std::fmod(elapsed_s, cycle_s_);
+    const double passes = std::round((elapsed_s - within_s) / cycle_s_);
+    if (!(passes < max_passes_)) return std::nullopt;
+    pass = static_cast<long long>(passes);
   }
   // Latest row of this pass whose offset from the first row is <= within_s.
   const double due_stamp_s = rows.front().stamp_s + within_s;

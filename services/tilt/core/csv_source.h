@@ -22,10 +22,16 @@ struct TiltLog {
   std::vector<TiltSample> samples;
 };
 
+// Stamps a tilt log may hold [s]: within +-kMaxTiltLogStamp_s (room for
+// epoch seconds), each row at least kMinTiltLogStep_s after the one before.
+inline constexpr double kMaxTiltLogStamp_s = 1e10;
+inline constexpr double kMinTiltLogStep_s = 1e-6;
+
 // Parses a tilt log. The first line that is neither blank nor a '#'
 // comment is the header; every following such line is one row with as many
 // comma-separated numbers as the header names. Roll must lie in [-pi, pi]
-// and pitch in [-pi/2, pi/2] (radians, not degrees). Throws TiltSourceError
+// and pitch in [-pi/2, pi/2] (radians, not degrees); stamps must keep to
+// the bounds above. Throws TiltSourceError
 // "<name>:<line>: <problem>" on the first bad line.
 TiltLog ParseTiltCsv(std::istream& in, const std::string& name);
 
@@ -42,11 +48,14 @@ struct CsvSourceOptions {
 // Next() returns the latest row that is due and not yet returned (rows
 // overtaken by a slow caller are skipped), stamped on the caller's clock.
 // Looping starts the log again one mean row spacing after its last row.
+// A clock that is not finite, or so far ahead that the passes through the
+// log cannot be counted (past 2^62 rows), gives no row.
 class CsvTiltSource : public TiltSource {
  public:
   // Loads options.path; throws TiltSourceError.
   explicit CsvTiltSource(const CsvSourceOptions& options);
-  // Throws TiltSourceError for an empty log, or for looping fewer than two rows.
+  // Throws TiltSourceError for an empty log, stamps ParseTiltCsv would refuse,
+  // or for looping fewer than two rows.
   CsvTiltSource(TiltLog log, bool loop);
 
   std::optional<TiltSample> Next(double now_s) override;
@@ -59,7 +68,8 @@ class CsvTiltSource : public TiltSource {
  private:
   TiltLog log_;
   bool loop_ = false;
-  double cycle_s_ = 0.0;  // [s] replay time of one pass through the log
+  double cycle_s_ = 0.0;     // [s] replay time of one pass through the log
+  double max_passes_ = 0.0;  // passes the row counter can count
   bool started_ = false;
   double start_s_ = 0.0;
   long long next_row_ = 0;  // index, counted over all passes, of the next row to return

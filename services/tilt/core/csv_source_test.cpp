@@ -1,6 +1,8 @@
 #include "services/tilt/core/csv_source.h"
 
 #include <cmath>
+#include <initializer_list>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -163,6 +165,91 @@ TEST(CsvTiltSourceTest, RefusesLogsItCannotReplay) {
   EXPECT_THROW(CsvTiltSource(TiltLog{}, false), TiltSourceError);
   EXPECT_THROW(CsvTiltSource(Parse("t,roll,pitch\n0,0,0\n"), true), TiltSourceError);
   EXPECT_NO_THROW(CsvTiltSource(Parse("t,roll,pitch\n0,0,0\n"), false));
+}
+
+TEST(ParseTiltCsvTest, RefusesAbsurdStampsAndSteps) {
+  const struct {
+    const char* text;
+    const char* error;
+  } kCases[] = {
+      {"t,roll,pitch\n0,0,0\n1e-300,0,0\n",
+       "log.csv:3: t: 1e-300 s is only 1e-300 s after the previous row's 0 s (rows must be at "
+       "least 1e-06 s apart)"},
+      {"t,roll,pitch\n0,0,0\n0.00000099,0,0\n", "log.csv:3: t: 0.00000099 s is only 9.9e-07 s"},
+      {"t,roll,pitch\n-1e308,0,0\n1e308,0,0\n",
+       "log.csv:2: t: -1e308 s is outside [-1e+10, 1e+10] s"},
+      {"t,roll,pitch\n0,0,0\n1e308,0,0\n", "log.csv:3: t: 1e308 s is outside [-1e+10, 1e+10] s"},
+      {"t,roll,pitch\n10000000000.001,0,0\n", "log.csv:2: t: 10000000000.001 s is outside"},
+      {"t,ax,ay,az\n-10000000000.001,0,0,9.8\n", "log.csv:2: t: -10000000000.001 s is outside"},
+  };
+  for (const auto& c : kCases) {
+    const std::string error = ErrorOf(c.text);
+    EXPECT_EQ(error.rfind(c.error, 0), 0u) << "input: '" << c.text << "'\nerror: " << error;
+  }
+  // Just inside both bounds.
+  EXPECT_EQ(ErrorOf("t,roll,pitch\n-1e10,0,0\n0,0,0\n0.000001,0,0\n1e10,0,0\n"), "");
+}
+
+TiltLog HandBuilt(std::initializer_list<double> stamps) {
+  TiltLog log;
+  for (double t : stamps) {
+    TiltSample s;
+    s.stamp_s = t;
+    log.samples.push_back(s);
+  }
+  return log;
+}
+
+TEST(CsvTiltSourceTest, RefusesHandBuiltLogsWithBadStamps) {
+  const double nan = std::nan("");
+  for (bool loop : {false, true}) {
+    EXPECT_THROW(CsvTiltSource(HandBuilt({0.0, 1e-300}), loop), TiltSourceError);
+    EXPECT_THROW(CsvTiltSource(HandBuilt({-1e308, 1e308}), loop), TiltSourceError);
+    EXPECT_THROW(CsvTiltSource(HandBuilt({0.0, nan}), loop), TiltSourceError);
+    EXPECT_THROW(CsvTiltSource(HandBuilt({1.0, 0.5}), loop), TiltSourceError);
+    EXPECT_NO_THROW(CsvTiltSource(HandBuilt({0.0, kMinTiltLogStep_s}), loop));
+  }
+  EXPECT_THROW(CsvTiltSource(HandBuilt({nan}), false), TiltSourceError);
+  try {
+    CsvTiltSource(HandBuilt({0.0, 1.0, 1.0 + 1e-300}), true);
+    FAIL() << "no error";
+  } catch (const TiltSourceError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("tilt log: row 3:", 0), 0u) << e.what();
+  }
+}
+
+TEST(CsvTiltSourceTest, LoopSurvivesAnyClock) {
+  // The shortest period a log can have: two rows kMinTiltLogStep_s apart.
+  CsvTiltSource source(Parse("t,roll,pitch\n0,0.1,0\n0.000001,0.2,0\n"), true);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(source.Next(std::nan("")).has_value());
+  EXPECT_FALSE(source.Next(inf).has_value());
+  ASSERT_TRUE(source.Next(0.0).has_value());
+  double last_stamp_s = 0.0;
+  // 1e6 s is 5e11 passes of 2 us; 4e12 s about 2^60.8 passes, still counted.
+  for (double now_s : {1.0, 1e6, 4e12}) {
+    const auto s = source.Next(now_s);
+    ASSERT_TRUE(s.has_value()) << now_s;
+    EXPECT_TRUE(std::isfinite(s->stamp_s));
+    EXPECT_GT(s->stamp_s, last_stamp_s);
+    EXPECT_LE(s->stamp_s, now_s + 1e-3);
+    last_stamp_s = s->stamp_s;
+  }
+  // Past 2^62 rows the counters would overflow: no more rows, no garbage.
+  for (double now_s : {5e12, 1e300, 1.7e308, -1e300, -inf, inf}) {
+    EXPECT_FALSE(source.Next(now_s).has_value()) << now_s;
+  }
+  EXPECT_FALSE(source.Finished());
+}
+
+TEST(CsvTiltSourceTest, PlainReplaySurvivesAnyClock) {
+  CsvTiltSource source(Parse("t,roll,pitch\n-1e10,0.1,0\n1e10,0.2,0\n"), false);
+  ASSERT_TRUE(source.Next(-1e300).has_value());
+  EXPECT_FALSE(source.Next(std::nan("")).has_value());
+  const auto s = source.Next(1e300);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_NEAR(s->stamp_s, -1e300 + 2e10, 1e290);
+  EXPECT_TRUE(source.Finished());
 }
 
 }  // namespace
