@@ -28,8 +28,9 @@ obstacle:
 
   # What a remote peer can make the service hold or believe. A frame above
   # the size is dropped before it is deserialized (bad_disparity_oversized);
-  # with these values the service holds at most (max_queued_frames + 2)
-  # frames of 4096 x 4096 x 4 bytes for samples of any size.
+  # once samples are taken the service holds at most (max_queued_frames + 2)
+  # frames of 4 x width x height bytes, whatever peers send (README: "Bad
+  # input, hostile peers and limits").
   limits:
     max_frame_width_px: 4096
     max_frame_height_px: 4096

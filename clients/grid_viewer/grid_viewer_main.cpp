@@ -24,6 +24,7 @@
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/dds/topic_limits.h"
 
 namespace {
 
@@ -128,13 +129,15 @@ int main(int argc, char** argv) {
     options.profiles_file = args.profiles;
     options.name = "xhmap_grid_viewer";
     xhmap::dds::Participant participant(options);
-    xhmap::dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(participant,
-                                                                             args.topic, "map");
+    namespace dds = xhmap::dds;
+    dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(
+        participant, args.topic, "map", dds::SampleLimit(dds::kGridMaxSampleBytes));
     const auto interrupt = stop.OnStop([&reader] { reader.Interrupt(); });
-    xhmap::dds::Reader<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_reader(
-        participant, "rt/obstacles/xhmap", "default");
-    xhmap::dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(
-        participant, "rt/obstacles/tracks", "default");
+    dds::Reader<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_reader(
+        participant, "rt/obstacles/xhmap", "default", dds::SampleLimit(dds::kXhMapMaxSampleBytes));
+    dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(
+        participant, "rt/obstacles/tracks", "default",
+        dds::SampleLimit(dds::kTracksMaxSampleBytes));
     xhmap_msgs::msg::dds_::ObstacleArray_ tracks;
     std::vector<xhmap::xh::TrackMark> track_marks;
     std::vector<xhmap::clients::TrackLine> track_lines;
@@ -162,8 +165,8 @@ int main(int argc, char** argv) {
         const auto now = std::chrono::steady_clock::now();
         if (!args.snapshots.empty() && now >= next_snapshot &&
             xhmap::clients::FromGridMessage(grid, core_grid)) {
-          xhmap::clients::WriteSnapshots(args.snapshots, core_grid,
-                                         have_map ? &xh_map : nullptr, track_marks);
+          xhmap::clients::WriteSnapshots(args.snapshots, core_grid, have_map ? &xh_map : nullptr,
+                                         track_marks);
           next_snapshot =
               now + std::chrono::milliseconds(static_cast<int>(args.snapshot_period_s * 1000));
         }

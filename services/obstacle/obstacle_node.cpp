@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "services/common/dds/environment.h"
+#include "services/common/dds/topic_limits.h"
 #include "services/obstacle/xh/xh_options.h"
 
 namespace xhmap::obstacle {
@@ -21,7 +22,7 @@ dds::ReaderLimits DisparityReaderLimits(const InputLimits& limits) {
 
 dds::ReaderLimits ImuReaderLimits(const InputLimits& limits) {
   dds::ReaderLimits r;
-  r.max_sample_bytes = 64u << 10;  // fixed-size fields and a frame id
+  r.max_sample_bytes = dds::kImuMaxSampleBytes;
   r.max_writers = limits.max_writers;
   return r;
 }

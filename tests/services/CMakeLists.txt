@@ -7,7 +7,8 @@ target_include_directories(xhmap_service_probe PRIVATE ${PROJECT_SOURCE_DIR})
 xhmap_target_warnings(xhmap_service_probe)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(scenario grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile calibrate)
+foreach(scenario grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile hostile_bytes
+                 calibrate)
   add_test(NAME services_${scenario}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_services.py
             --bin ${PROJECT_BINARY_DIR} --config ${CMAKE_CURRENT_SOURCE_DIR}

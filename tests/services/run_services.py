@@ -351,7 +351,7 @@ def scenario_tilt(run):
               is not None, "after restarting the tilt service compensation resumes (live)")
 
 
-DIAG_VALUE = re.compile(r" (\w+)=(\S*)")
+DIAG_VALUE = re.compile(r" ([\w.]+)=(\S*)")
 
 
 def diag_values(line):
@@ -564,6 +564,106 @@ def scenario_hostile(run):
     run.check(obstacles.p.poll() is None, "the obstacle service is still running")
     mark = len(probe.snapshot())
     run.check(wait_good_grids(run, probe, 5, 20, mark), "good frames are still served afterwards")
+
+
+def rss_kb(pid):
+    """VmRSS of process 'pid' [kB], or -1 when it is gone."""
+    try:
+        with open("/proc/%d/status" % pid) as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return -1
+
+
+# What xhmap_raw_publisher sends, and the diagnostics key that must count
+# it: (--type, --case, key). Every case is sent HOSTILE_REPEATS times.
+HOSTILE_CASES = [
+    ("disparity", "bad_bool", "bad_disparity_malformed"),
+    ("disparity", "bad_bool3", "bad_disparity_malformed"),
+    ("disparity", "bad_bool255", "bad_disparity_malformed"),
+    ("disparity", "truncated", "bad_disparity_malformed"),
+    ("disparity", "seq_overrun", "bad_disparity_malformed"),
+    ("disparity", "bad_encapsulation", "bad_disparity_malformed"),
+    ("disparity", "future", "bad_disparity_future_stamp"),
+    ("disparity", "nan", "bad_disparity_geometry"),
+    ("disparity", "inf", "bad_disparity_geometry"),
+    ("disparity", "empty", "bad_disparity_dimensions"),
+    ("disparity", "huge", "bad_disparity_oversized"),
+    ("imu", "truncated", "bad_imu_malformed"),
+    ("imu", "future", "bad_imu_future_stamp"),
+    ("imu", "nan", "bad_imu_orientation"),
+]
+HOSTILE_REPEATS = 3
+# The memory the obstacle service may hold after an attack, over what it
+# held before [kB]: tests/services/obstacle_limits.yaml allows 1024 x 1024
+# frames (4 MiB), 2 queued in the reader, 2 kept by the service, one being
+# reassembled, and 8 MiB for allocator slack.
+HOSTILE_RSS_MARGIN_KB = 5 * 4096 + 8192
+
+
+def scenario_hostile_bytes(run):
+    """Bytes no conforming writer sends, from a raw publisher on the same
+    domain: after each kind the obstacle service is alive, has counted it
+    under its own key, still turns the camera's frames into right grids,
+    and holds no more memory than its limits allow."""
+    run.start("tilt")
+    obstacles = run.start("obstacles", "obstacle_limits.yaml")
+    run.start("camera")
+    probe = run.probe(240)
+    run.check(wait_good_grids(run, probe, 3, 30), "grids arrive before the attack")
+    time.sleep(2)
+    rss_before = rss_kb(obstacles.p.pid)
+    counted = {}
+
+    def last_diag():
+        lines = [l for l in probe.snapshot() if l.startswith("DIAG name=xhmap_obstacles ")]
+        return diag_values(lines[-1]) if lines else {}
+
+    for kind, case, key in HOSTILE_CASES:
+        what = "%s %s" % (kind, case)
+        sender = Proc("hostile_" + case, [run.bin("tests/dds/xhmap_raw_publisher"), "--domain",
+                                          str(run.domain), "--type", kind, "--case", case,
+                                          "--count", str(HOSTILE_REPEATS), "--rate", "10",
+                                          "--linger", "1"], run.env)
+        run.procs.append(sender)
+        try:
+            sender.p.wait(60)
+        except subprocess.TimeoutExpired:
+            sender.stop(signal.SIGKILL)
+        sender.reader.join(2)
+        run.check(sender.p.returncode == 0 and "SENT %d" % HOSTILE_REPEATS in sender.snapshot(),
+                  "%s: the raw publisher sent %d samples" % (what, HOSTILE_REPEATS))
+        want = counted.get(key, 0) + HOSTILE_REPEATS
+        deadline = time.time() + 6
+        got = -1
+        while time.time() < deadline:
+            got = int(last_diag().get(key, "0"))
+            if got >= want:
+                break
+            time.sleep(0.2)
+        counted[key] = got
+        # Huge samples go over UDP in 4000 fragments each; best effort may
+        # lose one, and then the sample never arrives. IMU samples share a
+        # keep-last 5 history with the tilt service's stream, which may push
+        # one out before it is taken. One of them must arrive.
+        enough = want - HOSTILE_REPEATS + 1 if case == "huge" or kind == "imu" else want
+        run.check(got >= enough, "%s: counted as %s (%d, expected %d)" % (what, key, got, want))
+        run.check(obstacles.p.poll() is None, "%s: the obstacle service is alive" % what)
+        mark = len(probe.snapshot())
+        run.check(wait_good_grids(run, probe, 2, 10, mark),
+                  "%s: the camera's frames still give right grids" % what)
+        rss = rss_kb(obstacles.p.pid)
+        run.check(0 < rss <= rss_before + HOSTILE_RSS_MARGIN_KB,
+                  "%s: resident memory %d kB (before the attack %d kB, bound %d kB)"
+                  % (what, rss, rss_before, rss_before + HOSTILE_RSS_MARGIN_KB))
+    values = last_diag()
+    run.check(int(values.get("bad_samples.malformed", "0")) == counted["bad_disparity_malformed"] +
+              counted["bad_imu_malformed"],
+              "bad_samples.malformed is the sum over both topics: %s" %
+              values.get("bad_samples.malformed"))
 
 
 # The exact floor line of the scene camera (f 486 px, B 0.12 m, height 0.6 m,
@@ -923,6 +1023,7 @@ SCENARIOS = {"calibrate": scenario_calibrate, "grid": scenario_grid, "tilt": sce
              "tilt_kill_rolled": lambda run: scenario_tilt_kill(run, rolled=True),
              "restart": scenario_restart,
              "cyclone": scenario_cyclone, "hostile": scenario_hostile,
+             "hostile_bytes": scenario_hostile_bytes,
              "kill_cycle": scenario_kill_cycle}
 
 

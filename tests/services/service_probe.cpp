@@ -25,6 +25,7 @@
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/dds/topic_limits.h"
 
 namespace {
 
@@ -140,12 +141,15 @@ int main(int argc, char** argv) {
     options.domain_id = domain;
     options.name = "xhmap_service_probe";
     xhmap::dds::Participant participant(options);
-    xhmap::dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grids(
-        participant, "rt/obstacles/grid", "map");
-    xhmap::dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks(
-        participant, "rt/obstacles/tracks", "default");
-    xhmap::dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType> diagnostics(
-        participant, "rt/diagnostics", "default");
+    namespace dds = xhmap::dds;
+    dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grids(
+        participant, "rt/obstacles/grid", "map", dds::SampleLimit(dds::kGridMaxSampleBytes));
+    dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks(
+        participant, "rt/obstacles/tracks", "default",
+        dds::SampleLimit(dds::kTracksMaxSampleBytes));
+    dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType> diagnostics(
+        participant, "rt/diagnostics", "default",
+        dds::SampleLimit(dds::kDiagnosticsMaxSampleBytes));
     std::cout << "READY probe" << std::endl;
     nav_msgs::msg::dds_::OccupancyGrid_ grid;
     xhmap_msgs::msg::dds_::ObstacleArray_ array;

@@ -19,6 +19,7 @@
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/topic_limits.h"
 
 // The opaque handle: a reader of one topic. The typed listeners below
 // derive from it; the take functions find theirs by dynamic_cast.
@@ -51,21 +52,17 @@ std::shared_ptr<dds::Participant> AcquireParticipant(const dds::ParticipantOptio
   return created;
 }
 
-dds::ReaderLimits Limits(std::uint32_t max_sample_bytes) {
-  dds::ReaderLimits limits;
-  limits.max_sample_bytes = max_sample_bytes;
-  return limits;
-}
-
 // The default size limit of each kind [bytes].
 std::uint32_t DefaultMaxSampleBytes(int32_t kind) {
   switch (kind) {
     case XHMAP_LISTENER_GRID:
-      return dds::SampleBytes(std::uint64_t{8192} * 8192);
+      return dds::kGridMaxSampleBytes;
+    case XHMAP_LISTENER_TRACKS:
+      return dds::kTracksMaxSampleBytes;
     case XHMAP_LISTENER_IMU:
-      return 64u << 10;
+      return dds::kImuMaxSampleBytes;
     default:
-      return 1u << 20;
+      return dds::kDiagnosticsMaxSampleBytes;
   }
 }
 
@@ -77,7 +74,7 @@ class TypedListener final : public xhmap_listener {
   TypedListener(std::shared_ptr<dds::Participant> participant, const std::string& topic_name,
                 const std::string& qos_profile, std::uint32_t max_sample_bytes)
       : participant_(std::move(participant)),
-        reader_(*participant_, topic_name, qos_profile, Limits(max_sample_bytes)) {
+        reader_(*participant_, topic_name, qos_profile, dds::SampleLimit(max_sample_bytes)) {
     topic = topic_name;
   }
 

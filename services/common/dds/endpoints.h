@@ -34,6 +34,13 @@ struct ReaderLimits {
   int max_writers = 16;
 };
 
+// Default limits with the given size limit.
+inline ReaderLimits SampleLimit(std::uint32_t max_sample_bytes) {
+  ReaderLimits limits;
+  limits.max_sample_bytes = max_sample_bytes;
+  return limits;
+}
+
 // The serialized size of 'payload_bytes' of sequence data with 'extra_bytes'
 // for the rest of the message [bytes], saturated to what a reader limit holds.
 std::uint32_t SampleBytes(std::uint64_t payload_bytes, std::uint64_t extra_bytes = 64u << 10);

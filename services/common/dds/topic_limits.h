@@ -1,0 +1,19 @@
+#ifndef XHMAP_DDS_TOPIC_LIMITS_H_
+#define XHMAP_DDS_TOPIC_LIMITS_H_
+
+#include <cstdint>
+
+namespace xhmap::dds {
+
+// The largest serialized samples the project's readers take by default,
+// per topic [bytes]: generous for real data, small enough that a hostile
+// writer cannot make a reader hold much.
+constexpr std::uint32_t kGridMaxSampleBytes = (64u << 20) + (64u << 10);  // 8192 x 8192 cells
+constexpr std::uint32_t kXhMapMaxSampleBytes = 1u << 20;
+constexpr std::uint32_t kTracksMaxSampleBytes = 1u << 20;  // ~4500 obstacles
+constexpr std::uint32_t kDiagnosticsMaxSampleBytes = 1u << 20;
+constexpr std::uint32_t kImuMaxSampleBytes = 64u << 10;  // fixed fields and a frame id
+
+}  // namespace xhmap::dds
+
+#endif  // XHMAP_DDS_TOPIC_LIMITS_H_
