@@ -26,14 +26,20 @@
 #                  start_time_s
 #     files:       left_pattern + right_pattern (printf-style, "left_%06d.png")
 #                  with start_index, or left_files + right_files (a path or a
-#                  glob each, sorted by name); 8-bit grey or colour images
+#                  glob each, sorted by name); 8-bit grey or colour PNG, JPEG,
+#                  BMP, PGM/PPM or PFM images (other formats are refused: their
+#                  size cannot be checked before decoding);
+#                  max_image_width, max_image_height [px] 1..16384 (default
+#                  8192 each): a file whose header declares more is refused
+#                  before it is decoded
 #     video:       layout: two_devices (left_device, right_device) |
 #                  side_by_side (device; left half = left camera); a device is
 #                  an index (0) or a path/URL; width, height [px], fps: what
 #                  to ask of the device (0 = its default)
 #     replay:      pattern + start_index, or files (a path or a glob);
 #                  format: auto | plain8 | plain16 | kitti | pfm; scale16
-#                  [px per count] for plain16
+#                  [px per count] for plain16; max_image_width,
+#                  max_image_height as for files
 #   camera:        {focal_px, baseline_m, cx_px, cy_px, width, height}: the
 #                  rectified geometry of files, video or replay input (not
 #                  with scene, which brings its own, nor with calibration);

@@ -6,7 +6,7 @@ add_library(xhmap_stereo_media_options STATIC
   file_sequence.cpp
   media_source_options.cpp)
 target_link_libraries(xhmap_stereo_media_options
-  PUBLIC xhmap_geometry xhmap_disparity_format OpenCV::core)
+  PUBLIC xhmap_geometry xhmap_disparity_format xhmap_image_header OpenCV::core)
 set_target_properties(xhmap_stereo_media_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_stereo_media_options)
 

@@ -61,6 +61,16 @@ StereoCalibration CreateCalibration(const Dictionary& d) {
   }
 }
 
+// The largest image a file source decodes; bounded like the camera's size.
+io::ImageSizeLimit ReadImageSizeLimit(const Dictionary& d) {
+  io::ImageSizeLimit limit;
+  limit.max_width_px =
+      d.GetInt("max_image_width", limit.max_width_px, Range<int>{1, kMaxImageSidePx});
+  limit.max_height_px =
+      d.GetInt("max_image_height", limit.max_height_px, Range<int>{1, kMaxImageSidePx});
+  return limit;
+}
+
 // A file list entry: one path or one glob, resolved against the file's folder.
 std::vector<std::string> FileList(const Dictionary& d, const std::string& key) {
   return {ResolvePath(d, d.GetString(key))};
@@ -113,6 +123,7 @@ void ReadFilesSection(const Dictionary& d, CameraOptions* o) {
     f.left.files = FileList(d, "left_files");
     f.right.files = FileList(d, "right_files");
   }
+  f.max_image = ReadImageSizeLimit(d);
 }
 
 void ReadVideoSection(const Dictionary& d, CameraOptions* o) {
@@ -156,6 +167,7 @@ void ReadReplaySection(const Dictionary& d, CameraOptions* o) {
       d.GetChoice("format", "auto", {"auto", "plain8", "plain16", "kitti", "pfm"});
   r.format = io::ParseDisparityFormat(format);
   r.scale16 = d.GetDouble("scale16", 1.0 / 256.0, Range<double>{1e-9, 1e6});
+  r.max_image = ReadImageSizeLimit(d);
 }
 
 }  // namespace

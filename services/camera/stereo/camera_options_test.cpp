@@ -246,5 +246,47 @@ TEST(CameraOptionsTest, BadFilesNameTheKey) {
   }
 }
 
+TEST(CameraOptionsTest, ReadsImageSizeLimits) {
+  const std::string files =
+      "source:\n  type: files\n  files:\n    left_files: l/*.png\n    right_files: r/*.png\n";
+  const std::string replay = "source:\n  type: replay\n  replay:\n    files: d/*.pfm\n";
+  {
+    const auto o = CreateCameraOptions(config::Dictionary::LoadString(files + kRectifiedCamera));
+    EXPECT_EQ(o.files.max_image.max_width_px, 8192);
+    EXPECT_EQ(o.files.max_image.max_height_px, 8192);
+  }
+  {
+    const auto o = CreateCameraOptions(config::Dictionary::LoadString(
+        files + "    max_image_width: 16384\n    max_image_height: 1\n" + kRectifiedCamera));
+    EXPECT_EQ(o.files.max_image.max_width_px, 16384);
+    EXPECT_EQ(o.files.max_image.max_height_px, 1);
+  }
+  {
+    const auto o = CreateCameraOptions(config::Dictionary::LoadString(
+        replay + "    max_image_width: 1\n    max_image_height: 16384\n" + kRectifiedCamera));
+    EXPECT_EQ(o.replay.max_image.max_width_px, 1);
+    EXPECT_EQ(o.replay.max_image.max_height_px, 16384);
+  }
+  const std::vector<BadCase> cases = {
+      {"zero width", files + "    max_image_width: 0\n" + kRectifiedCamera,
+       "source.files.max_image_width"},
+      {"width above 16384", files + "    max_image_width: 16385\n" + kRectifiedCamera,
+       "source.files.max_image_width"},
+      {"height above 16384", replay + "    max_image_height: 16385\n" + kRectifiedCamera,
+       "source.replay.max_image_height"},
+      {"height not a number", replay + "    max_image_height: big\n" + kRectifiedCamera,
+       "source.replay.max_image_height"},
+      {"limit for the video source",
+       "source: {type: video, video: {left_device: 0, right_device: 1, max_image_width: 100}}\n" +
+           std::string(kRectifiedCamera),
+       "source.video.max_image_width"},
+  };
+  for (const BadCase& c : cases) {
+    const std::string message = ErrorOf(c.yaml);
+    EXPECT_NE(message.find(c.key), std::string::npos)
+        << c.what << ": expected '" << c.key << "' in: " << message;
+  }
+}
+
 }  // namespace
 }  // namespace xhmap::stereo

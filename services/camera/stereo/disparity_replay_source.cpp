@@ -4,9 +4,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/disparity_io/image_header.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -25,14 +24,19 @@ std::string Lower(std::string s) {
 
 }  // namespace
 
-io::DisparityFormat ResolveDisparityFormat(const std::string& path, io::DisparityFormat format) {
+io::DisparityFormat ResolveDisparityFormat(const std::string& path, io::DisparityFormat format,
+                                           const io::ImageSizeLimit& limit) {
+  io::ImageHeader header;
+  try {
+    header = io::ReadCheckedImageHeader(path, limit);
+  } catch (const io::ImageHeaderError& e) {
+    throw SourceError(e.what());
+  }
   if (format != io::DisparityFormat::kAuto) return format;
   if (Lower(std::filesystem::path(path).extension().string()) == ".pfm") {
     return io::DisparityFormat::kPfm;
   }
-  const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) throw SourceError(path + ": cannot be read as a disparity image");
-  return image.depth() == CV_16U ? io::DisparityFormat::kKitti16 : io::DisparityFormat::kPlain8;
+  return header.bit_depth == 16 ? io::DisparityFormat::kKitti16 : io::DisparityFormat::kPlain8;
 }
 
 DisparityReplaySource::DisparityReplaySource(const DisparityReplayOptions& options)
@@ -40,7 +44,7 @@ DisparityReplaySource::DisparityReplaySource(const DisparityReplayOptions& optio
   const std::optional<std::string> first = files_.Path(0);
   if (!first)
     throw SourceError("disparity replay: the first file does not exist: " + files_.Describe());
-  resolved_format_ = ResolveDisparityFormat(*first, options_.format);
+  resolved_format_ = ResolveDisparityFormat(*first, options_.format, options_.max_image);
 }
 
 bool DisparityReplaySource::Next(StereoFrame* frame) {
@@ -52,7 +56,7 @@ bool DisparityReplaySource::Next(StereoFrame* frame) {
   if (!path) return false;
   cv::Mat disparity;
   try {
-    disparity = io::ReadDisparity(*path, resolved_format_, options_.scale16);
+    disparity = io::ReadDisparity(*path, resolved_format_, options_.scale16, options_.max_image);
   } catch (const io::DisparityIoError& e) {
     throw SourceError(e.what());
   }

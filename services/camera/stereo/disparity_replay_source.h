@@ -13,16 +13,18 @@
 namespace xhmap::stereo {
 
 // The format a file is read as: 'format' itself unless kAuto, else by the
-// file (.pfm -> kPfm, 8-bit image -> kPlain8, 16-bit image -> kKitti16).
-// Throws SourceError for an unreadable file.
-io::DisparityFormat ResolveDisparityFormat(const std::string& path, io::DisparityFormat format);
+// file (.pfm -> kPfm, 8-bit image -> kPlain8, 16-bit image -> kKitti16), from
+// its header alone. Throws SourceError for an unreadable file or a header
+// that is garbled or beyond 'limit'.
+io::DisparityFormat ResolveDisparityFormat(const std::string& path, io::DisparityFormat format,
+                                           const io::ImageSizeLimit& limit = {});
 
 // Replays recorded disparity maps (CV_32FC1 [px], 0 = no match) through
 // services/common/disparity_io. Frames carry no images.
 class DisparityReplaySource : public FrameSource {
  public:
   // Throws std::invalid_argument for bad options and SourceError when the
-  // first file is missing or unreadable.
+  // first file is missing, unreadable or larger than options.max_image.
   explicit DisparityReplaySource(const DisparityReplayOptions& options);
 
   bool Next(StereoFrame* frame) override;

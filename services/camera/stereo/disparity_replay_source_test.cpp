@@ -1,5 +1,9 @@
 #include "services/camera/stereo/disparity_replay_source.h"
 
+#include <fstream>
+#include <initializer_list>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "services/camera/stereo/stereo_test_util.h"
@@ -95,6 +99,81 @@ TEST(DisparityReplaySourceTest, LoopsAndRefusesMissingFiles) {
   bad.files.pattern = dir.File("none.pfm");
   EXPECT_EQ(FindDisparityReplayOptionsProblem(bad)->key, "pattern");
   EXPECT_THROW(DisparityReplaySource{bad}, std::invalid_argument);
+}
+
+// The SourceError message of opening and reading one file, or "".
+std::string ReplayError(const std::string& path, const io::ImageSizeLimit& limit = {},
+                        io::DisparityFormat format = io::DisparityFormat::kAuto) {
+  DisparityReplayOptions o;
+  o.files.files = {path};
+  o.format = format;
+  o.max_image = limit;
+  try {
+    DisparityReplaySource source(o);
+    StereoFrame frame;
+    if (!source.Next(&frame)) return "no frame";
+  } catch (const SourceError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+::testing::AssertionResult Contains(const std::string& text,
+                                    std::initializer_list<std::string> parts) {
+  for (const std::string& part : parts) {
+    if (text.find(part) == std::string::npos) {
+      return ::testing::AssertionFailure() << "'" << part << "' not in '" << text << "'";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(DisparityReplaySourceTest, SizeLimitIsPinned) {
+  const testing::TempDir dir("replay_limit");
+  for (const char* extension : {".pfm", ".png", ".pgm"}) {
+    const auto write = [&](int width, int height) {
+      const std::string path =
+          dir.File(std::to_string(width) + "x" + std::to_string(height) + extension);
+      io::WriteDisparity(path, cv::Mat(height, width, CV_32FC1, cv::Scalar(2.0f)));
+      return path;
+    };
+    EXPECT_EQ(ReplayError(write(8192, 1)), "") << extension;
+    EXPECT_EQ(ReplayError(write(1, 8192)), "") << extension;
+    const std::string wide = write(8193, 1);
+    EXPECT_TRUE(Contains(ReplayError(wide), {wide, "8193x1", "8192x8192"}));
+    EXPECT_EQ(ReplayError(wide, {8193, 1}), "");
+    const std::string tall = write(1, 8193);
+    EXPECT_TRUE(Contains(ReplayError(tall), {tall, "1x8193", "8192x8192"}));
+    EXPECT_TRUE(Contains(ReplayError(write(8, 6), {8, 5}), {"8x6", "8x5"}));
+    EXPECT_TRUE(
+        Contains(ReplayError(write(8, 6), {7, 6}, io::DisparityFormat::kPfm), {"8x6", "7x6"}));
+  }
+}
+
+TEST(DisparityReplaySourceTest, HugeHeadersAreRefusedWhenOpening) {
+  const testing::TempDir dir("replay_headers");
+  std::ofstream(dir.File("huge.png"), std::ios::binary)
+      .write(
+          "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x40\x00\x00"
+          "\x00\x40\x00\x10\x00\x00\x00\x00\xdc\x33\x93\x1b",
+          33);
+  std::ofstream(dir.File("huge.pfm"), std::ios::binary) << "Pf\n65536 65536\n-1.0\n";
+  for (const std::string name : {"huge.png", "huge.pfm"}) {
+    DisparityReplayOptions o;
+    o.files.files = {dir.File(name)};
+    try {
+      DisparityReplaySource source(o);
+      FAIL() << name << ": opened";
+    } catch (const SourceError& e) {
+      EXPECT_TRUE(Contains(e.what(), {dir.File(name), "8192x8192"}));
+    }
+  }
+  DisparityReplayOptions o;
+  o.files.files = {dir.File("huge.pfm")};
+  o.max_image.max_height_px = 0;
+  EXPECT_EQ(FindDisparityReplayOptionsProblem(o)->key, "max_image_height");
+  o.max_image = {0, 5};
+  EXPECT_EQ(FindDisparityReplayOptionsProblem(o)->key, "max_image_width");
 }
 
 TEST(DisparityReplaySourceTest, ReplaysKittiGroundTruth) {

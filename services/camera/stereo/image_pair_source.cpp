@@ -4,12 +4,37 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/common/disparity_io/image_header.h"
+
 namespace xhmap::stereo {
 namespace {
 
-cv::Mat ReadGrey(const std::string& path) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (image.empty()) throw SourceError(path + ": cannot be read as an image");
+// Reads an image as 8-bit grey once its header is within 'limit'. Only the
+// formats whose header io::ReadImageHeader reads (PNG, PNM, PFM, JPEG, BMP)
+// get that far: OpenCV has no call that gives the size of other formats
+// before decoding them, and its own guard is a process-wide pixel count taken
+// from the environment once, not the configured width and height, so the
+// rest are refused rather than decoded unchecked.
+cv::Mat ReadGrey(const std::string& path, const io::ImageSizeLimit& limit) {
+  io::ImageHeader header;
+  cv::Mat image;
+  try {
+    header = io::ReadCheckedImageHeader(path, limit);
+    image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (image.empty()) throw SourceError(path + ": cannot be read as an image");
+    // The decoder reads the header again itself; what it made must be what
+    // was checked.
+    if (!io::DecodedSizeMatches(header, image.cols, image.rows)) {
+      throw SourceError(path + ": decoded to " + std::to_string(image.cols) + "x" +
+                        std::to_string(image.rows) + " but its header declares " +
+                        std::to_string(header.width_px) + "x" + std::to_string(header.height_px));
+    }
+    io::CheckImageSize(path, image.cols, image.rows, limit);
+  } catch (const io::ImageHeaderError& e) {
+    throw SourceError(e.what());
+  } catch (const cv::Exception& e) {
+    throw SourceError(path + ": cannot be decoded: " + e.what());
+  }
   return image;
 }
 
@@ -49,8 +74,8 @@ bool ImagePairSource::Next(StereoFrame* frame) {
   if (!right_path) {
     throw SourceError(*left_path + ": no right image to pair with (" + right_.Describe() + ")");
   }
-  cv::Mat left = ReadGrey(*left_path);
-  cv::Mat right = ReadGrey(*right_path);
+  cv::Mat left = ReadGrey(*left_path, options_.max_image);
+  cv::Mat right = ReadGrey(*right_path, options_.max_image);
   if (left.size() != right.size()) {
     throw SourceError(*right_path + ": is " + SizeText(right.size()) + " but " + *left_path +
                       " is " + SizeText(left.size()));

@@ -11,7 +11,9 @@
 namespace xhmap::stereo {
 
 // Stereo pairs from image files, read as 8-bit grey. Both sides of a pair
-// must exist and have one size, the same for the whole sequence.
+// must exist and have one size, the same for the whole sequence. Files must
+// be PNG, PNM, PFM, JPEG or BMP: their header is checked against
+// options.max_image before they are decoded (Next() throws SourceError).
 class ImagePairSource : public FrameSource {
  public:
   // Throws std::invalid_argument for bad options and SourceError when the

@@ -1,5 +1,10 @@
 #include "services/camera/stereo/image_pair_source.h"
 
+#include <fstream>
+#include <initializer_list>
+#include <string>
+#include <utility>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -98,6 +103,100 @@ TEST_F(ImagePairSourceTest, RefusesMismatchedOrMissingFiles) {
   EXPECT_THROW(sizes.Next(&frame), SourceError);  // right_11 has another size
 }
 
+// The SourceError message of the first Next() of a source over one pair,
+// or "" when the pair is read.
+std::string FirstPairError(const std::string& left, const std::string& right,
+                           const io::ImageSizeLimit& limit = {}) {
+  ImagePairSourceOptions o;
+  o.left.files = {left};
+  o.right.files = {right};
+  o.max_image = limit;
+  try {
+    ImagePairSource source(o);
+    StereoFrame frame;
+    if (!source.Next(&frame)) return "no frame";
+  } catch (const SourceError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+::testing::AssertionResult Contains(const std::string& text,
+                                    std::initializer_list<std::string> parts) {
+  for (const std::string& part : parts) {
+    if (text.find(part) == std::string::npos) {
+      return ::testing::AssertionFailure() << "'" << part << "' not in '" << text << "'";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(ImagePairSourceLimitTest, SizeLimitIsPinned) {
+  const testing::TempDir dir("pairs_limit");
+  const auto pair = [&](int width, int height) {
+    const std::string stem = std::to_string(width) + "x" + std::to_string(height);
+    cv::imwrite(dir.File("l_" + stem + ".png"), cv::Mat(height, width, CV_8UC1, cv::Scalar(1)));
+    cv::imwrite(dir.File("r_" + stem + ".png"), cv::Mat(height, width, CV_8UC1, cv::Scalar(2)));
+    return std::make_pair(dir.File("l_" + stem + ".png"), dir.File("r_" + stem + ".png"));
+  };
+  for (const auto& [width, height] : {std::pair{8192, 1}, std::pair{1, 8192}}) {
+    const auto [l, r] = pair(width, height);
+    EXPECT_EQ(FirstPairError(l, r), "");
+  }
+  for (const auto& [width, height] : {std::pair{8193, 1}, std::pair{1, 8193}}) {
+    const auto [l, r] = pair(width, height);
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    EXPECT_TRUE(Contains(FirstPairError(l, r), {l, size, "8192x8192"}));
+    EXPECT_EQ(FirstPairError(l, r, {8193, 8193}), "");
+  }
+  const auto [l, r] = pair(64, 48);
+  EXPECT_EQ(FirstPairError(l, r, {64, 48}), "");
+  EXPECT_TRUE(Contains(FirstPairError(l, r, {63, 48}), {l, "64x48", "63x48"}));
+  EXPECT_TRUE(Contains(FirstPairError(l, r, {64, 47}), {l, "64x48", "64x47"}));
+}
+
+TEST(ImagePairSourceLimitTest, HugeOrUncheckableHeadersAreRefusedBeforeDecoding) {
+  const testing::TempDir dir("pairs_headers");
+  cv::imwrite(dir.File("right.png"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(2)));
+  // Signature and IHDR of a 16384x16384 16-bit grey PNG, nothing after.
+  std::ofstream(dir.File("huge.png"), std::ios::binary)
+      .write(
+          "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x40\x00\x00"
+          "\x00\x40\x00\x10\x00\x00\x00\x00\xdc\x33\x93\x1b",
+          33);
+  EXPECT_TRUE(Contains(FirstPairError(dir.File("huge.png"), dir.File("right.png")),
+                       {dir.File("huge.png"), "16384x16384", "8192x8192"}));
+  // TIFF: its size is not checked, so it is not decoded.
+  std::ofstream(dir.File("left.tiff"), std::ios::binary) << "II*" << std::string(32, '\0');
+  EXPECT_TRUE(Contains(FirstPairError(dir.File("left.tiff"), dir.File("right.png")),
+                       {dir.File("left.tiff"), "cannot be checked before decoding"}));
+  std::ofstream(dir.File("text.png")) << "not an image";
+  EXPECT_TRUE(Contains(FirstPairError(dir.File("right.png"), dir.File("text.png")),
+                       {dir.File("text.png"), "not a PNG"}));
+  // A PGM shorter than its header says.
+  std::ofstream(dir.File("short.pgm"), std::ios::binary) << "P5\n4 4\n255\n" << std::string(3, 'x');
+  EXPECT_TRUE(Contains(FirstPairError(dir.File("short.pgm"), dir.File("right.png")),
+                       {dir.File("short.pgm"), "truncated"}));
+}
+
+TEST(ImagePairSourceLimitTest, ReadsEveryCheckedFormat) {
+  const testing::TempDir dir("pairs_formats");
+  for (const char* extension : {".png", ".jpg", ".bmp", ".pgm", ".ppm"}) {
+    const bool grey = std::string(extension) == ".pgm";
+    const cv::Mat image(6, 10, grey ? CV_8UC1 : CV_8UC3, cv::Scalar(40, 80, 120));
+    ASSERT_TRUE(cv::imwrite(dir.File(std::string("l") + extension), image)) << extension;
+    ASSERT_TRUE(cv::imwrite(dir.File(std::string("r") + extension), image));
+    ImagePairSourceOptions o;
+    o.left.files = {dir.File(std::string("l") + extension)};
+    o.right.files = {dir.File(std::string("r") + extension)};
+    ImagePairSource source(o);
+    StereoFrame frame;
+    ASSERT_TRUE(source.Next(&frame)) << extension;
+    EXPECT_EQ(frame.left.size(), cv::Size(10, 6)) << extension;
+    EXPECT_EQ(frame.left.type(), CV_8UC1) << extension;
+  }
+}
+
 TEST(ImagePairSourceOptionsTest, ProblemsNameTheKey) {
   ImagePairSourceOptions o;
   o.left.pattern = "l_%d.png";
@@ -112,6 +211,15 @@ TEST(ImagePairSourceOptionsTest, ProblemsNameTheKey) {
   o.right.files = {"r.png"};
   EXPECT_EQ(FindImagePairSourceOptionsProblem(o)->key, "right");
   EXPECT_THROW(ImagePairSource{o}, std::invalid_argument);
+  o.right.files.clear();
+  o.right.pattern = "r_%d.png";
+  o.max_image.max_width_px = 0;
+  EXPECT_EQ(FindImagePairSourceOptionsProblem(o)->key, "max_image_width");
+  o.max_image.max_width_px = 1;
+  o.max_image.max_height_px = 0;
+  EXPECT_EQ(FindImagePairSourceOptionsProblem(o)->key, "max_image_height");
+  o.max_image.max_height_px = 1;
+  EXPECT_FALSE(FindImagePairSourceOptionsProblem(o));
 }
 
 }  // namespace

@@ -24,6 +24,18 @@ std::optional<OptionProblem> FindSpecProblem(const std::string& key, const FileS
   return std::nullopt;
 }
 
+std::optional<OptionProblem> FindLimitProblem(const io::ImageSizeLimit& limit) {
+  if (limit.max_width_px < 1) {
+    return OptionProblem{"max_image_width",
+                         "got " + std::to_string(limit.max_width_px) + ", expected >= 1"};
+  }
+  if (limit.max_height_px < 1) {
+    return OptionProblem{"max_image_height",
+                         "got " + std::to_string(limit.max_height_px) + ", expected >= 1"};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<OptionProblem> FindImagePairSourceOptionsProblem(const ImagePairSourceOptions& o) {
@@ -35,7 +47,7 @@ std::optional<OptionProblem> FindImagePairSourceOptionsProblem(const ImagePairSo
   if (o.left.pattern.empty() != o.right.pattern.empty()) {
     return OptionProblem{"right", "left and right must both be patterns or both be lists"};
   }
-  return std::nullopt;
+  return FindLimitProblem(o.max_image);
 }
 
 std::optional<OptionProblem> FindVideoSourceOptionsProblem(const VideoSourceOptions& o) {
@@ -82,7 +94,7 @@ std::optional<OptionProblem> FindDisparityReplayOptionsProblem(const DisparityRe
   if (!(o.rate_hz > 0.0) || !std::isfinite(o.rate_hz)) {
     return OptionProblem{"rate_hz", "got " + std::to_string(o.rate_hz) + ", expected > 0"};
   }
-  return std::nullopt;
+  return FindLimitProblem(o.max_image);
 }
 
 }  // namespace xhmap::stereo

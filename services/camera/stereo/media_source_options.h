@@ -7,6 +7,7 @@
 #include "services/camera/stereo/file_sequence.h"
 #include "services/camera/stereo/option_problem.h"
 #include "services/common/disparity_io/disparity_format.h"
+#include "services/common/disparity_io/image_header.h"
 
 namespace xhmap::stereo {
 
@@ -21,10 +22,13 @@ struct ImagePairSourceOptions {
   FileSequenceSpec right;  // e.g. pattern "right_%06d.png"
   double rate_hz = 15.0;   // [Hz] frame i has time_s = i / rate_hz
   bool loop = false;       // start again after the last pair
+  // Larger images are refused from their header, before decoding.
+  io::ImageSizeLimit max_image;
 };
 
 // Keys: "rate_hz" (must be positive), "left" / "right" (a spec needs exactly
-// one of pattern and files), "start_index".
+// one of pattern and files), "start_index", "max_image_width" and
+// "max_image_height" (positive).
 std::optional<OptionProblem> FindImagePairSourceOptionsProblem(const ImagePairSourceOptions& o);
 
 enum class VideoLayout {
@@ -54,10 +58,13 @@ struct DisparityReplayOptions {
   double scale16 = 1.0 / 256.0;  // [px per count] of plain 16-bit files
   double rate_hz = 15.0;         // [Hz] frame i has time_s = i / rate_hz
   bool loop = false;             // start again after the last file
+  // Larger disparity maps are refused from their header, before decoding.
+  io::ImageSizeLimit max_image;
 };
 
 // Keys: "files" (exactly one of pattern and list), "start_index",
-// "scale16" and "rate_hz" (positive).
+// "scale16" and "rate_hz", "max_image_width" and "max_image_height"
+// (positive).
 std::optional<OptionProblem> FindDisparityReplayOptionsProblem(const DisparityReplayOptions& o);
 
 }  // namespace xhmap::stereo

@@ -6,8 +6,6 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <limits>
-#include <sstream>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -40,48 +38,31 @@ float ValidOrZero(float d) { return std::isfinite(d) && d > 0.0f ? d : 0.0f; }
 
 // --- PFM ---------------------------------------------------------------------
 
-// Reads one whitespace-delimited header token.
-std::string HeaderToken(std::istream& in) {
-  std::string token;
-  int ch = in.get();
-  while (ch != EOF && std::isspace(ch)) ch = in.get();
-  while (ch != EOF && !std::isspace(ch)) {
-    token.push_back(static_cast<char>(ch));
-    ch = in.get();
+// The header of a disparity file: read, within 'limit', and for PFM and
+// binary PGM in the file in full, all before anything is allocated.
+ImageHeader CheckedHeader(const std::string& path, const ImageSizeLimit& limit) {
+  try {
+    return ReadCheckedImageHeader(path, limit);
+  } catch (const ImageHeaderError& e) {
+    throw DisparityIoError(e.what());
   }
-  // The single whitespace character after the token has been consumed; for
-  // the scale this is the separator before the raster.
-  return token;
 }
 
-cv::Mat ReadPfm(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Fail(path, "cannot be opened for reading");
-  const std::string magic = HeaderToken(in);
-  if (magic != "Pf" && magic != "PF") {
-    throw Fail(path, "not a PFM file (magic '" + magic + "', expected 'Pf')");
+cv::Mat ReadPfm(const std::string& path, const ImageSizeLimit& limit) {
+  const ImageHeader header = CheckedHeader(path, limit);
+  if (header.format != ImageFileFormat::kPfm) {
+    throw Fail(path, std::string("not a PFM file (a ") + ToString(header.format) +
+                         " file; a disparity PFM starts with 'Pf')");
   }
-  if (magic == "PF") {
+  if (header.channels != 1) {
     throw Fail(path, "colour PFM ('PF') has three channels; a disparity PFM is 'Pf'");
   }
-  int width = 0, height = 0;
-  double scale = 0.0;
-  try {
-    width = std::stoi(HeaderToken(in));
-    height = std::stoi(HeaderToken(in));
-    scale = std::stod(HeaderToken(in));
-  } catch (const std::exception&) {
-    throw Fail(path, "malformed PFM header (expected width, height and scale)");
-  }
-  constexpr int kMaxSide = 1 << 16;
-  if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide) {
-    throw Fail(
-        path, "PFM size " + std::to_string(width) + "x" + std::to_string(height) + " out of range");
-  }
-  if (scale == 0.0 || !std::isfinite(scale)) {
-    throw Fail(path, "PFM scale must be non-zero (its sign gives the byte order)");
-  }
-  const bool file_little = scale < 0.0;
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(header.raster_offset));
+  if (!in) throw Fail(path, "cannot be read");
+  const int width = header.width_px;
+  const int height = header.height_px;
+  const bool file_little = header.pfm_scale < 0.0;
   const bool swap = file_little != HostIsLittleEndian();
 
   cv::Mat out(height, width, CV_32FC1);
@@ -124,8 +105,12 @@ void WritePfm(const std::string& path, const cv::Mat& disparity) {
 
 // --- PNG / PGM ---------------------------------------------------------------
 
-cv::Mat ReadRaster(const std::string& path) {
-  if (!std::ifstream(path, std::ios::binary)) throw Fail(path, "cannot be opened for reading");
+cv::Mat ReadRaster(const std::string& path, const ImageSizeLimit& limit) {
+  const ImageHeader header = CheckedHeader(path, limit);
+  if (header.format != ImageFileFormat::kPng && header.format != ImageFileFormat::kPnm) {
+    throw Fail(path, std::string("is a ") + ToString(header.format) +
+                         " file; a disparity image is PNG or PGM");
+  }
   cv::Mat raw;
   try {
     raw = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -133,6 +118,13 @@ cv::Mat ReadRaster(const std::string& path) {
     throw Fail(path, std::string("cannot be decoded: ") + e.what());
   }
   if (raw.empty()) throw Fail(path, "not a readable PNG/PGM image");
+  // The decoder reads the header again itself; what it made must be what was
+  // checked.
+  if (!DecodedSizeMatches(header, raw.cols, raw.rows)) {
+    throw Fail(path, "decoded to " + std::to_string(raw.cols) + "x" + std::to_string(raw.rows) +
+                         " but its header declares " + std::to_string(header.width_px) + "x" +
+                         std::to_string(header.height_px));
+  }
   if (raw.channels() != 1) {
     throw Fail(path,
                "has " + std::to_string(raw.channels()) + " channels; a disparity image has one");
@@ -210,13 +202,14 @@ void CheckScale(const std::string& path, DisparityFormat format, double scale16)
 
 }  // namespace
 
-cv::Mat ReadDisparity(const std::string& path, DisparityFormat format, double scale16) {
+cv::Mat ReadDisparity(const std::string& path, DisparityFormat format, double scale16,
+                      const ImageSizeLimit& limit) {
   CheckScale(path, format, scale16);
   const std::string ext = LowerExtension(path);
   if (format == DisparityFormat::kPfm || (format == DisparityFormat::kAuto && ext == ".pfm")) {
-    return ReadPfm(path);
+    return ReadPfm(path, limit);
   }
-  const cv::Mat raw = ReadRaster(path);
+  const cv::Mat raw = ReadRaster(path, limit);
   if (format == DisparityFormat::kAuto) {
     if (raw.depth() == CV_8U) {
       format = DisparityFormat::kPlain8;

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <string>
 
@@ -211,6 +212,127 @@ TEST_F(DisparityIoTest, ErrorsNameTheFile) {
   EXPECT_THROW(WriteDisparity(Path("d.tiff"), Sample()), DisparityIoError);
   EXPECT_THROW(WriteDisparity(Path("d.pfm"), cv::Mat(2, 2, CV_8UC1)), DisparityIoError);
   EXPECT_THROW(WriteDisparity(Path("no_such_dir/d.pfm"), Sample()), DisparityIoError);
+}
+
+// The message of the DisparityIoError reading 'path' throws, or "".
+std::string ReadError(const std::string& path, DisparityFormat format = DisparityFormat::kAuto,
+                      const ImageSizeLimit& limit = {}) {
+  try {
+    ReadDisparity(path, format, 1.0 / 256.0, limit);
+  } catch (const DisparityIoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+::testing::AssertionResult Contains(const std::string& text,
+                                    std::initializer_list<std::string> parts) {
+  for (const std::string& part : parts) {
+    if (text.find(part) == std::string::npos) {
+      return ::testing::AssertionFailure() << "'" << part << "' not in '" << text << "'";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST_F(DisparityIoTest, HugeHeadersAreRefusedBeforeAllocating) {
+  // 20 bytes that ask for 16 GiB.
+  {
+    std::ofstream out(Path("huge.pfm"), std::ios::binary);
+    out << "Pf\n65536 65536\n-1.0\n";
+  }
+  EXPECT_TRUE(
+      Contains(ReadError(Path("huge.pfm")), {Path("huge.pfm"), "65536x65536", "8192x8192"}));
+  // Signature and IHDR of a 16384x16384 16-bit grey PNG.
+  {
+    std::ofstream out(Path("huge.png"), std::ios::binary);
+    out.write(
+        "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x40\x00\x00\x00"
+        "\x40\x00\x10\x00\x00\x00\x00\xdc\x33\x93\x1b",
+        33);
+  }
+  for (const DisparityFormat format :
+       {DisparityFormat::kAuto, DisparityFormat::kKitti16, DisparityFormat::kPlain16}) {
+    EXPECT_TRUE(Contains(ReadError(Path("huge.png"), format),
+                         {Path("huge.png"), "16384x16384", "8192x8192"}));
+  }
+}
+
+TEST_F(DisparityIoTest, SizeLimitIsPinnedForEveryFormat) {
+  const struct {
+    const char* extension;
+    DisparityFormat format;
+  } kFormats[] = {{".pfm", DisparityFormat::kPfm},
+                  {".png", DisparityFormat::kKitti16},
+                  {".png", DisparityFormat::kPlain16},
+                  {".png", DisparityFormat::kPlain8},
+                  {".pgm", DisparityFormat::kPlain8}};
+  for (const auto& f : kFormats) {
+    const std::string name = std::string("d_") + std::to_string(static_cast<int>(f.format));
+    const auto write = [&](int width, int height) {
+      const std::string path =
+          Path(name + "_" + std::to_string(width) + "x" + std::to_string(height) + f.extension);
+      WriteDisparity(path, cv::Mat(height, width, CV_32FC1, cv::Scalar(3.0f)), f.format);
+      return path;
+    };
+    const std::string inside_w = write(8192, 1);
+    const std::string inside_h = write(1, 8192);
+    EXPECT_EQ(ReadError(inside_w, f.format), "");
+    EXPECT_EQ(ReadError(inside_h, f.format), "");
+    EXPECT_EQ(ReadDisparity(inside_w, f.format, 1.0 / 256.0).cols, 8192);
+    const std::string wide = write(8193, 1);
+    EXPECT_TRUE(Contains(ReadError(wide, f.format), {wide, "8193x1", "8192x8192"}));
+    const std::string tall = write(1, 8193);
+    EXPECT_TRUE(Contains(ReadError(tall, f.format), {tall, "1x8193", "8192x8192"}));
+    // A configured limit, just inside and outside on either side.
+    const ImageSizeLimit small{100, 50};
+    EXPECT_EQ(ReadError(write(100, 50), f.format, small), "");
+    EXPECT_TRUE(Contains(ReadError(write(101, 50), f.format, small), {"101x50", "100x50"}));
+    EXPECT_TRUE(Contains(ReadError(write(100, 51), f.format, small), {"100x51", "100x50"}));
+    EXPECT_EQ(ReadError(write(101, 51), f.format, ImageSizeLimit{101, 51}), "");
+  }
+}
+
+TEST_F(DisparityIoTest, PfmHeaderIsParsedStrictly) {
+  const std::string raster(5 * 3 * 4, '\0');
+  const char* const kBad[] = {"Pf\n5 3.5\n-1.0\n", "Pf\n5 3\n-1.0x\n", "Pf\n5 3\nnan\n",
+                              "Pf\n5 3\n0\n",      "Pf\n+5 3\n-1.0\n", "Pf\n-5 3\n-1.0\n",
+                              "Pf\n5 3 -1.0\t",    "Pfm\n5 3\n-1.0\n", "Pf\n5 3\n1e400\n"};
+  int accepted = 0;
+  for (const char* header : kBad) {
+    {
+      std::ofstream out(Path("bad.pfm"), std::ios::binary | std::ios::trunc);
+      out << header << raster;
+    }
+    const std::string error = ReadError(Path("bad.pfm"));
+    // "5 3 -1.0\t" is valid: any whitespace separates the fields.
+    if (std::string(header) == "Pf\n5 3 -1.0\t") {
+      EXPECT_EQ(error, "");
+      ++accepted;
+      continue;
+    }
+    EXPECT_EQ(error.rfind(Path("bad.pfm") + ": ", 0), 0u) << "'" << header << "': " << error;
+  }
+  EXPECT_EQ(accepted, 1);
+}
+
+TEST_F(DisparityIoTest, PfmRasterSizeIsCheckedBeforeAllocating) {
+  {
+    std::ofstream out(Path("short.pfm"), std::ios::binary);
+    out << "Pf\n8000 8000\n-1.0\n" << std::string(16, '\0');
+  }
+  EXPECT_TRUE(Contains(ReadError(Path("short.pfm")),
+                       {Path("short.pfm"), "truncated", "8000x8000", "256000000 bytes"}));
+}
+
+TEST_F(DisparityIoTest, RefusesFilesThatAreNotDisparityImages) {
+  {
+    std::ofstream out(Path("text.png"));
+    out << "hello";
+  }
+  EXPECT_TRUE(Contains(ReadError(Path("text.png")), {Path("text.png"), "not a PNG"}));
+  ASSERT_TRUE(cv::imwrite(Path("d.jpg"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(9))));
+  EXPECT_TRUE(Contains(ReadError(Path("d.jpg")), {Path("d.jpg"), "JPEG", "PNG or PGM"}));
 }
 
 TEST(ParseDisparityFormatTest, KnownNamesAndRefusal) {
