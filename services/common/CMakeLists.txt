@@ -7,6 +7,7 @@ add_subdirectory(config)
 add_subdirectory(dds)
 add_subdirectory(disparity_io)
 add_subdirectory(service)
+add_subdirectory(text)
 
 if(BUILD_TESTING)
   add_subdirectory(testing)

@@ -9,6 +9,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "services/common/text/bounded_line.h"
+
 namespace xhmap::ukf {
 namespace {
 
@@ -29,28 +31,6 @@ bool ParseNumber(const std::string& text, double* value) {
   if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return false;
   *value = v;
   return true;
-}
-
-enum class LineRead { kLine, kEnd, kTooLong };
-
-// std::getline with a bound: a line longer than kMaxCsvLineChars (not
-// counting its "\n" or "\r\n") is not read into memory.
-LineRead ReadBoundedLine(std::istream& in, std::string* line) {
-  line->clear();
-  std::streambuf* buffer = in.rdbuf();
-  if (buffer == nullptr || !in.good()) return LineRead::kEnd;
-  for (;;) {
-    const int c = buffer->sbumpc();
-    if (c == std::char_traits<char>::eof()) {
-      in.setstate(std::ios::eofbit);
-      return line->empty() ? LineRead::kEnd : LineRead::kLine;
-    }
-    if (c == '\n') break;
-    line->push_back(static_cast<char>(c));
-    if (line->size() > kMaxCsvLineChars + 1) return LineRead::kTooLong;
-  }
-  const bool crlf = !line->empty() && line->back() == '\r';
-  return line->size() - (crlf ? 1 : 0) > kMaxCsvLineChars ? LineRead::kTooLong : LineRead::kLine;
 }
 
 std::vector<std::string> Split(const std::string& s, char separator) {
@@ -127,10 +107,10 @@ int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ost
   std::string line;
   long long line_number = 0;
   for (;;) {
-    const LineRead read = ReadBoundedLine(in, &line);
-    if (read == LineRead::kEnd) break;
+    const text::LineRead read = text::ReadBoundedLine(in, kMaxCsvLineChars, &line);
+    if (read == text::LineRead::kEnd) break;
     ++line_number;
-    if (read == LineRead::kTooLong) {
+    if (read == text::LineRead::kTooLong) {
       throw InputError("line " + std::to_string(line_number) + ": longer than " +
                        std::to_string(kMaxCsvLineChars) + " characters (not a 't,d,u' line)");
     }

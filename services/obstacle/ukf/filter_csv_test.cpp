@@ -285,6 +285,12 @@ TEST(FilterCsvTest, RunRefusesAbsurdInput) {
   EXPECT_EQ(run(longest), "");  // no newline at the end
   EXPECT_EQ(run("0,20,300\n " + longest + "\n"),
             "line 2: longer than 4096 characters (not a 't,d,u' line)");
+  EXPECT_EQ(run("0,20,300\n " + longest),  // one more, and no newline at the end
+            "line 2: longer than 4096 characters (not a 't,d,u' line)");
+  EXPECT_EQ(run("0,20,300\n" + longest + "\r\n"), "");  // the '\r' of "\r\n" is not counted
+  EXPECT_EQ(run("0,20,300\n" + longest + "\r"), "");
+  EXPECT_EQ(run("0,20,300\n " + longest + "\r\n"),
+            "line 2: longer than 4096 characters (not a 't,d,u' line)");
   // Stops at the limit instead of reading a huge line into memory.
   EXPECT_EQ(run(std::string(1 << 22, '1')),
             "line 1: longer than 4096 characters (not a 't,d,u' line)");

@@ -10,7 +10,7 @@ add_library(xhmap_tilt STATIC
   source_factory.cpp
   tilt_estimator.cpp
   tilt_sample.cpp)
-target_link_libraries(xhmap_tilt PUBLIC xhmap_geometry Eigen3::Eigen)
+target_link_libraries(xhmap_tilt PUBLIC xhmap_geometry Eigen3::Eigen PRIVATE xhmap_text)
 xhmap_target_warnings(xhmap_tilt)
 
 # Typed tilt options from the YAML dictionary.

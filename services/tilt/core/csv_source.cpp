@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "services/common/text/bounded_line.h"
 #include "services/tilt/core/orientation.h"
 
 namespace xhmap::tilt {
@@ -71,16 +72,22 @@ std::string Join(const std::vector<std::string>& names) {
 TiltLog ParseTiltCsv(std::istream& in, const std::string& name) {
   const std::vector<std::string> angle_columns = {"t", "roll", "pitch"};
   const std::vector<std::string> accel_columns = {"t", "ax", "ay", "az"};
-  auto fail = [&name](int line, const std::string& problem) {
+  auto fail = [&name](long long line, const std::string& problem) {
     return TiltSourceError(name + ":" + std::to_string(line) + ": " + problem);
   };
 
   TiltLog log;
   const std::vector<std::string>* columns = nullptr;
   std::string raw_line;
-  int line_number = 0;
-  while (std::getline(in, raw_line)) {
+  long long line_number = 0;
+  for (;;) {
+    const text::LineRead read = text::ReadBoundedLine(in, kMaxTiltCsvLineChars, &raw_line);
+    if (read == text::LineRead::kEnd) break;
     ++line_number;
+    if (read == text::LineRead::kTooLong) {
+      throw fail(line_number, "longer than " + std::to_string(kMaxTiltCsvLineChars) +
+                                  " characters (the most a tilt log line may hold)");
+    }
     const std::string line = Trim(raw_line);
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> fields = SplitFields(line);

@@ -27,11 +27,16 @@ struct TiltLog {
 inline constexpr double kMaxTiltLogStamp_s = 1e10;
 inline constexpr double kMinTiltLogStep_s = 1e-6;
 
+// The longest line a tilt log may hold [characters], not counting its "\n"
+// or "\r\n": a longer one is refused before more of it is read.
+inline constexpr std::size_t kMaxTiltCsvLineChars = 4096;
+
 // Parses a tilt log. The first line that is neither blank nor a '#'
 // comment is the header; every following such line is one row with as many
 // comma-separated numbers as the header names. Roll must lie in [-pi, pi]
 // and pitch in [-pi/2, pi/2] (radians, not degrees); stamps must keep to
-// the bounds above. Throws TiltSourceError
+// the bounds above. Every line, comments included, holds at most
+// kMaxTiltCsvLineChars characters. Throws TiltSourceError
 // "<name>:<line>: <problem>" on the first bad line.
 TiltLog ParseTiltCsv(std::istream& in, const std::string& name);
 

@@ -1,9 +1,13 @@
 #include "services/tilt/core/csv_source.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <initializer_list>
 #include <limits>
 #include <sstream>
+#include <streambuf>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -188,6 +192,74 @@ TEST(ParseTiltCsvTest, RefusesAbsurdStampsAndSteps) {
   }
   // Just inside both bounds.
   EXPECT_EQ(ErrorOf("t,roll,pitch\n-1e10,0,0\n0,0,0\n0.000001,0,0\n1e10,0,0\n"), "");
+}
+
+// Serves 'count' copies of one character, one 4096-byte chunk at a time,
+// and counts what it served.
+class RepeatedCharBuffer : public std::streambuf {
+ public:
+  RepeatedCharBuffer(char c, std::size_t count) : chunk_(4096, c), left_(count) {}
+  std::size_t served() const { return served_; }
+
+ protected:
+  int_type underflow() override {
+    if (left_ == 0) return traits_type::eof();
+    const std::size_t n = std::min(left_, chunk_.size());
+    left_ -= n;
+    served_ += n;
+    setg(chunk_.data(), chunk_.data(), chunk_.data() + n);
+    return traits_type::to_int_type(chunk_[0]);
+  }
+
+ private:
+  std::string chunk_;
+  std::size_t left_;
+  std::size_t served_ = 0;
+};
+
+TEST(ParseTiltCsvTest, LineLengthIsBounded) {
+  ASSERT_EQ(kMaxTiltCsvLineChars, 4096u);
+  const std::string header = "t,roll,pitch\n";
+  const std::string row = "0,0.1,0.2";
+  // Padded with blanks, which the parser trims, to exactly the bound.
+  const std::string longest = std::string(kMaxTiltCsvLineChars - row.size(), ' ') + row;
+  EXPECT_EQ(ErrorOf(header + longest + "\n"), "");
+  EXPECT_EQ(ErrorOf(header + longest + "\r\n"), "");  // the '\r' of "\r\n" is not counted
+  EXPECT_EQ(ErrorOf(header + longest), "");           // no newline at the end
+  const std::string too_long = "log.csv:2: longer than 4096 characters";
+  EXPECT_EQ(ErrorOf(header + " " + longest + "\n").rfind(too_long, 0), 0u);
+  EXPECT_EQ(ErrorOf(header + " " + longest).rfind(too_long, 0), 0u);
+  EXPECT_EQ(ErrorOf(header + " " + longest + "\r\n").rfind(too_long, 0), 0u);
+  // A comment line is bounded too.
+  EXPECT_EQ(ErrorOf("#" + std::string(kMaxTiltCsvLineChars, 'x') + "\n" + header + row)
+                .rfind("log.csv:1: longer than 4096 characters", 0),
+            0u);
+}
+
+TEST(ParseTiltCsvTest, EndlessLineIsNotReadIntoMemory) {
+  RepeatedCharBuffer buffer('1', std::size_t{16} << 20);  // 16 MiB, no newline
+  std::istream in(&buffer);
+  try {
+    ParseTiltCsv(in, "endless.csv");
+    FAIL() << "no error";
+  } catch (const TiltSourceError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("endless.csv:1: longer than 4096 characters", 0), 0u)
+        << std::string(e.what()).substr(0, 200);
+  }
+  EXPECT_LE(buffer.served(), 2u * 4096u);
+}
+
+TEST(LoadTiltCsvTest, LongLineErrorNamesTheFile) {
+  const TempDir dir("tilt_csv_long");
+  const std::string path =
+      dir.Write("long.csv", "t,roll,pitch\n0,0,0\n" + std::string(5000, '1') + "\n");
+  try {
+    LoadTiltCsv(path);
+    FAIL() << "no error";
+  } catch (const TiltSourceError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ":3: longer than 4096 characters", 0), 0u)
+        << std::string(e.what()).substr(0, 200);
+  }
 }
 
 TiltLog HandBuilt(std::initializer_list<double> stamps) {
