@@ -4,6 +4,8 @@
 //
 //   xhmap-grid-demo [--domain N] [--transport localhost] [--profiles FILE]
 //                   [--rate HZ] [--frames N]
+// Exits 0 after N grids (or on Ctrl-C), 2 on bad arguments, 4 on a DDS or
+// any other error (the message says which).
 
 #include <chrono>
 #include <cmath>
@@ -15,12 +17,16 @@
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/program/guarded_main.h"
 
 namespace {
 
 constexpr int kWidth = 120;           // [cells] along x (forward)
 constexpr int kHeight = 100;          // [cells] along y (left)
 constexpr float kResolution = 0.05f;  // [m/cell]
+
+constexpr int kExitUsage = 2;
+constexpr int kExitError = 4;
 
 // Fills 'grid' for time 't' [s]: free floor within a 60 degree field of view,
 // two discs of 0.2 m radius moving across, unknown behind them and outside.
@@ -44,9 +50,7 @@ void FillGrid(double t, nav_msgs::msg::dds_::OccupancyGrid_& grid) {
   grid.header().stamp().nanosec(static_cast<uint32_t>((t - std::floor(t)) * 1e9));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   int domain = -1, frames = 0;
   double rate_hz = 5.0;
   std::string transport = "localhost", profiles;
@@ -54,8 +58,9 @@ int main(int argc, char** argv) {
     const std::string key = argv[i];
     if (key == "--help" || key == "-h" || i + 1 >= argc) {
       std::cerr << "usage: xhmap-grid-demo [--domain N] [--transport NAME] [--profiles FILE]\n"
-                   "                       [--rate HZ] [--frames N]\n";
-      return key == "--help" || key == "-h" ? 0 : 2;
+                   "                       [--rate HZ] [--frames N]\n"
+                   "Exit: 0 after N grids or on Ctrl-C, 2 bad arguments, 4 a DDS or other error.\n";
+      return key == "--help" || key == "-h" ? 0 : kExitUsage;
     }
     const std::string value = argv[++i];
     try {
@@ -73,12 +78,12 @@ int main(int argc, char** argv) {
         throw std::invalid_argument(key);
     } catch (const std::exception&) {
       std::cerr << "xhmap-grid-demo: bad option " << key << " " << value << "\n";
-      return 2;
+      return kExitUsage;
     }
   }
   if (!(rate_hz > 0.0 && rate_hz <= 100.0)) {
     std::cerr << "xhmap-grid-demo: --rate must be in (0, 100]\n";
-    return 2;
+    return kExitUsage;
   }
 
   xhmap::dds::StopSignal stop;
@@ -110,6 +115,13 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "xhmap-grid-demo: " << e.what() << "\n";
-    return 4;
+    return kExitError;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return xhmap::program::GuardedMain("xhmap-grid-demo", kExitError,
+                                     [&] { return Main(argc, argv); });
 }

@@ -9,11 +9,16 @@ xhmap_target_warnings(xhmap_grid_snapshots)
 
 add_executable(xhmap-grid-viewer grid_viewer_main.cpp)
 target_link_libraries(xhmap-grid-viewer
-  PRIVATE xhmap_grid_text xhmap_grid_snapshots xhmap_dds xhmap_msgs)
+  PRIVATE xhmap_grid_text xhmap_grid_snapshots xhmap_dds xhmap_msgs xhmap_program)
 xhmap_target_warnings(xhmap-grid-viewer)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_grid_text_test SOURCES grid_text_test.cpp LIBRARIES xhmap_grid_text)
   xhmap_add_gtest(NAME xhmap_grid_snapshots_test SOURCES snapshots_test.cpp
                   LIBRARIES xhmap_grid_snapshots xhmap_obstacle_conversions)
+  # Runs the built program.
+  xhmap_add_gtest(NAME xhmap_grid_viewer_main_test SOURCES grid_viewer_main_test.cpp)
+  add_dependencies(xhmap_grid_viewer_main_test xhmap-grid-viewer)
+  target_compile_definitions(xhmap_grid_viewer_main_test PRIVATE
+    XHMAP_GRID_VIEWER_BINARY="$<TARGET_FILE:xhmap-grid-viewer>")
 endif()

@@ -5,7 +5,8 @@
 //                     [--transport localhost] [--profiles FILE]
 //                     [--frames N] [--timeout S] [--plain]
 // Exits 0 after N grids (or on Ctrl-C), 3 when no grid arrives within the
-// timeout, 2 on bad arguments, 4 on a DDS error.
+// timeout, 2 on bad arguments, 4 on a DDS or any other error (the message
+// says which).
 
 #include <chrono>
 #include <cstdio>
@@ -25,8 +26,11 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
+#include "services/common/program/guarded_main.h"
 
 namespace {
+
+constexpr int kExitError = 4;
 
 struct Args {
   std::string topic = "rt/obstacles/grid";
@@ -48,7 +52,9 @@ int Usage(const std::string& problem) {
                "Shows nav_msgs/OccupancyGrid samples as text: forward is up, '#' occupied,\n"
                "'+' possibly occupied, '.' free, blank unknown, '^' the robot, and below it the\n"
                "tracks of rt/obstacles/tracks. With --snapshots, writes DIR/grid.png (with the\n"
-               "tracks) and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n";
+               "tracks) and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n"
+               "Exit: 0 after N grids or on Ctrl-C, 2 bad arguments, 3 no grid within the\n"
+               "timeout, 4 a DDS or other error.\n";
   return problem.empty() ? 0 : 2;
 }
 
@@ -81,9 +87,7 @@ void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain,
   std::cout << out << std::flush;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   Args args;
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
@@ -183,6 +187,13 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "xhmap-grid-viewer: " << e.what() << "\n";
-    return 4;
+    return kExitError;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return xhmap::program::GuardedMain("xhmap-grid-viewer", kExitError,
+                                     [&] { return Main(argc, argv); });
 }

@@ -6,6 +6,7 @@ target_include_directories(xhmap_geometry INTERFACE ${PROJECT_SOURCE_DIR})
 add_subdirectory(config)
 add_subdirectory(dds)
 add_subdirectory(disparity_io)
+add_subdirectory(program)
 add_subdirectory(service)
 add_subdirectory(text)
 

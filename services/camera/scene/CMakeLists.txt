@@ -11,7 +11,7 @@ xhmap_target_warnings(xhmap_scene_options)
 
 # Renders a scene file to disparity, label and image files.
 add_executable(xhmap-scene scene_main.cpp)
-target_link_libraries(xhmap-scene PRIVATE xhmap_scene_options xhmap_disparity_io
+target_link_libraries(xhmap-scene PRIVATE xhmap_scene_options xhmap_disparity_io xhmap_program
                                           OpenCV::imgcodecs)
 xhmap_target_warnings(xhmap-scene)
 

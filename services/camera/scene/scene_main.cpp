@@ -22,6 +22,7 @@
 #include "services/camera/scene/scene_options.h"
 #include "services/common/config/dictionary.h"
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/program/guarded_main.h"
 
 namespace {
 
@@ -53,7 +54,7 @@ void PrintUsage(std::ostream& out) {
          "  ground_truth.csv              frame, time, obstacle index, x, y, footprint x, y,\n"
          "                                height, vx, vy (base_link, metres, m/s)\n"
          "Exit status: 0 on success, 2 on bad arguments or a bad scene file, 1 when\n"
-         "output cannot be written.\n";
+         "output cannot be written or on any other error (out of memory, ...).\n";
 }
 
 std::string NeedValue(int argc, char** argv, int& i) {
@@ -175,9 +176,7 @@ void Run(const Arguments& a, const xhmap::scene::SceneOptions& options) {
             << " obstacle(s) to " << a.out_dir << "\n";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   Arguments args;
   try {
     args = Parse(argc, argv);
@@ -197,11 +196,12 @@ int main(int argc, char** argv) {
     std::cerr << "xhmap-scene: bad scene file: " << e.what() << "\n";
     return kBadArguments;
   }
-  try {
-    Run(args, options);
-  } catch (const std::exception& e) {
-    std::cerr << "xhmap-scene: " << e.what() << "\n";
-    return EXIT_FAILURE;
-  }
+  Run(args, options);
   return EXIT_SUCCESS;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return xhmap::program::GuardedMain("xhmap-scene", EXIT_FAILURE, [&] { return Main(argc, argv); });
 }

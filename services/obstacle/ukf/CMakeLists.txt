@@ -19,11 +19,12 @@ target_link_libraries(xhmap_ukf_plot PUBLIC xhmap_geometry OpenCV::core PRIVATE 
 xhmap_target_warnings(xhmap_ukf_plot)
 
 add_executable(xhmap-ukf-filter ukf_filter_main.cpp)
-target_link_libraries(xhmap-ukf-filter PRIVATE xhmap_ukf_tools)
+target_link_libraries(xhmap-ukf-filter PRIVATE xhmap_ukf_tools xhmap_program)
 xhmap_target_warnings(xhmap-ukf-filter)
 
 add_executable(xhmap-ukf-sim ukf_sim_main.cpp)
-target_link_libraries(xhmap-ukf-sim PRIVATE xhmap_ukf_tools xhmap_ukf_plot OpenCV::imgcodecs)
+target_link_libraries(xhmap-ukf-sim PRIVATE xhmap_ukf_tools xhmap_ukf_plot xhmap_program
+                                            OpenCV::imgcodecs)
 xhmap_target_warnings(xhmap-ukf-sim)
 
 if(BUILD_TESTING)

@@ -212,7 +212,8 @@ for the first line, whose prediction then only adds Q.
 
 Exit status: 0 done; 1 the filter refused a step (reported on standard error
 with its line number; that row holds the state the filter kept); 2 bad
-arguments or a bad input line (the message names the option or line).
+arguments or a bad input line (the message names the option or line); 3 any
+other error (out of memory, ...; the message says which).
 )";
 }
 

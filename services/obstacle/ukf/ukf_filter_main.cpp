@@ -3,9 +3,15 @@
 #include <string>
 #include <vector>
 
+#include "services/common/program/guarded_main.h"
 #include "services/obstacle/ukf/filter_csv.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// Exit status for any other failure (out of memory, ...); see --help.
+constexpr int kExitOtherError = 3;
+
+int Main(int argc, char** argv) {
   using namespace xhmap::ukf;
   try {
     FilterCsvOptions options;
@@ -22,4 +28,11 @@ int main(int argc, char** argv) {
     std::cerr << "xhmap-ukf-filter: " << e.what() << '\n';
     return 2;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return xhmap::program::GuardedMain("xhmap-ukf-filter", kExitOtherError,
+                                     [&] { return Main(argc, argv); });
 }

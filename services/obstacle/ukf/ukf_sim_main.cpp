@@ -12,6 +12,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/common/program/guarded_main.h"
 #include "services/obstacle/ukf/paper_experiment.h"
 #include "services/obstacle/ukf/plot.h"
 
@@ -20,6 +21,9 @@ namespace {
 using xhmap::ukf::NoiseModel;
 using xhmap::ukf::PaperExperimentOptions;
 using xhmap::ukf::PaperRun;
+
+// Exit status for any error while running; see --help.
+constexpr int kExitRunError = 1;
 
 constexpr double kPaperRawStdZ = 0.040;
 constexpr double kPaperFilteredStdZ = 0.0105;
@@ -81,6 +85,9 @@ Options:
   --runs N            runs for the lag (200)
   --scheme simon|julier|merwe, --alpha A, --beta B, --kappa K
                       sigma points (simon)
+
+Exit status: 0 done; 1 an error while running (a figure or the CSV cannot be
+written, out of memory, ...; the message says which); 2 bad arguments.
 )";
 
 double Number(const std::string& option, const std::string& text) {
@@ -304,9 +311,7 @@ int Run(const SimArguments& a) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   SimArguments arguments;
   try {
     if (!Parse(argc, argv, &arguments)) {
@@ -317,10 +322,12 @@ int main(int argc, char** argv) {
     std::cerr << "xhmap-ukf-sim: " << e.what() << " (see --help)\n";
     return 2;
   }
-  try {
-    return Run(arguments);
-  } catch (const std::exception& e) {
-    std::cerr << "xhmap-ukf-sim: " << e.what() << '\n';
-    return 1;
-  }
+  return Run(arguments);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return xhmap::program::GuardedMain("xhmap-ukf-sim", kExitRunError,
+                                     [&] { return Main(argc, argv); });
 }
