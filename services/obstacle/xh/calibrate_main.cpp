@@ -2,17 +2,20 @@
 // files of an empty floor and writes the floor calibration YAML file.
 //
 // Exit status: 0 written, 1 the frames show no floor, 2 bad arguments or an
-// unreadable input file, 3 the output cannot be written.
+// unreadable input file, 3 the output cannot be written, 4 any other error.
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/program/guarded_main.h"
 #include "services/obstacle/xh/floor_calibration.h"
 #include "services/obstacle/xh/pictures.h"
 #include "services/obstacle/xh/xh_options.h"
@@ -29,6 +32,11 @@ using xhmap::xh::Tilt;
 constexpr int kExitNoFloor = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitWrite = 3;
+constexpr int kExitOtherError = 4;
+
+// The largest --max-width and --max-height [px]: a 16384 x 16384 float frame
+// is 1 GiB.
+constexpr int kLargestSizeCapPx = 16384;
 
 const char kUsage[] =
     "usage: xhmap-calibrate --focal F --baseline B --output FILE [options] DISPARITY...\n"
@@ -49,6 +57,9 @@ const char kUsage[] =
     "  --pitch P           pitch of the camera during calibration, nose down + [rad] (0)\n"
     "  --format NAME       auto, plain8, plain16, kitti or pfm (auto)\n"
     "  --scale16 S         disparity per count for plain16 (1/256)\n"
+    "  --max-width N, --max-height N\n"
+    "                      largest frame read [px], 1 to 16384 (8192 x 8192); a\n"
+    "                      larger file is refused before it is decoded\n"
     "  --estimate-roll     find the camera's roll relative to the floor in the frames\n"
     "                      (the band is then fitted on the frames levelled by it)\n"
     "  --plot FILE         also write the v-disparity with the fit as a PNG\n"
@@ -56,7 +67,8 @@ const char kUsage[] =
     "  --output FILE       the floor calibration YAML file (required)\n"
     "\n"
     "Exit status: 0 written, 1 the frames show no floor, 2 bad arguments or an\n"
-    "unreadable input, 3 the output cannot be written.\n";
+    "unreadable input, 3 the output cannot be written, 4 any other error (out of\n"
+    "memory, ...; the message says which).\n";
 
 struct Arguments {
   double focal = NAN;
@@ -67,6 +79,7 @@ struct Arguments {
   Tilt tilt;
   std::string format = "auto";
   double scale16 = 1.0 / 256.0;
+  xhmap::io::ImageSizeLimit size_limit;
   std::string output;
   std::string plot;
   bool quiet = false;
@@ -84,6 +97,18 @@ double ParseNumber(const std::string& flag, const std::string& text) {
   const double x = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(x)) {
     throw UsageError{flag + " expects a number, got '" + text + "'"};
+  }
+  return x;
+}
+
+// A size cap [px]: the whole of 'text' a decimal integer in [1, kLargestSizeCapPx].
+int ParseSizeCap(const std::string& flag, const std::string& text) {
+  int x = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
+  if (text.empty() || ec != std::errc() || ptr != end || x < 1 || x > kLargestSizeCapPx) {
+    throw UsageError{flag + " expects an integer from 1 to " + std::to_string(kLargestSizeCapPx) +
+                     ", got '" + text + "'"};
   }
   return x;
 }
@@ -124,6 +149,10 @@ Arguments Parse(int argc, char** argv) {
       a.format = value();
     } else if (arg == "--scale16") {
       a.scale16 = ParseNumber(arg, value());
+    } else if (arg == "--max-width") {
+      a.size_limit.max_width_px = ParseSizeCap(arg, value());
+    } else if (arg == "--max-height") {
+      a.size_limit.max_height_px = ParseSizeCap(arg, value());
     } else if (arg == "--output" || arg == "-o") {
       a.output = value();
     } else if (arg == "--plot") {
@@ -183,9 +212,7 @@ void PrintFit(const CalibrationResult& r, const Arguments& a) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   Arguments args;
   try {
     args = Parse(argc, argv);
@@ -210,7 +237,8 @@ int main(int argc, char** argv) {
   cv::Size size;
   try {
     for (std::size_t i = 0; i < args.inputs.size(); ++i) {
-      const cv::Mat frame = xhmap::io::ReadDisparity(args.inputs[i], format, args.scale16);
+      const cv::Mat frame =
+          xhmap::io::ReadDisparity(args.inputs[i], format, args.scale16, args.size_limit);
       if (i == 0) size = frame.size();
       if (frame.size() != size) {
         throw std::runtime_error(args.inputs[i] + ": size differs from the first frame's");
@@ -253,4 +281,11 @@ int main(int argc, char** argv) {
   }
   std::printf("wrote %s\n", args.output.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return xhmap::program::GuardedMain("xhmap-calibrate", kExitOtherError,
+                                     [&] { return Main(argc, argv); });
 }
