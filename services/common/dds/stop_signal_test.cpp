@@ -73,10 +73,13 @@ TEST(StopSignalTest, UnregisteringWaitsForACallInProgress) {
 
 TEST(StopSignalTest, SigtermRequestsAStop) {
   StopSignal stop;
-  int calls = 0;
+  std::atomic<int> calls{0};
   const auto registration = stop.OnStop([&calls] { ++calls; });
   kill(getpid(), SIGTERM);
   EXPECT_TRUE(stop.WaitFor(std::chrono::seconds(5)));
+  // The callback runs on the signal thread just after the stop is flagged.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (calls == 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
   EXPECT_EQ(calls, 1);
 }
 
