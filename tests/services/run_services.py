@@ -1009,7 +1009,11 @@ def scenario_kill_cycle(run):
               % (stamps[-1] if stamps else "?", line))
 
     # A clean stop of everything: nothing the killed processes held remains.
-    for p in reversed(run.procs):
+    # The probes stop first. A port stays counted as used by every writer
+    # that was SIGKILLed with it open, so Fast DDS leaves it when its last
+    # live user closes it; a service removes such ports as it stops, once
+    # no one else has them open, and a probe does not.
+    for p in sorted(reversed(run.procs), key=lambda p: p.name != "probe"):
         p.stop()
     time.sleep(0.5)
     left = still_there(owned)

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <semaphore.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -23,6 +24,7 @@ namespace {
 // named after a 16-hex-digit UUID, a port after its number.
 const std::regex kSegmentLock("fastrtps_([0-9a-f]{16})_el");
 const std::regex kPortLock("fastrtps_port([0-9]{1,5})_(el|sl)");
+const std::regex kPortFile("fastrtps_port([0-9]{1,5})");
 
 std::string SegmentName(const std::string& id) { return "fastrtps_" + id; }
 std::string PortName(const std::string& port) { return "fastrtps_port" + port; }
@@ -126,6 +128,30 @@ class PortMutex {
   bool locked_ = false;
 };
 
+// Whether any process but this one has the file at 'path' open or mapped
+// (a mapping keeps its file open): the kernel grants a write lease only when
+// no one else has. The lease is given back at once. Were it broken
+// meanwhile (someone opening the file), the kernel would signal this
+// process; SIGURG, ignored by default, instead of SIGIO, which would end it.
+enum class FileUse { kUnused, kInUse, kMissing, kError };
+
+FileUse UseOf(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  if (fd < 0) return errno == ENOENT ? FileUse::kMissing : FileUse::kError;
+  FileUse use = FileUse::kError;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::fcntl(fd, F_SETSIG, SIGURG) == 0) {
+    if (::fcntl(fd, F_SETLEASE, F_WRLCK) == 0) {
+      ::fcntl(fd, F_SETLEASE, F_UNLCK);
+      use = FileUse::kUnused;
+    } else if (errno == EAGAIN) {
+      use = FileUse::kInUse;
+    }
+  }
+  ::close(fd);
+  return use;
+}
+
 class Cleaner {
  public:
   Cleaner(const StaleSharedMemoryOptions& options, StaleSharedMemoryReport& report)
@@ -174,6 +200,31 @@ class Cleaner {
     Remove(PortMutexFile(port));
   }
 
+  // A port without lock files: no reader has it. Under its mutex no Fast
+  // DDS process can open it, so if none has it open or mapped now, none
+  // uses it and none will find it before it is gone.
+  void UnusedPort(const std::string& port) {
+    PortMutex mutex;
+    if (mutex.Lock(Path(PortMutexFile(port)), options_.mutex_wait) != PortMutex::Result::kLocked) {
+      report_.kept.push_back(PortName(port));
+      return;
+    }
+    for (const char* lock : {"_el", "_sl"}) {
+      if (::access(Path(PortName(port) + lock).c_str(), F_OK) == 0) {
+        report_.kept.push_back(PortName(port));
+        return;
+      }
+    }
+    const FileUse use = UseOf(Path(PortName(port)));
+    if (use == FileUse::kMissing) return;
+    if (use != FileUse::kUnused) {
+      report_.kept.push_back(PortName(port));
+      return;
+    }
+    Remove(PortName(port));
+    Remove(PortMutexFile(port));
+  }
+
  private:
   std::string Path(const std::string& name) const { return options_.folder + "/" + name; }
 
@@ -191,6 +242,7 @@ StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& 
   StaleSharedMemoryReport report;
   std::set<std::string> segments;
   std::map<std::string, std::vector<std::string>> ports;
+  std::set<std::string> port_files;
   std::error_code error;
   for (std::filesystem::directory_iterator it(options.folder, error), end; !error && it != end;
        it.increment(error)) {
@@ -200,6 +252,8 @@ StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& 
       segments.insert(m[1]);
     } else if (std::regex_match(name, m, kPortLock)) {
       ports[m[1]].push_back(name);
+    } else if (std::regex_match(name, m, kPortFile)) {
+      port_files.insert(m[1]);
     }
   }
   Cleaner cleaner(options, report);
@@ -207,6 +261,9 @@ StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& 
   for (auto& [port, locks] : ports) {
     std::sort(locks.begin(), locks.end());
     cleaner.Port(port, locks);
+  }
+  for (const auto& port : port_files) {
+    if (ports.count(port) == 0) cleaner.UnusedPort(port);
   }
   if (options.log != nullptr && !report.removed.empty()) {
     *options.log << "removed stale Fast DDS shared-memory files of processes that are gone:";

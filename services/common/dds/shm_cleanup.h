@@ -27,7 +27,8 @@ struct StaleSharedMemoryOptions {
 struct StaleSharedMemoryReport {
   std::vector<std::string> removed;
   // Lock files kept: locked by a live owner, too young, or the port's mutex
-  // was busy.
+  // was busy; and ports without a lock file that are in use or could not be
+  // examined.
   std::vector<std::string> kept;
 };
 
@@ -43,8 +44,19 @@ struct StaleSharedMemoryReport {
 // no live owner; its segment or port goes with it. A port is examined only
 // while holding its mutex, as Fast DDS does (a port whose mutex is missing
 // or busy is kept), and its files, the mutex last, are removed before that
-// mutex is released. Files without a lock file are never touched. Nothing
-// is thrown: what cannot be examined or removed is kept.
+// mutex is released.
+//
+// A port without any lock file (no reader: one that writers created, or
+// whose reader closed it) that no process has open or mapped goes too, with
+// its mutex. Fast DDS removes a port when its last user closes it, by a
+// reference count in the port itself, which a SIGKILLed writer never
+// decrements: such a port would otherwise stay for good. "No process has it
+// open or mapped" is the kernel's: a write lease on the file is granted only
+// then (fcntl F_SETLEASE), and every Fast DDS process maps the ports it
+// reads or writes from opening them to closing them, and opens one only
+// while holding its mutex, which this process then holds. Segment files
+// without a lock file are never touched. Nothing is thrown: what cannot be
+// examined or removed is kept.
 StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& options);
 
 // The same in /dev/shm with the default options, logging to std::cout.

@@ -65,11 +65,60 @@ class LockHolder {
   bool locked_ = false;
 };
 
+// A child process that has a file open or mapped until it is stopped, as a
+// Fast DDS process has the ports it writes to or reads from: mapped
+// read-write, its descriptor closed ('map'), or just open read-only.
+class FileUser {
+ public:
+  FileUser(const std::string& path, bool map) {
+    int ready[2];
+    EXPECT_EQ(::pipe(ready), 0);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::close(ready[0]);
+      const int fd = ::open(path.c_str(), map ? O_RDWR : O_RDONLY);
+      bool ok = fd >= 0;
+      if (ok && map) {
+        ok = ::mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0) != MAP_FAILED;
+        ::close(fd);
+      }
+      const char c = ok ? '1' : '0';
+      if (::write(ready[1], &c, 1) != 1) ::_exit(1);
+      ::pause();
+      ::_exit(0);
+    }
+    ::close(ready[1]);
+    char ok = '0';
+    EXPECT_EQ(::read(ready[0], &ok, 1), 1);
+    ::close(ready[0]);
+    using_ = ok == '1';
+  }
+  ~FileUser() { Stop(); }
+  void Stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+      pid_ = -1;
+    }
+  }
+  bool using_file() const { return using_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool using_ = false;
+};
+
 class StaleSharedMemoryTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    char name[] = "/tmp/xhmap_shm_cleanup_XXXXXX";
-    ASSERT_NE(::mkdtemp(name), nullptr);
+    // In /dev/shm when there is one: the file system Fast DDS uses (the
+    // test whether a port is in use relies on file leases).
+    char name[] = "/dev/shm/xhmap_shm_cleanup_XXXXXX";
+    char fallback[] = "/tmp/xhmap_shm_cleanup_XXXXXX";
+    char* folder = ::mkdtemp(name);
+    if (folder == nullptr) folder = ::mkdtemp(fallback);
+    ASSERT_NE(folder, nullptr);
+    folder_ = folder;
     folder_ = name;
     options_.folder = folder_;
   }
@@ -226,18 +275,77 @@ TEST_F(StaleSharedMemoryTest, KeepsAYoungLockItsCreatorMayNotHaveTakenYet) {
   EXPECT_EQ(RemoveStaleSharedMemory(options_).removed.size(), 5u);
 }
 
-TEST_F(StaleSharedMemoryTest, LeavesFilesWithoutLockFilesAlone) {
-  for (const char* name : {kSegment, kPort, "fastrtps_port7411_xl", "fastrtps_01234567_el",
-                           "other_port7411_el", "fastrtps_0123456789ABCDEF_el"}) {
+TEST_F(StaleSharedMemoryTest, LeavesSegmentsWithoutLockFilesAndOtherNamesAlone) {
+  for (const char* name : {kSegment, "fastrtps_port7411_xl", "fastrtps_01234567_el",
+                           "other_port7411_el", "fastrtps_0123456789ABCDEF_el",
+                           "fastrtps_port123456", "fastrtps_portx"}) {
     MakeFile(name);
   }
-  MakeSemaphore(kPortMutex, 1);
   const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
   EXPECT_TRUE(report.removed.empty());
   EXPECT_TRUE(Exists(kSegment));
+  EXPECT_TRUE(Exists("fastrtps_0123456789ABCDEF_el"));
+  EXPECT_TRUE(Exists("fastrtps_port123456"));
+}
+
+// A port whose reader closed it while the reference count in it still
+// counts a SIGKILLed writer: Fast DDS never removes it.
+TEST_F(StaleSharedMemoryTest, RemovesAPortWithoutReaderThatNoProcessUses) {
+  MakeFile(kPort, 0);
+  MakeSemaphore(kPortMutex, 1);
+  const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
+  EXPECT_EQ(Sorted(report.removed), Sorted({kPort, kPortMutex}));
+  EXPECT_TRUE(report.kept.empty());
+  EXPECT_TRUE(std::filesystem::is_empty(folder_));
+}
+
+// A live writer maps the port from opening it to closing it: removing the
+// file would leave it writing into a port no later reader finds.
+TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderThatAWriterHasMapped) {
+  MakeFile(kPort);
+  ASSERT_EQ(::truncate(Path(kPort).c_str(), 4096), 0);
+  MakeSemaphore(kPortMutex, 1);
+  FileUser writer(Path(kPort), true);
+  ASSERT_TRUE(writer.using_file());
+  StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
+  EXPECT_TRUE(report.removed.empty());
+  EXPECT_EQ(report.kept, std::vector<std::string>{kPort});
   EXPECT_TRUE(Exists(kPort));
   EXPECT_TRUE(Exists(kPortMutex));
-  EXPECT_TRUE(Exists("fastrtps_0123456789ABCDEF_el"));
+  EXPECT_EQ(SemaphoreValue(kPortMutex), 1) << "the port's mutex is given back";
+  writer.Stop();
+  report = RemoveStaleSharedMemory(options_);
+  EXPECT_EQ(Sorted(report.removed), Sorted({kPort, kPortMutex}));
+}
+
+TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderThatAProcessHasOpen) {
+  MakeFile(kPort);
+  MakeSemaphore(kPortMutex, 1);
+  const FileUser user(Path(kPort), false);
+  ASSERT_TRUE(user.using_file());
+  const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
+  EXPECT_TRUE(report.removed.empty());
+  EXPECT_TRUE(Exists(kPort));
+  EXPECT_TRUE(Exists(kPortMutex));
+}
+
+// Someone holds the mutex: it may be opening the port this moment.
+TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderWhoseMutexIsHeld) {
+  MakeFile(kPort);
+  MakeSemaphore(kPortMutex, 0);
+  options_.mutex_wait = std::chrono::milliseconds(20);
+  const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
+  EXPECT_TRUE(report.removed.empty());
+  EXPECT_EQ(report.kept, std::vector<std::string>{kPort});
+  EXPECT_TRUE(Exists(kPort));
+  EXPECT_EQ(SemaphoreValue(kPortMutex), 0);
+}
+
+TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderOrMutex) {
+  MakeFile(kPort);
+  const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
+  EXPECT_TRUE(report.removed.empty());
+  EXPECT_TRUE(Exists(kPort));
 }
 
 TEST_F(StaleSharedMemoryTest, MissingFolderIsNothingToDo) {

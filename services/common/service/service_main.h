@@ -52,13 +52,17 @@ int ServiceMain(int argc, char** argv, const ServiceMainSpec& spec, ReadOptions 
   }
   if (!cli.profiles_file.empty()) dds.profiles_file = cli.profiles_file;
   if (cli.domain_id >= 0) dds.domain_id = cli.domain_id;
+  int status = 1;
   try {
     dds::RemoveStaleSharedMemory();  // what killed participants left in /dev/shm
-    return run(dds, options, cli, stop);
+    status = run(dds, options, cli, stop);
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": " << e.what() << "\n";
-    return 1;
   }
+  // Again with this participant gone: a port a killed writer stays counted
+  // in outlives its last user, and this process may have been that user.
+  dds::RemoveStaleSharedMemory();
+  return status;
 }
 
 }  // namespace xhmap::service
