@@ -13,7 +13,8 @@
   Participant (transport) profiles:
     default           shared memory + UDPv4 on all interfaces (Fast DDS defaults)
     localhost         shared memory + UDPv4 bound to 127.0.0.1, unicast discovery
-                      to 127.0.0.1 only, no multicast: nothing leaves the machine
+                      to 127.0.0.1 only, no multicast: nothing leaves the machine;
+                      announcements every 250 ms, so restarts are found at once
     udp               UDPv4 only (e.g. between containers without a shared /dev/shm)
     discovery_client  discovery server client of a server on 127.0.0.1:11811
                       (start one with: fastdds discovery -i 0 -l 127.0.0.1 -p 11811)
@@ -29,6 +30,10 @@
         <type>SHM</type>
         <segment_size>16777216</segment_size>
         <maxMessageSize>4194304</maxMessageSize>
+        <!-- A dead reader's port is declared broken by the peers' 1 s
+             watchdog once its reader has not moved for this long (default
+             1000 ms: 1 to 2 s after the death, rather than at most 1 s). -->
+        <healthy_check_timeout_ms>250</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>xhmap_udp_loopback</transport_id>
@@ -64,6 +69,17 @@
              keep large samples off shared memory. The UDP transport is
              whitelisted to 127.0.0.1, so its default locators are loopback. -->
         <builtin>
+          <!-- Participant announcements every 250 ms instead of Fast DDS's
+               3 s (lease 20 s as before). Fast DDS 2.9 sends a new
+               participant's first announcement before it starts receiving
+               (RTPSParticipantImpl::enable), so the peers' immediate replies
+               are dropped and it learns of them only from their next periodic
+               announcement: a restarted service waited up to 3 s for its
+               peers. The cost is a few hundred small datagrams a second on
+               the loopback. -->
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
           <!-- A unicast metatraffic locator replaces the default multicast one,
                so no multicast socket is opened; port 0 means the well-known
                port of this participant id. -->

@@ -767,13 +767,17 @@ def calibrate_in(run, folder):
 # The services killed in turn, and how many kills a run makes.
 KILL_ORDER = ("camera", "tilt", "obstacles")
 KILL_COUNT = 10
-# How long a killed service stays dead before its restart [s]: longer than
-# the peers' 1 s shared-memory health check, so they have noticed the death.
+# How long a killed service stays dead before its restart [s]: as long as
+# the peers' shared-memory watchdog period, so they have mostly noticed the
+# death (healthy_check_timeout_ms 250 in the profiles).
 DEAD_TIME_S = 1.0
 # Restarted process start -> grids served again [s]: the target, reported
 # as how many kills met it, and the limit each kill is checked against.
-# Here, on 2 busy cores, recoveries took 0.2 to 3.3 s, the slow ones waiting
-# on the discovery of the restarted participant (see the RECOVERY line).
+# Here, on 2 busy cores, recoveries took 0.2 to 3.3 s with Fast DDS's 3 s
+# participant announcements, the slow ones waiting on the restarted
+# participant learning of its peers; with the profiles' 250 ms, 0.15 to
+# 0.55 s, the tilt service 1.0 to 1.15 s: its restart falls just after a
+# diagnostics message, so live tilt shows on the next (see the RECOVERY line).
 GRID_RECOVERY_TARGET_S = 1.0
 GRID_RECOVERY_LIMIT_S = 5.0
 # A restarted tilt service shows on the obstacle service's diagnostics,
