@@ -37,6 +37,7 @@ obstacle:
     max_queued_frames: 2     # disparity samples held before they are taken
     max_writers: 16          # remote writers per topic
     max_stamp_ahead_s: 5.0   # samples stamped further ahead of this clock are refused [s]
+    max_resident_mb: 512     # above it the readers are made again, freeing what peers left [MB]
 
   # xhmap-obstacles --calibrate: frames of an empty floor, and where the
   # fitted band goes (point pipeline.yaml's floor.calibration_file at it).

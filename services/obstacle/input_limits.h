@@ -18,6 +18,9 @@ struct InputLimits {
   int max_writers = 16;  // remote writers per topic matched at once
   // [s] samples stamped further ahead of this machine's clock are refused.
   double max_stamp_ahead_s = 5.0;
+  // [MB] above this resident memory the readers are made again, which
+  // frees what Fast DDS holds for remote writers (see ObstacleNode).
+  double max_resident_mb = 512.0;
 };
 
 }  // namespace xhmap::obstacle

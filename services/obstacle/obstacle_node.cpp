@@ -29,19 +29,47 @@ dds::ReaderLimits ImuReaderLimits(const InputLimits& limits) {
 
 ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleServiceOptions& options)
     : options_(options),
+      dds_(dds),
       processor_(options),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_obstacles")),
-      disparity_reader_(participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"),
-                        "sensor_data", DisparityReaderLimits(options.limits)),
-      imu_reader_(participant_, dds::TopicName(dds.ros_namespace, "tilt/imu"), "sensor_data",
-                  ImuReaderLimits(options.limits)),
       grid_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/grid"), "map"),
       xhmap_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/xhmap"), "default"),
       tracks_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/tracks"),
                      "default"),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"),
                    "xhmap_obstacles", "obstacles"),
+      inputs_(std::make_unique<Inputs>(participant_, dds, options.limits)),
       last_report_(std::chrono::steady_clock::now()) {}
+
+ObstacleNode::Inputs::Inputs(dds::Participant& participant, const service::DdsOptions& dds,
+                             const InputLimits& limits)
+    : disparity(participant, dds::TopicName(dds.ros_namespace, "stereo/disparity"), "sensor_data",
+                DisparityReaderLimits(limits)),
+      imu(participant, dds::TopicName(dds.ros_namespace, "tilt/imu"), "sensor_data",
+          ImuReaderLimits(limits)) {}
+
+void ObstacleNode::InterruptInputs() {
+  std::lock_guard<std::mutex> lock(inputs_mutex_);
+  inputs_->disparity.Interrupt();
+  inputs_->imu.Interrupt();
+}
+
+void ObstacleNode::KeepMemoryBounded() {
+  const double resident_mb = service::ResidentMegabytes();
+  if (resident_mb <= options_.limits.max_resident_mb) return;
+  {
+    std::lock_guard<std::mutex> lock(inputs_mutex_);
+    inputs_.reset();  // the old readers go first: their topics are reused
+    inputs_ = std::make_unique<Inputs>(participant_, dds_, options_.limits);
+  }
+  ++reader_resets_;
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "resident memory %.0f MB over obstacle.limits.max_resident_mb (%.0f MB): readers "
+                "made again, freeing what remote writers left behind",
+                resident_mb, options_.limits.max_resident_mb);
+  dds::Log().Warn("reader_reset", text);
+}
 
 void ObstacleNode::CountBad(BadSample kind, const char* topic, std::uint64_t count) {
   auto& counts = std::string(topic) == "imu" ? bad_imu_ : bad_disparity_;
@@ -62,7 +90,7 @@ void ObstacleNode::CountDropped(const Reader& reader, const char* topic, ReaderD
 
 void ObstacleNode::DrainImu() {
   const double now = service::WallTime();
-  while (imu_reader_.Take(imu_)) {
+  while (inputs_->imu.Take(imu_)) {
     xh::Tilt tilt;
     double stamp = 0.0;
     BadSample bad =
@@ -74,7 +102,7 @@ void ObstacleNode::DrainImu() {
     }
     processor_.AddTilt(stamp, tilt);
   }
-  CountDropped(imu_reader_, "imu", imu_drops_);
+  CountDropped(inputs_->imu, "imu", imu_drops_);
 }
 
 bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double& stamp_s) {
@@ -83,7 +111,7 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double&
   // dropped: processing the latest keeps latency bounded).
   int slot = 1 - current_;
   const double now = service::WallTime();
-  while (disparity_reader_.Take(disparity_[slot])) {
+  while (inputs_->disparity.Take(disparity_[slot])) {
     double stamp = 0.0;
     xh::FrameGeometry g;
     cv::Mat v;
@@ -105,7 +133,7 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double&
     current_ = slot;
     slot = 1 - slot;
   }
-  CountDropped(disparity_reader_, "disparity", disparity_drops_);
+  CountDropped(inputs_->disparity, "disparity", disparity_drops_);
   return have;
 }
 
@@ -126,16 +154,19 @@ void ObstacleNode::ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& ge
 }
 
 int ObstacleNode::Run(dds::StopSignal& stop) {
-  const auto interrupt = stop.OnStop([this] { disparity_reader_.Interrupt(); });
+  const auto interrupt = stop.OnStop([this] { InterruptInputs(); });
   cv::Mat view;
   xh::FrameGeometry geometry;
   double stamp = 0.0;
   while (!stop.stopped()) {
-    disparity_reader_.Wait(std::chrono::milliseconds(100));
+    inputs_->disparity.Wait(std::chrono::milliseconds(100));
     DrainImu();
     if (TakeFrame(view, geometry, stamp)) ProcessFrame(view, geometry, stamp);
     const auto now = std::chrono::steady_clock::now();
-    if (diagnostics_.Due(now)) ReportDiagnostics(now);
+    if (diagnostics_.Due(now)) {
+      KeepMemoryBounded();
+      ReportDiagnostics(now);
+    }
   }
   return 0;
 }
@@ -151,17 +182,14 @@ constexpr std::chrono::milliseconds kTiltDiscoveryWait{4000};
 }  // namespace
 
 int ObstacleNode::Calibrate(dds::StopSignal& stop) {
-  const auto interrupt = stop.OnStop([this] {
-    disparity_reader_.Interrupt();
-    imu_reader_.Interrupt();
-  });
+  const auto interrupt = stop.OnStop([this] { InterruptInputs(); });
   const auto& run = options_.calibration;
   std::fprintf(stderr, "waiting up to %.0f s for a tilt stream on rt/tilt/imu\n",
                kTiltDiscoveryWait.count() / 1000.0);
   const auto tilt_deadline = std::chrono::steady_clock::now() + kTiltDiscoveryWait;
   while (!stop.stopped() && processor_.tilt_samples() == 0 &&
          std::chrono::steady_clock::now() < tilt_deadline) {
-    imu_reader_.Wait(std::chrono::milliseconds(100));
+    inputs_->imu.Wait(std::chrono::milliseconds(100));
     DrainImu();
   }
   std::fprintf(stderr, "%s\n",
@@ -174,7 +202,7 @@ int ObstacleNode::Calibrate(dds::StopSignal& stop) {
   double roll_sum_rad = 0.0, pitch_sum_rad = 0.0;
   int paired = 0, skipped = 0;
   while (!stop.stopped() && calibrator.frames() < run.frames) {
-    disparity_reader_.Wait(std::chrono::milliseconds(200));
+    inputs_->disparity.Wait(std::chrono::milliseconds(200));
     DrainImu();
     if (!TakeFrame(view, geometry, stamp)) continue;
     const TiltPairing tilt = processor_.PairTilt(stamp);
@@ -272,6 +300,8 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   s.Add("pipeline_errors", processor_.refused_frames());
   s.Add("tracker_refused_frames", processor_.tracker_refused_frames());
   s.Add("tracker_resets", processor_.tracker_resets());
+  s.Add("reader_resets", reader_resets_);
+  s.Add("resident_mb", service::ResidentMegabytes());
   s.Add("samples_lost", participant_.events().samples_lost.load());
   s.Add("samples_rejected", participant_.events().samples_rejected.load());
   s.Add("incompatible_qos", participant_.events().incompatible_qos.load());

@@ -4,6 +4,8 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 
 #include "DisparityImagePubSubTypes.h"
 #include "ImuPubSubTypes.h"
@@ -62,14 +64,31 @@ class ObstacleNode {
   void ReportDiagnostics(std::chrono::steady_clock::time_point now);
 
   ObstacleServiceOptions options_;
+  service::DdsOptions dds_;
   FrameProcessor processor_;
   dds::Participant participant_;
-  dds::Reader<stereo_msgs::msg::dds_::DisparityImage_PubSubType> disparity_reader_;
-  dds::Reader<sensor_msgs::msg::dds_::Imu_PubSubType> imu_reader_;
+  // The two readers, made again when the process holds more memory than
+  // limits.max_resident_mb (see KeepMemoryBounded).
+  struct Inputs {
+    Inputs(dds::Participant& participant, const service::DdsOptions& dds,
+           const InputLimits& limits);
+    dds::Reader<stereo_msgs::msg::dds_::DisparityImage_PubSubType> disparity;
+    dds::Reader<sensor_msgs::msg::dds_::Imu_PubSubType> imu;
+  };
+  // Wakes a thread waiting on the readers (stop).
+  void InterruptInputs();
+  // Fast DDS 2.9 keeps, per remote writer, the buffer of a fragmented
+  // sample it never completed (as big as the sample claimed, up to 4 GiB),
+  // also after that writer is gone; deleting the reader is the only way to
+  // free it. Over the memory limit, the readers are made again.
+  void KeepMemoryBounded();
   dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grid_writer_;
   dds::Writer<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_writer_;
   dds::Writer<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_writer_;
   service::DiagnosticsPublisher diagnostics_;
+  std::mutex inputs_mutex_;  // held while inputs_ is replaced or interrupted
+  std::unique_ptr<Inputs> inputs_;
+  std::uint64_t reader_resets_ = 0;
 
   // Incoming message buffers, reused every frame.
   stereo_msgs::msg::dds_::DisparityImage_ disparity_[2];

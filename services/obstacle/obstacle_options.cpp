@@ -55,6 +55,8 @@ ObstacleServiceOptions CreateObstacleServiceOptions(const config::Dictionary& d,
     o.limits.max_writers = l->GetInt("max_writers", o.limits.max_writers, {1, 1000});
     o.limits.max_stamp_ahead_s =
         l->GetDouble("max_stamp_ahead_s", o.limits.max_stamp_ahead_s, {0.0, 1e6});
+    o.limits.max_resident_mb =
+        l->GetDouble("max_resident_mb", o.limits.max_resident_mb, {32.0, 1e6});
   }
   return o;
 }

@@ -12,3 +12,4 @@ obstacle:
     max_frame_height_px: 1024
     max_queued_frames: 2
     max_stamp_ahead_s: 5.0
+    max_resident_mb: 96

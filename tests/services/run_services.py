@@ -592,6 +592,7 @@ HOSTILE_CASES = [
     ("disparity", "inf", "bad_disparity_geometry"),
     ("disparity", "empty", "bad_disparity_dimensions"),
     ("disparity", "huge", "bad_disparity_oversized"),
+    ("disparity", "large", "bad_disparity_oversized"),
     ("imu", "truncated", "bad_imu_malformed"),
     ("imu", "future", "bad_imu_future_stamp"),
     ("imu", "nan", "bad_imu_orientation"),
@@ -624,10 +625,15 @@ def scenario_hostile_bytes(run):
 
     for kind, case, key in HOSTILE_CASES:
         what = "%s %s" % (kind, case)
+        # "large": a valid 2048 x 2048 frame, over the 1024 x 1024 limit.
+        size = ["--width", "2048", "--height", "2048"] if case == "large" else []
+        lost_before = int(last_diag().get("samples_lost", "0"))
+        resets_before = int(last_diag().get("reader_resets", "0"))
         sender = Proc("hostile_" + case, [run.bin("tests/dds/xhmap_raw_publisher"), "--domain",
-                                          str(run.domain), "--type", kind, "--case", case,
-                                          "--count", str(HOSTILE_REPEATS), "--rate", "10",
-                                          "--linger", "1"], run.env)
+                                          str(run.domain), "--type", kind, "--case",
+                                          "good" if case == "large" else case, "--count",
+                                          str(HOSTILE_REPEATS), "--rate", "10", "--linger", "1"]
+                     + size, run.env)
         run.procs.append(sender)
         try:
             sender.p.wait(60)
@@ -645,17 +651,32 @@ def scenario_hostile_bytes(run):
                 break
             time.sleep(0.2)
         counted[key] = got
-        # Huge samples go over UDP in 4000 fragments each; best effort may
-        # lose one, and then the sample never arrives. IMU samples share a
-        # keep-last 5 history with the tilt service's stream, which may push
-        # one out before it is taken. One of them must arrive.
-        enough = want - HOSTILE_REPEATS + 1 if case == "huge" or kind == "imu" else want
-        run.check(got >= enough, "%s: counted as %s (%d, expected %d)" % (what, key, got, want))
+        # IMU samples share a keep-last 5 history with the tilt service's
+        # stream, which may push one out before it is taken: one of them
+        # must arrive. A 256 MiB sample goes in 4000 fragments, and best
+        # effort often loses one: then Fast DDS drops it as lost, or keeps
+        # the incomplete buffer until the service makes its readers again.
+        lost = int(last_diag().get("samples_lost", "0")) - lost_before
+        resets = int(last_diag().get("reader_resets", "0")) - resets_before
+        if case == "huge":
+            run.check(got > want - HOSTILE_REPEATS or lost > 0 or resets > 0,
+                      "%s: counted as %s (%d of %d), lost (%d) or reclaimed (%d reader resets)"
+                      % (what, key, got - want + HOSTILE_REPEATS, HOSTILE_REPEATS, lost, resets))
+        else:
+            enough = want - HOSTILE_REPEATS + 1 if kind == "imu" else want
+            run.check(got >= enough, "%s: counted as %s (%d, expected %d)" % (what, key, got, want))
         run.check(obstacles.p.poll() is None, "%s: the obstacle service is alive" % what)
         mark = len(probe.snapshot())
         run.check(wait_good_grids(run, probe, 2, 10, mark),
                   "%s: the camera's frames still give right grids" % what)
+        # A huge sample that lost a fragment stays held, incomplete, until
+        # the service, over limits.max_resident_mb, makes its readers again
+        # (it looks once a second). Poll for that.
+        deadline = time.time() + 5
         rss = rss_kb(obstacles.p.pid)
+        while rss > rss_before + HOSTILE_RSS_MARGIN_KB and time.time() < deadline:
+            time.sleep(0.2)
+            rss = rss_kb(obstacles.p.pid)
         run.check(0 < rss <= rss_before + HOSTILE_RSS_MARGIN_KB,
                   "%s: resident memory %d kB (before the attack %d kB, bound %d kB)"
                   % (what, rss, rss_before, rss_before + HOSTILE_RSS_MARGIN_KB))

@@ -1,5 +1,7 @@
 #include "services/common/service/diagnostics.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 
 namespace xhmap::service {
@@ -49,6 +51,17 @@ void DiagnosticsPublisher::Publish(const Status& status,
 
 double WallTime() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+double ResidentMegabytes() {
+  // statm: total and resident size in pages.
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr) return 0.0;
+  unsigned long total = 0, resident = 0;
+  const int fields = std::fscanf(f, "%lu %lu", &total, &resident);
+  std::fclose(f);
+  if (fields != 2) return 0.0;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
 }
 
 }  // namespace xhmap::service

@@ -59,6 +59,10 @@ void SetStamp(Time& stamp, double time_s) {
 // Seconds since the Unix epoch.
 double WallTime();
 
+// Resident memory of this process [MB] (VmRSS, 10^6 bytes); 0 when
+// /proc is not readable.
+double ResidentMegabytes();
+
 }  // namespace xhmap::service
 
 #endif  // XHMAP_SERVICE_DIAGNOSTICS_H_
