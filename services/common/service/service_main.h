@@ -9,6 +9,7 @@
 #include "services/common/config/dictionary.h"
 #include "services/common/dds/shm_cleanup.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/program/guarded_main.h"
 #include "services/common/service/service_options.h"
 
 namespace xhmap::service {
@@ -29,9 +30,10 @@ struct ServiceMainSpec {
 // Exit status: 0 after --help or a clean stop, 2 on bad arguments or
 // configuration (the message names the key), otherwise what 'run' returns,
 // or 1 when it throws.
+// The body of ServiceMain.
 template <typename ReadOptions, typename Run>
-int ServiceMain(int argc, char** argv, const ServiceMainSpec& spec, ReadOptions read_options,
-                Run run) {
+int ServeWithStop(int argc, char** argv, const ServiceMainSpec& spec, ReadOptions& read_options,
+                  Run& run) {
   dds::StopSignal stop;
   CommandLine cli;
   DdsOptions dds;
@@ -63,6 +65,16 @@ int ServiceMain(int argc, char** argv, const ServiceMainSpec& spec, ReadOptions 
   // in outlives its last user, and this process may have been that user.
   dds::RemoveStaleSharedMemory();
   return status;
+}
+
+// Anything else that escapes (an exception that is not a std::exception,
+// out of memory before the first try, a signal thread that cannot start)
+// also ends with a message and status 1.
+template <typename ReadOptions, typename Run>
+int ServiceMain(int argc, char** argv, const ServiceMainSpec& spec, ReadOptions read_options,
+                Run run) {
+  return program::GuardedMain(spec.name, 1,
+                              [&] { return ServeWithStop(argc, argv, spec, read_options, run); });
 }
 
 }  // namespace xhmap::service

@@ -1,0 +1,46 @@
+#include "services/common/service/service_main.h"
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace xhmap::service {
+namespace {
+
+// Runs ServiceMain on a configuration with only a dds: section and the
+// given 'run'.
+template <typename Run>
+int RunService(Run run) {
+  const std::string path = ::testing::TempDir() + "/xhmap_service_main_test.yaml";
+  std::ofstream(path) << "dds: {transport: localhost}\n";
+  const std::string config_flag = "--config";
+  std::string program = "xhmap-test", flag = config_flag, value = path;
+  char* argv[] = {program.data(), flag.data(), value.data(), nullptr};
+  const ServiceMainSpec spec{"xhmap-test", "usage: xhmap-test\n", "unused.yaml", {}};
+  const int status = ServiceMain(
+      3, argv, spec, [](const config::Dictionary&, const CommandLine&) { return 0; },
+      [&run](const DdsOptions&, int, const CommandLine&, dds::StopSignal&) { return run(); });
+  std::remove(path.c_str());
+  return status;
+}
+
+TEST(ServiceMainTest, ReturnsWhatRunReturns) {
+  EXPECT_EQ(RunService([] { return 0; }), 0);
+  EXPECT_EQ(RunService([] { return 7; }), 7);
+}
+
+TEST(ServiceMainTest, AStdExceptionFromRunIsStatus1) {
+  EXPECT_EQ(RunService([]() -> int { throw std::runtime_error("boom"); }), 1);
+}
+
+TEST(ServiceMainTest, AnythingElseThatEscapesIsStatus1TooNotAnAbort) {
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunService([]() -> int { throw 42; }), 1);
+  const std::string error = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(error.find("xhmap-test: unexpected error"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace xhmap::service
