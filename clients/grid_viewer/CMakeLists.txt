@@ -17,7 +17,7 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_grid_snapshots_test SOURCES snapshots_test.cpp
                   LIBRARIES xhmap_grid_snapshots xhmap_obstacle_conversions)
   # Runs the built program.
-  xhmap_add_gtest(NAME xhmap_grid_viewer_main_test SOURCES grid_viewer_main_test.cpp)
+  xhmap_add_gtest(NAME xhmap_grid_viewer_main_test SOURCES grid_viewer_main_test.cpp LIBRARIES xhmap_test_support)
   add_dependencies(xhmap_grid_viewer_main_test xhmap-grid-viewer)
   target_compile_definitions(xhmap_grid_viewer_main_test PRIVATE
     XHMAP_GRID_VIEWER_BINARY="$<TARGET_FILE:xhmap-grid-viewer>")

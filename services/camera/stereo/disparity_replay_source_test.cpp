@@ -8,9 +8,12 @@
 
 #include "services/camera/stereo/stereo_test_util.h"
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/testing/text_assertions.h"
 
 namespace xhmap::stereo {
 namespace {
+
+using xhmap::testing::Contains;
 
 constexpr double kPrecision = 1e-6;
 
@@ -116,16 +119,6 @@ std::string ReplayError(const std::string& path, const io::ImageSizeLimit& limit
     return e.what();
   }
   return "";
-}
-
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::initializer_list<std::string> parts) {
-  for (const std::string& part : parts) {
-    if (text.find(part) == std::string::npos) {
-      return ::testing::AssertionFailure() << "'" << part << "' not in '" << text << "'";
-    }
-  }
-  return ::testing::AssertionSuccess();
 }
 
 TEST(DisparityReplaySourceTest, SizeLimitIsPinned) {

@@ -9,9 +9,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/text_assertions.h"
 
 namespace xhmap::stereo {
 namespace {
+
+using xhmap::testing::Contains;
 
 constexpr double kPrecision = 1e-12;
 
@@ -119,16 +122,6 @@ std::string FirstPairError(const std::string& left, const std::string& right,
     return e.what();
   }
   return "";
-}
-
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::initializer_list<std::string> parts) {
-  for (const std::string& part : parts) {
-    if (text.find(part) == std::string::npos) {
-      return ::testing::AssertionFailure() << "'" << part << "' not in '" << text << "'";
-    }
-  }
-  return ::testing::AssertionSuccess();
 }
 
 TEST(ImagePairSourceLimitTest, SizeLimitIsPinned) {

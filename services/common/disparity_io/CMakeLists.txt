@@ -26,5 +26,5 @@ xhmap_target_warnings(xhmap_disparity_io)
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_disparity_io_test
     SOURCES disparity_io_test.cpp image_header_test.cpp
-    LIBRARIES xhmap_disparity_io OpenCV::imgcodecs)
+    LIBRARIES xhmap_disparity_io xhmap_test_support OpenCV::imgcodecs)
 endif()

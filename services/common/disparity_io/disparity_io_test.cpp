@@ -15,8 +15,12 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/common/testing/text_assertions.h"
+
 namespace xhmap::io {
 namespace {
+
+using xhmap::testing::Contains;
 
 constexpr double kPrecision = 1e-6;
 
@@ -223,16 +227,6 @@ std::string ReadError(const std::string& path, DisparityFormat format = Disparit
     return e.what();
   }
   return "";
-}
-
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::initializer_list<std::string> parts) {
-  for (const std::string& part : parts) {
-    if (text.find(part) == std::string::npos) {
-      return ::testing::AssertionFailure() << "'" << part << "' not in '" << text << "'";
-    }
-  }
-  return ::testing::AssertionSuccess();
 }
 
 TEST_F(DisparityIoTest, HugeHeadersAreRefusedBeforeAllocating) {

@@ -9,8 +9,12 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/common/testing/text_assertions.h"
+
 namespace xhmap::io {
 namespace {
+
+using xhmap::testing::Contains;
 
 // The first 33 bytes of a PNG: signature and an IHDR (with its checksum) of
 // a 16384x16384 16-bit grey image. Followed by real image data this is the
@@ -54,16 +58,6 @@ std::string ErrorOf(F f) {
     return e.what();
   }
   return "";
-}
-
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::initializer_list<std::string> parts) {
-  for (const std::string& part : parts) {
-    if (text.find(part) == std::string::npos) {
-      return ::testing::AssertionFailure() << "'" << part << "' not in '" << text << "'";
-    }
-  }
-  return ::testing::AssertionSuccess();
 }
 
 TEST_F(ImageHeaderTest, ReadsPngHeaders) {
