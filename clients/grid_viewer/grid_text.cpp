@@ -29,9 +29,12 @@ std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max
       lines[s][k] = best < 0 ? ' ' : best == 0 ? '.' : best < 50 ? '+' : '#';
     }
   }
-  const int robot_x = static_cast<int>(std::floor(-grid.origin_x_m / grid.resolution_m));
-  const int robot_y = static_cast<int>(std::floor(-grid.origin_y_m / grid.resolution_m));
-  if (robot_x >= 0 && robot_x < grid.width && robot_y >= 0 && robot_y < grid.height) {
+  // The cell of base_link's origin, if it is in the grid (tested as
+  // doubles: a received origin can be anything, and no int holds most).
+  const double robot_xf = std::floor(-grid.origin_x_m / grid.resolution_m);
+  const double robot_yf = std::floor(-grid.origin_y_m / grid.resolution_m);
+  if (robot_xf >= 0.0 && robot_xf < grid.width && robot_yf >= 0.0 && robot_yf < grid.height) {
+    const int robot_x = static_cast<int>(robot_xf), robot_y = static_cast<int>(robot_yf);
     lines[(grid.width - 1 - robot_x) / pool][(grid.height - 1 - robot_y) / pool] = '^';
   }
   return lines;

@@ -56,13 +56,15 @@ bool ParseNumbers(const std::string& text, std::vector<double>& out) {
 // Value of the cell holding base_link point (x, y), or -2 outside the grid.
 int CellAt(const nav_msgs::msg::dds_::OccupancyGrid_& g, double x, double y) {
   const double res = g.info().resolution();
-  const int col = static_cast<int>(std::floor((x - g.info().origin().position().x()) / res));
-  const int row = static_cast<int>(std::floor((y - g.info().origin().position().y()) / res));
-  if (col < 0 || row < 0 || col >= static_cast<int>(g.info().width()) ||
-      row >= static_cast<int>(g.info().height())) {
+  // Compared as doubles: the origin and resolution received can be anything.
+  const double colf = std::floor((x - g.info().origin().position().x()) / res);
+  const double rowf = std::floor((y - g.info().origin().position().y()) / res);
+  if (!(colf >= 0.0 && colf < g.info().width() && rowf >= 0.0 && rowf < g.info().height())) {
     return -2;
   }
-  return static_cast<int8_t>(g.data()[static_cast<std::size_t>(row) * g.info().width() + col]);
+  const auto col = static_cast<std::size_t>(colf), row = static_cast<std::size_t>(rowf);
+  const std::size_t i = row * g.info().width() + col;
+  return i < g.data().size() ? static_cast<int8_t>(g.data()[i]) : -2;
 }
 
 // Occupied cells (value >= 50) whose centre is farther than r + margin_m

@@ -60,6 +60,17 @@ cv::Mat RenderOccupancyGrid(const OccupancyGrid& grid, const std::vector<Detecti
   auto to_pixel = [&](double x, double y) {
     return cv::Point2d(left + (y_max - y) / res * cell_px, top + (x_max - x) / res * cell_px);
   };
+  // A mark is drawn only near the picture, with a radius it can hold: the
+  // positions and sizes of received tracks can be anything, and no int
+  // holds most doubles.
+  const double near_px = 4.0 * (image.cols + image.rows);
+  auto drawable = [&](const cv::Point2d& p) {
+    return std::abs(p.x) < near_px && std::abs(p.y) < near_px;
+  };
+  auto radius_px = [&](double width_m) {
+    const double r = 0.5 * width_m / res * cell_px;
+    return std::isfinite(r) ? static_cast<int>(std::clamp(r, 4.0, near_px)) : 4;
+  };
   cv::Mat area = image(cv::Rect(left, top, w, h));
   for (int row = 0; row < grid.height; ++row) {
     for (int col = 0; col < grid.width; ++col) {
@@ -68,13 +79,16 @@ cv::Mat RenderOccupancyGrid(const OccupancyGrid& grid, const std::vector<Detecti
       area(cell).setTo(cv::Scalar(OccupancyColour(grid.At(col, row))));
     }
   }
-  // Metre lines and labels.
-  for (double x = std::ceil(grid.origin_x_m); x <= x_max + 1e-9; x += 1.0) {
+  // Metre lines only for a metric extent that has them (a received grid
+  // can claim any origin: past 2^53 m adding 1 m changes nothing).
+  const bool metre_lines = std::abs(grid.origin_x_m) < 1e6 && std::abs(grid.origin_y_m) < 1e6 &&
+                           x_max - grid.origin_x_m < 1e4 && y_max - grid.origin_y_m < 1e4;
+  for (double x = std::ceil(grid.origin_x_m); metre_lines && x <= x_max + 1e-9; x += 1.0) {
     const int py = static_cast<int>(std::lround(to_pixel(x, 0.0).y));
     cv::line(image, {left, py}, {left + w - 1, py}, kFaint, 1);
     Text(image, Format("%.0f", x), {left - 26, py + 4});
   }
-  for (double y = std::ceil(grid.origin_y_m); y <= y_max + 1e-9; y += 1.0) {
+  for (double y = std::ceil(grid.origin_y_m); metre_lines && y <= y_max + 1e-9; y += 1.0) {
     const int px = static_cast<int>(std::lround(to_pixel(0.0, y).x));
     cv::line(image, {px, top}, {px, top + h - 1}, kFaint, 1);
     Text(image, Format("%.0f", y), {px - 6, top + h + 14});
@@ -85,16 +99,19 @@ cv::Mat RenderOccupancyGrid(const OccupancyGrid& grid, const std::vector<Detecti
   Text(image, Format("occupancy grid, base_link, %.2f m cells", res), {left, 22}, 0.5);
   // The robot: base_link origin, pointing along +x.
   const cv::Point2d o = to_pixel(0.0, 0.0);
-  const double s = std::max(6.0, 0.25 / res * cell_px);
-  std::vector<cv::Point> tri = {
-      cv::Point(static_cast<int>(o.x), static_cast<int>(o.y - 1.5 * s)),
-      cv::Point(static_cast<int>(o.x - s), static_cast<int>(o.y + 0.5 * s)),
-      cv::Point(static_cast<int>(o.x + s), static_cast<int>(o.y + 0.5 * s))};
-  cv::fillConvexPoly(image, tri, kRobot, cv::LINE_AA);
+  if (drawable(o)) {
+    const double s = std::max(6.0, static_cast<double>(radius_px(0.5)));
+    std::vector<cv::Point> tri = {
+        cv::Point(static_cast<int>(o.x), static_cast<int>(o.y - 1.5 * s)),
+        cv::Point(static_cast<int>(o.x - s), static_cast<int>(o.y + 0.5 * s)),
+        cv::Point(static_cast<int>(o.x + s), static_cast<int>(o.y + 0.5 * s))};
+    cv::fillConvexPoly(image, tri, kRobot, cv::LINE_AA);
+  }
   // Detections: a circle of the obstacle's width and its distance.
   for (const Detection& d : detections) {
     const cv::Point2d p = to_pixel(d.x_m, d.y_m);
-    const int r = std::max(4, static_cast<int>(0.5 * d.width_m / res * cell_px));
+    if (!drawable(p)) continue;
+    const int r = radius_px(d.width_m);
     cv::circle(image, p, r, cv::Scalar(220, 60, 0), 2, cv::LINE_AA);
     Text(image, Format("%.1f m", std::hypot(d.x_m, d.y_m)),
          cv::Point(static_cast<int>(p.x) + r + 3, static_cast<int>(p.y) + 4), kSmall,
@@ -103,10 +120,11 @@ cv::Mat RenderOccupancyGrid(const OccupancyGrid& grid, const std::vector<Detecti
   // Tracks: a circle of the obstacle's width, its id, one second ahead.
   for (const TrackMark& t : tracks) {
     const cv::Point2d p = to_pixel(t.x_m, t.y_m);
-    const int r = std::max(4, static_cast<int>(0.5 * t.width_m / res * cell_px));
+    if (!drawable(p)) continue;
+    const int r = radius_px(t.width_m);
     cv::circle(image, p, r, kTrack, 2, cv::LINE_AA);
     const cv::Point2d ahead = to_pixel(t.x_m + t.vx_mps, t.y_m + t.vy_mps);
-    if (std::hypot(ahead.x - p.x, ahead.y - p.y) >= 2.0) {
+    if (drawable(ahead) && std::hypot(ahead.x - p.x, ahead.y - p.y) >= 2.0) {
       cv::arrowedLine(image, p, ahead, kTrack, 2, cv::LINE_AA, 0, 0.3);
     }
     Text(image, Format("#%.0f", static_cast<double>(t.id)),
