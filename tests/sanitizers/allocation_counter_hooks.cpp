@@ -3,12 +3,16 @@
 // counter cannot replace them as allocation_counter.cpp does; the build
 // compiles this file in its place, which counts the same allocations
 // through the sanitizer allocator's hooks.
-#include <sanitizer/allocator_interface.h>
-
 #include <atomic>
 #include <cstddef>
 
 #include "services/common/testing/allocation_counter.h"
+
+// From the sanitizer runtimes' allocator interface (declared here: GCC
+// ships the runtime's symbol but not <sanitizer/allocator_interface.h>).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void* ptr, std::size_t size),
+    void (*free_hook)(const volatile void* ptr));
 
 namespace {
 
