@@ -59,40 +59,59 @@ bool NamesDevice(const std::string& text) {
   return false;
 }
 
+// Whether 'yaml' mentions the key a loader asks for first. A loader whose
+// first key is missing only throws; the parse before it is already covered
+// by the dds-only load every input gets, and each loader costs another parse.
+bool Mentions(const std::string& yaml, const char* key) {
+  return yaml.find(key) != std::string::npos;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string yaml(reinterpret_cast<const char*>(data), size);
   if (NamesDevice(yaml)) return 0;
 
+  // What every service reads: the dds: section and no unknown key.
+  ServiceFile(yaml, [](const Dictionary&) {});
   // xhmap-camera (camera_main.cpp).
-  ServiceFile(yaml, [](const Dictionary& root) {
-    xhmap::stereo::CreateCameraOptions(root.GetDictionary("camera"));
-    xhmap::camera::CreateCameraServiceOptions(root);
-  });
+  if (Mentions(yaml, "camera")) {
+    ServiceFile(yaml, [](const Dictionary& root) {
+      xhmap::stereo::CreateCameraOptions(root.GetDictionary("camera"));
+      xhmap::camera::CreateCameraServiceOptions(root);
+    });
+  }
   // xhmap-tilt (tilt_main.cpp).
-  ServiceFile(yaml, [](const Dictionary& root) {
-    xhmap::tilt::CreateTiltOptions(root.GetDictionary("tilt"));
-  });
+  if (Mentions(yaml, "tilt")) {
+    ServiceFile(yaml, [](const Dictionary& root) {
+      xhmap::tilt::CreateTiltOptions(root.GetDictionary("tilt"));
+    });
+  }
   // xhmap-obstacles (obstacle_main.cpp).
-  ServiceFile(yaml, [](const Dictionary& root) {
-    xhmap::obstacle::CreateObstacleServiceOptions(root.GetDictionary("obstacle"), kConfigDir);
-  });
-  // The pipeline file the obstacle section names (as LoadPipelineOptions).
-  Try(yaml, [](const Dictionary& root) {
-    xhmap::xh::CreatePipelineOptions(root);
-    root.CheckAllKeysUsed();
-  });
+  if (Mentions(yaml, "obstacle")) {
+    ServiceFile(yaml, [](const Dictionary& root) {
+      xhmap::obstacle::CreateObstacleServiceOptions(root.GetDictionary("obstacle"), kConfigDir);
+    });
+  }
+  // The pipeline file the obstacle section names (as LoadPipelineOptions;
+  // camera comes first, then xh_map).
+  if (Mentions(yaml, "xh_map")) {
+    Try(yaml, [](const Dictionary& root) {
+      xhmap::xh::CreatePipelineOptions(root);
+      root.CheckAllKeysUsed();
+    });
+  }
   // Scene files of xhmap-scene and the camera's scene source (as
-  // LoadSceneFile).
-  Try(yaml, [](const Dictionary& root) {
-    xhmap::scene::CreateSceneOptions(root);
-    root.CheckAllKeysUsed();
-  });
-  // A floor calibration file, which is only read from a path. Every file
-  // read costs LoadFile's 4 MiB buffer, so text that cannot be one (no
-  // floor_band section, the first key it requires) is left out.
-  if (yaml.find("floor_band") != std::string::npos) {
+  // LoadSceneFile; camera, then mounting).
+  if (Mentions(yaml, "mounting")) {
+    Try(yaml, [](const Dictionary& root) {
+      xhmap::scene::CreateSceneOptions(root);
+      root.CheckAllKeysUsed();
+    });
+  }
+  // A floor calibration file, which is only read from a path (floor_band
+  // first).
+  if (Mentions(yaml, "floor_band")) {
     static xhmap::fuzz::ScratchFile file(".yaml");
     try {
       xhmap::xh::LoadFloorCalibration(file.Write(data, size));

@@ -12,10 +12,20 @@
 
 namespace {
 
-// Largest map rendered [cells]; RenderXhMap draws 18 x 18 pixels per cell
-// with one cv::applyColorMap call each (about 0.1 ms here), so bigger maps
-// only slow the target down.
+// RenderXhMap calls cv::applyColorMap once per cell and once per pixel row
+// of its colour bar (18 per bin), about 0.1 ms each here: rendering every
+// map would hold the target near 100 inputs/s. Small maps are rendered, and
+// of those one input in kRenderEvery, picked by a hash of its bytes so that
+// a saved input replays the same way.
 constexpr int kMaxRenderedCells = 16;
+constexpr int kMaxRenderedBins = 3;
+constexpr std::uint32_t kRenderEvery = 16;
+
+std::uint32_t Fnv1a(const std::uint8_t* data, std::size_t size) {
+  std::uint32_t h = 2166136261u;
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 16777619u;
+  return h;
+}
 
 }  // namespace
 
@@ -29,7 +39,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!xhmap::clients::FromXHMapMessage(msg, map)) return 0;
   XHMAP_FUZZ_CHECK(map.layout.bands() == static_cast<int>(msg.bands()));
   XHMAP_FUZZ_CHECK(map.counts.size() == static_cast<std::size_t>(map.layout.cells()));
-  if (map.layout.cells() > kMaxRenderedCells) return 0;
+  if (map.layout.cells() > kMaxRenderedCells || map.layout.bins() > kMaxRenderedBins ||
+      Fnv1a(data, size) % kRenderEvery != 0) {
+    return 0;
+  }
   const cv::Mat picture = xhmap::xh::RenderXhMap(map);
   XHMAP_FUZZ_CHECK(!picture.empty());
   return 0;
