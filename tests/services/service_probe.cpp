@@ -68,11 +68,12 @@ int CellAt(const nav_msgs::msg::dds_::OccupancyGrid_& g, double x, double y) {
 }
 
 // Occupied cells (value >= 50) whose centre is farther than r + margin_m
-// from the centre of every disc.
+// from the centre of every disc; -1 when the data does not match the size.
 int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vector<Disc>& discs,
                     double margin_m) {
   const double res = g.info().resolution();
   const double x0 = g.info().origin().position().x(), y0 = g.info().origin().position().y();
+  if (g.data().size() != static_cast<std::size_t>(g.info().width()) * g.info().height()) return -1;
   int count = 0;
   for (std::uint32_t row = 0; row < g.info().height(); ++row) {
     for (std::uint32_t col = 0; col < g.info().width(); ++col) {
@@ -92,6 +93,9 @@ int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vec
 
 bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   const double res = g.info().resolution();
+  // Half-cell steps across the disc: none for a resolution that gives no
+  // step or too many (a received grid can claim any).
+  if (!(res > 0.0) || !(d.r / res < 1e4)) return false;
   for (double dx = -d.r; dx <= d.r; dx += res / 2) {
     for (double dy = -d.r; dy <= d.r; dy += res / 2) {
       if (dx * dx + dy * dy <= d.r * d.r && CellAt(g, d.x + dx, d.y + dy) >= 50) return true;
