@@ -2,8 +2,10 @@
 // subfolder per corpus (tests/fuzz/corpus/<corpus>/): small valid samples
 // of each message as Fast DDS serializes them, disparity files written by
 // WriteDisparity, and a few CSV and YAML texts (the config target also
-// reads the shipped files in config/). Run it again after a
-// message type changes and commit what it writes:
+// reads the shipped files in config/). Files named regression_* are not
+// written here: they once crashed a target and stay as seeds so that the
+// fix stays. Run it again after a message type changes and commit what it
+// writes:
 //
 //   xhmap_fuzz_make_seeds tests/fuzz/corpus
 #include <cmath>
