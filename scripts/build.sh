@@ -17,8 +17,12 @@ if [ "${1:-}" = "--sanitize" ]; then
   # The compiler, its sanitizer and libFuzzer runtimes, and llvm-symbolizer
   # for readable reports.
   bash "$root/scripts/setup.sh" clang-14 libclang-rt-14-dev llvm-14
+  # Line tables are all the reports need (function, file, line) and build
+  # far faster than full debug information.
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
     -DXHMAP_SANITIZE=address,undefined -DXHMAP_FUZZ=ON \
     -DXHMAP_BUILD_BENCHMARKS=OFF -DXHMAP_TEST_DOCKER=OFF
   targets=()

@@ -96,7 +96,9 @@ fuzz_one() {
   if [ "$keep_going" -eq 1 ] || [ -z "$executed" ]; then
     executed=$(grep -o '^#[0-9]*' "$logs/$name.log" | tail -1 | tr -d '#' || true)
   fi
-  crashes=$(find "$artifacts" -maxdepth 1 -name "$name-*" -newer "$stamp" | wc -l)
+  # Slow inputs (slow-unit-*) are saved too, but are no crash.
+  crashes=$(find "$artifacts" -maxdepth 1 -name "$name-*" ! -name "$name-slow-unit-*" \
+    -newer "$stamp" | wc -l)
   if [ "$status" -ne 0 ] && [ "$crashes" -eq 0 ]; then crashes=1; fi
   awk -v n="$name" -v e="${executed:-0}" -v f="$crashes" -v s="$start" -v t="$end" \
     'BEGIN { printf "%s %s %s %.0f\n", n, e, f, t - s }' > "$logs/$name.result"
@@ -116,7 +118,8 @@ for t in "${targets[@]}"; do
   printf '%-18s %12s %9s %9s\n' "$name" "$executed" "$crashes" "$took"
   if [ "$crashes" -ne 0 ]; then
     failed=1
-    find "$artifacts" -maxdepth 1 -name "$t-*" -newer "$logs/$t.start" | sed 's/^/    /'
+    find "$artifacts" -maxdepth 1 -name "$t-*" ! -name "$t-slow-unit-*" -newer "$logs/$t.start" |
+      sed 's/^/    /'
   fi
 done
 exit "$failed"
