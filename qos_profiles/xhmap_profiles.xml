@@ -38,6 +38,12 @@
       <transport_descriptor>
         <transport_id>xhmap_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <!-- A 640x480 float disparity map is 1.2 MB: a vendor without shared
+             memory sends it as about 20 datagrams of 64 KB in one burst, which
+             overflows Linux's default 208 KB socket buffer (RcvbufErrors in
+             /proc/net/snmp) and loses the best-effort sample. 4 MiB holds
+             three such maps. Linux caps the request at net.core.rmem_max. -->
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
@@ -45,6 +51,7 @@
       <transport_descriptor>
         <transport_id>xhmap_udp</transport_id>
         <type>UDPv4</type>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

@@ -262,8 +262,12 @@ int Receive(xhmap::dds::Participant& participant, const Args& args, const std::s
       }
     }
   }
+  const xhmap::dds::EventCounters& events = participant.events();
   std::cout << "TIMEOUT " << what << ": " << received << " of " << count << " received on "
-            << args.topic << " within " << args.timeout_s << " s" << std::endl;
+            << args.topic << " within " << args.timeout_s << " s (malformed "
+            << reader.malformed() << ", oversized " << reader.oversized() << ", lost "
+            << events.samples_lost.load() << ", rejected " << events.samples_rejected.load()
+            << ", matched writers " << reader.matched_writers() << ")" << std::endl;
   return kExitTimeout;
 }
 
