@@ -9,7 +9,14 @@ add_library(xhmap_xh STATIC
   obstacle_extraction.cpp
   occupancy_grid.cpp
   pipeline.cpp
+  reference_xh_stage.cpp
   roll_compensation.cpp
+  row_sampler.cpp
+  xh_kernels.cpp
+  xh_kernels_avx2.cpp
+  xh_kernels_avx512.cpp
+  xh_kernels_portable.cpp
+  xh_kernels_sse2.cpp
   xh_map.cpp
   xh_stage.cpp)
 target_link_libraries(xhmap_xh PUBLIC xhmap_geometry OpenCV::core)

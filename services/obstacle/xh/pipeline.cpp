@@ -37,6 +37,7 @@ void ValidatePipelineOptions(const PipelineOptions& o) {
 
 Pipeline::Pipeline(PipelineOptions options)
     : options_(Validated(std::move(options))),
+      stage_(options_.kernels),
       online_(options_.online),
       rasterizer_(options_.grid, options_.evidence),
       extractor_(options_.extraction, options_.evidence) {

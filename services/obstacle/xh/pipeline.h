@@ -8,6 +8,7 @@
 #include "services/obstacle/xh/floor_calibration.h"
 #include "services/obstacle/xh/obstacle_extraction.h"
 #include "services/obstacle/xh/occupancy_grid.h"
+#include "services/obstacle/xh/reference_xh_stage.h"
 #include "services/obstacle/xh/xh_stage.h"
 
 namespace xhmap::xh {
@@ -35,6 +36,9 @@ struct PipelineOptions {
   // Run the plain reference stages instead of the fused pass (slow; for
   // checks and pictures).
   bool reference_stages = false;
+  // The fused pass's row kernels (see ResolveKernels); tests and benchmarks
+  // compare the sets.
+  Kernels kernels = Kernels::kBest;
 };
 
 // Throws std::invalid_argument naming the first unusable value.

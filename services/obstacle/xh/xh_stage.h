@@ -36,6 +36,27 @@ struct XhStageStats {
   std::int64_t accepted_pixels = 0;      // counted in the XH-map
 };
 
+// XhStage's row kernel sets, one per instruction set; every set gives the
+// same XH-map and counts.
+enum class Kernels {
+  kBest,      // the fastest set this CPU runs
+  kAvx512,    // AVX-512 F, BW, VL and DQ (x86-64)
+  kAvx2,      // AVX2 and BMI (x86-64)
+  kSse2,      // the x86-64 baseline
+  kPortable,  // plain loops, on every CPU
+};
+
+// The set a request gets on this CPU: the fastest set it runs that is not
+// faster than 'requested' (kBest: the fastest it runs). Each set needs what
+// the slower ones need, so a set the CPU lacks gets the CPU's fastest.
+Kernels ResolveKernels(Kernels requested);
+
+// The sets this CPU runs, fastest first; kPortable is always last.
+std::vector<Kernels> SupportedKernels();
+
+// "best", "avx512", "avx2", "sse2" or "portable".
+const char* KernelsName(Kernels kernels);
+
 namespace internal {
 // Valid and in-range (not floor) pixels seen by the row kernels.
 struct RowCounts {
@@ -53,11 +74,7 @@ struct alignas(64) KeptChunk {
   int chunk = 0;
 };
 
-// Which row kernels XhStage uses: the best the CPU has (default, AVX-512
-// where present), AVX2 at most, SSE2 at most, or the portable loops. For
-// tests that check they all agree.
-enum class Kernels { kBest, kAvx2, kSse2, kPortable };
-void SetKernelsForTesting(Kernels kernels);
+struct RowKernels;
 }  // namespace internal
 
 // The fast implementation: one pass over the disparity image per frame.
@@ -69,6 +86,12 @@ void SetKernelsForTesting(Kernels kernels);
 // does not allocate.
 class XhStage {
  public:
+  // Runs the row kernels ResolveKernels(kernels) gives.
+  explicit XhStage(Kernels kernels = Kernels::kBest);
+
+  // The set in use (never kBest).
+  Kernels kernels() const;
+
   // 'disparity' is CV_32FC1 or CV_8UC1 (0, negative, NaN and Inf are no
   // match) with params.layout.image_width() columns and at most 65535 rows.
   // Resets 'map' to params.layout and fills it and 'stats'.
@@ -83,17 +106,18 @@ class XhStage {
   // Moves the per (band, level) sums into 'map' and zeroes them.
   void Reduce(bool integer_levels, XhMap& map);
 
+  const internal::RowKernels* row_kernels_;
   int width_ = 0;
   int bands_ = 0;
   int levels_ = 0;        // kept-pixel levels; slot value 'levels_' is the reject
   int level_offset_ = 0;  // 8-bit input: disparity of level 0
   std::vector<int> bin_of_level_;
   std::vector<std::uint8_t> slot_;
-  std::vector<float> compensated_row_;  // one roll-compensated row (float or bytes)
-  std::vector<int> segment_steps_;      // where that row's source row or column offset steps
-  std::vector<float> zero_row_;         // zeros: what pixels outside the frame sample
-  std::vector<float> last_row_;         // padded copy of the frame's last row
-  std::vector<const void*> row_table_;  // start of each source row, zeros around
+  std::vector<float> compensated_row_;       // one roll-compensated row (float or bytes)
+  std::vector<int> segment_steps_;           // where that row's source row or column offset steps
+  std::vector<float> zero_row_;              // zeros: what pixels outside the frame sample
+  std::vector<float> last_row_;              // padded copy of the frame's last row
+  std::vector<const void*> row_table_;       // start of each source row, zeros around
   std::vector<std::uint16_t> floor_column_;  // floor pixels per column
   // Whole 32-column chunks (every band begins at a multiple of 32): floor
   // pixels per chunk, and each chunk's band and offset in it.
@@ -108,28 +132,6 @@ class XhStage {
   std::vector<std::uint64_t> cell_offset_;  // sum of (u - band begin)
   std::vector<double> cell_disparity_;      // sum of d (float input)
   std::vector<std::uint16_t> lane_count_;   // [cell * 32 + lane] (AVX-512 kernels)
-};
-
-// Reference implementation of the same stage, one plain pass per step:
-// CompensateRoll, RemoveFloor, ApplyHeightBand, AccumulateXhMap. The
-// buffers live in the object; it exists to check XhStage against.
-class ReferenceXhStage {
- public:
-  void Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& map, XhStageStats& stats);
-
-  // Images of the last Run: compensated input, floor mask, band mask,
-  // and the disparities that were histogrammed.
-  const cv::Mat& compensated() const { return compensated_; }
-  const cv::Mat& floor_removed_mask() const { return floor_mask_; }
-  const cv::Mat& band_removed_mask() const { return band_mask_; }
-  const cv::Mat& kept() const { return kept_; }
-
- private:
-  cv::Mat compensated_;
-  cv::Mat no_floor_;
-  cv::Mat kept_;
-  cv::Mat floor_mask_;
-  cv::Mat band_mask_;
 };
 
 }  // namespace xhmap::xh

@@ -1,7 +1,9 @@
 #include "services/obstacle/xh/xh_stage.h"
 
 #include "services/obstacle/xh/demo_camera_testing.h"
+#include "services/obstacle/xh/reference_xh_stage.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -83,16 +85,8 @@ void ExpectSameStats(const XhStageStats& a, const XhStageStats& b) {
   EXPECT_EQ(a.accepted_pixels, b.accepted_pixels);
 }
 
-constexpr internal::Kernels kAllKernels[] = {internal::Kernels::kBest, internal::Kernels::kAvx2,
-                                             internal::Kernels::kSse2,
-                                             internal::Kernels::kPortable};
-
-const char* KernelName(internal::Kernels k) {
-  return k == internal::Kernels::kBest   ? "best kernels"
-         : k == internal::Kernels::kAvx2 ? "AVX2 kernels"
-         : k == internal::Kernels::kSse2 ? "SSE2 kernels"
-                                         : "portable kernels";
-}
+// Every kernel set this CPU runs.
+const std::vector<Kernels> kAllKernels = SupportedKernels();
 
 struct Case {
   int width;
@@ -116,21 +110,20 @@ TEST_P(UprightStageTest, FusedPassEqualsReferenceStages) {
   XhStageParams p = Params(c.width, c.rows, c.bands);
   p.floor_enabled = c.floor;
   p.metric.enabled = c.metric;
-  XhStage fused;
   ReferenceXhStage reference;
+  // One stage per kernel set, kept across the frames.
+  std::vector<XhStage> fused(kAllKernels.begin(), kAllKernels.end());
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const cv::Mat frame = TestFrame(c.width, c.rows, c.type, seed);
     XhMap a, b;
     XhStageStats sa, sb;
     reference.Run(frame, p, b, sb);
-    for (const auto kernels : kAllKernels) {
-      SCOPED_TRACE(KernelName(kernels));
-      internal::SetKernelsForTesting(kernels);
-      fused.Run(frame, p, a, sa);
+    for (XhStage& stage : fused) {
+      SCOPED_TRACE(KernelsName(stage.kernels()));
+      stage.Run(frame, p, a, sa);
       ExpectSameMaps(a, b);
       ExpectSameStats(sa, sb);
     }
-    internal::SetKernelsForTesting(internal::Kernels::kBest);
     EXPECT_GT(sb.accepted_pixels, 0);
     EXPECT_EQ(sb.valid_pixels,
               sb.floor_pixels + sb.band_pixels + sb.out_of_range_pixels + sb.accepted_pixels);
@@ -163,7 +156,16 @@ TEST(XhStageTest, BoundsAndSpecialValuesMatchReference) {
   cv::RNG rng(7);
   cv::Mat frame(rows, width, CV_32FC1);
   for (int v = 0; v < rows; ++v) {
-    std::vector<float> values = {nan, -nan, inf, -inf, 0.0f, -0.0f, denorm, -denorm, max, -max,
+    std::vector<float> values = {nan,
+                                 -nan,
+                                 inf,
+                                 -inf,
+                                 0.0f,
+                                 -0.0f,
+                                 denorm,
+                                 -denorm,
+                                 max,
+                                 -max,
                                  std::numeric_limits<float>::min()};
     auto around = [&values, inf](double bound) {
       if (!std::isfinite(bound)) return;
@@ -190,17 +192,15 @@ TEST(XhStageTest, BoundsAndSpecialValuesMatchReference) {
   EXPECT_GT(sb.floor_pixels, 0);
   EXPECT_GT(sb.band_pixels, 0);
   EXPECT_GT(sb.out_of_range_pixels, 0);
-  XhStage fused;
-  for (const auto kernels : kAllKernels) {
-    SCOPED_TRACE(KernelName(kernels));
-    internal::SetKernelsForTesting(kernels);
+  for (const Kernels kernels : kAllKernels) {
+    SCOPED_TRACE(KernelsName(kernels));
+    XhStage fused(kernels);
     XhMap a;
     XhStageStats sa;
     fused.Run(frame, p, a, sa);
     ExpectSameMaps(a, b);
     ExpectSameStats(sa, sb);
   }
-  internal::SetKernelsForTesting(internal::Kernels::kBest);
 }
 
 TEST(XhStageTest, EmptyRangeForBytesAcceptsNothing) {
@@ -272,8 +272,7 @@ TEST(XhStageTest, IdentityRotationTakesTheUprightPath) {
 // Roll compensated row by row (fused) against rotate-then-classify
 // (reference): both sample the same source pixel for every compensated
 // pixel, so maps and counts are equal, with every kernel set.
-class RotatedStageTest
-    : public ::testing::TestWithParam<std::tuple<double, int, internal::Kernels>> {};
+class RotatedStageTest : public ::testing::TestWithParam<std::tuple<double, int, Kernels>> {};
 
 TEST_P(RotatedStageTest, RowByRowCompensationEqualsRotatedImage) {
   const double angle = std::get<0>(GetParam());
@@ -283,13 +282,11 @@ TEST_P(RotatedStageTest, RowByRowCompensationEqualsRotatedImage) {
   p.rotation = RollCompensation(angle, 0.0, 319.5, 239.5);
   ASSERT_FALSE(IsIdentity(p.rotation, 640, 480));
   const cv::Mat frame = TestFrame(640, 480, type, 4);
-  XhStage fused;
+  XhStage fused(std::get<2>(GetParam()));
   ReferenceXhStage reference;
   XhMap a, b;
   XhStageStats sa, sb;
-  internal::SetKernelsForTesting(std::get<2>(GetParam()));
   fused.Run(frame, p, a, sa);
-  internal::SetKernelsForTesting(internal::Kernels::kBest);
   reference.Run(frame, p, b, sb);
   ASSERT_GT(sb.accepted_pixels, 1000);
   ExpectSameMaps(a, b);
@@ -324,14 +321,12 @@ TEST(XhStageTest, CompensatedPixelsComeFromTheReferencePixels) {
     p.rotate = true;
     for (const double angle : {0.3, -0.7, 0.05, -0.12}) {
       p.rotation = RollCompensation(angle, 0.0, 31.5, 23.5);
-      for (const internal::Kernels k : kAllKernels) {
-        XhStage fused;
+      for (const Kernels k : kAllKernels) {
+        XhStage fused(k);
         ReferenceXhStage reference;
         XhMap a, b;
         XhStageStats sa, sb;
-        internal::SetKernelsForTesting(k);
         fused.Run(frame, p, a, sa);
-        internal::SetKernelsForTesting(internal::Kernels::kBest);
         reference.Run(frame, p, b, sb);
         ASSERT_GT(sb.accepted_pixels, kWidth * kRows / 2) << angle;
         ExpectSameMaps(a, b);
@@ -348,6 +343,76 @@ TEST(XhStageTest, RefusesWrongInput) {
   XhStageStats stats;
   EXPECT_THROW(stage.Run(cv::Mat(48, 64, CV_16UC1), p, map, stats), std::invalid_argument);
   EXPECT_THROW(stage.Run(cv::Mat(48, 65, CV_32FC1), p, map, stats), std::invalid_argument);
+}
+
+constexpr Kernels kEveryRequest[] = {Kernels::kBest, Kernels::kAvx512, Kernels::kAvx2,
+                                     Kernels::kSse2, Kernels::kPortable};
+
+// Position in the order fastest first (kBest before every set).
+int Rank(Kernels k) {
+  for (int i = 0; i < 5; ++i) {
+    if (kEveryRequest[i] == k) return i;
+  }
+  return -1;
+}
+
+TEST(XhStageKernelsTest, ASetTheCpuRunsIsUsedWhenRequested) {
+  ASSERT_FALSE(kAllKernels.empty());
+  EXPECT_EQ(kAllKernels.back(), Kernels::kPortable);
+  for (std::size_t i = 0; i < kAllKernels.size(); ++i) {
+    const Kernels k = kAllKernels[i];
+    SCOPED_TRACE(KernelsName(k));
+    EXPECT_NE(k, Kernels::kBest);
+    if (i > 0) {
+      EXPECT_LT(Rank(kAllKernels[i - 1]), Rank(k));
+    }
+    EXPECT_EQ(ResolveKernels(k), k);
+    EXPECT_EQ(XhStage(k).kernels(), k);
+  }
+  EXPECT_EQ(XhStage().kernels(), kAllKernels.front());
+  EXPECT_EQ(XhStage(Kernels::kBest).kernels(), kAllKernels.front());
+}
+
+// The sets are nested, so a set the CPU lacks is faster than all it runs.
+TEST(XhStageKernelsTest, ASetTheCpuLacksGetsTheFastestItRuns) {
+  for (const Kernels k : kEveryRequest) {
+    SCOPED_TRACE(KernelsName(k));
+    const Kernels used = XhStage(k).kernels();
+    EXPECT_NE(std::find(kAllKernels.begin(), kAllKernels.end(), used), kAllKernels.end());
+    EXPECT_GE(Rank(used), Rank(k));
+    if (std::find(kAllKernels.begin(), kAllKernels.end(), k) == kAllKernels.end() &&
+        k != Kernels::kBest) {
+      EXPECT_EQ(used, kAllKernels.front());
+    }
+  }
+}
+
+// Every request on the same frames, upright and rolled: equal maps and
+// counts.
+TEST(XhStageKernelsTest, EveryRequestGivesTheSameMap) {
+  for (const int type : {CV_32FC1, CV_8UC1}) {
+    for (const bool rolled : {false, true}) {
+      SCOPED_TRACE(::testing::Message()
+                   << (type == CV_8UC1 ? "8-bit" : "float") << (rolled ? " rolled" : " upright"));
+      XhStageParams p = Params(640, 480, 20);
+      p.rotate = rolled;
+      p.rotation = RollCompensation(0.0873, 0.0, 319.5, 239.5);
+      const cv::Mat frame = TestFrame(640, 480, type, 5);
+      XhMap expected;
+      XhStageStats expected_stats;
+      XhStage(Kernels::kPortable).Run(frame, p, expected, expected_stats);
+      ASSERT_GT(expected_stats.accepted_pixels, 1000);
+      for (const Kernels k : kEveryRequest) {
+        SCOPED_TRACE(KernelsName(k));
+        XhStage stage(k);
+        XhMap map;
+        XhStageStats stats;
+        stage.Run(frame, p, map, stats);
+        ExpectSameMaps(map, expected);
+        ExpectSameStats(stats, expected_stats);
+      }
+    }
+  }
 }
 
 }  // namespace
