@@ -1,6 +1,7 @@
-// XH-map stage and whole obstacle pipeline on a 640x480 frame, against the
-// paper's OpenCV approach (a masking pass, then cv::calcHist per band) and
-// a memcpy of the same frame. After the runs a summary prints the ratios,
+// XH-map stage and whole obstacle pipeline on a 640x480 frame, with every
+// kernel set this CPU runs, against the paper's OpenCV approach (a masking
+// pass, then cv::calcHist per band) and a memcpy of the same frame. After
+// the runs a summary prints the ratios,
 // from the fastest repetition of each benchmark in CPU time (the machine may
 // be busy, and wall time then also counts waiting for a core).
 
@@ -18,6 +19,7 @@
 
 #include "services/camera/scene/scene.h"
 #include "services/obstacle/xh/pipeline.h"
+#include "services/obstacle/xh/reference_xh_stage.h"
 #include "services/obstacle/xh/xh_stage.h"
 
 namespace xhmap::xh {
@@ -113,10 +115,10 @@ void BM_Memcpy(benchmark::State& state, bool bytes) {
   }
 }
 
-void BM_XHMap(benchmark::State& state, bool bytes, bool rolled) {
+void BM_XHMap(benchmark::State& state, Kernels kernels, bool bytes, bool rolled) {
   const cv::Mat& frame = Frame(bytes, rolled);
   const XhStageParams params = StageParams(frame, rolled);
-  XhStage stage;
+  XhStage stage(kernels);
   XhMap map;
   XhStageStats stats;
   for (auto _ : state) {
@@ -200,9 +202,11 @@ void BM_CalcHistBaseline(benchmark::State& state, bool bytes) {
   }
 }
 
-void BM_Pipeline(benchmark::State& state, bool bytes, bool rolled) {
+void BM_Pipeline(benchmark::State& state, Kernels kernels, bool bytes, bool rolled) {
   const cv::Mat& frame = Frame(bytes, rolled);
-  Pipeline pipeline(Options());
+  PipelineOptions options = Options();
+  options.kernels = kernels;
+  Pipeline pipeline(options);
   const Tilt tilt{rolled ? kRolledRad : 0.0, kPitchRad};
   std::size_t detections = 0;
   for (auto _ : state) {
@@ -215,26 +219,40 @@ void BM_Pipeline(benchmark::State& state, bool bytes, bool rolled) {
 
 constexpr int kRepetitions = 7;
 
-#define XH_BENCH(fn, name, ...)            \
-  BENCHMARK_CAPTURE(fn, name, __VA_ARGS__) \
-      ->Unit(benchmark::kMicrosecond)      \
-      ->Repetitions(kRepetitions)          \
-      ->ReportAggregatesOnly(false)        \
-      ->MinTime(0.05)
+void Configure(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMicrosecond)->Repetitions(kRepetitions)->ReportAggregatesOnly(false);
+  b->MinTime(0.05);
+}
 
-XH_BENCH(BM_Memcpy, F32, false);
-XH_BENCH(BM_Memcpy, U8, true);
-XH_BENCH(BM_XHMap, F32, false, false);
-XH_BENCH(BM_XHMap, U8, true, false);
-XH_BENCH(BM_XHMap, RolledF32, false, true);
-XH_BENCH(BM_XHMap, RolledU8, true, true);
-XH_BENCH(BM_XHMapReference, F32, false);
-XH_BENCH(BM_CalcHistBaseline, F32, false);
-XH_BENCH(BM_CalcHistBaseline, U8, true);
-XH_BENCH(BM_Pipeline, F32, false, false);
-XH_BENCH(BM_Pipeline, U8, true, false);
-XH_BENCH(BM_Pipeline, RolledF32, false, true);
-XH_BENCH(BM_Pipeline, RolledU8, true, true);
+// The frames the XH stage and the pipeline run on, as name suffixes.
+struct FrameKind {
+  const char* name;
+  bool bytes;
+  bool rolled;
+};
+constexpr FrameKind kFrameKinds[] = {{"F32", false, false},
+                                     {"U8", true, false},
+                                     {"RolledF32", false, true},
+                                     {"RolledU8", true, true}};
+
+// Baselines once; the XH stage and the pipeline once per kernel set, named
+// BM_XHMap/<frame>/<set>.
+void RegisterBenchmarks() {
+  Configure(benchmark::RegisterBenchmark("BM_Memcpy/F32", BM_Memcpy, false));
+  Configure(benchmark::RegisterBenchmark("BM_Memcpy/U8", BM_Memcpy, true));
+  Configure(benchmark::RegisterBenchmark("BM_XHMapReference/F32", BM_XHMapReference, false));
+  Configure(benchmark::RegisterBenchmark("BM_CalcHistBaseline/F32", BM_CalcHistBaseline, false));
+  Configure(benchmark::RegisterBenchmark("BM_CalcHistBaseline/U8", BM_CalcHistBaseline, true));
+  for (const Kernels k : SupportedKernels()) {
+    for (const FrameKind& f : kFrameKinds) {
+      const std::string suffix = std::string(f.name) + "/" + KernelsName(k);
+      Configure(benchmark::RegisterBenchmark(("BM_XHMap/" + suffix).c_str(), BM_XHMap, k, f.bytes,
+                                             f.rolled));
+      Configure(benchmark::RegisterBenchmark(("BM_Pipeline/" + suffix).c_str(), BM_Pipeline, k,
+                                             f.bytes, f.rolled));
+    }
+  }
+}
 
 // Console output as usual, plus the fastest repetition of every benchmark.
 class SummaryReporter : public benchmark::ConsoleReporter {
@@ -271,6 +289,37 @@ void PrintRatio(const SummaryReporter& r, const std::string& a, const std::strin
               tb, note);
 }
 
+// Per kernel set: the targets' ratios to the baselines, rolled against
+// upright, the set against the portable loops, and the pipeline's time.
+void PrintSummary(const SummaryReporter& r) {
+  std::printf("\nsummary (fastest repetition of each benchmark, CPU time):\n");
+  PrintRatio(r, "BM_XHMapReference/F32",
+             "BM_XHMap/F32/" + std::string(KernelsName(ResolveKernels(Kernels::kBest))),
+             "fused vs plain stages, best kernels");
+  for (const Kernels k : SupportedKernels()) {
+    const std::string set = KernelsName(k);
+    std::printf("kernels %s:\n", set.c_str());
+    for (const char* t : {"F32", "U8"}) {
+      const std::string xh = "BM_XHMap/" + std::string(t) + "/";
+      PrintRatio(r, "BM_CalcHistBaseline/" + std::string(t), xh + set, "target >= 3");
+      PrintRatio(r, xh + set, "BM_Memcpy/" + std::string(t), "target <= 12");
+      PrintRatio(r, "BM_XHMap/Rolled" + std::string(t) + "/" + set, xh + set,
+                 "roll 5 degrees vs upright");
+      if (k != Kernels::kPortable) {
+        PrintRatio(r, xh + "portable", xh + set, "portable loops vs this set");
+      }
+    }
+    for (const FrameKind& f : kFrameKinds) {
+      const std::string name = "BM_Pipeline/" + std::string(f.name) + "/" + set;
+      const double us = r.Best(name);
+      if (us > 0.0) {
+        std::printf("%s = %.1f us per frame (target < %s us)\n", name.c_str(), us,
+                    f.rolled ? "140" : "100");
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace xhmap::xh
 
@@ -283,22 +332,10 @@ int main(int argc, char** argv) {
   int count = static_cast<int>(args.size());
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
+  xhmap::xh::RegisterBenchmarks();
   xhmap::xh::SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  using xhmap::xh::PrintRatio;
-  std::printf("\nsummary (fastest repetition of each benchmark, CPU time):\n");
-  for (const char* t : {"F32", "U8"}) {
-    const std::string s(t);
-    PrintRatio(reporter, "BM_CalcHistBaseline/" + s, "BM_XHMap/" + s, "target >= 3");
-    PrintRatio(reporter, "BM_XHMap/" + s, "BM_Memcpy/" + s, "target <= 15");
-  }
-  PrintRatio(reporter, "BM_XHMapReference/F32", "BM_XHMap/F32", "fused vs plain stages");
-  PrintRatio(reporter, "BM_XHMap/RolledF32", "BM_XHMap/F32", "roll 5 degrees vs upright");
-  PrintRatio(reporter, "BM_XHMap/RolledU8", "BM_XHMap/U8", "roll 5 degrees vs upright");
-  for (const char* t : {"F32", "U8", "RolledF32", "RolledU8"}) {
-    const double us = reporter.Best(std::string("BM_Pipeline/") + t);
-    if (us > 0.0) std::printf("BM_Pipeline/%s = %.1f us per frame (target < 140 us)\n", t, us);
-  }
+  xhmap::xh::PrintSummary(reporter);
   benchmark::Shutdown();
   return 0;
 }
