@@ -4,10 +4,12 @@
 add_library(xhmap_xh STATIC
   evidence.cpp
   floor_calibration.cpp
+  floor_line_fit.cpp
   floor_removal.cpp
   height_band.cpp
   obstacle_extraction.cpp
   occupancy_grid.cpp
+  online_ground.cpp
   pipeline.cpp
   reference_xh_stage.cpp
   roll_compensation.cpp
@@ -17,6 +19,7 @@ add_library(xhmap_xh STATIC
   xh_kernels_avx512.cpp
   xh_kernels_portable.cpp
   xh_kernels_sse2.cpp
+  v_disparity.cpp
   xh_map.cpp
   xh_stage.cpp)
 target_link_libraries(xhmap_xh PUBLIC xhmap_geometry OpenCV::core)
@@ -42,10 +45,12 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_xh_test
     SOURCES
       floor_calibration_test.cpp
+      floor_line_fit_test.cpp
       floor_removal_test.cpp
       height_band_test.cpp
       obstacle_extraction_test.cpp
       occupancy_grid_test.cpp
+      online_ground_test.cpp
       roll_compensation_test.cpp
       xh_map_test.cpp
       xh_stage_test.cpp

@@ -4,6 +4,9 @@
 // Test support only: the demo camera the XH tests share.
 
 #include <cmath>
+#include <cstdint>
+
+#include <opencv2/core.hpp>
 
 #include "services/obstacle/xh/floor_removal.h"
 #include "services/obstacle/xh/xh_types.h"
@@ -24,6 +27,34 @@ inline FloorBand DemoFloorBand(double spread_rows = 6.0) {
   b.base_row_px = g.cy_px - g.focal_px * std::tan(0.1) + 9.0 * b.increment_rows_per_px;
   b.spread_rows = spread_rows;
   return b;
+}
+
+// A 640x480 frame of the demo camera 0.6 m above a flat floor, pitched 0.1
+// rad (optionally with a wall standing on it), with disparity noise and
+// dropouts; 8-bit frames are rounded.
+inline cv::Mat DemoFloorFrame(std::uint64_t seed, int type, bool wall = false, double sigma = 0.3) {
+  const FrameGeometry g = DemoGeometry();
+  cv::RNG rng(seed);
+  cv::Mat f(480, 640, CV_32FC1);
+  const double wall_d = 11.0;
+  for (int v = 0; v < 480; ++v) {
+    const double s = g.baseline_m * ((v - g.cy_px) * std::cos(0.1) + g.focal_px * std::sin(0.1));
+    const double floor_d = s / 0.6;
+    float* row = f.ptr<float>(v);
+    for (int u = 0; u < 640; ++u) {
+      double d = floor_d > 0.0 ? floor_d : 0.0;
+      if (wall && u < 600 && v >= 50 && floor_d < wall_d) d = wall_d;
+      if (d > 0.0) d += rng.gaussian(sigma);
+      if (rng.uniform(0.0, 1.0) < 0.05) d = 0.0;
+      row[u] = static_cast<float>(d);
+    }
+  }
+  if (type == CV_8UC1) {
+    cv::Mat b;
+    f.convertTo(b, CV_8U);
+    return b;
+  }
+  return f;
 }
 
 }  // namespace xhmap::xh

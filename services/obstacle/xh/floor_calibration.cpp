@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 namespace xhmap::xh {
@@ -12,85 +11,15 @@ namespace {
 
 constexpr int kSubLevels = 9;           // fine bins per level (odd)
 constexpr double kResidualStep = 0.05;  // [rows] residual histogram resolution
-constexpr int kMaxPeakHalfWidth = 40;   // [rows]
-constexpr double kPeakFraction = 0.25;  // of the peak's smoothed count
-constexpr int kMaxRefinements = 8;
 
 void Require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
-int LevelCount(double min, double max, double width) {
-  return static_cast<int>(std::lround((max - min) / width)) + 1;
-}
-
-struct Line {
-  double base = 0.0;
-  double increment = 0.0;
-  double reference = 0.0;
-  double At(double d) const { return base + increment * (d - reference); }
-};
-
-// Marks inliers of 'line'; returns their count and residual sum.
-int MarkInliers(std::vector<LevelPoint>& points, const Line& line, double threshold,
-                double& residual_sum) {
-  int n = 0;
-  residual_sum = 0.0;
-  for (LevelPoint& p : points) {
-    const double r = std::abs(p.row_px - line.At(p.disparity_px));
-    p.inlier = r <= threshold;
-    if (p.inlier) {
-      ++n;
-      residual_sum += r;
-    }
-  }
-  return n;
-}
-
-// Least squares v = base + increment (d - reference) over the inliers.
-bool RefitInliers(const std::vector<LevelPoint>& points, Line& line) {
-  double n = 0.0, sx = 0.0, sy = 0.0;
-  for (const LevelPoint& p : points) {
-    if (!p.inlier) continue;
-    n += 1.0;
-    sx += p.disparity_px - line.reference;
-    sy += p.row_px;
-  }
-  if (n < 2.0) return false;
-  const double mx = sx / n;
-  const double my = sy / n;
-  double sxx = 0.0, sxy = 0.0;
-  for (const LevelPoint& p : points) {
-    if (!p.inlier) continue;
-    const double x = p.disparity_px - line.reference - mx;
-    sxx += x * x;
-    sxy += x * (p.row_px - my);
-  }
-  if (!(sxx > 1e-12)) return false;
-  line.increment = sxy / sxx;
-  line.base = my - line.increment * mx;
-  return true;
-}
-
 }  // namespace
 
 void ValidateCalibrationOptions(const CalibrationOptions& o) {
-  Require(std::isfinite(o.level_width_px) && o.level_width_px > 0.0,
-          "calibration: level_width_px must be > 0");
-  Require(std::isfinite(o.min_disparity_px) && o.min_disparity_px - 0.5 * o.level_width_px > 0.0,
-          "calibration: min_disparity_px must exceed level_width_px / 2");
-  Require(std::isfinite(o.max_disparity_px) && o.max_disparity_px > o.min_disparity_px,
-          "calibration: max_disparity_px must be above min_disparity_px");
-  Require(LevelCount(o.min_disparity_px, o.max_disparity_px, o.level_width_px) <= 1024,
-          "calibration: at most 1024 levels");
-  Require(o.min_level_pixels >= 1, "calibration: min_level_pixels must be at least 1");
-  Require(o.inlier_threshold_rows > 0.0, "calibration: inlier_threshold_rows must be > 0");
-  Require(o.min_increment_rows_per_px > 0.0 &&
-              o.max_increment_rows_per_px > o.min_increment_rows_per_px,
-          "calibration: need 0 < min_increment_rows_per_px < max_increment_rows_per_px");
-  Require(o.min_inlier_levels >= 2, "calibration: min_inlier_levels must be at least 2");
-  Require(o.min_inlier_fraction >= 0.0 && o.min_inlier_fraction <= 1.0,
-          "calibration: min_inlier_fraction must be in [0, 1]");
+  ValidateLevelFitOptions(o, "calibration", 1024);
   Require(o.min_floor_pixel_fraction >= 0.0 && o.min_floor_pixel_fraction <= 1.0,
           "calibration: min_floor_pixel_fraction must be in [0, 1]");
   Require(o.spread_quantile > 0.0 && o.spread_quantile <= 1.0,
@@ -100,153 +29,6 @@ void ValidateCalibrationOptions(const CalibrationOptions& o) {
           "calibration: need 0 <= min_spread_rows <= max_spread_rows");
   Require(!o.estimate_roll || (o.roll_strips >= 2 && o.roll_strips <= 64),
           "calibration: roll_strips must be in [2, 64]");
-}
-
-LineFit FitFloorLine(std::vector<LevelPoint>& points, double reference_disparity_px,
-                     double threshold_rows, double min_increment, double max_increment) {
-  LineFit fit;
-  fit.reference_disparity_px = reference_disparity_px;
-  const std::size_t n = points.size();
-  int best_count = 0;
-  double best_residual = std::numeric_limits<double>::infinity();
-  Line best;
-  best.reference = reference_disparity_px;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double dd = points[j].disparity_px - points[i].disparity_px;
-      if (std::abs(dd) < 1e-9) continue;
-      Line line;
-      line.reference = reference_disparity_px;
-      line.increment = (points[j].row_px - points[i].row_px) / dd;
-      if (!(line.increment >= min_increment && line.increment <= max_increment)) continue;
-      line.base =
-          points[i].row_px + line.increment * (reference_disparity_px - points[i].disparity_px);
-      double residual = 0.0;
-      const int count = MarkInliers(points, line, threshold_rows, residual);
-      if (count > best_count || (count == best_count && residual < best_residual)) {
-        best_count = count;
-        best_residual = residual;
-        best = line;
-      }
-    }
-  }
-  if (best_count < 2) {
-    for (LevelPoint& p : points) p.inlier = false;
-    return fit;
-  }
-  double residual = 0.0;
-  int count = MarkInliers(points, best, threshold_rows, residual);
-  for (int k = 0; k < kMaxRefinements; ++k) {
-    Line refined = best;
-    if (!RefitInliers(points, refined)) break;
-    if (!(refined.increment >= min_increment && refined.increment <= max_increment)) break;
-    int changed = 0;
-    for (const LevelPoint& p : points) {
-      changed += (std::abs(p.row_px - refined.At(p.disparity_px)) <= threshold_rows) != p.inlier;
-    }
-    best = refined;
-    count = MarkInliers(points, best, threshold_rows, residual);
-    if (changed == 0) break;
-  }
-  if (count < 2) return fit;
-  double sq = 0.0;
-  for (const LevelPoint& p : points) {
-    if (!p.inlier) continue;
-    const double r = p.row_px - best.At(p.disparity_px);
-    sq += r * r;
-  }
-  fit.ok = true;
-  fit.base_row_px = best.base;
-  fit.increment_rows_per_px = best.increment;
-  fit.inliers = count;
-  fit.rms_residual_rows = std::sqrt(sq / count);
-  return fit;
-}
-
-VDisparity::VDisparity(double min_disparity_px, double max_disparity_px, double level_width_px,
-                       int sub_levels, int rows)
-    : min_(min_disparity_px),
-      width_(level_width_px),
-      levels_(LevelCount(min_disparity_px, max_disparity_px, level_width_px)),
-      sub_(sub_levels),
-      rows_(rows) {
-  Require(sub_levels >= 1 && sub_levels % 2 == 1, "VDisparity: sub_levels must be odd");
-  Require(rows >= 1, "VDisparity: rows must be >= 1");
-  lo_ = min_ - 0.5 * width_;
-  fine_width_ = width_ / sub_;
-  lo_f_ = static_cast<float>(lo_);
-  inv_fine_width_f_ = static_cast<float>(1.0 / fine_width_);
-  fine_.assign(static_cast<std::size_t>(levels_) * sub_ * rows_, 0);
-  level_.assign(static_cast<std::size_t>(rows_), 0);
-  smooth_.assign(static_cast<std::size_t>(rows_), 0.0);
-}
-
-void VDisparity::Clear() { std::fill(fine_.begin(), fine_.end(), 0u); }
-
-void VDisparity::Add(const cv::Mat& disparity, int column_step) {
-  Require(disparity.type() == CV_32FC1 || disparity.type() == CV_8UC1,
-          "VDisparity: disparity must be CV_32FC1 or CV_8UC1");
-  Require(disparity.rows == rows_, "VDisparity: frame has the wrong number of rows");
-  const int fine_bins = levels_ * sub_;
-  const int step = std::max(1, column_step);
-  for (int v = 0; v < disparity.rows; ++v) {
-    for (int u = 0; u < disparity.cols; u += step) {
-      const float d = disparity.type() == CV_32FC1
-                          ? disparity.ptr<float>(v)[u]
-                          : static_cast<float>(disparity.ptr<std::uint8_t>(v)[u]);
-      const float t = (d - lo_f_) * inv_fine_width_f_;
-      if (!(d > 0.0f && t >= 0.0f && t < static_cast<float>(fine_bins))) continue;
-      const int fine = std::min(fine_bins - 1, static_cast<int>(t));
-      ++fine_[static_cast<std::size_t>(fine) * rows_ + v];
-    }
-  }
-}
-
-void VDisparity::Peaks(double min_pixels, std::vector<LevelPoint>& out) const {
-  out.clear();
-  std::vector<std::uint32_t>& r = level_;
-  for (int level = 0; level < levels_; ++level) {
-    std::fill(r.begin(), r.end(), 0u);
-    for (int s = 0; s < sub_; ++s) {
-      const std::uint32_t* f = fine_.data() + static_cast<std::size_t>(level * sub_ + s) * rows_;
-      for (int v = 0; v < rows_; ++v) r[v] += f[v];
-    }
-    int peak = -1;
-    double peak_value = 0.0;
-    for (int v = 0; v < rows_; ++v) {
-      const double s = r[v] + (v > 0 ? r[v - 1] : 0u) + (v + 1 < rows_ ? r[v + 1] : 0u);
-      smooth_[v] = s;
-      if (s > peak_value) {
-        peak_value = s;
-        peak = v;
-      }
-    }
-    if (peak < 0) continue;
-    const double threshold = kPeakFraction * peak_value;
-    int v0 = peak;
-    int v1 = peak;
-    while (v0 > 0 && peak - (v0 - 1) <= kMaxPeakHalfWidth && smooth_[v0 - 1] >= threshold) --v0;
-    while (v1 + 1 < rows_ && (v1 + 1) - peak <= kMaxPeakHalfWidth && smooth_[v1 + 1] >= threshold) {
-      ++v1;
-    }
-    double mass = 0.0, row_sum = 0.0, disparity_sum = 0.0;
-    for (int s = 0; s < sub_; ++s) {
-      const int fine = level * sub_ + s;
-      const std::uint32_t* f = fine_.data() + static_cast<std::size_t>(fine) * rows_;
-      const double centre = FineCentre(fine);
-      for (int v = v0; v <= v1; ++v) {
-        mass += f[v];
-        row_sum += static_cast<double>(f[v]) * v;
-        disparity_sum += static_cast<double>(f[v]) * centre;
-      }
-    }
-    if (mass < min_pixels || mass <= 0.0) continue;
-    LevelPoint p;
-    p.disparity_px = disparity_sum / mass;
-    p.row_px = row_sum / mass;
-    p.pixels = mass;
-    out.push_back(p);
-  }
 }
 
 FloorCalibrator::FloorCalibrator(const CalibrationOptions& options) : options_(options) {
@@ -289,8 +71,7 @@ bool FloorCalibrator::EstimateRoll(double& roll_rad, std::string& why) const {
     }
     strip.Peaks(static_cast<double>(o.min_level_pixels) * frames_ / strips, points);
     if (static_cast<int>(points.size()) < o.min_inlier_levels) continue;
-    const LineFit fit = FitFloorLine(points, o.min_disparity_px, o.inlier_threshold_rows,
-                                     o.min_increment_rows_per_px, o.max_increment_rows_per_px);
+    const LineFit fit = FitFloorLine(points, o);
     if (!fit.ok || fit.inliers < o.min_inlier_levels) continue;
     fits.push_back(fit);
     centres.push_back(0.5 * (u0 + u1 - 1));
@@ -376,8 +157,7 @@ CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity, const Frame
                      std::to_string(o.min_inlier_levels) + ")";
     return result;
   }
-  const LineFit fit = FitFloorLine(result.points, o.min_disparity_px, o.inlier_threshold_rows,
-                                   o.min_increment_rows_per_px, o.max_increment_rows_per_px);
+  const LineFit fit = FitFloorLine(result.points, o);
   cal.inlier_levels = fit.inliers;
   cal.inlier_fraction = static_cast<double>(fit.inliers) / cal.levels_used;
   cal.rms_residual_rows = fit.rms_residual_rows;
@@ -393,17 +173,17 @@ CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity, const Frame
                      " level peaks lie on one line; the frames do not look like a floor";
     return result;
   }
-  Line line;
-  line.base = fit.base_row_px;
-  line.increment = fit.increment_rows_per_px;
-  line.reference = fit.reference_disparity_px;
+  FloorBand& band = cal.band;
+  band.reference_disparity_px = fit.reference_disparity_px;
+  band.base_row_px = fit.base_row_px;
+  band.increment_rows_per_px = fit.increment_rows_per_px;
 
   // Spread: a quantile of the floor pixels' distance from the line, taken
   // over the inlier levels within a window around the line.
   const VDisparity& vd = vdisparity;
   const double window =
       std::max({10.0, 4.0 * o.inlier_threshold_rows, 4.0 * fit.rms_residual_rows}) +
-      line.increment * o.level_width_px / kSubLevels;
+      band.increment_rows_per_px * o.level_width_px / kSubLevels;
   const int residual_bins = static_cast<int>(std::ceil(window / kResidualStep)) + 1;
   std::vector<double> residuals(static_cast<std::size_t>(residual_bins), 0.0);
   double total = 0.0;
@@ -419,7 +199,7 @@ CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity, const Frame
     if (!inlier) continue;
     for (int s = 0; s < vd.sub_levels(); ++s) {
       const int fine = level * vd.sub_levels() + s;
-      const double centre_row = line.At(vd.FineCentre(fine));
+      const double centre_row = FloorRow(band, vd.FineCentre(fine));
       const int v0 = std::max(0, static_cast<int>(std::floor(centre_row - window)));
       const int v1 = std::min(vd.rows() - 1, static_cast<int>(std::ceil(centre_row + window)));
       for (int v = v0; v <= v1; ++v) {
@@ -441,16 +221,13 @@ CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity, const Frame
       break;
     }
   }
-  cal.band.reference_disparity_px = line.reference;
-  cal.band.base_row_px = line.base;
-  cal.band.increment_rows_per_px = line.increment;
-  cal.band.spread_rows =
+  band.spread_rows =
       std::clamp(quantile + o.spread_margin_rows, o.min_spread_rows, o.max_spread_rows);
 
   // Fraction of all binned pixels the band covers.
   double all = 0.0, on_floor = 0.0;
   for (int fine = 0; fine < vd.fine_bins(); ++fine) {
-    const double centre_row = line.At(vd.FineCentre(fine));
+    const double centre_row = FloorRow(band, vd.FineCentre(fine));
     for (int v = 0; v < vd.rows(); ++v) {
       const std::uint32_t c = vd.Fine(fine, v);
       all += c;
@@ -466,57 +243,6 @@ CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity, const Frame
   }
   result.status = CalibrationStatus::kOk;
   return result;
-}
-
-void ValidateOnlineGroundOptions(const OnlineGroundOptions& o) {
-  Require(std::isfinite(o.level_width_px) && o.level_width_px > 0.0,
-          "online ground: level_width_px must be > 0");
-  Require(o.min_disparity_px - 0.5 * o.level_width_px > 0.0,
-          "online ground: min_disparity_px must exceed level_width_px / 2");
-  Require(o.max_disparity_px > o.min_disparity_px,
-          "online ground: max_disparity_px must be above min_disparity_px");
-  Require(LevelCount(o.min_disparity_px, o.max_disparity_px, o.level_width_px) <= 256,
-          "online ground: at most 256 levels");
-  Require(o.column_step >= 1, "online ground: column_step must be at least 1");
-  Require(o.min_level_pixels >= 1, "online ground: min_level_pixels must be at least 1");
-  Require(o.inlier_threshold_rows > 0.0, "online ground: inlier_threshold_rows must be > 0");
-  Require(o.min_increment_rows_per_px > 0.0 &&
-              o.max_increment_rows_per_px > o.min_increment_rows_per_px,
-          "online ground: need 0 < min_increment_rows_per_px < max_increment_rows_per_px");
-  Require(o.min_inlier_levels >= 2, "online ground: min_inlier_levels must be at least 2");
-  Require(o.min_inlier_fraction >= 0.0 && o.min_inlier_fraction <= 1.0,
-          "online ground: min_inlier_fraction must be in [0, 1]");
-  Require(o.spread_rows >= 0.0, "online ground: spread_rows must be >= 0");
-}
-
-OnlineGroundEstimator::OnlineGroundEstimator(const OnlineGroundOptions& options)
-    : options_(options) {
-  ValidateOnlineGroundOptions(options_);
-}
-
-bool OnlineGroundEstimator::Estimate(const cv::Mat& disparity, FloorBand& band) {
-  const OnlineGroundOptions& o = options_;
-  if (vdisparity_.rows() != disparity.rows) {
-    vdisparity_ =
-        VDisparity(o.min_disparity_px, o.max_disparity_px, o.level_width_px, 1, disparity.rows);
-    points_.reserve(static_cast<std::size_t>(vdisparity_.levels()));
-  } else {
-    vdisparity_.Clear();
-  }
-  vdisparity_.Add(disparity, o.column_step);
-  vdisparity_.Peaks(o.min_level_pixels, points_);
-  if (static_cast<int>(points_.size()) < o.min_inlier_levels) return false;
-  const LineFit fit = FitFloorLine(points_, o.min_disparity_px, o.inlier_threshold_rows,
-                                   o.min_increment_rows_per_px, o.max_increment_rows_per_px);
-  if (!fit.ok || fit.inliers < o.min_inlier_levels ||
-      fit.inliers < o.min_inlier_fraction * static_cast<double>(points_.size())) {
-    return false;
-  }
-  band.reference_disparity_px = fit.reference_disparity_px;
-  band.base_row_px = fit.base_row_px;
-  band.increment_rows_per_px = fit.increment_rows_per_px;
-  band.spread_rows = o.spread_rows;
-  return true;
 }
 
 }  // namespace xhmap::xh

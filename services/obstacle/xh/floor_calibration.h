@@ -7,7 +7,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "services/obstacle/xh/floor_line_fit.h"
 #include "services/obstacle/xh/floor_removal.h"
+#include "services/obstacle/xh/v_disparity.h"
 #include "services/obstacle/xh/xh_types.h"
 
 namespace xhmap::xh {
@@ -60,77 +62,6 @@ struct CalibrationOptions {
 
 void ValidateCalibrationOptions(const CalibrationOptions& options);
 
-// One disparity level's floor row candidate (the v-disparity peak).
-struct LevelPoint {
-  double disparity_px = 0.0;  // mean disparity of the peak's pixels
-  double row_px = 0.0;        // centroid row of the peak
-  double pixels = 0.0;        // pixels in the peak
-  bool inlier = false;
-};
-
-struct LineFit {
-  bool ok = false;
-  double reference_disparity_px = 0.0;
-  double base_row_px = 0.0;  // row at the reference disparity
-  double increment_rows_per_px = 0.0;
-  int inliers = 0;
-  double rms_residual_rows = 0.0;
-};
-
-// Robust fit of v = base + increment (d - reference) to level points.
-// Every pair of points proposes a line (exhaustive RANSAC: with at most a few
-// hundred levels this is cheap and deterministic); the line with most
-// points within 'threshold_rows' wins (ties: smaller residual sum), then it
-// is refined by least squares on its inliers until the inlier set settles.
-// Walls and clutter give peaks off the floor line; they are outvoted
-// instead of pulling a least-squares fit, and a robust M-estimator would
-// still need a good start that RANSAC provides. Marks 'inlier' in points.
-// Slopes outside [min_increment, max_increment] are never proposed.
-LineFit FitFloorLine(std::vector<LevelPoint>& points, double reference_disparity_px,
-                     double threshold_rows, double min_increment, double max_increment);
-
-// Row histograms per disparity level (the v-disparity image), with fine
-// sub-levels for the residuals.
-class VDisparity {
- public:
-  VDisparity() = default;
-  // 'sub_levels' fine bins per level (odd, so a level centre is a fine
-  // centre). Allocates.
-  VDisparity(double min_disparity_px, double max_disparity_px, double level_width_px,
-             int sub_levels, int rows);
-
-  // Adds the valid pixels of every 'column_step'-th column. CV_32FC1 or
-  // CV_8UC1 with 'rows' rows.
-  void Add(const cv::Mat& disparity, int column_step = 1);
-  void Clear();
-
-  int levels() const { return levels_; }
-  int rows() const { return rows_; }
-  double LevelCentre(int level) const { return min_ + level * width_; }
-  double FineCentre(int fine) const { return lo_ + (fine + 0.5) * fine_width_; }
-  int fine_bins() const { return levels_ * sub_; }
-  int sub_levels() const { return sub_; }
-  std::uint32_t Fine(int fine, int row) const {
-    return fine_[static_cast<std::size_t>(fine) * rows_ + row];
-  }
-  // The peak of each level with at least 'min_pixels' pixels.
-  void Peaks(double min_pixels, std::vector<LevelPoint>& out) const;
-
- private:
-  double min_ = 0.0;
-  double width_ = 1.0;
-  double lo_ = 0.0;
-  double fine_width_ = 1.0;
-  float lo_f_ = 0.0f;
-  float inv_fine_width_f_ = 1.0f;
-  int levels_ = 0;
-  int sub_ = 1;
-  int rows_ = 0;
-  std::vector<std::uint32_t> fine_;           // [fine * rows + row]
-  mutable std::vector<std::uint32_t> level_;  // one level's rows (workspace)
-  mutable std::vector<double> smooth_;
-};
-
 enum class CalibrationStatus {
   kOk,
   kNoFrames,
@@ -179,39 +110,6 @@ class FloorCalibrator {
   int width_ = 0;
   int height_ = 0;
   std::uint64_t valid_pixels_ = 0;
-};
-
-// Per-frame v-disparity line fit, for a robot whose floor band cannot be
-// calibrated. Fixed spread; buffers are kept, so after the first frame of a
-// size Estimate does not allocate.
-struct OnlineGroundOptions {
-  double min_disparity_px = 4.0;  // [px] levels used for the fit
-  double max_disparity_px = 48.0;
-  double level_width_px = 1.0;
-  int column_step = 2;        // every n-th column is sampled
-  int min_level_pixels = 20;  // sampled pixels per level
-  double inlier_threshold_rows = 3.0;
-  double min_increment_rows_per_px = 0.1;
-  double max_increment_rows_per_px = 200.0;
-  int min_inlier_levels = 5;
-  double min_inlier_fraction = 0.5;
-  double spread_rows = 6.0;  // [rows] of the estimated band
-};
-
-void ValidateOnlineGroundOptions(const OnlineGroundOptions& options);
-
-class OnlineGroundEstimator {
- public:
-  explicit OnlineGroundEstimator(const OnlineGroundOptions& options);
-
-  // Fits the floor line of this frame; false (band untouched) when the
-  // frame shows no floor line.
-  bool Estimate(const cv::Mat& disparity, FloorBand& band);
-
- private:
-  OnlineGroundOptions options_;
-  VDisparity vdisparity_;
-  std::vector<LevelPoint> points_;
 };
 
 }  // namespace xhmap::xh

@@ -20,34 +20,6 @@ double ExactRow(double d) {
   return g.cy_px - g.focal_px * std::tan(kPitch) + d * kHeight / (g.baseline_m * std::cos(kPitch));
 }
 
-// A flat floor (optionally with a wall standing on it), disparity noise and
-// dropouts; 8-bit frames are rounded.
-cv::Mat FloorFrame(std::uint64_t seed, int type, bool wall = false, double sigma = 0.3) {
-  const FrameGeometry g = DemoGeometry();
-  cv::RNG rng(seed);
-  cv::Mat f(480, 640, CV_32FC1);
-  const double wall_d = 11.0;
-  for (int v = 0; v < 480; ++v) {
-    const double s =
-        g.baseline_m * ((v - g.cy_px) * std::cos(kPitch) + g.focal_px * std::sin(kPitch));
-    const double floor_d = s / kHeight;
-    float* row = f.ptr<float>(v);
-    for (int u = 0; u < 640; ++u) {
-      double d = floor_d > 0.0 ? floor_d : 0.0;
-      if (wall && u < 600 && v >= 50 && floor_d < wall_d) d = wall_d;
-      if (d > 0.0) d += rng.gaussian(sigma);
-      if (rng.uniform(0.0, 1.0) < 0.05) d = 0.0;
-      row[u] = static_cast<float>(d);
-    }
-  }
-  if (type == CV_8UC1) {
-    cv::Mat b;
-    f.convertTo(b, CV_8U);
-    return b;
-  }
-  return f;
-}
-
 CalibrationOptions Options() {
   CalibrationOptions o;
   o.min_disparity_px = 9.0;
@@ -55,39 +27,12 @@ CalibrationOptions Options() {
   return o;
 }
 
-TEST(FitFloorLineTest, RecoversTheLineDespiteOutliers) {
-  std::vector<LevelPoint> points;
-  for (int d = 10; d <= 30; ++d)
-    points.push_back({double(d), 100.0 + 5.0 * (d - 10), 100.0, false});
-  // A wall: several levels whose peak sits far above the floor row.
-  for (int d = 12; d <= 17; ++d) points[d - 10].row_px -= 40.0 + d;
-  points.push_back({31.0, 20.0, 100.0, false});
-  const LineFit fit = FitFloorLine(points, 10.0, 2.0, 0.1, 100.0);
-  ASSERT_TRUE(fit.ok);
-  EXPECT_EQ(fit.inliers, 15);
-  EXPECT_NEAR(fit.base_row_px, 100.0, kPrecision);
-  EXPECT_NEAR(fit.increment_rows_per_px, 5.0, kPrecision);
-  EXPECT_NEAR(fit.rms_residual_rows, 0.0, kPrecision);
-  EXPECT_FALSE(points[3].inlier);
-  EXPECT_TRUE(points[10].inlier);
-  EXPECT_FALSE(points.back().inlier);
-}
-
-TEST(FitFloorLineTest, RefusesImplausibleSlopes) {
-  // A ceiling: rows decrease with disparity.
-  std::vector<LevelPoint> points;
-  for (int d = 10; d <= 20; ++d) points.push_back({double(d), 300.0 - 4.0 * d, 10.0, false});
-  EXPECT_FALSE(FitFloorLine(points, 10.0, 2.0, 0.1, 100.0).ok);
-  std::vector<LevelPoint> one = {{10.0, 5.0, 1.0, false}};
-  EXPECT_FALSE(FitFloorLine(one, 10.0, 2.0, 0.1, 100.0).ok);
-}
-
 class FloorCalibratorTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(FloorCalibratorTest, RecoversTheExactFloorLine) {
   const int type = GetParam();
   FloorCalibrator c(Options());
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) c.AddFrame(FloorFrame(seed, type));
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) c.AddFrame(DemoFloorFrame(seed, type));
   const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{0.01, kPitch});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   const FloorCalibration& cal = r.calibration;
@@ -107,7 +52,7 @@ TEST_P(FloorCalibratorTest, RecoversTheExactFloorLine) {
   EXPECT_NEAR(cal.roll_rad, 0.01, kPrecision);
   EXPECT_NEAR(cal.pitch_rad, kPitch, kPrecision);
   // Nearly every floor pixel lies within the band.
-  const cv::Mat check = FloorFrame(7, type);
+  const cv::Mat check = DemoFloorFrame(7, type);
   int floor = 0, inside = 0;
   for (int v = 0; v < check.rows; ++v) {
     for (int u = 0; u < check.cols; ++u) {
@@ -122,7 +67,7 @@ TEST_P(FloorCalibratorTest, RecoversTheExactFloorLine) {
 
 TEST_P(FloorCalibratorTest, AWallDoesNotPullTheFit) {
   FloorCalibrator c(Options());
-  c.AddFrame(FloorFrame(3, GetParam(), true));
+  c.AddFrame(DemoFloorFrame(3, GetParam(), true));
   const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   EXPECT_NEAR(r.calibration.band.base_row_px, ExactRow(9.0), 1.0);
@@ -159,7 +104,7 @@ TEST(FloorCalibratorRefusalTest, FramesWithoutFloor) {
   // A ceiling (rows mirrored): slope of the wrong sign.
   {
     cv::Mat ceiling;
-    cv::flip(FloorFrame(1, CV_32FC1), ceiling, 0);
+    cv::flip(DemoFloorFrame(1, CV_32FC1), ceiling, 0);
     FloorCalibrator c(Options());
     c.AddFrame(ceiling);
     EXPECT_EQ(c.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
@@ -175,24 +120,6 @@ TEST(FloorCalibratorRefusalTest, FramesMustShareTheirSize) {
   CalibrationOptions bad = Options();
   bad.max_disparity_px = 5.0;
   EXPECT_THROW(FloorCalibrator{bad}, std::invalid_argument);
-}
-
-TEST(OnlineGroundEstimatorTest, FitsEachFrame) {
-  OnlineGroundOptions o;
-  o.min_disparity_px = 9.0;
-  o.max_disparity_px = 40.0;
-  o.spread_rows = 7.0;
-  OnlineGroundEstimator e(o);
-  FloorBand band;
-  ASSERT_TRUE(e.Estimate(FloorFrame(2, CV_32FC1), band));
-  EXPECT_NEAR(FloorRow(band, 9.0), ExactRow(9.0), 0.7);
-  EXPECT_NEAR(FloorRow(band, 40.0), ExactRow(40.0), 0.7);
-  EXPECT_NEAR(band.spread_rows, 7.0, kPrecision);
-  ASSERT_TRUE(e.Estimate(FloorFrame(3, CV_8UC1), band));
-  EXPECT_NEAR(FloorRow(band, 30.0), ExactRow(30.0), 0.7);
-  FloorBand untouched = band;
-  EXPECT_FALSE(e.Estimate(cv::Mat(480, 640, CV_32FC1, cv::Scalar(20.0f)), untouched));
-  EXPECT_NEAR(untouched.base_row_px, band.base_row_px, kPrecision);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "services/obstacle/xh/floor_calibration.h"
 #include "services/obstacle/xh/obstacle_extraction.h"
 #include "services/obstacle/xh/occupancy_grid.h"
+#include "services/obstacle/xh/online_ground.h"
 #include "services/obstacle/xh/reference_xh_stage.h"
 #include "services/obstacle/xh/xh_stage.h"
 
