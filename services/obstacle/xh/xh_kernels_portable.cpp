@@ -87,14 +87,6 @@ template void ScatterColumnsPortable(const std::uint8_t*, const std::uint8_t*, i
 
 namespace {
 
-template <typename T>
-void ScatterUprightPortable(const std::uint8_t* slot, const T* row, int from, int bands,
-                            const int* band_begin, std::uint8_t reject, const CellSums& cells) {
-  ForEachBandFrom(from, bands, band_begin, [&](int band, int u0, int u, int u1) {
-    ScatterColumnsPortable(slot, row, u, u1, band, u0, reject, cells);
-  });
-}
-
 int ClassifyF32(const float* row, int n, const UprightRowF32& p, std::uint8_t* slot,
                 std::uint16_t* floor_col, RowCounts& counts) {
   ClassifyUprightRowF32Portable(row, 0, n, p, slot, floor_col, counts);
@@ -117,8 +109,8 @@ const RowKernels& PortableKernels() {
   static const RowKernels kernels{Kernels::kPortable,
                                   ClassifyF32,
                                   ClassifyU8,
-                                  ScatterUprightPortable<float>,
-                                  ScatterUprightPortable<std::uint8_t>,
+                                  ScatterByBand<float, ScatterColumnsPortable<float>>,
+                                  ScatterByBand<std::uint8_t, ScatterColumnsPortable<std::uint8_t>>,
                                   nullptr,
                                   StepPixels,
                                   false};

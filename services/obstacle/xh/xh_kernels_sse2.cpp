@@ -80,25 +80,13 @@ template void ScatterColumnsSse2(const std::uint8_t*, const float*, int, int, in
 template void ScatterColumnsSse2(const std::uint8_t*, const std::uint8_t*, int, int, int, int,
                                  std::uint8_t, const CellSums&);
 
-namespace {
-
-template <typename T>
-void ScatterUprightSse2(const std::uint8_t* slot, const T* row, int from, int bands,
-                        const int* band_begin, std::uint8_t reject, const CellSums& cells) {
-  ForEachBandFrom(from, bands, band_begin, [&](int band, int u0, int u, int u1) {
-    ScatterColumnsSse2(slot, row, u, u1, band, u0, reject, cells);
-  });
-}
-
-}  // namespace
-
 const RowKernels& Sse2Kernels() {
   const RowKernels& portable = PortableKernels();
   static const RowKernels kernels{Kernels::kSse2,
                                   portable.classify_f32,
                                   portable.classify_u8,
-                                  ScatterUprightSse2<float>,
-                                  ScatterUprightSse2<std::uint8_t>,
+                                  ScatterByBand<float, ScatterColumnsSse2<float>>,
+                                  ScatterByBand<std::uint8_t, ScatterColumnsSse2<std::uint8_t>>,
                                   nullptr,
                                   portable.step_pixels,
                                   false};

@@ -102,16 +102,16 @@ void ScatterColumnsSse2(const std::uint8_t* slot, const T* row, int u, int u1, i
                         std::uint8_t reject, const CellSums& cells);
 #endif
 
-// Calls columns(band, u0, u, u1) for every band that has columns from
-// 'from' on: u0 is the band's first column, [u, u1) its columns to add.
-template <typename Columns>
-inline __attribute__((always_inline)) void ForEachBandFrom(int from, int bands,
-                                                           const int* band_begin, Columns columns) {
+// A scatter kernel that hands the columns of each band from 'from' on to
+// Columns (a ScatterColumns* above).
+template <typename T, void (*Columns)(const std::uint8_t*, const T*, int, int, int, int,
+                                      std::uint8_t, const CellSums&)>
+void ScatterByBand(const std::uint8_t* slot, const T* row, int from, int bands,
+                   const int* band_begin, std::uint8_t reject, const CellSums& cells) {
   for (int band = 0; band < bands; ++band) {
     const int u0 = band_begin[band];
     const int u1 = band_begin[band + 1];
-    if (u1 <= from) continue;
-    columns(band, u0, std::max(u0, from), u1);
+    if (u1 > from) Columns(slot, row, std::max(u0, from), u1, band, u0, reject, cells);
   }
 }
 

@@ -88,6 +88,18 @@ void ExpectSameStats(const XhStageStats& a, const XhStageStats& b) {
 // Every kernel set this CPU runs.
 const std::vector<Kernels> kAllKernels = SupportedKernels();
 
+// A new stage asking for 'kernels' gives 'expected' on 'frame'.
+void ExpectStageGives(Kernels kernels, const cv::Mat& frame, const XhStageParams& p,
+                      const XhMap& expected, const XhStageStats& expected_stats) {
+  SCOPED_TRACE(KernelsName(kernels));
+  XhStage stage(kernels);
+  XhMap map;
+  XhStageStats stats;
+  stage.Run(frame, p, map, stats);
+  ExpectSameMaps(map, expected);
+  ExpectSameStats(stats, expected_stats);
+}
+
 struct Case {
   int width;
   int rows;
@@ -192,15 +204,7 @@ TEST(XhStageTest, BoundsAndSpecialValuesMatchReference) {
   EXPECT_GT(sb.floor_pixels, 0);
   EXPECT_GT(sb.band_pixels, 0);
   EXPECT_GT(sb.out_of_range_pixels, 0);
-  for (const Kernels kernels : kAllKernels) {
-    SCOPED_TRACE(KernelsName(kernels));
-    XhStage fused(kernels);
-    XhMap a;
-    XhStageStats sa;
-    fused.Run(frame, p, a, sa);
-    ExpectSameMaps(a, b);
-    ExpectSameStats(sa, sb);
-  }
+  for (const Kernels kernels : kAllKernels) ExpectStageGives(kernels, frame, p, b, sb);
 }
 
 TEST(XhStageTest, EmptyRangeForBytesAcceptsNothing) {
@@ -402,15 +406,7 @@ TEST(XhStageKernelsTest, EveryRequestGivesTheSameMap) {
       XhStageStats expected_stats;
       XhStage(Kernels::kPortable).Run(frame, p, expected, expected_stats);
       ASSERT_GT(expected_stats.accepted_pixels, 1000);
-      for (const Kernels k : kEveryRequest) {
-        SCOPED_TRACE(KernelsName(k));
-        XhStage stage(k);
-        XhMap map;
-        XhStageStats stats;
-        stage.Run(frame, p, map, stats);
-        ExpectSameMaps(map, expected);
-        ExpectSameStats(stats, expected_stats);
-      }
+      for (const Kernels k : kEveryRequest) ExpectStageGives(k, frame, p, expected, expected_stats);
     }
   }
 }
