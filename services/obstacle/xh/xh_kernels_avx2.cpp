@@ -90,7 +90,7 @@ __attribute__((target("avx2,bmi"))) void AddKeptChunks(const ChunkWork& work, in
       }
     }
     unsigned left = kc.mask;
-    // _tzcnt_u32(0) is 32: the 255 after the slots.
+    // _tzcnt_u32(0) is 32: slots[KeptChunk::kNoSlot], 255.
     left &= ~AddSlot(kc.slots[_tzcnt_u32(left)], bytes, lanes, r, cell_row, offset, cells);
     left &= ~AddSlot(kc.slots[_tzcnt_u32(left)], bytes, lanes, r, cell_row, offset, cells);
     while (left != 0) {

@@ -65,11 +65,13 @@ struct RowCounts {
 };
 
 // A 32-pixel chunk with kept pixels, for the AVX2 kernels' second pass
-// over a row: its slots, 255 after them (no slot has that value), and the
-// mask of the kept pixels.
+// over a row: its 32 slots, then slots[kNoSlot] = 255 (no slot has that
+// value; an empty mask's _tzcnt_u32 is 32 and indexes it), and the mask of
+// the kept pixels.
 struct alignas(64) KeptChunk {
-  std::uint8_t slots[32] = {};
-  std::uint8_t none = 255;
+  static constexpr int kNoSlot = 32;
+  KeptChunk() { slots[kNoSlot] = 255; }
+  std::uint8_t slots[kNoSlot + 1] = {};
   std::uint32_t mask = 0;
   int chunk = 0;
 };
