@@ -26,6 +26,12 @@ function(xhmap_add_gtest)
                ENVIRONMENT "XHMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
+# The environment of a Python test: the shared test code (tests/support,
+# package xhmap_testing) on the path, and no bytecode written into the tree.
+set(XHMAP_PYTHON_TEST_ENV
+    PYTHONPATH=${PROJECT_SOURCE_DIR}/tests/support
+    PYTHONDONTWRITEBYTECODE=1)
+
 # xhmap_add_peer_pair_test(NAME name LABEL label ARGS ...)
 # One ctest entry running tests/interop/run_peer_pair.py, which starts two
 # DDS peer processes on a fresh random domain (loopback only) and checks
@@ -36,5 +42,6 @@ function(xhmap_add_peer_pair_test)
   add_test(NAME ${ARG_NAME}
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/interop/run_peer_pair.py
             --timeout 60 ${ARG_ARGS})
-  set_tests_properties(${ARG_NAME} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT 90)
+  set_tests_properties(${ARG_NAME} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT 90
+    ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 endfunction()

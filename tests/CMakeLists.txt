@@ -3,6 +3,7 @@ add_subdirectory(interop)
 add_subdirectory(config)
 add_subdirectory(services)
 add_subdirectory(docker)
+add_subdirectory(support)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME idl_ros2_msg_files_match
