@@ -28,8 +28,9 @@ endfunction()
 
 # The environment of a Python test: the shared test code (tests/support,
 # package xhmap_testing) on the path, and no bytecode written into the tree.
+set(XHMAP_PYTHON_TEST_SUPPORT_DIR ${PROJECT_SOURCE_DIR}/tests/support)
 set(XHMAP_PYTHON_TEST_ENV
-    PYTHONPATH=${PROJECT_SOURCE_DIR}/tests/support
+    PYTHONPATH=${XHMAP_PYTHON_TEST_SUPPORT_DIR}
     PYTHONDONTWRITEBYTECODE=1)
 
 # xhmap_add_peer_pair_test(NAME name LABEL label ARGS ...)

@@ -78,8 +78,9 @@ if(BUILD_TESTING)
   # Python tests (unittest, standard library only) against the staged
   # package. The publishers are the project's own programs; every one runs
   # on a random domain with ROS_LOCALHOST_ONLY=1 and the localhost profile.
+  # The staged package and the shared test code (xhmap_testing) are on the path.
   set(python_test_env
-    PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
+    PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}:${XHMAP_PYTHON_TEST_SUPPORT_DIR}
     PYTHONDONTWRITEBYTECODE=1
     ROS_LOCALHOST_ONLY=1
     XHMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}

@@ -11,6 +11,7 @@ import unittest
 
 import support
 from xhmap_listener import Header, Listener, Time
+from xhmap_testing.domains import random_domain
 
 WIDTH, HEIGHT = 120, 100
 FOV_HALF_ANGLE_RAD = 0.52
@@ -91,12 +92,12 @@ class GridDemoTest(unittest.TestCase):
         cls.demo_path = support.required_path("XHMAP_GRID_DEMO")
 
     def start_demo(self, domain):
-        demo = support.Process([self.demo_path, "--domain", domain, "--rate", 20])
+        demo = support.start([self.demo_path, "--domain", domain, "--rate", 20])
         self.addCleanup(demo.stop)
         return demo
 
     def test_receives_grids_equal_to_what_the_demo_sends(self):
-        domain = support.random_domain()
+        domain = random_domain()
         demo = self.start_demo(domain)
         stamps = []
         with Listener("grid", domain_id=domain) as grids:
@@ -115,7 +116,7 @@ class GridDemoTest(unittest.TestCase):
         self.assertGreater(stamps[-1] - stamps[0], 0.2, "the discs moved between grids")
 
     def test_the_check_fails_on_a_wrong_field(self):
-        domain = support.random_domain()
+        domain = random_domain()
         demo = self.start_demo(domain)
         with Listener("grid", domain_id=domain) as grids:
             grid = grids.take(timeout_s=20.0)
@@ -133,7 +134,7 @@ class GridDemoTest(unittest.TestCase):
         self.assertRegex(grid_mismatch(grid), r"^info\.width")
 
     def test_cli_prints_one_line_per_grid(self):
-        domain = support.random_domain()
+        domain = random_domain()
         demo = self.start_demo(domain)
         result = support.run_cli(["grid", "--count", 3, "--domain", domain, "--timeout", 20])
         self.assertEqual(result.returncode, 0, result.stderr + demo.describe())
@@ -152,7 +153,7 @@ class GridDemoTest(unittest.TestCase):
             self.assertEqual(occupied + free + unknown, WIDTH * HEIGHT, line)
 
     def test_threads_take_from_shared_and_separate_listeners(self):
-        domain = support.random_domain()
+        domain = random_domain()
         demo = self.start_demo(domain)
         errors, stamps = [], {"shared": [], "own": []}
 
@@ -187,7 +188,7 @@ class GridDemoTest(unittest.TestCase):
         self.assertEqual(len(stamps["own"]), 5)
 
     def test_close_ends_an_iteration_waiting_in_another_thread(self):
-        listener = Listener("grid", domain_id=support.random_domain())  # nobody publishes
+        listener = Listener("grid", domain_id=random_domain())  # nobody publishes
         ended = threading.Event()
 
         def iterate():

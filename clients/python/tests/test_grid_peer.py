@@ -6,6 +6,7 @@ import unittest
 
 import support
 from xhmap_listener import Listener
+from xhmap_testing.domains import random_domain
 
 # tests/interop/interop_pattern.h
 STAMP = (1234, 567890)
@@ -53,12 +54,12 @@ class GridPeerTest(unittest.TestCase):
 
     def receive_late(self, *peer_options):
         """Starts the peer, waits for its last write, then subscribes."""
-        domain = support.random_domain()
-        peer = support.Process([self.peer_path, "send-grid", "--domain", domain, "--topic",
+        domain = random_domain()
+        peer = support.start([self.peer_path, "send-grid", "--domain", domain, "--topic",
                                 "rt/obstacles/grid", "--count", 5, "--linger", 8]
                                + list(peer_options))
         self.addCleanup(peer.stop)
-        self.assertTrue(peer.wait_for_line("WROTE ", 20), peer.describe())
+        self.assertIsNotNone(peer.wait_for("^WROTE ", 20), peer.describe())
         with Listener("rt/obstacles/grid", domain_id=domain,
                       profiles_file=self.profiles) as grids:
             grid = grids.take(timeout_s=15.0)

@@ -6,6 +6,7 @@ import unittest
 
 import support
 from xhmap_listener import Listener
+from xhmap_testing.domains import random_domain
 
 
 class HostileInputTest(unittest.TestCase):
@@ -16,7 +17,7 @@ class HostileInputTest(unittest.TestCase):
         cls.profiles = support.required_path("XHMAP_QOS_PROFILES_FILE")
 
     def send(self, domain, case, count):
-        peer = support.Process([self.publisher, "--domain", domain, "--type", "imu", "--case",
+        peer = support.start([self.publisher, "--domain", domain, "--type", "imu", "--case",
                                 case, "--count", count, "--rate", 20, "--profile", "default",
                                 "--linger", 0.5])
         self.addCleanup(peer.stop)
@@ -29,7 +30,7 @@ class HostileInputTest(unittest.TestCase):
         return listener.dropped()
 
     def test_truncated_samples_are_counted_and_the_next_one_taken(self):
-        domain = support.random_domain()
+        domain = random_domain()
         with Listener("imu", domain_id=domain, profiles_file=self.profiles) as imu:
             self.send(domain, "truncated", 3)
             self.assertEqual(self.wait_dropped(imu, (3, 0)), (3, 0))
@@ -40,7 +41,7 @@ class HostileInputTest(unittest.TestCase):
             self.assertEqual(imu.dropped(), (3, 0))
 
     def test_samples_above_the_limit_are_oversized(self):
-        domain = support.random_domain()
+        domain = random_domain()
         # An IMU sample is over 300 bytes on the wire (its covariances alone 216).
         with Listener("imu", domain_id=domain, profiles_file=self.profiles,
                       max_sample_bytes=64) as imu:

@@ -15,6 +15,7 @@ import xhmap_listener
 from xhmap_listener import (ENV_LIBRARY, LibraryError, LibraryNotFoundError, Listener,
                             ListenerError, find_library, load_library)
 from xhmap_listener import _native
+from xhmap_testing.domains import random_domain
 
 
 class EnvironmentVariable:
@@ -134,13 +135,13 @@ class NativeArgumentTest(unittest.TestCase):
 
     def test_cli_without_a_publisher_times_out_with_status_3(self):
         result = support.run_cli(["tracks", "--count", "1", "--domain",
-                                  str(support.random_domain()), "--timeout", "1"])
+                                  str(random_domain()), "--timeout", "1"])
         self.assertEqual(result.returncode, 3, result.stderr)
         self.assertEqual(result.stdout, "")
         self.assertIn("xhmap_listener: 0 of 1 messages on tracks within 1 s", result.stderr)
 
     def test_a_take_of_the_wrong_kind_is_refused(self):
-        with Listener("grid", domain_id=support.random_domain()) as grid:
+        with Listener("grid", domain_id=random_domain()) as grid:
             sample = ctypes.POINTER(_native.CTracks)()
             result = self.native.lib.xhmap_listener_take_tracks(grid._handle, 0,
                                                                 ctypes.byref(sample))

@@ -1,26 +1,25 @@
 """The three services (camera on the static test scene, tilt simulated at
-pitch 0.1 rad, obstacles) started by tests/services/run_services.py's launch
-code, and Python listeners on all four topics: tracks sit on the scene's
+pitch 0.1 rad, obstacles) started as the service tests start them
+(xhmap_testing.services), and Python listeners on all four topics: tracks sit on the scene's
 obstacles, the grid marks them occupied and the floor free, diagnostics come
 from each service with its own keys, and the IMU carries the configured
 pitch and the tilt service's conventions."""
-import argparse
 import math
 import os
-import sys
 import time
 import unittest
 
 import support
 from xhmap_listener import Listener
+from xhmap_testing import scene
+from xhmap_testing.domains import random_domain
+from xhmap_testing.services import Services, dds_env
 
 SOURCE_DIR = support.required_path("XHMAP_SOURCE_DIR")
-sys.path.insert(0, os.path.join(SOURCE_DIR, "tests", "services"))
-import run_services  # noqa: E402  (tests/services/run_services.py)
 
 DEADLINE_S = 60.0
 # tests/services/tilt.yaml: roll 0, pitch 5.7296 deg, 0.05 deg noise.
-PITCH_RAD = math.radians(5.7296)
+PITCH_RAD = math.radians(scene.TILT_PITCH_DEG)
 ANGLE_TOLERANCE_RAD = 0.01
 STANDARD_GRAVITY_MPS2 = 9.80665
 ACCEL_TOLERANCE_MPS2 = 0.1
@@ -33,11 +32,10 @@ def near_each_obstacle(array):
     """Per obstacle of the scene, the track of 'array' within the tolerance
     of its front, or None."""
     found = []
-    for o in run_services.OBSTACLES:
-        fx, fy = o["front"]
+    for o in scene.OBSTACLES:
+        fx, fy = o.front
         near = [t for t in array.obstacles
-                if math.hypot(t.position[0] - fx, t.position[1] - fy)
-                < run_services.TRACK_TOLERANCE_M]
+                if math.hypot(t.position[0] - fx, t.position[1] - fy) < scene.TRACK_TOLERANCE_M]
         found.append(near[0] if near else None)
     return found
 
@@ -45,27 +43,24 @@ def near_each_obstacle(array):
 def grid_marks_scene(grid):
     """True when every obstacle disc holds an occupied cell and every floor
     point is free (what xhmap_service_probe checks)."""
-    for o in run_services.OBSTACLES:
-        (cx, cy), r = o["centre"], o["radius"]
+    for o in scene.OBSTACLES:
+        (cx, cy), r = o.centre, o.radius
         step = grid.resolution / 2
         offsets = [i * step - r for i in range(int(2 * r / step) + 1)]
         if not any((grid.value_at(cx + dx, cy + dy) or -1) >= 50
                    for dx in offsets for dy in offsets if dx * dx + dy * dy <= r * r):
             return False
-    return all(grid.value_at(x, y) == 0 for x, y in run_services.FREE)
+    return all(grid.value_at(x, y) == 0 for x, y in scene.FREE_POINTS)
 
 
 class ServicesTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         support.keep_dds_local()
-        cls.domain = support.random_domain()
-        args = argparse.Namespace(
-            bin=support.required_path("XHMAP_BUILD_DIR"),
-            config=os.path.join(SOURCE_DIR, "tests", "services"),
-            profiles=support.required_path("XHMAP_QOS_PROFILES_FILE"),
-            cyclone_config=None, scenario="python_listener", domain=cls.domain)
-        cls.services = run_services.Run(args)
+        cls.domain = random_domain()
+        cls.services = Services(support.required_path("XHMAP_BUILD_DIR"),
+                                os.path.join(SOURCE_DIR, "tests", "services"), cls.domain,
+                                dds_env(support.required_path("XHMAP_QOS_PROFILES_FILE")))
         cls.listeners = {name: Listener(name, domain_id=cls.domain)
                          for name in ("grid", "tracks", "diagnostics", "imu")}
         cls.received = {name: [] for name in cls.listeners}
@@ -85,8 +80,7 @@ class ServicesTest(unittest.TestCase):
     def tearDownClass(cls):
         for listener in cls.listeners.values():
             listener.close()
-        for proc in reversed(cls.services.procs):
-            proc.stop()
+        cls.services.stop_all()
 
     @classmethod
     def done(cls):
@@ -111,7 +105,7 @@ class ServicesTest(unittest.TestCase):
     def context(self):
         counts = ", ".join("%s %d" % (n, len(m)) for n, m in self.received.items())
         procs = "\n".join("--- %s: %s\n%s" % (p.name, " ".join(p.argv),
-                                              "\n".join(p.snapshot()[-20:]))
+                                              "\n".join(p.lines()[-20:]))
                           for p in self.services.procs)
         return "received: %s\n%s" % (counts, procs)
 
