@@ -1,6 +1,7 @@
 # Multi-process tests of the three services (label dds): run_services.py
 # starts them as separate processes on a random domain over the
-# localhost-only profile and watches them with xhmap_service_probe.
+# localhost-only profile and watches them with xhmap_service_probe; its
+# scenarios are in scenarios/, the shared test code in tests/support.
 add_executable(xhmap_service_probe service_probe.cpp)
 target_link_libraries(xhmap_service_probe PRIVATE xhmap_dds xhmap_msgs)
 target_include_directories(xhmap_service_probe PRIVATE ${PROJECT_SOURCE_DIR})
@@ -15,7 +16,8 @@ foreach(scenario grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile ho
             --profiles ${XHMAP_QOS_PROFILES_FILE}
             --cyclone-config ${PROJECT_SOURCE_DIR}/tests/interop/cyclonedds_localhost.xml
             --scenario ${scenario})
-  set_tests_properties(services_${scenario} PROPERTIES LABELS dds TIMEOUT 150 RUN_SERIAL TRUE)
+  set_tests_properties(services_${scenario} PROPERTIES LABELS dds TIMEOUT 150 RUN_SERIAL TRUE
+    ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 endforeach()
 
 # Ten SIGKILLs and restarts of the services, then the killed participants'
@@ -24,4 +26,5 @@ add_test(NAME services_kill_cycle
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_services.py
           --bin ${PROJECT_BINARY_DIR} --config ${CMAKE_CURRENT_SOURCE_DIR}
           --profiles ${XHMAP_QOS_PROFILES_FILE} --scenario kill_cycle)
-set_tests_properties(services_kill_cycle PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE)
+set_tests_properties(services_kill_cycle PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE
+  ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
