@@ -1,8 +1,10 @@
-# The docker-compose deployment end to end (label docker): scripts/compose.sh
-# test builds the image (docker/Dockerfile), starts docker/compose.yaml on a
-# random domain, checks with xhmap_service_probe from the host that the grids
-# mark the default scene's obstacles (check_grids.py), stops it, and checks
-# that no container and no shared-memory file is left.
+# The docker-compose deployment end to end (label docker): compose_test.py
+# (also run by scripts/compose.sh test) builds the image (docker/Dockerfile),
+# starts docker/compose.yaml on a random domain, checks with
+# xhmap_service_probe from the host that the grids mark the default scene's
+# obstacles (check_grids.py), stops it, and checks that no container and no
+# shared-memory file is left. Each engine step is a scripts/compose.sh
+# subcommand.
 #
 # XHMAP_TEST_DOCKER defaults to ON where docker or podman is installed or
 # apt can install podman (the script then installs it). OFF still registers
@@ -29,12 +31,14 @@ option(XHMAP_TEST_DOCKER "Run the docker-compose deployment test (label docker)"
 message(STATUS "xhmap: docker deployment test ${XHMAP_TEST_DOCKER} "
                "(default ${xhmap_docker_default}: ${xhmap_docker_why})")
 
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME docker_compose
-  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/compose.sh test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.py
           --probe $<TARGET_FILE:xhmap_service_probe>)
 # The first run on a machine also makes the base image and compiles the
 # services inside the image; later runs reuse the engine's layer cache.
-set_tests_properties(docker_compose PROPERTIES LABELS docker TIMEOUT 3600 RUN_SERIAL TRUE)
+set_tests_properties(docker_compose PROPERTIES LABELS docker TIMEOUT 3600 RUN_SERIAL TRUE
+  ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 if(NOT XHMAP_TEST_DOCKER)
   set_tests_properties(docker_compose PROPERTIES DISABLED TRUE)
 endif()
