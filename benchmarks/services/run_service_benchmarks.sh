@@ -13,26 +13,40 @@ export FASTRTPS_DEFAULT_PROFILES_FILE="$root/qos_profiles/xhmap_profiles.xml"
 export ROS_LOCALHOST_ONLY=1
 cd "$root"
 probe="$build/benchmarks/services/xhmap_latency_probe"
+# Stops and reaps the processes in 'pids', on any exit.
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
 trap cleanup EXIT
+trap 'exit 1' INT TERM
 
-# run_latency RATE SECONDS: prints the probe's summary.
-run_latency() {
-  local domain=$(( (RANDOM % 100) + 100 ))
+# A random free domain, from the range every test uses (tests/support).
+pick_domain() { PYTHONPATH="$root/tests/support" python3 -m xhmap_testing.domains; }
+
+# run_latency RATE SECONDS: prints the probe's summary. A subshell (its
+# callers take its output) with its own 'pids' and traps, so that its
+# processes are stopped when it ends, however it ends.
+run_latency() (
+  pids=()
+  local domain result obstacles measure
+  domain="$(pick_domain)"
+  result="$(mktemp /tmp/xhmap_latency_XXXXXX)"
+  trap 'cleanup; rm -f "$result"' EXIT
+  trap 'exit 1' INT TERM
   "$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml --domain "$domain" \
     > /dev/null 2>&1 &
-  local obstacles=$!
-  "$probe" measure --domain "$domain" --seconds "$(( $2 + 4 ))" > /tmp/xhmap_latency_$$.txt &
-  local measure=$!
+  obstacles=$!
+  pids+=("$obstacles")
+  "$probe" measure --domain "$domain" --seconds "$(( $2 + 4 ))" > "$result" &
+  measure=$!
+  pids+=("$measure")
   sleep 1
   "$probe" publish --domain "$domain" --rate "$1" --seconds "$2" > /dev/null
   wait "$measure"
   kill -TERM "$obstacles" 2>/dev/null
   wait "$obstacles" 2>/dev/null
-  cat /tmp/xhmap_latency_$$.txt
-  rm -f /tmp/xhmap_latency_$$.txt
-}
+  pids=()
+  cat "$result"
+)
 
 echo "== 1. latency at 30 Hz"
 run_latency 30 10
@@ -44,7 +58,7 @@ for rate in 30 60 120 240; do
 done
 
 echo "== 3. resident memory of the demo services"
-domain=$(( (RANDOM % 100) + 100 ))
+domain="$(pick_domain)"
 "$build/services/tilt/xhmap-tilt" --config config/tilt.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)
 "$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)
 "$build/services/camera/xhmap-camera" --config config/camera.yaml --domain "$domain" >/dev/null 2>&1 & pids+=($!)

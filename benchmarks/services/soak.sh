@@ -26,7 +26,8 @@ readonly sample_period_s=10 warmup_s=30 growth_limit_kb=2048 startup_s=5
 
 export FASTRTPS_DEFAULT_PROFILES_FILE="$root/qos_profiles/xhmap_profiles.xml"
 export ROS_LOCALHOST_ONLY=1
-domain=$(( (RANDOM % 200) + 1 ))
+# A random free domain, from the range every test uses (tests/support).
+domain="$(PYTHONPATH="$root/tests/support" python3 -m xhmap_testing.domains)"
 work="$(mktemp -d /tmp/xhmap_soak_XXXXXX)"
 config="$root/tests/services"
 
