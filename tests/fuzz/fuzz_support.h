@@ -34,6 +34,15 @@ void Keep(const T& value) {
   asm volatile("" : : "g"(&value) : "memory");
 }
 
+// True for one input in 'every', picked by a hash of its bytes (FNV-1a), so
+// a saved input replays the same way. For costly steps (drawing pictures)
+// that would otherwise hold a target to a few hundred inputs a second.
+inline bool OneIn(std::uint32_t every, const std::uint8_t* data, std::size_t size) {
+  std::uint32_t h = 2166136261u;
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 16777619u;
+  return h % every == 0;
+}
+
 // A file of this process that each input is written to, for readers that
 // take a path. Lives on tmpfs when there is one.
 class ScratchFile {

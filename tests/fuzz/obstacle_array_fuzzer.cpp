@@ -35,7 +35,11 @@ const xhmap::xh::OccupancyGrid& DemoGrid() {
   return grid;
 }
 
-void Viewer(const xhmap_msgs::msg::dds_::ObstacleArray_& msg) {
+// One input in kRenderEvery draws its tracks on the grid: drawing every
+// one held the target near 250 inputs/s.
+constexpr std::uint32_t kRenderEvery = 16;
+
+void Viewer(const xhmap_msgs::msg::dds_::ObstacleArray_& msg, bool render) {
   std::vector<xhmap::xh::TrackMark> marks;
   std::vector<xhmap::clients::TrackLine> lines;
   xhmap::clients::FromTracksMessage(msg, marks, lines);
@@ -48,6 +52,7 @@ void Viewer(const xhmap_msgs::msg::dds_::ObstacleArray_& msg) {
     XHMAP_FUZZ_CHECK(std::isfinite(mark.x_m) && std::isfinite(mark.y_m));
     XHMAP_FUZZ_CHECK(std::isfinite(mark.width_m) && mark.width_m >= 0.0);
   }
+  if (!render) return;
   const cv::Mat picture = xhmap::xh::RenderOccupancyGrid(DemoGrid(), {}, 6, marks);
   XHMAP_FUZZ_CHECK(!picture.empty());
 }
@@ -72,7 +77,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           data, size, sample.message, xhmap::fuzz::kMaxSampleBytes) != xhmap::dds::Received::kOk) {
     return 0;
   }
-  Viewer(sample.message);
+  Viewer(sample.message, xhmap::fuzz::OneIn(kRenderEvery, data, size));
   PythonView(sample);
   return 0;
 }

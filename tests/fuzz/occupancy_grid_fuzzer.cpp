@@ -22,8 +22,11 @@ namespace {
 using Message = nav_msgs::msg::dds_::OccupancyGrid_;
 
 // Largest grid rendered to a picture [cells]. RenderOccupancyGrid draws
-// 6 x 6 pixels per cell; bigger grids only cost time and memory here.
+// 6 x 6 pixels per cell; bigger grids only cost time and memory here. Of
+// the grids that fit, one input in kRenderEvery is drawn: drawing every one
+// held the target near 250 inputs/s.
 constexpr std::size_t kMaxRenderedCells = 1u << 12;
+constexpr std::uint32_t kRenderEvery = 16;
 
 void TerminalPicture(const Message& g) {
   // As grid_viewer_main.cpp Show() builds its view.
@@ -40,12 +43,12 @@ void TerminalPicture(const Message& g) {
   for (const std::string& line : lines) XHMAP_FUZZ_CHECK(line.size() <= 78);
 }
 
-void Snapshot(const Message& g) {
+void Snapshot(const Message& g, bool render) {
   xhmap::xh::OccupancyGrid grid;
   if (!xhmap::clients::FromGridMessage(g, grid)) return;
   XHMAP_FUZZ_CHECK(grid.width > 0 && grid.height > 0);
   XHMAP_FUZZ_CHECK(grid.data.size() == static_cast<std::size_t>(grid.width) * grid.height);
-  if (grid.data.size() > kMaxRenderedCells) return;
+  if (!render || grid.data.size() > kMaxRenderedCells) return;
   const cv::Mat picture = xhmap::xh::RenderOccupancyGrid(grid, {}, 6, {});
   XHMAP_FUZZ_CHECK(!picture.empty());
 }
@@ -69,7 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   TerminalPicture(sample.message);
-  Snapshot(sample.message);
+  Snapshot(sample.message, xhmap::fuzz::OneIn(kRenderEvery, data, size));
   PythonView(sample);
   return 0;
 }

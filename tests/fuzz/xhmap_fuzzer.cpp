@@ -21,12 +21,6 @@ constexpr int kMaxRenderedCells = 16;
 constexpr int kMaxRenderedBins = 3;
 constexpr std::uint32_t kRenderEvery = 16;
 
-std::uint32_t Fnv1a(const std::uint8_t* data, std::size_t size) {
-  std::uint32_t h = 2166136261u;
-  for (std::size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 16777619u;
-  return h;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -40,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   XHMAP_FUZZ_CHECK(map.layout.bands() == static_cast<int>(msg.bands()));
   XHMAP_FUZZ_CHECK(map.counts.size() == static_cast<std::size_t>(map.layout.cells()));
   if (map.layout.cells() > kMaxRenderedCells || map.layout.bins() > kMaxRenderedBins ||
-      Fnv1a(data, size) % kRenderEvery != 0) {
+      !xhmap::fuzz::OneIn(kRenderEvery, data, size)) {
     return 0;
   }
   const cv::Mat picture = xhmap::xh::RenderXhMap(map);

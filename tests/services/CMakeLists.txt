@@ -8,6 +8,10 @@ target_include_directories(xhmap_service_probe PRIVATE ${PROJECT_SOURCE_DIR})
 xhmap_target_warnings(xhmap_service_probe)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(sanitized_flag "")
+if(XHMAP_SANITIZE)
+  set(sanitized_flag --sanitized)
+endif()
 foreach(scenario grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile hostile_bytes
                  calibrate)
   add_test(NAME services_${scenario}
@@ -15,7 +19,7 @@ foreach(scenario grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile ho
             --bin ${PROJECT_BINARY_DIR} --config ${CMAKE_CURRENT_SOURCE_DIR}
             --profiles ${XHMAP_QOS_PROFILES_FILE}
             --cyclone-config ${PROJECT_SOURCE_DIR}/tests/interop/cyclonedds_localhost.xml
-            --scenario ${scenario})
+            --scenario ${scenario} ${sanitized_flag})
   set_tests_properties(services_${scenario} PROPERTIES LABELS dds TIMEOUT 150 RUN_SERIAL TRUE
     ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 endforeach()
@@ -25,6 +29,6 @@ endforeach()
 add_test(NAME services_kill_cycle
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_services.py
           --bin ${PROJECT_BINARY_DIR} --config ${CMAKE_CURRENT_SOURCE_DIR}
-          --profiles ${XHMAP_QOS_PROFILES_FILE} --scenario kill_cycle)
+          --profiles ${XHMAP_QOS_PROFILES_FILE} --scenario kill_cycle ${sanitized_flag})
 set_tests_properties(services_kill_cycle PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE
   ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")

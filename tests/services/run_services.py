@@ -70,6 +70,10 @@ def main():
     parser.add_argument("--cyclone-config", help="Cyclone DDS XML for the cyclone scenario")
     parser.add_argument("--scenario", required=True, choices=sorted(SCENARIOS))
     parser.add_argument("--domain", type=int)
+    parser.add_argument("--sanitized", action="store_true",
+                        help="the services are built with AddressSanitizer: resident memory "
+                        "says nothing (freed memory is held in quarantine) and they run "
+                        "several times slower")
     args = parser.parse_args()
     exit_on_signals()
     run = Run(args)

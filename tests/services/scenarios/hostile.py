@@ -125,7 +125,11 @@ def scenario_hostile_bytes(run):
                       "%s: counted as %s (%d of %d), lost (%d) or reclaimed (%d reader resets)"
                       % (what, key, got - want + HOSTILE_REPEATS, HOSTILE_REPEATS, lost, resets))
         else:
-            enough = want - HOSTILE_REPEATS + 1 if kind == "imu" else want
+            # A sanitized service is slow enough that the camera's stream
+            # may push a hostile disparity sample out of the keep-last
+            # history before it is taken, as for IMU samples.
+            shared = kind == "imu" or run.args.sanitized
+            enough = want - HOSTILE_REPEATS + 1 if shared else want
             run.check(got >= enough, "%s: counted as %s (%d, expected %d)" % (what, key, got, want))
         run.check(obstacles.running(), "%s: the obstacle service is alive" % what)
         mark = watch.line_count()
@@ -135,6 +139,8 @@ def scenario_hostile_bytes(run):
         # the service, over limits.max_resident_mb, makes its readers again
         # (it looks once a second). Poll for that.
         deadline = time.monotonic() + 5
+        if run.args.sanitized:
+            continue  # ASan holds freed memory in quarantine: RSS is no bound
         rss = rss_kb(obstacles.pid)
         while rss > rss_before + HOSTILE_RSS_MARGIN_KB and time.monotonic() < deadline:
             time.sleep(0.2)
