@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: every label (unit, dds,
-# interop, python, docker) in the release tree; with XHMAP_TEST_SANITIZED=1,
-# then also, in the sanitized tree (scripts/build.sh --sanitize: clang,
-# ASan + UBSan, libFuzzer), the labels unit and dds again and a short run of
-# every fuzz target (label fuzz).
+# interop, python, docker) in the release tree; then, in the sanitized tree
+# (scripts/build.sh --sanitize: clang, ASan + UBSan, libFuzzer), the labels
+# unit and dds again and a short run of every fuzz target (label fuzz).
+# XHMAP_TEST_SANITIZED=0 leaves the sanitized tree out.
 # All DDS traffic stays on this machine: the tests use the localhost-only
 # transport profile and a random domain id per run.
 #
@@ -17,7 +17,7 @@ sanitized="${XHMAP_SANITIZE_BUILD_DIR:-$root/build-sanitize}"
 bash "$root/scripts/build.sh"
 status=0
 (cd "$build" && ctest --output-on-failure --timeout 300 -j 2 "$@") || status=$?
-if [ $# -gt 0 ] || [ "${XHMAP_TEST_SANITIZED:-0}" != "1" ]; then
+if [ $# -gt 0 ] || [ "${XHMAP_TEST_SANITIZED:-1}" != "1" ]; then
   exit "$status"
 fi
 
