@@ -22,6 +22,7 @@ find_package(OpenCVModules REQUIRED COMPONENTS core imgproc calib3d imgcodecs vi
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+include(XhmapCli11)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -3,6 +3,14 @@
 add_library(xhmap_program INTERFACE)
 target_link_libraries(xhmap_program INTERFACE xhmap_geometry)
 
+# The command line of every program: CLI11 with the project's exit statuses
+# and the options several programs share.
+add_library(xhmap_command_line STATIC command_line.cpp)
+target_link_libraries(xhmap_command_line PUBLIC xhmap_geometry CLI11::CLI11)
+xhmap_target_warnings(xhmap_command_line)
+
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_program_test SOURCES guarded_main_test.cpp LIBRARIES xhmap_program)
+  xhmap_add_gtest(NAME xhmap_command_line_test SOURCES command_line_test.cpp
+                  LIBRARIES xhmap_command_line xhmap_test_support)
 endif()

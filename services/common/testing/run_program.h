@@ -5,6 +5,16 @@
 
 namespace xhmap::testing {
 
+// What a program run wrote and how it ended.
+struct ProgramRun {
+  int status = -1;  // exit status, -1 when a signal ended it
+  std::string out;  // standard output
+  std::string err;  // standard error
+};
+
+// Runs 'binary' with 'args' (a shell word list), standard input empty.
+ProgramRun RunProgram(const std::string& binary, const std::string& args);
+
 // The status RunWithoutThreads() returns when the stack limit cannot be raised.
 constexpr int kCannotLimit = 99;
 

@@ -1,0 +1,145 @@
+#include "services/common/program/command_line.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <utility>
+
+namespace xhmap::program {
+namespace {
+
+// Strict: the whole of 'text' one finite number.
+bool ParseFinite(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+// The fields of 'text' between commas, empty ones included.
+std::vector<std::string> Fields(const std::string& text) {
+  std::vector<std::string> fields;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', begin);
+    fields.push_back(text.substr(begin, comma - begin));
+    if (comma == std::string::npos) return fields;
+    begin = comma + 1;
+  }
+}
+
+// CLI11's messages are single lines but for a few that list choices.
+std::string OneLine(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+template <typename Parse>
+std::optional<int> Run(CLI::App& app, std::ostream& out, std::ostream& err, Parse parse) {
+  try {
+    parse();
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    err << app.get_name() << ": " << OneLine(e.what()) << " (see --help)\n";
+    return kExitUsage;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+const std::vector<std::string>& TransportProfiles() {
+  static const std::vector<std::string> kProfiles = {"default", "localhost", "udp",
+                                                     "discovery_client"};
+  return kProfiles;
+}
+
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv) {
+  return ParseCommandLine(app, argc, argv, std::cout, std::cerr);
+}
+
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv,
+                                    std::ostream& out, std::ostream& err) {
+  return Run(app, out, err, [&] { app.parse(argc, argv); });
+}
+
+std::optional<int> ParseArguments(CLI::App& app, std::vector<std::string> args, std::ostream& out,
+                                  std::ostream& err) {
+  // CLI11 takes a vector last argument first.
+  std::reverse(args.begin(), args.end());
+  return Run(app, out, err, [&] { app.parse(std::move(args)); });
+}
+
+CLI::Option* AddDomainOption(CLI::App& app, int* domain_id, const std::string& when_absent) {
+  CLI::Option* option =
+      app.add_option("--domain", *domain_id,
+                     "DDS domain id, 0 to " + std::to_string(kMaxDomainId) +
+                         (when_absent.empty() ? std::string(" (required)")
+                                              : " (default: " + when_absent + ")"))
+          ->check(CLI::Range(0, kMaxDomainId));
+  if (when_absent.empty()) option->required();
+  return option;
+}
+
+CLI::Option* AddProfilesOption(CLI::App& app, std::string* profiles_file) {
+  return app.add_option("--profiles", *profiles_file,
+                        "Fast DDS XML profiles file (default: FASTRTPS_DEFAULT_PROFILES_FILE)");
+}
+
+CLI::Option* AddTransportOption(CLI::App& app, std::string* transport) {
+  return app
+      .add_option("--transport", *transport,
+                  "participant profile; ROS_LOCALHOST_ONLY=1 forces localhost")
+      ->check(CLI::IsMember(TransportProfiles()))
+      ->capture_default_str();
+}
+
+CLI::Validator Finite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double ignored = 0.0;
+        return ParseFinite(text, &ignored) ? "" : "expected a finite number, got '" + text + "'";
+      },
+      "NUMBER");
+}
+
+CLI::Validator FiniteList(std::size_t count) {
+  const std::string name = count == 0 ? "X,..." : "X" + std::string(count > 1 ? ",..." : "");
+  return CLI::Validator(
+      [count](std::string& text) -> std::string {
+        const std::vector<std::string> fields = Fields(text);
+        double ignored = 0.0;
+        const bool numbers = std::all_of(fields.begin(), fields.end(), [&](const std::string& f) {
+          return ParseFinite(f, &ignored);
+        });
+        if (!numbers) return "expected comma-separated finite numbers, got '" + text + "'";
+        if (count != 0 && fields.size() != count) {
+          return "expected " + std::to_string(count) + " comma-separated numbers, got '" + text +
+                 "'";
+        }
+        return "";
+      },
+      name);
+}
+
+std::vector<double> SplitFiniteList(const std::string& text) {
+  std::vector<double> values;
+  for (const std::string& field : Fields(text)) {
+    double v = 0.0;
+    if (ParseFinite(field, &v)) values.push_back(v);
+  }
+  return values;
+}
+
+}  // namespace xhmap::program

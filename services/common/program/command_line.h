@@ -1,0 +1,59 @@
+#ifndef XHMAP_PROGRAM_COMMAND_LINE_H_
+#define XHMAP_PROGRAM_COMMAND_LINE_H_
+
+#include <cstddef>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+// What every program's command line shares: CLI11 with the project's exit
+// statuses and messages, and the options several programs have.
+namespace xhmap::program {
+
+// Exit status after a command line that cannot be used.
+inline constexpr int kExitUsage = 2;
+
+// The largest DDS domain id: above it the RTPS port formula leaves the valid
+// port range.
+inline constexpr int kMaxDomainId = 232;
+
+// The participant profiles of qos_profiles/, the values of --transport.
+const std::vector<std::string>& TransportProfiles();
+
+// Parses argv into 'app'. Returns std::nullopt when the program goes on,
+// otherwise the status main() returns: 0 after --help (written to 'out'),
+// kExitUsage after a bad command line, reported on 'err' as the one line
+// "<program>: <what, naming the option> (see --help)".
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv);
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv,
+                                    std::ostream& out, std::ostream& err);
+
+// The same for the arguments after the program name, in order.
+std::optional<int> ParseArguments(CLI::App& app, std::vector<std::string> args, std::ostream& out,
+                                  std::ostream& err);
+
+// Shared options. Each leaves its variable as it is when the option is absent.
+// --domain N: a DDS domain id in [0, kMaxDomainId]; 'when_absent' says what
+// the program does without it (e.g. "ROS_DOMAIN_ID"), empty: required.
+CLI::Option* AddDomainOption(CLI::App& app, int* domain_id, const std::string& when_absent);
+// --profiles FILE: a Fast DDS XML profiles file.
+CLI::Option* AddProfilesOption(CLI::App& app, std::string* profiles_file);
+// --transport NAME: one of TransportProfiles().
+CLI::Option* AddTransportOption(CLI::App& app, std::string* transport);
+
+// Validators for what CLI11 converts too generously (it reads "nan", "inf"
+// and "1e999" as doubles). Finite(): one finite number.
+// FiniteList(count): comma-separated finite numbers, exactly 'count' of
+// them unless 'count' is 0.
+CLI::Validator Finite();
+CLI::Validator FiniteList(std::size_t count = 0);
+
+// The numbers of a text FiniteList() accepted.
+std::vector<double> SplitFiniteList(const std::string& text);
+
+}  // namespace xhmap::program
+
+#endif  // XHMAP_PROGRAM_COMMAND_LINE_H_
