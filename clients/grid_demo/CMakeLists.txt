@@ -1,5 +1,5 @@
 add_executable(xhmap-grid-demo grid_demo_main.cpp)
-target_link_libraries(xhmap-grid-demo PRIVATE xhmap_dds xhmap_msgs xhmap_program)
+target_link_libraries(xhmap-grid-demo PRIVATE xhmap_dds xhmap_msgs xhmap_program xhmap_command_line)
 xhmap_target_warnings(xhmap-grid-demo)
 
 if(BUILD_TESTING)

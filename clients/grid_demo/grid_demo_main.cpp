@@ -17,6 +17,7 @@
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
 
 namespace {
@@ -25,7 +26,6 @@ constexpr int kWidth = 120;           // [cells] along x (forward)
 constexpr int kHeight = 100;          // [cells] along y (left)
 constexpr float kResolution = 0.05f;  // [m/cell]
 
-constexpr int kExitUsage = 2;
 constexpr int kExitError = 4;
 
 // Fills 'grid' for time 't' [s]: free floor within a 60 degree field of view,
@@ -54,37 +54,21 @@ int Main(int argc, char** argv) {
   int domain = -1, frames = 0;
   double rate_hz = 5.0;
   std::string transport = "localhost", profiles;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    if (key == "--help" || key == "-h" || i + 1 >= argc) {
-      std::cerr << "usage: xhmap-grid-demo [--domain N] [--transport NAME] [--profiles FILE]\n"
-                   "                       [--rate HZ] [--frames N]\n"
-                   "Exit: 0 after N grids or on Ctrl-C, 2 bad arguments, 4 a DDS or other error.\n";
-      return key == "--help" || key == "-h" ? 0 : kExitUsage;
-    }
-    const std::string value = argv[++i];
-    try {
-      if (key == "--domain")
-        domain = std::stoi(value);
-      else if (key == "--transport")
-        transport = value;
-      else if (key == "--profiles")
-        profiles = value;
-      else if (key == "--rate")
-        rate_hz = std::stod(value);
-      else if (key == "--frames")
-        frames = std::stoi(value);
-      else
-        throw std::invalid_argument(key);
-    } catch (const std::exception&) {
-      std::cerr << "xhmap-grid-demo: bad option " << key << " " << value << "\n";
-      return kExitUsage;
-    }
-  }
-  if (!(rate_hz > 0.0 && rate_hz <= 100.0)) {
-    std::cerr << "xhmap-grid-demo: --rate must be in (0, 100]\n";
-    return kExitUsage;
-  }
+  CLI::App app(
+      "Publishes a nav_msgs/OccupancyGrid with two moving round obstacles on\n"
+      "rt/obstacles/grid (map QoS).\n"
+      "Exit: 0 after N grids or on Ctrl-C, 2 bad arguments, 4 a DDS or other error.",
+      "xhmap-grid-demo");
+  xhmap::program::AddDomainOption(app, &domain, "ROS_DOMAIN_ID");
+  xhmap::program::AddTransportOption(app, &transport);
+  xhmap::program::AddProfilesOption(app, &profiles);
+  app.add_option("--rate", rate_hz, "grids per second, at most 100")
+      ->check(xhmap::program::Positive())
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  app.add_option("--frames", frames, "exit after N grids (default 0: until Ctrl-C)")
+      ->check(xhmap::program::AtLeast(0));
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
 
   xhmap::dds::StopSignal stop;
   try {

@@ -9,7 +9,8 @@ xhmap_target_warnings(xhmap_grid_snapshots)
 
 add_executable(xhmap-grid-viewer grid_viewer_main.cpp)
 target_link_libraries(xhmap-grid-viewer
-  PRIVATE xhmap_grid_text xhmap_grid_snapshots xhmap_dds xhmap_msgs xhmap_program)
+  PRIVATE xhmap_grid_text xhmap_grid_snapshots xhmap_dds xhmap_msgs xhmap_program
+          xhmap_command_line)
 xhmap_target_warnings(xhmap-grid-viewer)
 
 if(BUILD_TESTING)

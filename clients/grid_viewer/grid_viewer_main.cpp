@@ -4,6 +4,7 @@
 //   xhmap-grid-viewer [--topic rt/obstacles/grid] [--domain N]
 //                     [--transport localhost] [--profiles FILE]
 //                     [--frames N] [--timeout S] [--plain]
+//                     [--snapshots DIR] [--snapshot-period S]
 // Exits 0 after N grids (or on Ctrl-C), 3 when no grid arrives within the
 // timeout, 2 on bad arguments, 4 on a DDS or any other error (the message
 // says which).
@@ -26,6 +27,7 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
+#include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
 
 namespace {
@@ -44,19 +46,14 @@ struct Args {
   double snapshot_period_s = 2.0;
 };
 
-int Usage(const std::string& problem) {
-  if (!problem.empty()) std::cerr << "xhmap-grid-viewer: " << problem << "\n";
-  std::cerr << "usage: xhmap-grid-viewer [--topic T] [--domain N] [--transport NAME]\n"
-               "                         [--profiles FILE] [--frames N] [--timeout S] [--plain]\n"
-               "                         [--snapshots DIR] [--snapshot-period S]\n"
-               "Shows nav_msgs/OccupancyGrid samples as text: forward is up, '#' occupied,\n"
-               "'+' possibly occupied, '.' free, blank unknown, '^' the robot, and below it the\n"
-               "tracks of rt/obstacles/tracks. With --snapshots, writes DIR/grid.png (with the\n"
-               "tracks) and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n"
-               "Exit: 0 after N grids or on Ctrl-C, 2 bad arguments, 3 no grid within the\n"
-               "timeout, 4 a DDS or other error.\n";
-  return problem.empty() ? 0 : 2;
-}
+// The --help text before the options.
+constexpr char kDescription[] =
+    "Shows nav_msgs/OccupancyGrid samples as text: forward is up, '#' occupied,\n"
+    "'+' possibly occupied, '.' free, blank unknown, '^' the robot, and below it the\n"
+    "tracks of rt/obstacles/tracks. With --snapshots, writes DIR/grid.png (with the\n"
+    "tracks) and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n"
+    "Exit: 0 after N grids or on Ctrl-C, 2 bad arguments, 3 no grid within the\n"
+    "timeout, 4 a DDS or other error.";
 
 void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain,
           const std::vector<xhmap::clients::TrackLine>* tracks) {
@@ -89,39 +86,22 @@ void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain,
 
 int Main(int argc, char** argv) {
   Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    if (key == "--help" || key == "-h") return Usage("");
-    if (key == "--plain") {
-      args.plain = true;
-      continue;
-    }
-    if (i + 1 >= argc) return Usage("option " + key + " needs a value");
-    const std::string value = argv[++i];
-    try {
-      if (key == "--topic") {
-        args.topic = value;
-      } else if (key == "--domain") {
-        args.domain = std::stoi(value);
-      } else if (key == "--transport") {
-        args.transport = value;
-      } else if (key == "--profiles") {
-        args.profiles = value;
-      } else if (key == "--frames") {
-        args.frames = std::stoi(value);
-      } else if (key == "--snapshots") {
-        args.snapshots = value;
-      } else if (key == "--snapshot-period") {
-        args.snapshot_period_s = std::stod(value);
-      } else if (key == "--timeout") {
-        args.timeout_s = std::stod(value);
-      } else {
-        return Usage("unknown option " + key);
-      }
-    } catch (const std::exception&) {
-      return Usage("option " + key + ": bad value '" + value + "'");
-    }
-  }
+  CLI::App app(kDescription, "xhmap-grid-viewer");
+  app.add_option("--topic", args.topic, "DDS topic of the grids")->capture_default_str();
+  xhmap::program::AddDomainOption(app, &args.domain, "ROS_DOMAIN_ID");
+  xhmap::program::AddTransportOption(app, &args.transport);
+  xhmap::program::AddProfilesOption(app, &args.profiles);
+  app.add_option("--frames", args.frames, "exit after N grids (default 0: until Ctrl-C)")
+      ->check(xhmap::program::AtLeast(0));
+  app.add_option("--timeout", args.timeout_s,
+                 "exit 3 when no grid arrives for S seconds (default 0: wait forever)")
+      ->check(xhmap::program::NonNegative());
+  app.add_flag("--plain", args.plain, "no screen clearing (always so when not a terminal)");
+  app.add_option("--snapshots", args.snapshots, "write grid.png and xhmap.png into DIR");
+  app.add_option("--snapshot-period", args.snapshot_period_s, "seconds between snapshots")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   if (!isatty(STDOUT_FILENO)) args.plain = true;
 
   xhmap::dds::StopSignal stop;

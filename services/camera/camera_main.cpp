@@ -19,12 +19,11 @@ struct CameraFile {
 int main(int argc, char** argv) {
   const xhmap::service::ServiceMainSpec spec{
       "xhmap-camera",
-      "usage: xhmap-camera [--config FILE] [--domain N] [--profiles FILE]\n"
       "Publishes 32FC1 disparity maps [px] as stereo_msgs/DisparityImage on rt/stereo/disparity,\n"
       "optionally the rectified left image (mono8) on rt/stereo/left/image_rect, and a status\n"
       "on rt/diagnostics once a second. Sources: scene, files, video, replay (see\n"
-      "config/camera.yaml; default --config config/camera.yaml). Exit: 0 stopped or source\n"
-      "finished, 1 runtime error, 2 bad arguments or configuration.\n",
+      "config/camera.yaml).\n"
+      "Exit: 0 stopped or source finished, 1 runtime error, 2 bad arguments or configuration.",
       "config/camera.yaml",
       {}};
   return xhmap::service::ServiceMain(

@@ -8,17 +8,16 @@
 int main(int argc, char** argv) {
   const xhmap::service::ServiceMainSpec spec{
       "xhmap-obstacles",
-      "usage: xhmap-obstacles [--config FILE] [--domain N] [--profiles FILE] [--calibrate [N]]\n"
       "Reads stereo_msgs/DisparityImage on rt/stereo/disparity and sensor_msgs/Imu on\n"
       "rt/tilt/imu, runs the XH-map pipeline and the UKF tracker, and publishes\n"
       "nav_msgs/OccupancyGrid on rt/obstacles/grid (transient local), the XH-map on\n"
       "rt/obstacles/xhmap, tracks on rt/obstacles/tracks and a status on rt/diagnostics.\n"
-      "--calibrate [N]: collect N frames of an empty floor (default: obstacle.calibration.\n"
-      "frames), fit the floor band and write obstacle.calibration.output, then exit.\n"
       "Exit: 0 stopped, 1 runtime error or failed calibration, 2 bad arguments or\n"
-      "configuration.\n",
+      "configuration.",
       "config/obstacle.yaml",
-      {"--calibrate"}};
+      {{"--calibrate",
+        "collect N frames of an empty floor (default: obstacle.calibration.frames), fit "
+        "the floor band, write obstacle.calibration.output and exit"}}};
   return xhmap::service::ServiceMain(
       argc, argv, spec,
       [](const xhmap::config::Dictionary& config, const xhmap::service::CommandLine& cli) {

@@ -6,11 +6,10 @@
 int main(int argc, char** argv) {
   const xhmap::service::ServiceMainSpec spec{
       "xhmap-tilt",
-      "usage: xhmap-tilt [--config FILE] [--domain N] [--profiles FILE]\n"
       "Publishes roll and pitch (REP-103, yaw unknown) as sensor_msgs/Imu on rt/tilt/imu\n"
       "and a status on rt/diagnostics once a second. Sources: simulated, csv, iio\n"
-      "(see config/tilt.yaml). Exit: 0 stopped, 1 runtime error, 2 bad arguments or\n"
-      "configuration.\n",
+      "(see config/tilt.yaml).\n"
+      "Exit: 0 stopped, 1 runtime error, 2 bad arguments or configuration.",
       "config/tilt.yaml",
       {}};
   return xhmap::service::ServiceMain(

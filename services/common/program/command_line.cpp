@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
+#include <limits>
+#include <system_error>
 #include <utility>
 
 namespace xhmap::program {
@@ -40,8 +44,26 @@ std::string OneLine(std::string text) {
   return text;
 }
 
+// A finite number for which 'keep' holds, else 'rule' in the message.
+template <typename Keep>
+CLI::Validator FiniteWhere(Keep keep, const std::string& rule) {
+  return CLI::Validator(
+      [keep, rule](std::string& text) -> std::string {
+        double v = 0.0;
+        if (ParseFinite(text, &v) && keep(v)) return "";
+        return "expected " + rule + ", got '" + text + "'";
+      },
+      "");
+}
+
 template <typename Parse>
 std::optional<int> Run(CLI::App& app, std::ostream& out, std::ostream& err, Parse parse) {
+  for (CLI::Option* option : app.get_options(std::function<bool(CLI::Option*)>{})) {
+    if (option->get_expected_max() == 1 &&
+        option->get_multi_option_policy() == CLI::MultiOptionPolicy::Throw) {
+      option->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    }
+  }
   try {
     parse();
   } catch (const CLI::CallForHelp&) {
@@ -87,7 +109,7 @@ CLI::Option* AddDomainOption(CLI::App& app, int* domain_id, const std::string& w
                      "DDS domain id, 0 to " + std::to_string(kMaxDomainId) +
                          (when_absent.empty() ? std::string(" (required)")
                                               : " (default: " + when_absent + ")"))
-          ->check(CLI::Range(0, kMaxDomainId));
+          ->check(IntegerIn(0, kMaxDomainId));
   if (when_absent.empty()) option->required();
   return option;
 }
@@ -106,16 +128,35 @@ CLI::Option* AddTransportOption(CLI::App& app, std::string* transport) {
 }
 
 CLI::Validator Finite() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double ignored = 0.0;
-        return ParseFinite(text, &ignored) ? "" : "expected a finite number, got '" + text + "'";
-      },
-      "NUMBER");
+  return FiniteWhere([](double) { return true; }, "a finite number");
 }
 
+CLI::Validator Positive() {
+  return FiniteWhere([](double v) { return v > 0.0; }, "a finite number > 0");
+}
+
+CLI::Validator NonNegative() {
+  return FiniteWhere([](double v) { return v >= 0.0; }, "a finite number >= 0");
+}
+
+CLI::Validator IntegerIn(int lo, int hi) {
+  const std::string rule = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, rule](std::string& text) -> std::string {
+        long long v = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || ptr != end || v < lo || v > hi) {
+          return "expected " + rule + ", got '" + text + "'";
+        }
+        return "";
+      },
+      "");
+}
+
+CLI::Validator AtLeast(int min) { return IntegerIn(min, std::numeric_limits<int>::max()); }
+
 CLI::Validator FiniteList(std::size_t count) {
-  const std::string name = count == 0 ? "X,..." : "X" + std::string(count > 1 ? ",..." : "");
   return CLI::Validator(
       [count](std::string& text) -> std::string {
         const std::vector<std::string> fields = Fields(text);
@@ -130,7 +171,7 @@ CLI::Validator FiniteList(std::size_t count) {
         }
         return "";
       },
-      name);
+      "");
 }
 
 std::vector<double> SplitFiniteList(const std::string& text) {

@@ -26,7 +26,8 @@ const std::vector<std::string>& TransportProfiles();
 // Parses argv into 'app'. Returns std::nullopt when the program goes on,
 // otherwise the status main() returns: 0 after --help (written to 'out'),
 // kExitUsage after a bad command line, reported on 'err' as the one line
-// "<program>: <what, naming the option> (see --help)".
+// "<program>: <what, naming the option> (see --help)". An option of one
+// value given twice takes the last, as the programs' parsers always did.
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv);
 std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv,
                                     std::ostream& out, std::ostream& err);
@@ -45,10 +46,14 @@ CLI::Option* AddProfilesOption(CLI::App& app, std::string* profiles_file);
 CLI::Option* AddTransportOption(CLI::App& app, std::string* transport);
 
 // Validators for what CLI11 converts too generously (it reads "nan", "inf"
-// and "1e999" as doubles). Finite(): one finite number.
-// FiniteList(count): comma-separated finite numbers, exactly 'count' of
-// them unless 'count' is 0.
+// and "1e999" as doubles): one finite number; one that is also > 0 or >= 0.
 CLI::Validator Finite();
+CLI::Validator Positive();
+CLI::Validator NonNegative();
+// The whole text an integer in [lo, hi]; one from 'min' up.
+CLI::Validator IntegerIn(int lo, int hi);
+CLI::Validator AtLeast(int min);
+// Comma-separated finite numbers, exactly 'count' of them unless 'count' is 0.
 CLI::Validator FiniteList(std::size_t count = 0);
 
 // The numbers of a text FiniteList() accepted.

@@ -22,6 +22,8 @@ class CommandLineTest : public ::testing::Test {
     AddTransportOption(app_, &transport_);
     app_.add_option("--scale", scale_, "a factor")->check(Finite());
     app_.add_option("--point", point_, "x,y,z [m]")->check(FiniteList(3));
+    app_.add_option("--timeout", timeout_s_, "[s]")->check(Positive());
+    app_.add_option("--linger", linger_s_, "[s]")->check(NonNegative());
   }
 
   // The status Parse() gives, std::nullopt shown as -1.
@@ -37,6 +39,8 @@ class CommandLineTest : public ::testing::Test {
   std::string transport_ = "localhost";
   double scale_ = 1.0;
   std::string point_;
+  double timeout_s_ = 1.0;
+  double linger_s_ = 1.0;
   std::ostringstream out_;
   std::ostringstream err_;
 };
@@ -86,6 +90,25 @@ TEST_F(CommandLineTest, FiniteRefusesWhatCli11WouldConvert) {
     EXPECT_EQ(Parse({"--scale", bad}), kExitUsage) << bad;
     EXPECT_TRUE(Contains(err_.str(), {"--scale", "expected a finite number"})) << err_.str();
   }
+}
+
+TEST_F(CommandLineTest, PositiveAndNonNegativeAreFinite) {
+  EXPECT_EQ(Parse({"--timeout", "0.5", "--linger", "0"}), -1);
+  EXPECT_EQ(timeout_s_, 0.5);
+  EXPECT_EQ(linger_s_, 0.0);
+  for (const char* bad : {"0", "-1", "inf", "nan"}) {
+    EXPECT_EQ(Parse({"--timeout", bad}), kExitUsage) << bad;
+    EXPECT_TRUE(Contains(err_.str(), {"--timeout: expected a finite number > 0, got '"}))
+        << err_.str();
+  }
+  EXPECT_EQ(Parse({"--linger", "-0.1"}), kExitUsage);
+  EXPECT_TRUE(Contains(err_.str(), {"--linger: expected a finite number >= 0, got '-0.1'"}))
+      << err_.str();
+}
+
+TEST_F(CommandLineTest, ARepeatedOptionTakesItsLastValue) {
+  EXPECT_EQ(Parse({"--domain", "3", "--domain=4"}), -1);
+  EXPECT_EQ(domain_, 4);
 }
 
 TEST_F(CommandLineTest, FiniteListChecksEveryNumberAndTheCount) {

@@ -1,12 +1,13 @@
 # What every service executable shares: the 'dds:' options section, the
 # command line, and the 1 Hz diagnostics publisher.
 add_library(xhmap_service STATIC service_options.cpp diagnostics.cpp)
-target_link_libraries(xhmap_service PUBLIC xhmap_dds xhmap_config xhmap_msgs xhmap_program)
+target_link_libraries(xhmap_service PUBLIC xhmap_dds xhmap_config xhmap_msgs xhmap_program
+                                           xhmap_command_line)
 xhmap_target_warnings(xhmap_service)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_service_options_test SOURCES service_options_test.cpp
-                  LIBRARIES xhmap_service)
+                  LIBRARIES xhmap_service xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_service_main_test SOURCES service_main_test.cpp
                   LIBRARIES xhmap_service)
 endif()

@@ -9,6 +9,7 @@
 #include "services/common/config/dictionary.h"
 #include "services/common/dds/shm_cleanup.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
 #include "services/common/service/service_options.h"
 
@@ -16,10 +17,10 @@ namespace xhmap::service {
 
 // What differs between the services' main() functions.
 struct ServiceMainSpec {
-  const char* name;                      // program name for messages
-  const char* usage;                     // --help text, also printed after a usage error
-  const char* default_config;            // --config default
-  std::vector<std::string> extra_flags;  // e.g. {"--calibrate"}
+  const char* name;                    // program name for messages
+  const char* description;             // what --help says before the options
+  const char* default_config;          // --config default
+  std::vector<ExtraFlag> extra_flags;  // e.g. {"--calibrate", "..."}
 };
 
 // The main() every service shares: SIGINT/SIGTERM become a stop request,
@@ -38,19 +39,17 @@ int ServeWithStop(int argc, char** argv, const ServiceMainSpec& spec, ReadOption
   CommandLine cli;
   DdsOptions dds;
   decltype(read_options(std::declval<const config::Dictionary&>(), cli)) options{};
+  CLI::App app(spec.description, spec.name);
+  AddServiceOptions(app, spec.default_config, spec.extra_flags, &cli);
+  if (const auto status = program::ParseCommandLine(app, argc, argv)) return *status;
   try {
-    cli = ParseCommandLine(argc, argv, spec.default_config, spec.extra_flags);
-    if (cli.help) {
-      std::cout << spec.usage;
-      return 0;
-    }
     const auto config = config::Dictionary::LoadFile(cli.config_path);
     if (const auto d = config.GetOptionalDictionary("dds")) dds = CreateDdsOptions(*d);
     options = read_options(config, cli);
     config.CheckAllKeysUsed();
   } catch (const std::exception& e) {
-    std::cerr << spec.name << ": " << e.what() << "\n" << spec.usage;
-    return 2;
+    std::cerr << spec.name << ": " << e.what() << "\n";
+    return program::kExitUsage;
   }
   if (!cli.profiles_file.empty()) dds.profiles_file = cli.profiles_file;
   if (cli.domain_id >= 0) dds.domain_id = cli.domain_id;

@@ -1,8 +1,7 @@
 #include "services/common/service/service_options.h"
 
-#include <stdexcept>
-
 #include "services/common/dds/environment.h"
+#include "services/common/program/command_line.h"
 
 namespace xhmap::service {
 
@@ -27,50 +26,26 @@ dds::ParticipantOptions ResolveParticipantOptions(const DdsOptions& options,
   return p;
 }
 
-CommandLine ParseCommandLine(int argc, char** argv, const std::string& default_config,
-                             const std::vector<std::string>& extra_flags) {
-  CommandLine c;
-  c.config_path = default_config;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument("option " + key + " needs a value");
-      return argv[++i];
-    };
-    if (key == "--help" || key == "-h") {
-      c.help = true;
-    } else if (key == "--config") {
-      c.config_path = value();
-    } else if (key == "--profiles") {
-      c.profiles_file = value();
-    } else if (key == "--domain") {
-      const std::string v = value();
-      try {
-        std::size_t used = 0;
-        c.domain_id = std::stoi(v, &used);
-        if (used != v.size() || c.domain_id < 0 || c.domain_id > 232) throw std::out_of_range(v);
-      } catch (const std::exception&) {
-        throw std::invalid_argument("--domain: got '" + v + "', expected an integer in [0, 232]");
-      }
-    } else {
-      bool known = false;
-      for (const auto& flag : extra_flags) {
-        if (key != flag) continue;
-        known = true;
-        c.extra = key;
-        if (i + 1 < argc && argv[i + 1][0] != '-') {
-          const std::string v = argv[++i];
-          try {
-            c.extra_count = std::stoi(v);
-          } catch (const std::exception&) {
-            throw std::invalid_argument(key + ": got '" + v + "', expected a count");
-          }
-        }
-      }
-      if (!known) throw std::invalid_argument("unknown option '" + key + "'");
-    }
+void AddServiceOptions(CLI::App& app, const std::string& default_config,
+                       const std::vector<ExtraFlag>& extra_flags, CommandLine* cli) {
+  cli->config_path = default_config;
+  app.add_option("--config", cli->config_path, "service configuration file (YAML)")
+      ->capture_default_str();
+  program::AddProfilesOption(app, &cli->profiles_file);
+  program::AddDomainOption(app, &cli->domain_id, "dds.domain_id, else ROS_DOMAIN_ID");
+  for (const ExtraFlag& flag : extra_flags) {
+    // Given without a count, the flag's value converts to 0.
+    app.add_option_function<int>(
+           flag.name,
+           [cli, name = flag.name](int count) {
+             cli->extra = name;
+             cli->extra_count = count;
+           },
+           flag.description)
+        ->expected(0, 1)
+        ->type_name("[N]")
+        ->check(program::AtLeast(1));
   }
-  return c;
 }
 
 }  // namespace xhmap::service

@@ -2,6 +2,9 @@
 #define XHMAP_SERVICE_SERVICE_OPTIONS_H_
 
 #include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "services/common/config/dictionary.h"
 #include "services/common/dds/participant.h"
@@ -28,21 +31,26 @@ DdsOptions CreateDdsOptions(const config::Dictionary& dds);
 dds::ParticipantOptions ResolveParticipantOptions(const DdsOptions& options,
                                                   const std::string& name);
 
+// A service's own flag with an optional count, e.g. "--calibrate [N]".
+struct ExtraFlag {
+  std::string name;         // "--calibrate"
+  std::string description;  // for --help
+};
+
 // What main() of every service parses before anything else.
 struct CommandLine {
   std::string config_path;
   std::string profiles_file;  // --profiles overrides dds.profiles_file
   int domain_id = -1;         // --domain overrides dds.domain_id
-  bool help = false;
-  std::string extra;    // service-specific flag seen (e.g. "--calibrate")
-  int extra_count = 0;  // its numeric argument, if any
+  std::string extra;          // service-specific flag seen (e.g. "--calibrate")
+  int extra_count = 0;        // its count, 0 when it had none
 };
 
-// Parses '--config FILE [--profiles FILE] [--domain N] [--help]' plus the
-// flags in 'extra_flags' (each may take one integer). Throws
-// std::invalid_argument with a message for the user.
-CommandLine ParseCommandLine(int argc, char** argv, const std::string& default_config,
-                             const std::vector<std::string>& extra_flags = {});
+// Adds '--config FILE' (default 'default_config'), '--profiles FILE',
+// '--domain N' and the 'extra_flags' (each with an optional count >= 1) to
+// 'app'; parsing it fills 'cli', which must outlive 'app'.
+void AddServiceOptions(CLI::App& app, const std::string& default_config,
+                       const std::vector<ExtraFlag>& extra_flags, CommandLine* cli);
 
 }  // namespace xhmap::service
 

@@ -1,40 +1,91 @@
 #include "services/common/service/service_options.h"
 
 #include <cstdlib>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+
+#include "services/common/program/command_line.h"
+#include "services/common/testing/text_assertions.h"
 
 namespace xhmap::service {
 namespace {
 
-CommandLine Parse(std::vector<std::string> args, std::vector<std::string> extra = {}) {
-  std::vector<char*> argv;
-  static std::string program = "svc";
-  argv.push_back(program.data());
-  for (auto& a : args) argv.push_back(a.data());
-  return ParseCommandLine(static_cast<int>(argv.size()), argv.data(), "default.yaml", extra);
+constexpr int kUsage = 2;
+
+// Parses 'args' as a service's command line; 'status' is std::nullopt when
+// the service would go on.
+CommandLine Parse(std::vector<std::string> args, std::optional<int>* status,
+                  std::string* error = nullptr) {
+  CLI::App app("A service.", "svc");
+  CommandLine c;
+  AddServiceOptions(app, "default.yaml", {{"--calibrate", "collect N frames"}}, &c);
+  std::ostringstream out, err;
+  *status = program::ParseArguments(app, std::move(args), out, err);
+  if (error != nullptr) *error = err.str();
+  return c;
 }
 
 TEST(ServiceOptionsTest, ParsesCommonFlags) {
-  const CommandLine c = Parse({"--config", "x.yaml", "--domain", "7", "--profiles", "p.xml"});
+  std::optional<int> status;
+  const CommandLine c =
+      Parse({"--config", "x.yaml", "--domain", "7", "--profiles", "p.xml"}, &status);
+  EXPECT_EQ(status, std::nullopt);
   EXPECT_EQ(c.config_path, "x.yaml");
   EXPECT_EQ(c.domain_id, 7);
   EXPECT_EQ(c.profiles_file, "p.xml");
-  EXPECT_FALSE(c.help);
-  EXPECT_EQ(Parse({}).config_path, "default.yaml");
+  EXPECT_EQ(c.extra, "");
+  const CommandLine defaults = Parse({}, &status);
+  EXPECT_EQ(defaults.config_path, "default.yaml");
+  EXPECT_EQ(defaults.domain_id, -1);
 }
 
-TEST(ServiceOptionsTest, ExtraFlagWithCount) {
-  const CommandLine c = Parse({"--calibrate", "30"}, {"--calibrate"});
+TEST(ServiceOptionsTest, ExtraFlagWithOrWithoutCount) {
+  std::optional<int> status;
+  CommandLine c = Parse({"--calibrate", "30"}, &status);
+  EXPECT_EQ(status, std::nullopt);
   EXPECT_EQ(c.extra, "--calibrate");
   EXPECT_EQ(c.extra_count, 30);
+  c = Parse({"--calibrate", "--config", "x.yaml"}, &status);
+  EXPECT_EQ(status, std::nullopt);
+  EXPECT_EQ(c.extra, "--calibrate");
+  EXPECT_EQ(c.extra_count, 0);
+  EXPECT_EQ(c.config_path, "x.yaml");
+  c = Parse({"--config", "x.yaml", "--calibrate"}, &status);
+  EXPECT_EQ(status, std::nullopt);
+  EXPECT_EQ(c.extra, "--calibrate");
+}
+
+TEST(ServiceOptionsTest, HelpNamesEveryOption) {
+  CLI::App app("A service.", "svc");
+  CommandLine c;
+  AddServiceOptions(app, "default.yaml", {{"--calibrate", "collect N frames"}}, &c);
+  std::ostringstream out, err;
+  EXPECT_EQ(program::ParseArguments(app, {"--help"}, out, err), 0);
+  EXPECT_TRUE(xhmap::testing::Contains(
+      out.str(), {"--config", "default.yaml", "--profiles", "--domain", "--calibrate", "[N]"}))
+      << out.str();
 }
 
 TEST(ServiceOptionsTest, RejectsUnknownAndBadValues) {
-  EXPECT_THROW(Parse({"--bogus"}), std::invalid_argument);
-  EXPECT_THROW(Parse({"--config"}), std::invalid_argument);
-  EXPECT_THROW(Parse({"--domain", "300"}), std::invalid_argument);
-  EXPECT_THROW(Parse({"--domain", "4x"}), std::invalid_argument);
+  std::optional<int> status;
+  std::string error;
+  Parse({"--bogus"}, &status, &error);
+  EXPECT_EQ(status, kUsage);
+  EXPECT_NE(error.find("--bogus"), std::string::npos) << error;
+  for (const std::vector<std::string>& args :
+       std::vector<std::vector<std::string>>{{"--config"},
+                                             {"--domain", "300"},
+                                             {"--domain", "4x"},
+                                             {"--calibrate", "0"},
+                                             {"--calibrate", "x"}}) {
+    Parse(args, &status, &error);
+    EXPECT_EQ(status, kUsage) << args[0];
+    EXPECT_NE(error.find(args[0]), std::string::npos) << error;
+  }
 }
 
 TEST(ServiceOptionsTest, DdsSection) {

@@ -28,7 +28,7 @@ xhmap_target_warnings(xhmap_xh_options)
 # Floor calibration from disparity files of an empty floor.
 add_executable(xhmap-calibrate calibrate_main.cpp)
 target_link_libraries(xhmap-calibrate PRIVATE
-  xhmap_xh_options xhmap_xh_pictures xhmap_disparity_io xhmap_program)
+  xhmap_xh_options xhmap_xh_pictures xhmap_disparity_io xhmap_program xhmap_command_line)
 xhmap_target_warnings(xhmap-calibrate)
 
 if(BUILD_TESTING)

@@ -4,17 +4,17 @@
 // Exit status: 0 written, 1 the frames show no floor, 2 bad arguments or an
 // unreadable input file, 3 the output cannot be written, 4 any other error.
 
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
+#include <stdexcept>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
 #include "services/obstacle/xh/floor_calibration.h"
 #include "services/obstacle/xh/pictures.h"
@@ -30,7 +30,6 @@ using xhmap::xh::FrameGeometry;
 using xhmap::xh::Tilt;
 
 constexpr int kExitNoFloor = 1;
-constexpr int kExitUsage = 2;
 constexpr int kExitWrite = 3;
 constexpr int kExitOtherError = 4;
 
@@ -38,37 +37,15 @@ constexpr int kExitOtherError = 4;
 // is 1 GiB.
 constexpr int kLargestSizeCapPx = 16384;
 
-const char kUsage[] =
-    "usage: xhmap-calibrate --focal F --baseline B --output FILE [options] DISPARITY...\n"
-    "\n"
+constexpr char kDescription[] =
     "Fits the floor band v_floor(d) = base + increment (d - reference) +- spread\n"
     "to disparity files of an empty floor (PNG 8/16 bit, PFM, KITTI uint16/256)\n"
-    "and writes the floor calibration file the obstacle service loads.\n"
-    "\n"
-    "  --focal F           focal length [px] (required)\n"
-    "  --baseline B        stereo baseline [m] (required)\n"
-    "  --cx X, --cy Y      principal point [px] (default: image centre)\n"
-    "  --min-disparity D   first disparity level, also the band's reference [px] (2)\n"
-    "  --max-disparity D   last disparity level [px] (64)\n"
-    "  --level-width W     width of a disparity level [px] (1)\n"
-    "  --inlier-threshold R  rows a level peak may lie off the line (3)\n"
-    "  --spread-quantile Q   fraction of floor pixels the spread covers (0.99)\n"
-    "  --roll R            roll of the camera during calibration [rad] (0)\n"
-    "  --pitch P           pitch of the camera during calibration, nose down + [rad] (0)\n"
-    "  --format NAME       auto, plain8, plain16, kitti or pfm (auto)\n"
-    "  --scale16 S         disparity per count for plain16 (1/256)\n"
-    "  --max-width N, --max-height N\n"
-    "                      largest frame read [px], 1 to 16384 (8192 x 8192); a\n"
-    "                      larger file is refused before it is decoded\n"
-    "  --estimate-roll     find the camera's roll relative to the floor in the frames\n"
-    "                      (the band is then fitted on the frames levelled by it)\n"
-    "  --plot FILE         also write the v-disparity with the fit as a PNG\n"
-    "  --quiet             no progress bar\n"
-    "  --output FILE       the floor calibration YAML file (required)\n"
-    "\n"
+    "and writes the floor calibration file the obstacle service loads.";
+
+constexpr char kExitStatuses[] =
     "Exit status: 0 written, 1 the frames show no floor, 2 bad arguments or an\n"
     "unreadable input, 3 the output cannot be written, 4 any other error (out of\n"
-    "memory, ...; the message says which).\n";
+    "memory, ...; the message says which).";
 
 struct Arguments {
   double focal = NAN;
@@ -86,101 +63,90 @@ struct Arguments {
   std::vector<std::string> inputs;
 };
 
-// Thrown for a command line that cannot be used.
-struct UsageError {
-  std::string message;
-};
-
-double ParseNumber(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(x)) {
-    throw UsageError{flag + " expects a number, got '" + text + "'"};
-  }
-  return x;
-}
-
-// A size cap [px]: the whole of 'text' a decimal integer in [1, kLargestSizeCapPx].
-int ParseSizeCap(const std::string& flag, const std::string& text) {
-  int x = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
-  if (text.empty() || ec != std::errc() || ptr != end || x < 1 || x > kLargestSizeCapPx) {
-    throw UsageError{flag + " expects an integer from 1 to " + std::to_string(kLargestSizeCapPx) +
-                     ", got '" + text + "'"};
-  }
-  return x;
-}
-
-Arguments Parse(int argc, char** argv) {
-  Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError{arg + " needs a value"};
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      throw UsageError{""};
-    } else if (arg == "--focal") {
-      a.focal = ParseNumber(arg, value());
-    } else if (arg == "--baseline") {
-      a.baseline = ParseNumber(arg, value());
-    } else if (arg == "--cx") {
-      a.cx = ParseNumber(arg, value());
-    } else if (arg == "--cy") {
-      a.cy = ParseNumber(arg, value());
-    } else if (arg == "--min-disparity") {
-      a.calibration.min_disparity_px = ParseNumber(arg, value());
-    } else if (arg == "--max-disparity") {
-      a.calibration.max_disparity_px = ParseNumber(arg, value());
-    } else if (arg == "--level-width") {
-      a.calibration.level_width_px = ParseNumber(arg, value());
-    } else if (arg == "--inlier-threshold") {
-      a.calibration.inlier_threshold_rows = ParseNumber(arg, value());
-    } else if (arg == "--spread-quantile") {
-      a.calibration.spread_quantile = ParseNumber(arg, value());
-    } else if (arg == "--roll") {
-      a.tilt.roll_rad = ParseNumber(arg, value());
-    } else if (arg == "--pitch") {
-      a.tilt.pitch_rad = ParseNumber(arg, value());
-    } else if (arg == "--format") {
-      a.format = value();
-    } else if (arg == "--scale16") {
-      a.scale16 = ParseNumber(arg, value());
-    } else if (arg == "--max-width") {
-      a.size_limit.max_width_px = ParseSizeCap(arg, value());
-    } else if (arg == "--max-height") {
-      a.size_limit.max_height_px = ParseSizeCap(arg, value());
-    } else if (arg == "--output" || arg == "-o") {
-      a.output = value();
-    } else if (arg == "--plot") {
-      a.plot = value();
-    } else if (arg == "--estimate-roll") {
-      a.calibration.estimate_roll = true;
-    } else if (arg == "--quiet") {
-      a.quiet = true;
-    } else if (!arg.empty() && arg[0] == '-') {
-      throw UsageError{"unknown option " + arg};
-    } else {
-      a.inputs.push_back(arg);
-    }
-  }
-  if (!(a.focal > 0.0)) throw UsageError{"--focal must be given and positive"};
-  if (!(a.baseline > 0.0)) throw UsageError{"--baseline must be given and positive"};
-  if (a.output.empty()) throw UsageError{"--output must be given"};
-  if (a.inputs.empty()) throw UsageError{"no disparity files given"};
-  if (!(std::abs(a.tilt.roll_rad) < 1.0 && std::abs(a.tilt.pitch_rad) < 1.0)) {
-    throw UsageError{"--roll and --pitch must be below 1 rad"};
-  }
-  if (!(a.scale16 > 0.0)) throw UsageError{"--scale16 must be positive"};
+// Parses the command line into 'a'; returns the exit status when the
+// program ends here (after --help or a bad command line).
+std::optional<int> Parse(int argc, char** argv, Arguments* a) {
+  using xhmap::program::Finite;
+  using xhmap::program::Positive;
+  CLI::App app(kDescription, "xhmap-calibrate");
+  app.footer(kExitStatuses);
+  app.add_option("--focal", a->focal, "focal length [px]")->required()->check(Positive());
+  app.add_option("--baseline", a->baseline, "stereo baseline [m]")->required()->check(Positive());
+  app.add_option("--cx", a->cx, "principal point column [px] (default: image centre)")
+      ->check(Finite());
+  app.add_option("--cy", a->cy, "principal point row [px] (default: image centre)")
+      ->check(Finite());
+  app.add_option("--min-disparity", a->calibration.min_disparity_px,
+                 "first disparity level, also the band's reference [px]")
+      ->check(Finite())
+      ->capture_default_str();
+  app.add_option("--max-disparity", a->calibration.max_disparity_px, "last disparity level [px]")
+      ->check(Finite())
+      ->capture_default_str();
+  app.add_option("--level-width", a->calibration.level_width_px, "width of a disparity level [px]")
+      ->check(Finite())
+      ->capture_default_str();
+  app.add_option("--inlier-threshold", a->calibration.inlier_threshold_rows,
+                 "rows a level peak may lie off the line")
+      ->check(Finite())
+      ->capture_default_str();
+  app.add_option("--spread-quantile", a->calibration.spread_quantile,
+                 "fraction of floor pixels the spread covers")
+      ->check(Finite())
+      ->capture_default_str();
+  app.add_option("--roll", a->tilt.roll_rad,
+                 "roll of the camera during calibration [rad], below 1 in magnitude (0)")
+      ->check(Finite());
+  app.add_option("--pitch", a->tilt.pitch_rad,
+                 "pitch of the camera during calibration, nose down + [rad], below 1 in "
+                 "magnitude (0)")
+      ->check(Finite());
+  app.add_option("--format", a->format, "auto, plain8, plain16, kitti or pfm")
+      ->check(CLI::Validator(
+          [](std::string& name) -> std::string {
+            try {
+              xhmap::io::ParseDisparityFormat(name);
+            } catch (const std::exception& e) {
+              return e.what();
+            }
+            return "";
+          },
+          ""))
+      ->capture_default_str();
+  app.add_option("--scale16", a->scale16, "disparity per count for plain16 (1/256)")
+      ->check(Positive());
+  const auto size_cap = xhmap::program::IntegerIn(1, kLargestSizeCapPx);
+  app.add_option("--max-width", a->size_limit.max_width_px,
+                 "largest frame width read [px]; a larger file is refused before it is decoded")
+      ->type_name("N")
+      ->check(size_cap)
+      ->capture_default_str();
+  app.add_option("--max-height", a->size_limit.max_height_px,
+                 "largest frame height read [px]; a larger file is refused before it is decoded")
+      ->type_name("N")
+      ->check(size_cap)
+      ->capture_default_str();
+  app.add_flag("--estimate-roll", a->calibration.estimate_roll,
+               "find the camera's roll relative to the floor in the frames (the band is then "
+               "fitted on the frames levelled by it)");
+  app.add_option("--plot", a->plot, "also write the v-disparity with the fit as a PNG")
+      ->type_name("FILE");
+  app.add_flag("--quiet", a->quiet, "no progress bar");
+  app.add_option("-o,--output", a->output, "the floor calibration YAML file")
+      ->required()
+      ->type_name("FILE");
+  app.add_option("DISPARITY", a->inputs, "disparity files of an empty floor")->required();
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return status;
   try {
-    xhmap::xh::ValidateCalibrationOptions(a.calibration);
+    if (!(std::abs(a->tilt.roll_rad) < 1.0 && std::abs(a->tilt.pitch_rad) < 1.0)) {
+      throw std::invalid_argument("--roll and --pitch must be below 1 rad");
+    }
+    xhmap::xh::ValidateCalibrationOptions(a->calibration);
   } catch (const std::invalid_argument& e) {
-    throw UsageError{e.what()};
+    std::fprintf(stderr, "xhmap-calibrate: %s (see --help)\n", e.what());
+    return xhmap::program::kExitUsage;
   }
-  return a;
+  return std::nullopt;
 }
 
 void Progress(std::size_t done, std::size_t total) {
@@ -214,24 +180,8 @@ void PrintFit(const CalibrationResult& r, const Arguments& a) {
 
 int Main(int argc, char** argv) {
   Arguments args;
-  try {
-    args = Parse(argc, argv);
-  } catch (const UsageError& e) {
-    if (e.message.empty()) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    std::fprintf(stderr, "xhmap-calibrate: %s\n\n%s", e.message.c_str(), kUsage);
-    return kExitUsage;
-  }
-
-  xhmap::io::DisparityFormat format;
-  try {
-    format = xhmap::io::ParseDisparityFormat(args.format);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "xhmap-calibrate: --format: %s\n", e.what());
-    return kExitUsage;
-  }
+  if (const auto status = Parse(argc, argv, &args)) return *status;
+  const xhmap::io::DisparityFormat format = xhmap::io::ParseDisparityFormat(args.format);
 
   FloorCalibrator calibrator(args.calibration);
   cv::Size size;
@@ -249,7 +199,7 @@ int Main(int argc, char** argv) {
   } catch (const std::exception& e) {
     if (!args.quiet) std::fputc('\n', stderr);
     std::fprintf(stderr, "xhmap-calibrate: %s\n", e.what());
-    return kExitUsage;
+    return xhmap::program::kExitUsage;
   }
 
   FrameGeometry geometry;

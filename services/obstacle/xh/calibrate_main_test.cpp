@@ -134,7 +134,7 @@ TEST(CalibrateMainTest, SizeCapMustBeAnIntegerFrom1To16384) {
   for (const char* flag : {"--max-width", "--max-height"}) {
     for (const char* value : {"0", "-1", "16385", "1.5", "abc", "''", "8192x", "99999999999"}) {
       EXPECT_EQ(ExitStatus(cli + flag + " " + value + " some.pfm"), 2) << flag << " " << value;
-      EXPECT_TRUE(OutputHas(std::string(flag) + " expects an integer from 1 to 16384"))
+      EXPECT_TRUE(OutputHas(std::string(flag) + ": expected an integer from 1 to 16384"))
           << last_output;
     }
     EXPECT_EQ(ExitStatus(cli + flag), 2);  // no value
