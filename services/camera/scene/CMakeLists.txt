@@ -12,6 +12,7 @@ xhmap_target_warnings(xhmap_scene_options)
 # Renders a scene file to disparity, label and image files.
 add_executable(xhmap-scene scene_main.cpp)
 target_link_libraries(xhmap-scene PRIVATE xhmap_scene_options xhmap_disparity_io xhmap_program
+                                          xhmap_command_line
                                           OpenCV::imgcodecs)
 xhmap_target_warnings(xhmap-scene)
 

@@ -6,13 +6,13 @@
 // Writes, for frame i at t = i / rate: disparity_<i>.{pfm,png,pgm},
 // label_<i>.png (16-bit, see scene::Label), with --images left_<i>.png and
 // right_<i>.png, and ground_truth.csv with one row per obstacle and frame.
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -22,11 +22,11 @@
 #include "services/camera/scene/scene_options.h"
 #include "services/common/config/dictionary.h"
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
 
 namespace {
 
-constexpr int kBadArguments = 2;
 constexpr int kMaxFrames = 1000000;
 
 struct Arguments {
@@ -34,104 +34,53 @@ struct Arguments {
   std::string out_dir;
   int frames = 1;
   double rate_hz = 10.0;
+  std::string format_name = "pfm";
   xhmap::io::DisparityFormat format = xhmap::io::DisparityFormat::kPfm;
   std::string extension = ".pfm";
   bool images = false;
-  bool help = false;
 };
 
-void PrintUsage(std::ostream& out) {
-  out << "Usage: xhmap-scene SCENE.yaml --out DIR [--frames N] [--rate HZ]\n"
-         "                   [--format pfm|kitti|plain8] [--images]\n"
-         "\n"
-         "Renders N frames (default 1) of a synthetic scene at t = i / HZ\n"
-         "(default 10 Hz) into DIR (created if missing):\n"
-         "  disparity_NNNNNN.pfm|png|pgm  disparity [px], 0 = no match\n"
-         "                                (pfm: float, default; kitti: 16-bit value/256;\n"
-         "                                plain8: 8-bit, rounded)\n"
-         "  label_NNNNNN.png              16-bit labels: 0 none, 1 floor, 2 + i obstacle i\n"
-         "  left_NNNNNN.png, right_NNNNNN.png   textured grey images (with --images)\n"
-         "  ground_truth.csv              frame, time, obstacle index, x, y, footprint x, y,\n"
-         "                                height, vx, vy (base_link, metres, m/s)\n"
-         "Exit status: 0 on success, 2 on bad arguments or a bad scene file, 1 when\n"
-         "output cannot be written or on any other error (out of memory, ...).\n";
-}
+constexpr char kDescription[] =
+    "Renders N frames of a synthetic scene at t = i / HZ into DIR (created if missing):\n"
+    "  disparity_NNNNNN.pfm|png|pgm  disparity [px], 0 = no match\n"
+    "                                (pfm: float, default; kitti: 16-bit value/256;\n"
+    "                                plain8: 8-bit, rounded)\n"
+    "  label_NNNNNN.png              16-bit labels: 0 none, 1 floor, 2 + i obstacle i\n"
+    "  left_NNNNNN.png, right_NNNNNN.png   textured grey images (with --images)\n"
+    "  ground_truth.csv              frame, time, obstacle index, x, y, footprint x, y,\n"
+    "                                height, vx, vy (base_link, metres, m/s)";
 
-std::string NeedValue(int argc, char** argv, int& i) {
-  const std::string flag = argv[i];
-  if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-  return argv[++i];
-}
+constexpr char kExitStatuses[] =
+    "Exit status: 0 on success, 2 on bad arguments or a bad scene file, 1 when\n"
+    "output cannot be written or on any other error (out of memory, ...).";
 
-int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
-  std::size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+// Parses the command line into 'a'; returns the exit status when the
+// program ends here (after --help or a bad command line).
+std::optional<int> Parse(int argc, char** argv, Arguments* a) {
+  CLI::App app(kDescription, "xhmap-scene");
+  app.footer(kExitStatuses);
+  app.add_option("SCENE", a->scene_path, "scene file (YAML, see config/scenes/)")->required();
+  app.add_option("--out", a->out_dir, "output folder")->required()->type_name("DIR");
+  app.add_option("--frames", a->frames, "frames to render")
+      ->check(xhmap::program::IntegerIn(1, kMaxFrames))
+      ->capture_default_str();
+  app.add_option("--rate", a->rate_hz, "frame rate [Hz]: frame i is at t = i / HZ")
+      ->type_name("HZ")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  app.add_option("--format", a->format_name, "disparity file format")
+      ->check(CLI::IsMember({"pfm", "kitti", "plain8"}))
+      ->capture_default_str();
+  app.add_flag("--images", a->images, "also write the left and right images");
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return status;
+  if (a->format_name == "kitti") {
+    a->format = xhmap::io::DisparityFormat::kKitti16;
+    a->extension = ".png";
+  } else if (a->format_name == "plain8") {
+    a->format = xhmap::io::DisparityFormat::kPlain8;
+    a->extension = ".pgm";
   }
-  if (used != text.size() || text.empty() || value < lo || value > hi) {
-    throw std::invalid_argument(flag + ": got '" + text + "', expected an integer in [" +
-                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return static_cast<int>(value);
-}
-
-double ParsePositive(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(flag + ": got '" + text + "', expected a positive number");
-  }
-  return value;
-}
-
-Arguments Parse(int argc, char** argv) {
-  Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      a.help = true;
-      return a;
-    } else if (arg == "--out") {
-      a.out_dir = NeedValue(argc, argv, i);
-    } else if (arg == "--frames") {
-      a.frames = ParseInt(arg, NeedValue(argc, argv, i), 1, kMaxFrames);
-    } else if (arg == "--rate") {
-      a.rate_hz = ParsePositive(arg, NeedValue(argc, argv, i));
-    } else if (arg == "--format") {
-      const std::string name = NeedValue(argc, argv, i);
-      if (name == "pfm") {
-        a.format = xhmap::io::DisparityFormat::kPfm;
-        a.extension = ".pfm";
-      } else if (name == "kitti") {
-        a.format = xhmap::io::DisparityFormat::kKitti16;
-        a.extension = ".png";
-      } else if (name == "plain8") {
-        a.format = xhmap::io::DisparityFormat::kPlain8;
-        a.extension = ".pgm";
-      } else {
-        throw std::invalid_argument("--format: got '" + name + "', expected pfm, kitti or plain8");
-      }
-    } else if (arg == "--images") {
-      a.images = true;
-    } else if (!arg.empty() && arg[0] == '-') {
-      throw std::invalid_argument("unknown option " + arg);
-    } else if (a.scene_path.empty()) {
-      a.scene_path = arg;
-    } else {
-      throw std::invalid_argument("unexpected argument '" + arg + "' (one scene file only)");
-    }
-  }
-  if (a.scene_path.empty()) throw std::invalid_argument("missing the scene file");
-  if (a.out_dir.empty()) throw std::invalid_argument("missing --out DIR");
-  return a;
+  return std::nullopt;
 }
 
 std::string FrameName(const std::string& dir, const std::string& stem, int frame,
@@ -178,23 +127,13 @@ void Run(const Arguments& a, const xhmap::scene::SceneOptions& options) {
 
 int Main(int argc, char** argv) {
   Arguments args;
-  try {
-    args = Parse(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "xhmap-scene: " << e.what() << "\n\n";
-    PrintUsage(std::cerr);
-    return kBadArguments;
-  }
-  if (args.help) {
-    PrintUsage(std::cout);
-    return EXIT_SUCCESS;
-  }
+  if (const auto status = Parse(argc, argv, &args)) return *status;
   xhmap::scene::SceneOptions options;
   try {
     options = xhmap::scene::LoadSceneFile(args.scene_path);
   } catch (const xhmap::config::ConfigError& e) {
     std::cerr << "xhmap-scene: bad scene file: " << e.what() << "\n";
-    return kBadArguments;
+    return xhmap::program::kExitUsage;
   }
   Run(args, options);
   return EXIT_SUCCESS;

@@ -59,7 +59,7 @@ TEST_F(SceneCliTest, HelpSucceeds) {
 
 TEST_F(SceneCliTest, BadArgumentsExitTwoWithAMessage) {
   EXPECT_EQ(Run(""), 2);
-  EXPECT_NE(Output().find("missing the scene file"), std::string::npos) << Output();
+  EXPECT_NE(Output().find("SCENE is required"), std::string::npos) << Output();
   EXPECT_EQ(Run(Demo()), 2);
   EXPECT_NE(Output().find("--out"), std::string::npos) << Output();
   EXPECT_EQ(Run(Demo() + " --out " + dir_.string() + " --format tiff"), 2);

@@ -44,18 +44,6 @@ std::string OneLine(std::string text) {
   return text;
 }
 
-// A finite number for which 'keep' holds, else 'rule' in the message.
-template <typename Keep>
-CLI::Validator FiniteWhere(Keep keep, const std::string& rule) {
-  return CLI::Validator(
-      [keep, rule](std::string& text) -> std::string {
-        double v = 0.0;
-        if (ParseFinite(text, &v) && keep(v)) return "";
-        return "expected " + rule + ", got '" + text + "'";
-      },
-      "");
-}
-
 template <typename Parse>
 std::optional<int> Run(CLI::App& app, std::ostream& out, std::ostream& err, Parse parse) {
   for (CLI::Option* option : app.get_options(std::function<bool(CLI::Option*)>{})) {
@@ -127,6 +115,16 @@ CLI::Option* AddTransportOption(CLI::App& app, std::string* transport) {
       ->capture_default_str();
 }
 
+CLI::Validator FiniteWhere(std::function<bool(double)> keep, const std::string& rule) {
+  return CLI::Validator(
+      [keep = std::move(keep), rule](std::string& text) -> std::string {
+        double v = 0.0;
+        if (ParseFinite(text, &v) && keep(v)) return "";
+        return "expected " + rule + ", got '" + text + "'";
+      },
+      "");
+}
+
 CLI::Validator Finite() {
   return FiniteWhere([](double) { return true; }, "a finite number");
 }
@@ -139,7 +137,7 @@ CLI::Validator NonNegative() {
   return FiniteWhere([](double v) { return v >= 0.0; }, "a finite number >= 0");
 }
 
-CLI::Validator IntegerIn(int lo, int hi) {
+CLI::Validator IntegerIn(long long lo, long long hi) {
   const std::string rule = "an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
   return CLI::Validator(
       [lo, hi, rule](std::string& text) -> std::string {

@@ -2,6 +2,7 @@
 #define XHMAP_PROGRAM_COMMAND_LINE_H_
 
 #include <cstddef>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -46,12 +47,14 @@ CLI::Option* AddProfilesOption(CLI::App& app, std::string* profiles_file);
 CLI::Option* AddTransportOption(CLI::App& app, std::string* transport);
 
 // Validators for what CLI11 converts too generously (it reads "nan", "inf"
-// and "1e999" as doubles): one finite number; one that is also > 0 or >= 0.
+// and "1e999" as doubles): one finite number for which 'keep' holds, the
+// message saying "expected <rule>"; any finite number; one > 0 or >= 0.
+CLI::Validator FiniteWhere(std::function<bool(double)> keep, const std::string& rule);
 CLI::Validator Finite();
 CLI::Validator Positive();
 CLI::Validator NonNegative();
 // The whole text an integer in [lo, hi]; one from 'min' up.
-CLI::Validator IntegerIn(int lo, int hi);
+CLI::Validator IntegerIn(long long lo, long long hi);
 CLI::Validator AtLeast(int min);
 // Comma-separated finite numbers, exactly 'count' of them unless 'count' is 0.
 CLI::Validator FiniteList(std::size_t count = 0);

@@ -11,7 +11,7 @@ xhmap_target_warnings(xhmap_ukf)
 add_library(xhmap_ukf_tools STATIC
   filter_csv.cpp
   paper_experiment.cpp)
-target_link_libraries(xhmap_ukf_tools PUBLIC xhmap_ukf PRIVATE xhmap_text)
+target_link_libraries(xhmap_ukf_tools PUBLIC xhmap_ukf xhmap_command_line PRIVATE xhmap_text)
 xhmap_target_warnings(xhmap_ukf_tools)
 
 add_library(xhmap_ukf_plot STATIC plot.cpp)

@@ -6,9 +6,13 @@
 #include <cstdlib>
 #include <istream>
 #include <limits>
+#include <map>
 #include <ostream>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
+#include "services/common/program/command_line.h"
 #include "services/common/text/bounded_line.h"
 
 namespace xhmap::ukf {
@@ -40,27 +44,6 @@ std::vector<std::string> Split(const std::string& s, char separator) {
   while (std::getline(stream, field, separator)) fields.push_back(field);
   if (!s.empty() && s.back() == separator) fields.emplace_back();
   return fields;
-}
-
-double OptionNumber(const std::string& option, const std::string& value) {
-  double v = 0.0;
-  if (!ParseNumber(value, &v)) {
-    throw UsageError(option + ": expected a finite number, got '" + value + "'");
-  }
-  return v;
-}
-
-std::vector<double> OptionList(const std::string& option, const std::string& value) {
-  std::vector<double> list;
-  for (const std::string& field : Split(value, ',')) {
-    double v = 0.0;
-    if (!ParseNumber(field, &v)) {
-      throw UsageError(option + ": expected comma-separated finite numbers, got '" + value + "'");
-    }
-    list.push_back(v);
-  }
-  if (list.empty()) throw UsageError(option + ": expected comma-separated finite numbers");
-  return list;
 }
 
 int StateDim(FilterModel model) { return model == FilterModel::kConstantPosition ? 2 : 4; }
@@ -175,118 +158,80 @@ int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ost
 
 }  // namespace
 
-std::string FilterCsvUsage() {
-  return R"(Usage: xhmap-ukf-filter --focal PX --baseline M [options] < in.csv > out.csv
+std::string FilterCsvDescription() {
+  return R"(Filters stereo measurements with the unscented Kalman filter:
+  xhmap-ukf-filter --focal PX --baseline M [options] < in.csv > out.csv
+Input lines are "t,d,u": time [s], disparity d [px] (> 0), column u [px]; an
+optional header line, blank lines and '#' comments are skipped. Output: a
+header, then per input line t, the posterior state and the posterior
+covariance row-major, 17 significant digits. The measurement model is
+d = f B / Z, u = f X / Z + cx.)";
+}
 
-Filters stereo measurements with the unscented Kalman filter. Input lines
-are "t,d,u": time [s], disparity d [px] (> 0), column u [px]; an optional
-header line, blank lines and '#' comments are skipped. Output: a header,
-then per input line t, the posterior state and the posterior covariance
-row-major, 17 significant digits.
-
-Camera (the measurement model is d = f B / Z, u = f X / Z + cx):
-  --focal PX          focal length [px] (required)
-  --baseline M        baseline [m] (required)
-  --cx PX             principal point column [px] (default 0: u measured
-                      from the optical axis, as in the paper)
-Filter:
-  --model const-position|const-velocity
-                      state [Z, X] or [X, Z, vX, vZ] (default const-position)
-  --scheme simon|julier|merwe
-                      sigma points (default simon: 2n points, weights 1/(2n))
-  --alpha A --beta B --kappa K
-                      merwe: alpha (default 1), beta (2), kappa (0);
-                      julier: kappa (0)
-Noise and start (diagonals, comma-separated, in state order):
-  --q q1,q2,...       process noise added once per step, whatever dt is
-                      (default const-position 1e-6,1e-6 [m^2];
-                      const-velocity 1e-4,1e-4,1e-2,1e-2)
-  --r r1,r2           variances of d and u [px^2] (default 0.1,0.1)
-  --x0 a,b,...        initial state (default: triangulated from the first
-                      measurement, velocities 0)
-  --p0 p1,p2,...      initial covariance (default const-position 1e-2,1e-2;
-                      const-velocity 1,1,1,1)
-
-Each line is one predict + update. dt is t minus the previous line's t, and 0
+std::string FilterCsvFooter() {
+  return R"(Each line is one predict + update. dt is t minus the previous line's t, and 0
 for the first line, whose prediction then only adds Q.
 
 Exit status: 0 done; 1 the filter refused a step (reported on standard error
 with its line number; that row holds the state the filter kept); 2 bad
 arguments or a bad input line (the message names the option or line); 3 any
-other error (out of memory, ...; the message says which).
-)";
+other error (out of memory, ...; the message says which).)";
 }
 
-bool ParseFilterCsvArguments(const std::vector<std::string>& args, FilterCsvOptions* options) {
-  bool have_focal = false;
-  bool have_baseline = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string option = args[i];
-    std::string value;
-    bool inline_value = false;
-    if (option == "-h" || option == "--help") return false;
-    const auto eq = option.find('=');
-    if (option.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = option.substr(eq + 1);
-      option = option.substr(0, eq);
-      inline_value = true;
-    }
-    static const char* const kKnown[] = {"--focal",  "--baseline", "--cx",   "--model",
-                                         "--scheme", "--alpha",    "--beta", "--kappa",
-                                         "--q",      "--r",        "--x0",   "--p0"};
-    bool known = false;
-    for (const char* k : kKnown) known = known || option == k;
-    if (!known) throw UsageError(option + ": unknown option");
-    if (!inline_value) {
-      if (i + 1 >= args.size()) throw UsageError(option + ": missing value");
-      value = args[++i];
-    }
-    if (option == "--focal") {
-      options->camera.focal_px = OptionNumber(option, value);
-      have_focal = true;
-    } else if (option == "--baseline") {
-      options->camera.baseline_m = OptionNumber(option, value);
-      have_baseline = true;
-    } else if (option == "--cx") {
-      options->camera.cx_px = OptionNumber(option, value);
-    } else if (option == "--model") {
-      if (value == "const-position") {
-        options->model = FilterModel::kConstantPosition;
-      } else if (value == "const-velocity") {
-        options->model = FilterModel::kConstantVelocity;
-      } else {
-        throw UsageError(option + ": expected const-position or const-velocity, got '" + value +
-                         "'");
-      }
-    } else if (option == "--scheme") {
-      if (value == "simon") {
-        options->sigma_points.scheme = SigmaScheme::kSimon;
-      } else if (value == "julier") {
-        options->sigma_points.scheme = SigmaScheme::kJulier;
-      } else if (value == "merwe") {
-        options->sigma_points.scheme = SigmaScheme::kMerwe;
-      } else {
-        throw UsageError(option + ": expected simon, julier or merwe, got '" + value + "'");
-      }
-    } else if (option == "--alpha") {
-      options->sigma_points.alpha = OptionNumber(option, value);
-    } else if (option == "--beta") {
-      options->sigma_points.beta = OptionNumber(option, value);
-    } else if (option == "--kappa") {
-      options->sigma_points.kappa = OptionNumber(option, value);
-    } else if (option == "--q") {
-      options->q = OptionList(option, value);
-    } else if (option == "--r") {
-      options->r = OptionList(option, value);
-    } else if (option == "--x0") {
-      options->x0 = OptionList(option, value);
-    } else if (option == "--p0") {
-      options->p0 = OptionList(option, value);
-    }
-  }
-  if (!have_focal) throw UsageError("--focal: required");
-  if (!have_baseline) throw UsageError("--baseline: required");
-  return true;
+void AddSigmaPointOptions(CLI::App& app, SigmaPointOptions* options) {
+  static const std::map<std::string, SigmaScheme> kSchemes = {{"simon", SigmaScheme::kSimon},
+                                                              {"julier", SigmaScheme::kJulier},
+                                                              {"merwe", SigmaScheme::kMerwe}};
+  app.add_option_function<std::string>(
+         "--scheme", [options](const std::string& name) { options->scheme = kSchemes.at(name); },
+         "sigma points (default simon: 2n points, weights 1/(2n))")
+      ->check(CLI::IsMember(kSchemes));
+  app.add_option("--alpha", options->alpha, "merwe: alpha (default 1)")->check(program::Finite());
+  app.add_option("--beta", options->beta, "merwe: beta (default 2)")->check(program::Finite());
+  app.add_option("--kappa", options->kappa, "merwe and julier: kappa (default 0)")
+      ->check(program::Finite());
+}
+
+void AddFilterCsvOptions(CLI::App& app, FilterCsvOptions* options) {
+  using program::Finite;
+  using program::FiniteList;
+  using program::SplitFiniteList;
+  app.add_option("--focal", options->camera.focal_px, "focal length [px]")
+      ->required()
+      ->type_name("PX")
+      ->check(Finite());
+  app.add_option("--baseline", options->camera.baseline_m, "baseline [m]")
+      ->required()
+      ->type_name("M")
+      ->check(Finite());
+  app.add_option("--cx", options->camera.cx_px,
+                 "principal point column [px] (default 0: u measured from the optical axis, as "
+                 "in the paper)")
+      ->type_name("PX")
+      ->check(Finite());
+  static const std::map<std::string, FilterModel> kModels = {
+      {"const-position", FilterModel::kConstantPosition},
+      {"const-velocity", FilterModel::kConstantVelocity}};
+  app.add_option_function<std::string>(
+         "--model", [options](const std::string& name) { options->model = kModels.at(name); },
+         "state [Z, X] or [X, Z, vX, vZ] (default const-position)")
+      ->check(CLI::IsMember(kModels));
+  AddSigmaPointOptions(app, &options->sigma_points);
+  // Diagonals, comma-separated, in state order.
+  const auto list = [&app](const char* name, std::vector<double>* values, const char* what) {
+    app.add_option_function<std::string>(
+           name, [values](const std::string& text) { *values = SplitFiniteList(text); }, what)
+        ->type_name("A,B,...")
+        ->check(FiniteList());
+  };
+  list("--q", &options->q,
+       "process noise diagonal, added once per step whatever dt is (default const-position "
+       "1e-6,1e-6 [m^2]; const-velocity 1e-4,1e-4,1e-2,1e-2)");
+  list("--r", &options->r, "variances of d and u [px^2] (default 0.1,0.1)");
+  list("--x0", &options->x0,
+       "initial state (default: triangulated from the first measurement, velocities 0)");
+  list("--p0", &options->p0,
+       "initial covariance diagonal (default const-position 1e-2,1e-2; const-velocity 1,1,1,1)");
 }
 
 FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options) {

@@ -9,6 +9,10 @@
 #include "services/obstacle/ukf/sigma_points.h"
 #include "services/obstacle/ukf/stereo_models.h"
 
+namespace CLI {
+class App;
+}  // namespace CLI
+
 // The core of xhmap-ukf-filter: filters a CSV of stereo measurements so the
 // filter can be compared with any other implementation.
 namespace xhmap::ukf {
@@ -31,7 +35,7 @@ struct FilterCsvOptions {
   std::vector<double> p0;
 };
 
-// A bad command line: the message names the option.
+// Options that parse but do not fit together: the message names the option.
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -43,11 +47,17 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::string FilterCsvUsage();
+// What xhmap-ukf-filter's --help says before and after the options.
+std::string FilterCsvDescription();
+std::string FilterCsvFooter();
 
-// Parses the arguments after the program name. Returns false if help was
-// asked for. Throws UsageError.
-bool ParseFilterCsvArguments(const std::vector<std::string>& args, FilterCsvOptions* options);
+// Adds --scheme, --alpha, --beta and --kappa to 'app', parsed into
+// 'options' (xhmap-ukf-sim has them too).
+void AddSigmaPointOptions(CLI::App& app, SigmaPointOptions* options);
+
+// Adds xhmap-ukf-filter's options to 'app', parsed into 'options', which
+// must outlive 'app'.
+void AddFilterCsvOptions(CLI::App& app, FilterCsvOptions* options);
 
 // Fills empty q, r, p0 with the model's defaults and checks all sizes and
 // values (focal * baseline must be finite). Throws UsageError.

@@ -5,11 +5,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <CLI/CLI.hpp>
+
+#include "services/common/program/command_line.h"
 
 namespace xhmap::ukf {
 namespace {
@@ -25,9 +29,24 @@ std::string ErrorOf(F f) {
   return "";
 }
 
-FilterCsvOptions Parse(const std::vector<std::string>& args) {
+// Parses 'args' as xhmap-ukf-filter's command line; 'error' gets what it
+// reports, 'status' the exit status or std::nullopt when it goes on.
+FilterCsvOptions ParseCommandLine(const std::vector<std::string>& args, std::optional<int>* status,
+                                  std::string* error) {
   FilterCsvOptions o;
-  EXPECT_TRUE(ParseFilterCsvArguments(args, &o));
+  CLI::App app(FilterCsvDescription(), "xhmap-ukf-filter");
+  AddFilterCsvOptions(app, &o);
+  std::ostringstream out, err;
+  *status = program::ParseArguments(app, args, out, err);
+  *error = err.str();
+  return o;
+}
+
+FilterCsvOptions Parse(const std::vector<std::string>& args) {
+  std::optional<int> status;
+  std::string error;
+  const FilterCsvOptions o = ParseCommandLine(args, &status, &error);
+  EXPECT_EQ(status, std::nullopt) << error;
   return o;
 }
 
@@ -73,24 +92,34 @@ TEST(FilterCsvTest, ParsesEveryOption) {
   EXPECT_EQ(o.r, (std::vector<double>{0.5, 0.25}));
   EXPECT_EQ(o.x0, (std::vector<double>{0, 5, -1, 0}));
   EXPECT_EQ(o.p0, (std::vector<double>{1, 1, 2, 2}));
-  FilterCsvOptions help;
-  EXPECT_FALSE(ParseFilterCsvArguments({"--focal", "1", "--help"}, &help));
+  std::optional<int> status;
+  std::string error;
+  ParseCommandLine({"--focal", "1", "--help"}, &status, &error);
+  EXPECT_EQ(status, 0);
 }
 
 TEST(FilterCsvTest, BadArgumentsNameTheOption) {
+  // What the program reports, without its name and the hint.
   const auto parse = [](std::vector<std::string> args) {
-    return ErrorOf<UsageError>([&] {
-      FilterCsvOptions o;
-      ParseFilterCsvArguments(args, &o);
-    });
+    std::optional<int> status;
+    std::string error;
+    ParseCommandLine(args, &status, &error);
+    EXPECT_EQ(status, 2) << error;
+    const std::string prefix = "xhmap-ukf-filter: ", suffix = " (see --help)\n";
+    EXPECT_EQ(error.rfind(prefix, 0), 0u) << error;
+    EXPECT_EQ(error.size() - error.rfind(suffix), suffix.size()) << error;
+    return error.substr(prefix.size(), error.size() - prefix.size() - suffix.size());
   };
-  EXPECT_EQ(parse({"--focal", "500"}), "--baseline: required");
+  EXPECT_EQ(parse({"--focal", "500"}), "--baseline is required");
   EXPECT_EQ(parse({"--focal", "abc", "--baseline", "1"}),
             "--focal: expected a finite number, got 'abc'");
-  EXPECT_EQ(parse({"--focal", "500", "--baseline", "1", "--fcal", "3"}), "--fcal: unknown option");
-  EXPECT_EQ(parse({"--focal", "500", "--baseline"}), "--baseline: missing value");
+  EXPECT_EQ(parse({"--focal", "500", "--baseline", "1", "--fcal", "3"}),
+            "The following arguments were not expected: 3 --fcal");
+  EXPECT_EQ(parse({"--focal", "500", "--baseline"}), "--baseline: 1 required M missing");
   EXPECT_EQ(parse({"--focal", "500", "--baseline", "1", "--model", "cv"}),
-            "--model: expected const-position or const-velocity, got 'cv'");
+            "--model: cv not in {const-position,const-velocity}");
+  EXPECT_EQ(parse({"--focal", "500", "--baseline", "1", "--scheme", "unscented"}),
+            "--scheme: unscented not in {julier,merwe,simon}");
   EXPECT_EQ(parse({"--focal", "500", "--baseline", "1", "--q", "1,,2"}),
             "--q: expected comma-separated finite numbers, got '1,,2'");
   EXPECT_EQ(parse({"--focal", "500", "--baseline", "1", "--r", "nan,1"}),

@@ -1,8 +1,7 @@
 // xhmap-ukf-filter: filters "t,d,u" lines from standard input; see --help.
 #include <iostream>
-#include <string>
-#include <vector>
 
+#include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
 #include "services/obstacle/ukf/filter_csv.h"
 
@@ -15,18 +14,18 @@ int Main(int argc, char** argv) {
   using namespace xhmap::ukf;
   try {
     FilterCsvOptions options;
-    if (!ParseFilterCsvArguments(std::vector<std::string>(argv + 1, argv + argc), &options)) {
-      std::cout << FilterCsvUsage();
-      return 0;
-    }
+    CLI::App app(FilterCsvDescription(), "xhmap-ukf-filter");
+    app.footer(FilterCsvFooter());
+    AddFilterCsvOptions(app, &options);
+    if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
     const int refused = RunFilterCsv(options, std::cin, std::cout, std::cerr);
     return refused > 0 ? 1 : 0;
   } catch (const UsageError& e) {
     std::cerr << "xhmap-ukf-filter: " << e.what() << " (see --help)\n";
-    return 2;
+    return xhmap::program::kExitUsage;
   } catch (const InputError& e) {
     std::cerr << "xhmap-ukf-filter: " << e.what() << '\n';
-    return 2;
+    return xhmap::program::kExitUsage;
   }
 }
 

@@ -1,18 +1,21 @@
 // xhmap-ukf-sim: the paper's UKF experiment (section 2.5); see --help.
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
+#include "services/obstacle/ukf/filter_csv.h"
 #include "services/obstacle/ukf/paper_experiment.h"
 #include "services/obstacle/ukf/plot.h"
 
@@ -25,6 +28,9 @@ using xhmap::ukf::PaperRun;
 // Exit status for any error while running; see --help.
 constexpr int kExitRunError = 1;
 
+// Seeds stay exact as doubles, as they once were parsed.
+constexpr long long kLargestSeed = 1000000000000000;
+
 constexpr double kPaperRawStdZ = 0.040;
 constexpr double kPaperFilteredStdZ = 0.0105;
 
@@ -35,14 +41,8 @@ struct SimArguments {
   std::string out_dir;
 };
 
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-const char* kUsage = R"(Usage: xhmap-ukf-sim [--seed N] [--out DIR] [options]
-
-Reproduces the UKF experiment of "Predictive vision from stereo video"
+constexpr char kDescription[] =
+    R"(Reproduces the UKF experiment of "Predictive vision from stereo video"
 (section 2.5): a static point at d = 147.7 px, u = 17.5 px (ground truth
 Z = 1.4418 m) measured with 10% noise and filtered by the constant-position
 UKF [Z, X] with Simon's sigma points, for R = 0.01 and 0.1 and 100 and 500
@@ -70,109 +70,58 @@ What the paper leaves open, and what is assumed here:
             one predict + update.
   lag       over --runs seeded runs: the first step from which the RMSE of the
             filtered Z stays within 2x its steady-state value (the RMS over
-            the second half of the steps).
+            the second half of the steps).)";
 
-Options:
-  --seed N            seed of the single run in the table and figures (1)
-  --out DIR           write figure_2_1.png ... figure_2_4.png and a CSV there
-                      (created if missing)
-  --noise gaussian|uniform
-                      noise of the figures (gaussian)
-  --noise-fraction F  the "10%" (0.1)
-  --baseline M        B [m] (0.12); f follows from f B = d Z
-  --cx PX             principal point column [px] (0)
-  --q-z V, --q-x V    Q diagonal [m^2] (2e-7, 2e-7)
-  --runs N            runs for the lag (200)
-  --scheme simon|julier|merwe, --alpha A, --beta B, --kappa K
-                      sigma points (simon)
+constexpr char kExitStatuses[] =
+    R"(Exit status: 0 done; 1 an error while running (a figure or the CSV cannot be
+written, out of memory, ...; the message says which); 2 bad arguments.)";
 
-Exit status: 0 done; 1 an error while running (a figure or the CSV cannot be
-written, out of memory, ...; the message says which); 2 bad arguments.
-)";
-
-double Number(const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
-    throw UsageError(option + ": expected a finite number, got '" + text + "'");
-  }
-  return v;
-}
-
-long Integer(const std::string& option, const std::string& text, long min) {
-  const double v = Number(option, text);
-  if (v != std::floor(v) || v < static_cast<double>(min) || v > 1e15) {
-    throw UsageError(option + ": expected an integer >= " + std::to_string(min) + ", got '" + text +
-                     "'");
-  }
-  return static_cast<long>(v);
-}
-
-// Returns false for --help.
-bool Parse(int argc, char** argv, SimArguments* a) {
+// Parses the command line into 'a'; returns the exit status when the
+// program ends here (after --help or a bad command line).
+std::optional<int> Parse(int argc, char** argv, SimArguments* a) {
+  using xhmap::program::NonNegative;
   auto& e = a->experiment;
-  for (int i = 1; i < argc; ++i) {
-    const std::string option = argv[i];
-    if (option == "-h" || option == "--help") return false;
-    if (option.rfind("--", 0) != 0) throw UsageError(option + ": unexpected argument");
-    if (i + 1 >= argc) throw UsageError(option + ": missing value");
-    const std::string value = argv[++i];
-    if (option == "--seed") {
-      a->seed = static_cast<std::uint64_t>(Integer(option, value, 0));
-    } else if (option == "--out") {
-      a->out_dir = value;
-    } else if (option == "--noise") {
-      if (value == "gaussian") {
-        e.noise = NoiseModel::kGaussian;
-      } else if (value == "uniform") {
-        e.noise = NoiseModel::kUniform;
-      } else {
-        throw UsageError(option + ": expected gaussian or uniform, got '" + value + "'");
-      }
-    } else if (option == "--noise-fraction") {
-      e.noise_fraction = Number(option, value);
-      if (!(e.noise_fraction > 0.0 && e.noise_fraction < 1.0)) {
-        throw UsageError(option + ": expected a value in (0, 1), got '" + value + "'");
-      }
-    } else if (option == "--baseline") {
-      e.baseline_m = Number(option, value);
-      if (!(e.baseline_m > 0.0)) throw UsageError(option + ": must be > 0");
-    } else if (option == "--cx") {
-      e.cx_px = Number(option, value);
-    } else if (option == "--q-z") {
-      e.q_z_m2 = Number(option, value);
-      if (e.q_z_m2 < 0.0) throw UsageError(option + ": must be >= 0");
-    } else if (option == "--q-x") {
-      e.q_x_m2 = Number(option, value);
-      if (e.q_x_m2 < 0.0) throw UsageError(option + ": must be >= 0");
-    } else if (option == "--runs") {
-      a->runs = static_cast<int>(Integer(option, value, 1));
-      if (a->runs > 100000) throw UsageError(option + ": at most 100000");
-    } else if (option == "--scheme") {
-      using xhmap::ukf::SigmaScheme;
-      if (value == "simon") {
-        e.sigma_points.scheme = SigmaScheme::kSimon;
-      } else if (value == "julier") {
-        e.sigma_points.scheme = SigmaScheme::kJulier;
-      } else if (value == "merwe") {
-        e.sigma_points.scheme = SigmaScheme::kMerwe;
-      } else {
-        throw UsageError(option + ": expected simon, julier or merwe, got '" + value + "'");
-      }
-    } else if (option == "--alpha") {
-      e.sigma_points.alpha = Number(option, value);
-    } else if (option == "--beta") {
-      e.sigma_points.beta = Number(option, value);
-    } else if (option == "--kappa") {
-      e.sigma_points.kappa = Number(option, value);
-    } else {
-      throw UsageError(option + ": unknown option");
-    }
-  }
+  CLI::App app(kDescription, "xhmap-ukf-sim");
+  app.footer(kExitStatuses);
+  app.add_option("--seed", a->seed, "seed of the single run in the table and figures")
+      ->check(xhmap::program::IntegerIn(0, kLargestSeed))
+      ->capture_default_str();
+  app.add_option("--out", a->out_dir,
+                 "write figure_2_1.png ... figure_2_4.png and a CSV there (created if missing)")
+      ->type_name("DIR");
+  static const std::map<std::string, NoiseModel> kNoise = {{"gaussian", NoiseModel::kGaussian},
+                                                           {"uniform", NoiseModel::kUniform}};
+  app.add_option_function<std::string>(
+         "--noise", [&e](const std::string& name) { e.noise = kNoise.at(name); },
+         "noise of the figures (default gaussian)")
+      ->check(CLI::IsMember(kNoise));
+  app.add_option("--noise-fraction", e.noise_fraction, "the \"10%\", in (0, 1)")
+      ->check(xhmap::program::FiniteWhere([](double f) { return f > 0.0 && f < 1.0; },
+                                          "a number in (0, 1)"))
+      ->capture_default_str();
+  app.add_option("--baseline", e.baseline_m, "B [m]; f follows from f B = d Z")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  app.add_option("--cx", e.cx_px, "principal point column [px]")
+      ->check(xhmap::program::Finite())
+      ->capture_default_str();
+  app.add_option("--q-z", e.q_z_m2, "Q diagonal, Z [m^2]")
+      ->check(NonNegative())
+      ->capture_default_str();
+  app.add_option("--q-x", e.q_x_m2, "Q diagonal, X [m^2]")
+      ->check(NonNegative())
+      ->capture_default_str();
+  app.add_option("--runs", a->runs, "runs for the lag")
+      ->check(xhmap::program::IntegerIn(1, 100000))
+      ->capture_default_str();
+  xhmap::ukf::AddSigmaPointOptions(app, &e.sigma_points);
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return status;
   const std::string problem = xhmap::ukf::CheckSigmaPointOptions(e.sigma_points, 2);
-  if (!problem.empty()) throw UsageError("--scheme: " + problem);
-  return true;
+  if (!problem.empty()) {
+    std::cerr << "xhmap-ukf-sim: --scheme: " << problem << " (see --help)\n";
+    return xhmap::program::kExitUsage;
+  }
+  return std::nullopt;
 }
 
 std::vector<double> StepAxis(int n) {
@@ -313,15 +262,7 @@ int Run(const SimArguments& a) {
 
 int Main(int argc, char** argv) {
   SimArguments arguments;
-  try {
-    if (!Parse(argc, argv, &arguments)) {
-      std::cout << kUsage;
-      return 0;
-    }
-  } catch (const UsageError& e) {
-    std::cerr << "xhmap-ukf-sim: " << e.what() << " (see --help)\n";
-    return 2;
-  }
+  if (const auto status = Parse(argc, argv, &arguments)) return *status;
   return Run(arguments);
 }
 
