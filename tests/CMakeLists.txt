@@ -2,6 +2,7 @@ add_subdirectory(dds)
 add_subdirectory(interop)
 add_subdirectory(config)
 add_subdirectory(services)
+add_subdirectory(programs)
 add_subdirectory(docker)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

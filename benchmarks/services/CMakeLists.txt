@@ -1,5 +1,5 @@
 # Service-level benchmark: latency probe (run by run_service_benchmarks.sh).
 add_executable(xhmap_latency_probe latency_probe.cpp)
 target_link_libraries(xhmap_latency_probe PRIVATE xhmap_dds xhmap_msgs xhmap_service
-                                                  xhmap_scene_options)
+                                                  xhmap_scene_options xhmap_command_line)
 xhmap_target_warnings(xhmap_latency_probe)

@@ -25,6 +25,7 @@
 #include "services/camera/scene/scene_options.h"
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/participant.h"
+#include "services/common/program/command_line.h"
 #include "services/common/service/diagnostics.h"
 
 namespace {
@@ -138,32 +139,27 @@ int Measure(int domain, double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: xhmap_latency_probe publish|measure --domain N [--rate HZ] "
-                 "[--seconds S] [--scene FILE]\n");
-    return 2;
-  }
-  const std::string role = argv[1];
+  std::string role;
   int domain = -1;
   double rate = 30.0, seconds = 10.0;
   std::string scene = "config/scenes/demo.yaml";
-  for (int i = 2; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--domain")
-      domain = std::stoi(v);
-    else if (k == "--rate")
-      rate = std::stod(v);
-    else if (k == "--seconds")
-      seconds = std::stod(v);
-    else if (k == "--scene")
-      scene = v;
-    else {
-      std::fprintf(stderr, "unknown option %s\n", k.c_str());
-      return 2;
-    }
-  }
-  if (domain < 0) return 2;
+  CLI::App app(
+      "publish: renders the scene as disparity maps at --rate; measure: the latency from a\n"
+      "disparity map to the grid the obstacle service makes of it, and of the disparity\n"
+      "alone.",
+      "xhmap_latency_probe");
+  app.add_option("ROLE", role, "publish or measure")
+      ->required()
+      ->check(CLI::IsMember({"publish", "measure"}));
+  xhmap::program::AddDomainOption(app, &domain, "");
+  app.add_option("--rate", rate, "disparity maps per second")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  app.add_option("--seconds", seconds, "how long to publish or measure")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  app.add_option("--scene", scene, "scene file to render")->capture_default_str();
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   try {
     return role == "publish" ? Publish(domain, rate, seconds, scene) : Measure(domain, seconds);
   } catch (const std::exception& e) {

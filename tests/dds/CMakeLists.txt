@@ -14,11 +14,11 @@ xhmap_add_gtest(NAME xhmap_checked_reader_test SOURCES checked_reader_test.cpp
 
 # Sends hostile samples (bytes as they are) to a topic.
 add_executable(xhmap_raw_publisher raw_publisher.cpp)
-target_link_libraries(xhmap_raw_publisher PRIVATE xhmap_hostile_samples)
+target_link_libraries(xhmap_raw_publisher PRIVATE xhmap_hostile_samples xhmap_command_line)
 xhmap_target_warnings(xhmap_raw_publisher)
 
 add_executable(xhmap_fastdds_peer fastdds_peer.cpp)
-target_link_libraries(xhmap_fastdds_peer PRIVATE xhmap_dds xhmap_msgs)
+target_link_libraries(xhmap_fastdds_peer PRIVATE xhmap_dds xhmap_msgs xhmap_command_line)
 target_include_directories(xhmap_fastdds_peer PRIVATE ${PROJECT_SOURCE_DIR})
 xhmap_target_warnings(xhmap_fastdds_peer)
 

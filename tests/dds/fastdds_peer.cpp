@@ -21,6 +21,7 @@
 #include "OccupancyGridPubSubTypes.h"
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/participant.h"
+#include "services/common/program/command_line.h"
 #include "tests/interop/interop_pattern.h"
 
 namespace {
@@ -43,7 +44,6 @@ struct Args {
 };
 
 constexpr int kExitMismatch = 1;
-constexpr int kExitUsage = 2;
 constexpr int kExitTimeout = 3;
 constexpr int kExitDds = 4;
 
@@ -264,10 +264,10 @@ int Receive(xhmap::dds::Participant& participant, const Args& args, const std::s
   }
   const xhmap::dds::EventCounters& events = participant.events();
   std::cout << "TIMEOUT " << what << ": " << received << " of " << count << " received on "
-            << args.topic << " within " << args.timeout_s << " s (malformed "
-            << reader.malformed() << ", oversized " << reader.oversized() << ", lost "
-            << events.samples_lost.load() << ", rejected " << events.samples_rejected.load()
-            << ", matched writers " << reader.matched_writers() << ")" << std::endl;
+            << args.topic << " within " << args.timeout_s << " s (malformed " << reader.malformed()
+            << ", oversized " << reader.oversized() << ", lost " << events.samples_lost.load()
+            << ", rejected " << events.samples_rejected.load() << ", matched writers "
+            << reader.matched_writers() << ")" << std::endl;
   return kExitTimeout;
 }
 
@@ -317,51 +317,35 @@ int SendBad(xhmap::dds::Participant& participant, const Args& args) {
   return 0;
 }
 
-int Usage(const std::string& problem) {
-  std::cerr
-      << "xhmap_fastdds_peer: " << problem << "\n"
-      << "usage: xhmap_fastdds_peer send-grid|recv-grid|send-disparity|recv-disparity|send-bad\n"
-      << "       --domain N --topic T [--timeout S] [--count K] [--linger S]\n"
-      << "       [--corrupt data|image.data|f]\n"
-      << "       [--profiles FILE] [--transport localhost|default|udp]\n";
-  return kExitUsage;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   Args args;
-  if (argc < 2) return Usage("missing MODE");
-  args.mode = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    const std::string key = argv[i];
-    if (i + 1 >= argc) return Usage("option " + key + " needs a value");
-    const std::string value = argv[++i];
-    try {
-      if (key == "--domain") {
-        args.domain = std::stoi(value);
-      } else if (key == "--topic") {
-        args.topic = value;
-      } else if (key == "--timeout") {
-        args.timeout_s = std::stod(value);
-      } else if (key == "--count") {
-        args.count = std::stoi(value);
-      } else if (key == "--corrupt") {
-        args.corrupt = value;
-      } else if (key == "--linger") {
-        args.linger_s = std::stod(value);
-      } else if (key == "--profiles") {
-        args.profiles = value;
-      } else if (key == "--transport") {
-        args.transport = value;
-      } else {
-        return Usage("unknown option " + key);
-      }
-    } catch (const std::exception&) {
-      return Usage("option " + key + ": bad value '" + value + "'");
-    }
-  }
-  if (args.domain < 0 || args.topic.empty()) return Usage("--domain and --topic are required");
+  CLI::App app(
+      "A Fast DDS peer for the cross-vendor tests: sends or receives the contract's grid and\n"
+      "disparity samples and checks them field by field (send-bad: hostile samples).\n"
+      "Exit: 0 done, 1 a sample differs from the contract, 2 bad arguments, 3 timeout,\n"
+      "4 a DDS error.",
+      "xhmap_fastdds_peer");
+  app.add_option("MODE", args.mode, "what to do")
+      ->required()
+      ->check(CLI::IsMember(
+          {"send-grid", "recv-grid", "send-disparity", "recv-disparity", "send-bad"}));
+  xhmap::program::AddDomainOption(app, &args.domain, "");
+  app.add_option("--topic", args.topic, "DDS topic name")->required();
+  app.add_option("--timeout", args.timeout_s, "seconds to wait for a match or a sample")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  app.add_option("--count", args.count, "samples to send (default 20) or receive (default 1)")
+      ->check(xhmap::program::AtLeast(0));
+  app.add_option("--corrupt", args.corrupt, "sender: spoil this field")
+      ->check(CLI::IsMember({"data", "image.data", "f"}));
+  app.add_option("--linger", args.linger_s, "seconds a sender stays after its last sample")
+      ->check(xhmap::program::NonNegative())
+      ->capture_default_str();
+  xhmap::program::AddProfilesOption(app, &args.profiles);
+  xhmap::program::AddTransportOption(app, &args.transport);
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   const bool sending = args.mode.rfind("send-", 0) == 0;
   if (args.count < 0) args.count = sending ? 20 : 1;
 
@@ -397,8 +381,7 @@ int main(int argc, char** argv) {
                    " " + m.image().encoding();
           });
     }
-    if (args.mode == "send-bad") return SendBad(participant, args);
-    return Usage("unknown MODE " + args.mode);
+    return SendBad(participant, args);
   } catch (const std::exception& e) {
     std::cerr << "xhmap_fastdds_peer: " << e.what() << "\n";
     return kExitDds;

@@ -18,6 +18,7 @@
 #include "services/common/dds/environment.h"
 #include "services/common/dds/raw_bytes_type.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/program/command_line.h"
 #include "tests/dds/hostile_samples.h"
 
 namespace {
@@ -35,14 +36,6 @@ struct Args {
   double wait_s = 20.0;
   double linger_s = 1.0;
 };
-
-int Usage(const std::string& why) {
-  std::cerr << "xhmap_raw_publisher: " << why
-            << "\nusage: xhmap_raw_publisher --domain N --case NAME [--topic T] "
-               "[--type disparity|imu] [--count K] [--rate HZ] [--width W] [--height H] "
-               "[--profile P] [--wait S] [--linger S]\n";
-  return 2;
-}
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -65,48 +58,42 @@ std::vector<std::uint8_t> Sample(const Args& a, xhmap::testing::HostileCase c) {
 int main(int argc, char** argv) {
   xhmap::dds::StopSignal stop;
   Args a;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string key = argv[i];
-      if (i + 1 >= argc) return Usage("missing value after " + key);
-      const std::string value = argv[++i];
-      if (key == "--domain")
-        a.domain = std::stoi(value);
-      else if (key == "--topic")
-        a.topic = value;
-      else if (key == "--type")
-        a.type = value;
-      else if (key == "--case")
-        a.name = value;
-      else if (key == "--count")
-        a.count = std::stoi(value);
-      else if (key == "--rate")
-        a.rate_hz = std::stod(value);
-      else if (key == "--width")
-        a.width = static_cast<unsigned>(std::stoul(value));
-      else if (key == "--height")
-        a.height = static_cast<unsigned>(std::stoul(value));
-      else if (key == "--profile")
-        a.profile = value;
-      else if (key == "--wait")
-        a.wait_s = std::stod(value);
-      else if (key == "--linger")
-        a.linger_s = std::stod(value);
-      else
-        return Usage("unknown option " + key);
-    }
-  } catch (const std::exception&) {
-    return Usage("bad number in the arguments");
-  }
+  CLI::App app(
+      "Publishes hostile samples (bytes as they are) on a topic over the localhost profile.\n"
+      "Exit: 0 sent, 1 no reader or a DDS error, 2 bad arguments.",
+      "xhmap_raw_publisher");
+  xhmap::program::AddDomainOption(app, &a.domain, "");
+  app.add_option("--topic", a.topic, "DDS topic (default rt/stereo/disparity or rt/tilt/imu)");
+  app.add_option("--type", a.type, "sample type")
+      ->check(CLI::IsMember({"disparity", "imu"}))
+      ->capture_default_str();
+  app.add_option("--case", a.name,
+                 "what is wrong with the samples (disparity: see tests/dds/hostile_samples.h; "
+                 "imu: good, future, truncated or nan)")
+      ->capture_default_str();
+  app.add_option("--count", a.count, "samples to send")
+      ->check(xhmap::program::AtLeast(0))
+      ->capture_default_str();
+  app.add_option("--rate", a.rate_hz, "samples per second")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  app.add_option("--width", a.width, "disparity image width [px]")->capture_default_str();
+  app.add_option("--height", a.height, "disparity image height [px]")->capture_default_str();
+  app.add_option("--profile", a.profile, "QoS profile of the writer")->capture_default_str();
+  app.add_option("--wait", a.wait_s, "seconds to wait for a reader")
+      ->check(xhmap::program::NonNegative())
+      ->capture_default_str();
+  app.add_option("--linger", a.linger_s, "seconds to stay after the last sample")
+      ->check(xhmap::program::NonNegative())
+      ->capture_default_str();
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   xhmap::testing::HostileCase c = xhmap::testing::HostileCase::kGood;
   const bool imu = a.type == "imu";
-  if (a.type != "disparity" && !imu) return Usage("--type must be disparity or imu");
   if (imu ? !(a.name == "good" || a.name == "future" || a.name == "truncated" || a.name == "nan")
           : !xhmap::testing::ParseHostileCase(a.name, c)) {
-    return Usage("unknown case '" + a.name + "'");
+    return xhmap::program::RefuseCommandLine(
+        app, "--case: unknown " + a.type + " case '" + a.name + "'");
   }
-  if (a.domain < 0 || a.count < 0 || !(a.rate_hz > 0))
-    return Usage("need --domain, --count >= 0, --rate > 0");
   if (a.topic.empty()) a.topic = imu ? "rt/tilt/imu" : "rt/stereo/disparity";
   try {
     xhmap::dds::ParticipantOptions options;

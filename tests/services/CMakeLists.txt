@@ -2,7 +2,7 @@
 # starts them as separate processes on a random domain over the
 # localhost-only profile and watches them with xhmap_service_probe.
 add_executable(xhmap_service_probe service_probe.cpp)
-target_link_libraries(xhmap_service_probe PRIVATE xhmap_dds xhmap_msgs)
+target_link_libraries(xhmap_service_probe PRIVATE xhmap_dds xhmap_msgs xhmap_command_line)
 target_include_directories(xhmap_service_probe PRIVATE ${PROJECT_SOURCE_DIR})
 xhmap_target_warnings(xhmap_service_probe)
 

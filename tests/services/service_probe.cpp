@@ -26,32 +26,13 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
+#include "services/common/program/command_line.h"
 
 namespace {
 
 struct Disc {
   double x, y, r;
 };
-
-bool ParseNumbers(const std::string& text, std::vector<double>& out) {
-  out.clear();
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t comma = text.find(',', pos);
-    const std::string item =
-        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    try {
-      std::size_t used = 0;
-      out.push_back(std::stod(item, &used));
-      if (used != item.size()) return false;
-    } catch (const std::exception&) {
-      return false;
-    }
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return true;
-}
 
 // Value of the cell holding base_link point (x, y), or -2 outside the grid.
 int CellAt(const nav_msgs::msg::dds_::OccupancyGrid_& g, double x, double y) {
@@ -110,36 +91,39 @@ int main(int argc, char** argv) {
   int domain = -1, max_grids = 0;
   double duration_s = 30.0;
   double margin_m = 0.2;
+  std::vector<std::string> occupied_text;
+  std::vector<std::string> free_text;
+  CLI::App app(
+      "Watches rt/obstacles/grid, rt/obstacles/tracks and rt/diagnostics and prints one line\n"
+      "per sample: READY, GRID (with the checks of --occupied and --free), TRACKS, DIAG.",
+      "xhmap_service_probe");
+  xhmap::program::AddDomainOption(app, &domain, "");
+  app.add_option("--duration", duration_s, "seconds to watch")
+      ->check(xhmap::program::Positive())
+      ->capture_default_str();
+  app.add_option("--max-grids", max_grids, "exit after N grids (default 0: watch --duration)")
+      ->check(xhmap::program::AtLeast(0));
+  app.add_option("--margin", margin_m, "occupied cells this far [m] outside a disc still count")
+      ->check(xhmap::program::NonNegative())
+      ->capture_default_str();
+  app.add_option("--occupied", occupied_text, "a disc X,Y,R [m] that must hold an occupied cell")
+      ->type_name("X,Y,R")
+      ->allow_extra_args(false)
+      ->check(xhmap::program::FiniteList(3));
+  app.add_option("--free", free_text, "a point X,Y [m] whose cell must not be occupied")
+      ->type_name("X,Y")
+      ->allow_extra_args(false)
+      ->check(xhmap::program::FiniteList(2));
+  if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   std::vector<Disc> occupied;
-  std::vector<Disc> free_points;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    if (i + 1 >= argc) {
-      std::cerr << "xhmap_service_probe: " << key << " needs a value\n";
-      return 2;
-    }
-    const std::string value = argv[++i];
-    std::vector<double> v;
-    if (key == "--domain" && ParseNumbers(value, v) && v.size() == 1) {
-      domain = static_cast<int>(v[0]);
-    } else if (key == "--duration" && ParseNumbers(value, v) && v.size() == 1) {
-      duration_s = v[0];
-    } else if (key == "--max-grids" && ParseNumbers(value, v) && v.size() == 1) {
-      max_grids = static_cast<int>(v[0]);
-    } else if (key == "--margin" && ParseNumbers(value, v) && v.size() == 1) {
-      margin_m = v[0];
-    } else if (key == "--occupied" && ParseNumbers(value, v) && v.size() == 3) {
-      occupied.push_back({v[0], v[1], v[2]});
-    } else if (key == "--free" && ParseNumbers(value, v) && v.size() == 2) {
-      free_points.push_back({v[0], v[1], 0.0});
-    } else {
-      std::cerr << "xhmap_service_probe: bad option " << key << " " << value << "\n";
-      return 2;
-    }
+  for (const std::string& text : occupied_text) {
+    const std::vector<double> v = xhmap::program::SplitFiniteList(text);
+    occupied.push_back({v[0], v[1], v[2]});
   }
-  if (domain < 0) {
-    std::cerr << "xhmap_service_probe: --domain is required\n";
-    return 2;
+  std::vector<Disc> free_points;
+  for (const std::string& text : free_text) {
+    const std::vector<double> v = xhmap::program::SplitFiniteList(text);
+    free_points.push_back({v[0], v[1], 0.0});
   }
   xhmap::dds::StopSignal stop;
   try {

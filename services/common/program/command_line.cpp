@@ -61,8 +61,7 @@ std::optional<int> Run(CLI::App& app, std::ostream& out, std::ostream& err, Pars
     out << app.help("", CLI::AppFormatMode::All);
     return 0;
   } catch (const CLI::ParseError& e) {
-    err << app.get_name() << ": " << OneLine(e.what()) << " (see --help)\n";
-    return kExitUsage;
+    return RefuseCommandLine(app, e.what(), err);
   }
   return std::nullopt;
 }
@@ -89,6 +88,15 @@ std::optional<int> ParseArguments(CLI::App& app, std::vector<std::string> args, 
   // CLI11 takes a vector last argument first.
   std::reverse(args.begin(), args.end());
   return Run(app, out, err, [&] { app.parse(std::move(args)); });
+}
+
+int RefuseCommandLine(const CLI::App& app, const std::string& what) {
+  return RefuseCommandLine(app, what, std::cerr);
+}
+
+int RefuseCommandLine(const CLI::App& app, const std::string& what, std::ostream& err) {
+  err << app.get_name() << ": " << OneLine(what) << " (see --help)\n";
+  return kExitUsage;
 }
 
 CLI::Option* AddDomainOption(CLI::App& app, int* domain_id, const std::string& when_absent) {

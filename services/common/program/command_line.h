@@ -37,6 +37,12 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* 
 std::optional<int> ParseArguments(CLI::App& app, std::vector<std::string> args, std::ostream& out,
                                   std::ostream& err);
 
+// Reports a command line that parsed but cannot be used ('what' names the
+// option) the way ParseCommandLine reports one that does not parse; returns
+// kExitUsage.
+int RefuseCommandLine(const CLI::App& app, const std::string& what);
+int RefuseCommandLine(const CLI::App& app, const std::string& what, std::ostream& err);
+
 // Shared options. Each leaves its variable as it is when the option is absent.
 // --domain N: a DDS domain id in [0, kMaxDomainId]; 'when_absent' says what
 // the program does without it (e.g. "ROS_DOMAIN_ID"), empty: required.

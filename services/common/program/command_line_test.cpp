@@ -123,6 +123,11 @@ TEST_F(CommandLineTest, FiniteListChecksEveryNumberAndTheCount) {
   EXPECT_EQ(Parse({"--point", "1,nan,2"}), kExitUsage);
 }
 
+TEST_F(CommandLineTest, ARefusalAfterParsingReadsTheSame) {
+  EXPECT_EQ(RefuseCommandLine(app_, "--scale: must fit --point", err_), kExitUsage);
+  EXPECT_EQ(err_.str(), "xhmap-test: --scale: must fit --point (see --help)\n");
+}
+
 TEST(CommandLineRequiredTest, ARequiredDomainIsNamedWhenMissing) {
   CLI::App app("Needs a domain.", "xhmap-test");
   int domain = -1;

@@ -118,8 +118,7 @@ std::optional<int> Parse(int argc, char** argv, SimArguments* a) {
   if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return status;
   const std::string problem = xhmap::ukf::CheckSigmaPointOptions(e.sigma_points, 2);
   if (!problem.empty()) {
-    std::cerr << "xhmap-ukf-sim: --scheme: " << problem << " (see --help)\n";
-    return xhmap::program::kExitUsage;
+    return xhmap::program::RefuseCommandLine(app, "--scheme: " + problem);
   }
   return std::nullopt;
 }

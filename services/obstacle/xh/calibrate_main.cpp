@@ -143,8 +143,7 @@ std::optional<int> Parse(int argc, char** argv, Arguments* a) {
     }
     xhmap::xh::ValidateCalibrationOptions(a->calibration);
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "xhmap-calibrate: %s (see --help)\n", e.what());
-    return xhmap::program::kExitUsage;
+    return xhmap::program::RefuseCommandLine(app, e.what());
   }
   return std::nullopt;
 }
