@@ -14,17 +14,6 @@
 namespace xhmap::program {
 namespace {
 
-// Strict: the whole of 'text' one finite number.
-bool ParseFinite(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
-}
-
 // The fields of 'text' between commas, empty ones included.
 std::vector<std::string> Fields(const std::string& text) {
   std::vector<std::string> fields;
@@ -67,6 +56,16 @@ std::optional<int> Run(CLI::App& app, std::ostream& out, std::ostream& err, Pars
 }
 
 }  // namespace
+
+bool ParseFinite(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
 
 const std::vector<std::string>& TransportProfiles() {
   static const std::vector<std::string> kProfiles = {"default", "localhost", "udp",

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,20 @@ CLI::Option* AddDomainOption(CLI::App& app, int* domain_id, const std::string& w
 CLI::Option* AddProfilesOption(CLI::App& app, std::string* profiles_file);
 // --transport NAME: one of TransportProfiles().
 CLI::Option* AddTransportOption(CLI::App& app, std::string* transport);
+
+// NAME: one of the keys of 'choices'; 'value' gets the key's value.
+template <typename T>
+CLI::Option* AddChoiceOption(CLI::App& app, const std::string& name,
+                             const std::map<std::string, T>& choices, T* value,
+                             const std::string& description) {
+  return app
+      .add_option_function<std::string>(
+          name, [choices, value](const std::string& key) { *value = choices.at(key); }, description)
+      ->check(CLI::IsMember(choices));
+}
+
+// True when the whole of 'text' is one finite number, then in 'value'.
+bool ParseFinite(const std::string& text, double* value);
 
 // Validators for what CLI11 converts too generously (it reads "nan", "inf"
 // and "1e999" as doubles): one finite number for which 'keep' holds, the

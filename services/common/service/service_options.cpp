@@ -7,8 +7,7 @@ namespace xhmap::service {
 
 DdsOptions CreateDdsOptions(const config::Dictionary& dds) {
   DdsOptions o;
-  o.transport =
-      dds.GetChoice("transport", o.transport, {"default", "localhost", "udp", "discovery_client"});
+  o.transport = dds.GetChoice("transport", o.transport, program::TransportProfiles());
   o.ros_namespace = dds.GetString("namespace", o.ros_namespace);
   o.profiles_file = dds.GetString("profiles_file", o.profiles_file);
   o.domain_id = dds.GetInt("domain_id", o.domain_id, {-1, 232});

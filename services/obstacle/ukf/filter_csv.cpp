@@ -1,12 +1,10 @@
 #include "services/obstacle/ukf/filter_csv.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <istream>
 #include <limits>
-#include <map>
 #include <ostream>
 #include <sstream>
 
@@ -25,16 +23,9 @@ std::string Trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
-// Strict: the whole text must be one finite number.
+// Strict: the whole text, spaces around it aside, one finite number.
 bool ParseNumber(const std::string& text, double* value) {
-  const std::string t = Trim(text);
-  if (t.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
+  return program::ParseFinite(Trim(text), value);
 }
 
 std::vector<std::string> Split(const std::string& s, char separator) {
@@ -179,13 +170,12 @@ other error (out of memory, ...; the message says which).)";
 }
 
 void AddSigmaPointOptions(CLI::App& app, SigmaPointOptions* options) {
-  static const std::map<std::string, SigmaScheme> kSchemes = {{"simon", SigmaScheme::kSimon},
-                                                              {"julier", SigmaScheme::kJulier},
-                                                              {"merwe", SigmaScheme::kMerwe}};
-  app.add_option_function<std::string>(
-         "--scheme", [options](const std::string& name) { options->scheme = kSchemes.at(name); },
-         "sigma points (default simon: 2n points, weights 1/(2n))")
-      ->check(CLI::IsMember(kSchemes));
+  program::AddChoiceOption(app, "--scheme",
+                           {{"simon", SigmaScheme::kSimon},
+                            {"julier", SigmaScheme::kJulier},
+                            {"merwe", SigmaScheme::kMerwe}},
+                           &options->scheme,
+                           "sigma points (default simon: 2n points, weights 1/(2n))");
   app.add_option("--alpha", options->alpha, "merwe: alpha (default 1)")->check(program::Finite());
   app.add_option("--beta", options->beta, "merwe: beta (default 2)")->check(program::Finite());
   app.add_option("--kappa", options->kappa, "merwe and julier: kappa (default 0)")
@@ -209,13 +199,11 @@ void AddFilterCsvOptions(CLI::App& app, FilterCsvOptions* options) {
                  "in the paper)")
       ->type_name("PX")
       ->check(Finite());
-  static const std::map<std::string, FilterModel> kModels = {
-      {"const-position", FilterModel::kConstantPosition},
-      {"const-velocity", FilterModel::kConstantVelocity}};
-  app.add_option_function<std::string>(
-         "--model", [options](const std::string& name) { options->model = kModels.at(name); },
-         "state [Z, X] or [X, Z, vX, vZ] (default const-position)")
-      ->check(CLI::IsMember(kModels));
+  program::AddChoiceOption(app, "--model",
+                           {{"const-position", FilterModel::kConstantPosition},
+                            {"const-velocity", FilterModel::kConstantVelocity}},
+                           &options->model,
+                           "state [Z, X] or [X, Z, vX, vZ] (default const-position)");
   AddSigmaPointOptions(app, &options->sigma_points);
   // Diagonals, comma-separated, in state order.
   const auto list = [&app](const char* name, std::vector<double>* values, const char* what) {

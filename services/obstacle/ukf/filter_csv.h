@@ -27,7 +27,7 @@ struct FilterCsvOptions {
   FilterModel model = FilterModel::kConstantPosition;
   SigmaPointOptions sigma_points;
   // Diagonals of Q (added once per step), R [px^2] and P0; empty means the
-  // default of the model (see FilterCsvUsage()). x0 empty: the state is
+  // default of the model (see --help). x0 empty: the state is
   // triangulated from the first measurement (velocities 0).
   std::vector<double> q;
   std::vector<double> r;

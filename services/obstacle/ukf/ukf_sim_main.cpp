@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -89,12 +88,9 @@ std::optional<int> Parse(int argc, char** argv, SimArguments* a) {
   app.add_option("--out", a->out_dir,
                  "write figure_2_1.png ... figure_2_4.png and a CSV there (created if missing)")
       ->type_name("DIR");
-  static const std::map<std::string, NoiseModel> kNoise = {{"gaussian", NoiseModel::kGaussian},
-                                                           {"uniform", NoiseModel::kUniform}};
-  app.add_option_function<std::string>(
-         "--noise", [&e](const std::string& name) { e.noise = kNoise.at(name); },
-         "noise of the figures (default gaussian)")
-      ->check(CLI::IsMember(kNoise));
+  xhmap::program::AddChoiceOption(
+      app, "--noise", {{"gaussian", NoiseModel::kGaussian}, {"uniform", NoiseModel::kUniform}},
+      &e.noise, "noise of the figures (default gaussian)");
   app.add_option("--noise-fraction", e.noise_fraction, "the \"10%\", in (0, 1)")
       ->check(xhmap::program::FiniteWhere([](double f) { return f > 0.0 && f < 1.0; },
                                           "a number in (0, 1)"))
