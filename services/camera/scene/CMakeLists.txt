@@ -1,6 +1,6 @@
 # Synthetic stereo scenes with ground truth: ray-cast disparity, labels and
 # textured left/right images of a floor with boxes and cylinders.
-add_library(xhmap_scene STATIC scene.cpp)
+add_library(xhmap_scene STATIC random.cpp ray_cast.cpp scene.cpp texture.cpp)
 target_link_libraries(xhmap_scene PUBLIC xhmap_geometry OpenCV::core Eigen3::Eigen)
 xhmap_target_warnings(xhmap_scene)
 
@@ -16,17 +16,23 @@ target_link_libraries(xhmap-scene PRIVATE xhmap_scene_options xhmap_disparity_io
 xhmap_target_warnings(xhmap-scene)
 
 if(BUILD_TESTING)
+  # Scenes and frame accessors the scene tests share (also those of other
+  # services, in tests/).
+  add_library(xhmap_scene_testing STATIC scene_testing.cpp)
+  target_link_libraries(xhmap_scene_testing PUBLIC xhmap_scene)
+  xhmap_target_warnings(xhmap_scene_testing)
+
   xhmap_add_gtest(NAME xhmap_scene_test
-    SOURCES scene_test.cpp
-    LIBRARIES xhmap_scene OpenCV::calib3d OpenCV::imgproc)
+    SOURCES random_test.cpp ray_cast_test.cpp scene_test.cpp texture_test.cpp
+    LIBRARIES xhmap_scene xhmap_scene_testing OpenCV::calib3d OpenCV::imgproc)
   xhmap_add_gtest(NAME xhmap_scene_options_test
     SOURCES scene_options_test.cpp
-    LIBRARIES xhmap_scene_options)
+    LIBRARIES xhmap_scene_options xhmap_test_support)
   target_compile_definitions(xhmap_scene_options_test PRIVATE
     XHMAP_SCENES_DIR="${XHMAP_CONFIG_DIR}/scenes")
   xhmap_add_gtest(NAME xhmap_scene_main_test
     SOURCES scene_main_test.cpp
-    LIBRARIES xhmap_scene_options xhmap_disparity_io OpenCV::imgcodecs)
+    LIBRARIES xhmap_scene_options xhmap_disparity_io OpenCV::imgcodecs xhmap_test_support)
   target_compile_definitions(xhmap_scene_main_test PRIVATE
     XHMAP_SCENE_CLI="$<TARGET_FILE:xhmap-scene>"
     XHMAP_SCENES_DIR="${XHMAP_CONFIG_DIR}/scenes")

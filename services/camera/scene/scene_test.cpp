@@ -1,57 +1,25 @@
 #include "services/camera/scene/scene.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
-#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <opencv2/calib3d.hpp>
+
+#include "services/camera/scene/scene_testing.h"
 
 namespace xhmap::scene {
 namespace {
 
+using testing::Bilinear;
+using testing::DispAt;
+using testing::Fb;
+using testing::kDegToRad;
+using testing::LabelAt;
+using testing::MakeBox;
+
 constexpr double kPrecision = 1e-3;  // [px] disparities are stored as float
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-
-// The demo camera at 0.6 m, no noise, no obstacles.
-SceneOptions PlainOptions(double pitch_rad = 0.0, double roll_rad = 0.0) {
-  SceneOptions o;
-  o.camera = geometry::StereoCamera{486.0, 0.12, 319.5, 239.5, 640, 480};
-  o.mounting.height_m = 0.6;
-  o.mounting.pitch_rad = pitch_rad;
-  o.mounting.roll_rad = roll_rad;
-  o.max_range_m = 20.0;
-  return o;
-}
-
-Box MakeBox(double x, double y, double sx, double sy, double sz, double yaw_rad = 0.0) {
-  Box b;
-  b.center_m = {x, y};
-  b.size_m = {sx, sy, sz};
-  b.yaw_rad = yaw_rad;
-  return b;
-}
-
-double Fb(const SceneOptions& o) { return o.camera.focal_px * o.camera.baseline_m; }
-
-std::uint16_t LabelAt(const Frame& f, int u, int v) { return f.label.at<std::uint16_t>(v, u); }
-float DispAt(const Frame& f, int u, int v) { return f.disparity.at<float>(v, u); }
-
-// Bilinear sample of a float or 8-bit image at (u, v).
-double Bilinear(const cv::Mat& m, double u, double v) {
-  const int u0 = static_cast<int>(std::floor(u));
-  const int v0 = static_cast<int>(std::floor(v));
-  const double a = u - u0;
-  const double b = v - v0;
-  const auto at = [&](int uu, int vv) {
-    return m.type() == CV_32FC1 ? double(m.at<float>(vv, uu)) : double(m.at<std::uint8_t>(vv, uu));
-  };
-  return (1 - b) * ((1 - a) * at(u0, v0) + a * at(u0 + 1, v0)) +
-         b * ((1 - a) * at(u0, v0 + 1) + a * at(u0 + 1, v0 + 1));
-}
 
 // True when the disparities around the 2x2 block at (u0, v0) lie on one plane
 // (vanishing second differences), i.e. the block does not straddle a face edge.
@@ -99,7 +67,7 @@ class SceneFloorTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(SceneFloorTest, FloorMatchesTheAnalyticLineAndDepth) {
   const double pitch = GetParam();
-  const SceneOptions o = PlainOptions(pitch);
+  const SceneOptions o = testing::DemoCameraScene(pitch);
   const Frame f = Scene(o).Render(0.0);
   const double f_px = o.camera.focal_px, b = o.camera.baseline_m, h = o.mounting.height_m;
   const double cy = o.camera.cy_px;
@@ -131,7 +99,7 @@ TEST_P(SceneFloorTest, FloorMatchesTheAnalyticLineAndDepth) {
 INSTANTIATE_TEST_SUITE_P(Pitches, SceneFloorTest, ::testing::Values(0.0, 0.1, -0.05, 0.3));
 
 TEST(SceneFloorTest, MaxRangeCutsTheFloor) {
-  SceneOptions o = PlainOptions(0.1);
+  SceneOptions o = testing::DemoCameraScene(0.1);
   o.max_range_m = 3.0;
   const Frame f = Scene(o).Render(0.0);
   double min_d = 1e9;
@@ -146,166 +114,12 @@ TEST(SceneFloorTest, MaxRangeCutsTheFloor) {
   EXPECT_LT(min_d, Fb(o) / 3.0 + 0.12 * std::cos(0.1) / 0.6 + kPrecision);
 }
 
-// --- Boxes and cylinders ----------------------------------------------------------
-
-TEST(SceneObstacleTest, BoxStraightAheadShowsItsFrontFace) {
-  SceneOptions o = PlainOptions(0.0);
-  constexpr double kX = 3.0, kSx = 0.4, kSy = 0.6, kSz = 1.0;
-  o.boxes.push_back(MakeBox(kX, 0.0, kSx, kSy, kSz));
-  const Frame f = Scene(o).Render(0.0);
-  const double front = kX - kSx / 2.0;
-  const double d_front = Fb(o) / front;
-  // Rows the front face covers: from its top edge z = 1 m to the floor.
-  const double v_top = o.camera.cy_px - o.camera.focal_px * (kSz - o.mounting.height_m) / front;
-  const double v_bottom = o.camera.cy_px + o.camera.focal_px * o.mounting.height_m / front;
-  for (int v = static_cast<int>(std::ceil(v_top + 0.5)); v < v_bottom - 0.5; ++v) {
-    for (const int u : {319, 320}) {
-      ASSERT_EQ(LabelAt(f, u, v), kLabelObstacleBase) << "v " << v;
-      ASSERT_NEAR(DispAt(f, u, v), d_front, kPrecision) << "v " << v;
-    }
-  }
-  EXPECT_NE(LabelAt(f, 319, static_cast<int>(std::floor(v_top - 1.0))), kLabelObstacleBase);
-  // Columns: the face spans cx +- f (sy / 2) / front.
-  const double half_width = o.camera.focal_px * (kSy / 2.0) / front;
-  int columns = 0;
-  for (int u = 0; u < o.camera.width; ++u) {
-    const double offset = std::abs(u - o.camera.cx_px);
-    const bool on = LabelAt(f, u, 240) == kLabelObstacleBase;
-    if (offset < half_width - 0.5) {
-      EXPECT_TRUE(on) << "u " << u;
-    }
-    if (offset > half_width + 0.5) {
-      EXPECT_FALSE(on) << "u " << u;
-    }
-    columns += on;
-  }
-  const int expected = 2 * static_cast<int>(std::floor(half_width + 0.5));  // cx is a half pixel
-  EXPECT_EQ(columns, expected);
-}
-
-TEST(SceneObstacleTest, YawTurnsTheBox) {
-  // A box turned by 90 degrees is the same as one with its sizes swapped.
-  SceneOptions a = PlainOptions(0.1);
-  a.boxes.push_back(MakeBox(2.5, 0.3, 0.6, 0.3, 0.5, 90.0 * kDegToRad));
-  SceneOptions b = PlainOptions(0.1);
-  b.boxes.push_back(MakeBox(2.5, 0.3, 0.3, 0.6, 0.5));
-  const Frame fa = Scene(a).Render(0.0);
-  const Frame fb = Scene(b).Render(0.0);
-  EXPECT_EQ(cv::countNonZero(fa.label != fb.label), 0);
-  EXPECT_LT(cv::norm(fa.disparity, fb.disparity, cv::NORM_INF), kPrecision);
-  // Turned 45 degrees, the corner points at the camera from depth
-  // x_c = x - sx / sqrt(2); the faces recede at 45 degrees, so the ray of
-  // column u sees depth z = x_c + |u - cx| z / f.
-  SceneOptions c = PlainOptions(0.0);
-  c.boxes.push_back(MakeBox(3.0, 0.0, 0.4, 0.4, 1.0, 45.0 * kDegToRad));
-  const Frame fc = Scene(c).Render(0.0);
-  const double corner = 3.0 - 0.4 / std::sqrt(2.0);
-  for (const int u : {300, 319, 320, 335}) {
-    const double z = corner / (1.0 - std::abs(u - c.camera.cx_px) / c.camera.focal_px);
-    EXPECT_NEAR(DispAt(fc, u, 240), Fb(c) / z, kPrecision) << "u " << u;
-  }
-}
-
-TEST(SceneObstacleTest, CylinderStraightAhead) {
-  SceneOptions o = PlainOptions(0.0);
-  Cylinder c;
-  c.center_m = {3.0, 0.0};
-  c.radius_m = 0.3;
-  c.height_m = 0.9;
-  o.cylinders.push_back(c);
-  const Frame f = Scene(o).Render(0.0);
-  // Nearest point of the side: depth x - r (the ray of column 319 is 1 mrad
-  // off the axis).
-  EXPECT_NEAR(DispAt(f, 319, 240), Fb(o) / 2.7, 1e-3);
-  // Silhouette: tangent rays at asin(r / x) either side of the axis.
-  const double half_width = o.camera.focal_px * std::tan(std::asin(0.3 / 3.0));
-  for (int u = 0; u < o.camera.width; ++u) {
-    const double offset = std::abs(u - o.camera.cx_px);
-    const bool on = LabelAt(f, u, 240) == kLabelObstacleBase;
-    if (offset < half_width - 0.5) {
-      EXPECT_TRUE(on) << "u " << u;
-    }
-    if (offset > half_width + 0.5) {
-      EXPECT_FALSE(on) << "u " << u;
-    }
-  }
-}
-
-TEST(SceneObstacleTest, CylinderTopIsSeenFromAbove) {
-  SceneOptions o = PlainOptions(0.3);
-  Cylinder c;
-  c.center_m = {2.0, 0.0};
-  c.radius_m = 0.4;
-  c.height_m = 0.3;  // below the camera at 0.6 m
-  o.cylinders.push_back(c);
-  const Frame f = Scene(o).Render(0.0);
-  // The ray through the pixel that sees the point (2, 0, 0.3) hits the top cap.
-  const Eigen::Matrix3d r = OpticalToBaseRotation(o.mounting);
-  const Eigen::Vector3d p =
-      r.transpose() * (Eigen::Vector3d(2.0, 0.0, 0.3) - LeftCameraCentre(o.mounting));
-  const double u = o.camera.cx_px + o.camera.focal_px * p.x() / p.z();
-  const double v = o.camera.cy_px + o.camera.focal_px * p.y() / p.z();
-  const int iu = static_cast<int>(std::lround(u));
-  const int iv = static_cast<int>(std::lround(v));
-  EXPECT_EQ(LabelAt(f, iu, iv), kLabelObstacleBase);
-  // The cap is a floor 0.3 m below the camera: depth h' / (sin(pitch) +
-  // cos(pitch) (v - cy) / f) with h' = 0.3 m.
-  const double depth =
-      0.3 / (std::sin(0.3) + std::cos(0.3) * (iv - o.camera.cy_px) / o.camera.focal_px);
-  EXPECT_NEAR(DispAt(f, iu, iv), Fb(o) / depth, kPrecision);
-  EXPECT_NEAR(DispAt(f, iu, iv), Fb(o) / p.z(), 0.25);
-}
-
-TEST(SceneObstacleTest, NearestSurfaceWins) {
-  SceneOptions o = PlainOptions(0.0);
-  o.boxes.push_back(MakeBox(4.0, 0.0, 0.4, 2.0, 1.0));  // wall behind
-  o.cylinders.push_back(Cylinder{{2.0, 0.0}, 0.2, 0.5, {0.0, 0.0}});
-  const Frame f = Scene(o).Render(0.0);
-  EXPECT_EQ(LabelAt(f, 319, 280), kLabelObstacleBase + 1);  // cylinder in front
-  EXPECT_NEAR(DispAt(f, 319, 280), Fb(o) / 1.8, 1e-3);
-  EXPECT_EQ(LabelAt(f, 319, 200), kLabelObstacleBase);  // wall above it
-  EXPECT_NEAR(DispAt(f, 319, 200), Fb(o) / 3.8, 1e-3);
-}
-
-TEST(SceneObstacleTest, ObstacleBeyondMaxRangeIsNoMatch) {
-  SceneOptions o = PlainOptions(0.0);
-  o.boxes.push_back(MakeBox(9.0, 0.0, 1.0, 2.0, 2.0));
-  o.max_range_m = 8.0;
-  const Frame far = Scene(o).Render(0.0);
-  EXPECT_EQ(LabelAt(far, 319, 200), kLabelNone);
-  EXPECT_EQ(DispAt(far, 319, 200), 0.0f);
-  o.max_range_m = 9.0;
-  const Frame near = Scene(o).Render(0.0);
-  EXPECT_EQ(LabelAt(near, 319, 200), kLabelObstacleBase);
-  EXPECT_NEAR(DispAt(near, 319, 200), Fb(o) / 8.5, kPrecision);
-}
-
-TEST(SceneObstacleTest, ObstaclesBehindOrBesideTheCamera) {
-  SceneOptions o = PlainOptions(0.1);
-  o.boxes.push_back(MakeBox(-2.0, 0.0, 0.5, 0.5, 1.0));  // behind: invisible
-  const Frame behind = Scene(o).Render(0.0);
-  EXPECT_EQ(cv::countNonZero(behind.label == kLabelObstacleBase), 0);
-  // A long wall on the left reaching from behind the camera to 3 m ahead:
-  // its corners straddle the camera plane, yet its face is rendered exactly.
-  o.boxes[0] = MakeBox(0.5, 1.0, 5.0, 0.2, 1.0);
-  const Frame beside = Scene(o).Render(0.0);
-  EXPECT_GT(cv::countNonZero(beside.label == kLabelObstacleBase), 5000);
-  // The face y = 0.9 m seen by pixel (u, v): depth z with lateral offset
-  // X = (u - cx) z / f = -0.9 m along the optical x axis (pitch keeps x).
-  const int u = 20;
-  const double depth = 0.9 * 486.0 / (319.5 - u);
-  int v = 0;
-  while (v < 480 && LabelAt(beside, u, v) != kLabelObstacleBase) ++v;
-  ASSERT_LT(v, 480);
-  EXPECT_NEAR(DispAt(beside, u, v + 2), Fb(o) / depth, kPrecision);
-}
-
 // --- Roll ---------------------------------------------------------------------------
 
 TEST(SceneRollTest, RolledFrameIsTheLevelFrameRotatedAboutThePrincipalPoint) {
   constexpr double kPitch = 0.1;
   const double roll = 10.0 * kDegToRad;
-  SceneOptions level = PlainOptions(kPitch, 0.0);
+  SceneOptions level = testing::DemoCameraScene(kPitch, 0.0);
   level.boxes.push_back(MakeBox(2.5, 0.4, 0.4, 0.4, 0.8));
   level.boxes.push_back(MakeBox(3.5, -0.8, 0.6, 0.3, 1.2, 0.3));
   SceneOptions rolled = level;
@@ -348,7 +162,7 @@ TEST(SceneRollTest, RolledFrameIsTheLevelFrameRotatedAboutThePrincipalPoint) {
 // --- Motion -------------------------------------------------------------------------
 
 TEST(SceneMotionTest, GroundTruthAndRenderingFollowVelocity) {
-  SceneOptions o = PlainOptions(0.0);
+  SceneOptions o = testing::DemoCameraScene(0.0);
   Box b = MakeBox(2.0, -0.4, 0.4, 0.4, 1.0);
   b.velocity_mps = {0.5, 0.2};
   o.boxes.push_back(b);
@@ -394,205 +208,29 @@ TEST(SceneMotionTest, GroundTruthAndRenderingFollowVelocity) {
   EXPECT_NEAR(DispAt(f0, 427, 240), Fb(o) / 1.8, kPrecision);
 }
 
-// --- Noise and determinism ----------------------------------------------------------
-
-TEST(SceneNoiseTest, SameSeedSameFramesAnyOrder) {
-  SceneOptions o = PlainOptions(0.1);
-  o.boxes.push_back(MakeBox(2.5, 0.4, 0.4, 0.4, 0.8));
-  o.noise = NoiseOptions{0.3, 0.05, 3.0, 42};
-  const Frame a1 = Scene(o).Render(0.5, true);
-  const Scene other(o);
-  other.Render(0.0, true);
-  const Frame a2 = other.Render(0.5, true);
-  EXPECT_EQ(cv::norm(a1.disparity, a2.disparity, cv::NORM_INF), 0.0);
-  EXPECT_EQ(cv::norm(a1.left, a2.left, cv::NORM_INF), 0.0);
-  EXPECT_EQ(cv::norm(a1.right, a2.right, cv::NORM_INF), 0.0);
-  o.noise.seed = 43;
-  const Frame b = Scene(o).Render(0.5, true);
-  EXPECT_GT(cv::norm(a1.disparity, b.disparity, cv::NORM_INF), 0.0);
-  EXPECT_GT(cv::norm(a1.left, b.left, cv::NORM_INF), 0.0);
-  // Another time gives other noise.
-  const Frame c = other.Render(0.6, false);
-  EXPECT_GT(cv::norm(a1.disparity, c.disparity, cv::NORM_INF), 0.0);
-}
-
-TEST(SceneNoiseTest, DisparityNoiseHasTheConfiguredSigmaAndDropouts) {
-  SceneOptions exact = PlainOptions(0.1);
-  SceneOptions noisy = exact;
-  constexpr double kSigma = 0.5;
-  constexpr double kDropout = 0.1;
-  noisy.noise = NoiseOptions{kSigma, kDropout, 0.0, 7};
-  const Frame fe = Scene(exact).Render(1.0);
-  const Frame fn = Scene(noisy).Render(1.0);
-  EXPECT_EQ(cv::countNonZero(fe.label != fn.label), 0);  // labels before noise
-  int valid = 0, dropped = 0, within_sigma = 0;
-  double sum = 0.0, sum2 = 0.0;
-  for (int v = 0; v < fe.disparity.rows; ++v) {
-    for (int u = 0; u < fe.disparity.cols; ++u) {
-      const float d = DispAt(fe, u, v);
-      if (d <= 0.0f) {
-        ASSERT_EQ(DispAt(fn, u, v), 0.0f);  // no match stays no match
-        continue;
-      }
-      ++valid;
-      const float dn = DispAt(fn, u, v);
-      if (dn == 0.0f) {
-        ++dropped;
-        continue;
-      }
-      sum += dn - d;
-      sum2 += (dn - d) * (dn - d);
-      within_sigma += std::abs(dn - d) < kSigma;
-    }
-  }
-  ASSERT_GT(valid, 100000);
-  const int kept = valid - dropped;
-  const double mean = sum / kept;
-  const double sigma = std::sqrt(sum2 / kept - mean * mean);
-  EXPECT_NEAR(double(dropped) / valid, kDropout, 0.005);
-  EXPECT_NEAR(mean, 0.0, 0.01);
-  EXPECT_NEAR(sigma, kSigma, 0.01);
-  // Gaussian shape: 68.27 % within one sigma.
-  EXPECT_NEAR(double(within_sigma) / kept, 0.6827, 0.005);
-}
-
-TEST(SceneNoiseTest, ImageNoiseHasTheConfiguredSigma) {
-  SceneOptions exact = PlainOptions(0.1);
-  SceneOptions noisy = exact;
-  constexpr double kSigma = 3.0;
-  noisy.noise.image_sigma = kSigma;
-  const Frame fe = Scene(exact).Render(0.0, true);
-  const Frame fn = Scene(noisy).Render(0.0, true);
-  for (const bool left : {true, false}) {
-    const cv::Mat& e = left ? fe.left : fe.right;
-    const cv::Mat& n = left ? fn.left : fn.right;
-    double sum = 0.0, sum2 = 0.0;
-    int count = 0;
-    for (int v = 0; v < e.rows; ++v) {
-      for (int u = 0; u < e.cols; ++u) {
-        const int g = e.at<std::uint8_t>(v, u);
-        if (g < 20 || g > 235) continue;  // away from clamping
-        const double diff = n.at<std::uint8_t>(v, u) - g;
-        sum += diff;
-        sum2 += diff * diff;
-        ++count;
-      }
-    }
-    ASSERT_GT(count, 100000);
-    const double mean = sum / count;
-    // Rounding to grey levels adds 1/12 to the variance.
-    EXPECT_NEAR(std::sqrt(sum2 / count - mean * mean), std::sqrt(kSigma * kSigma + 1.0 / 12.0),
-                0.05)
-        << (left ? "left" : "right");
-    EXPECT_NEAR(mean, 0.0, 0.05);
-  }
-  // The two views get independent noise.
-  cv::Mat dl, dr;
-  cv::subtract(fn.left, fe.left, dl, cv::noArray(), CV_16S);
-  cv::subtract(fn.right, fe.right, dr, cv::noArray(), CV_16S);
-  EXPECT_GT(cv::norm(dl, dr, cv::NORM_L1), 0.0);
-}
-
-// --- Images ---------------------------------------------------------------------------
-
-// Mean absolute grey difference between left (u, v) and right (u - d - shift, v)
-// over pixels with 'label' in the left view that are visible in both.
-double StereoResidual(const Frame& f, std::uint16_t label, double shift, int* count) {
-  double sum = 0.0;
-  int n = 0;
-  for (int v = 1; v < f.left.rows - 1; ++v) {
-    for (int u = 1; u < f.left.cols - 1; ++u) {
-      if (LabelAt(f, u, v) != label) continue;
-      const double ur = u - DispAt(f, u, v) - shift;
-      if (ur < 1.0 || ur > f.left.cols - 2) continue;
-      sum += std::abs(Bilinear(f.right, ur, v) - f.left.at<std::uint8_t>(v, u));
-      ++n;
-    }
-  }
-  if (count) *count = n;
-  return n ? sum / n : 0.0;
-}
-
-TEST(SceneImageTest, RightViewIsTheLeftShiftedByTheDisparity) {
-  SceneOptions o = PlainOptions(0.1);
-  o.boxes.push_back(MakeBox(2.0, 0.0, 0.4, 1.2, 1.0));  // a wide front face
-  const Frame f = Scene(o).Render(0.0, true);
-  ASSERT_EQ(f.left.type(), CV_8UC1);
-  ASSERT_EQ(f.right.size(), f.left.size());
-  int n_floor = 0, n_box = 0;
-  const double floor_residual = StereoResidual(f, kLabelFloor, 0.0, &n_floor);
-  const double floor_shifted = StereoResidual(f, kLabelFloor, 2.0, nullptr);
-  const double box_residual = StereoResidual(f, kLabelObstacleBase, 0.0, &n_box);
-  const double box_shifted = StereoResidual(f, kLabelObstacleBase, 2.0, nullptr);
-  ASSERT_GT(n_floor, 50000);
-  ASSERT_GT(n_box, 10000);
-  // Occlusion edges and bilinear sampling leave a small residual; a wrong
-  // disparity leaves a large one.
-  EXPECT_LT(floor_residual, 4.0);
-  EXPECT_LT(box_residual, 4.0);
-  EXPECT_GT(floor_shifted, 4.0 * floor_residual);
-  EXPECT_GT(box_shifted, 4.0 * box_residual);
-}
-
-TEST(SceneImageTest, TextureHasContrastForBlockMatching) {
-  SceneOptions o = PlainOptions(0.1);
-  o.boxes.push_back(MakeBox(2.5, 0.5, 0.4, 0.6, 0.8, 0.3));
-  o.cylinders.push_back(Cylinder{{4.0, -0.8}, 0.25, 1.0, {0.0, 0.0}});
-  o.max_range_m = 8.0;
-  const Frame f = Scene(o).Render(0.0, true);
-  cv::Scalar mean, stddev;
-  cv::meanStdDev(f.left, mean, stddev, f.label > 0);
-  EXPECT_GT(stddev[0], 30.0);
-  const auto bm = cv::StereoBM::create(64, 15);
-  cv::Mat raw;
-  bm->compute(f.left, f.right, raw);
-  int valid = 0, good = 0;
-  for (int v = 0; v < raw.rows; ++v) {
-    for (int u = 80; u < raw.cols - 10; ++u) {  // StereoBM leaves the left band empty
-      const float truth = DispAt(f, u, v);
-      if (truth <= 0.0f) continue;
-      ++valid;
-      const double measured = raw.at<std::int16_t>(v, u) / 16.0;
-      if (measured > 0.0 && std::abs(measured - truth) < 1.0) ++good;
-    }
-  }
-  ASSERT_GT(valid, 50000);
-  EXPECT_GT(double(good) / valid, 0.85);
-}
-
-TEST(SceneImageTest, WithoutImagesTheyAreEmpty) {
-  Frame f = Scene(PlainOptions()).Render(0.0, true);
-  ASSERT_FALSE(f.left.empty());
-  Scene(PlainOptions()).RenderInto(0.0, false, f);
-  EXPECT_TRUE(f.left.empty());
-  EXPECT_TRUE(f.right.empty());
-  EXPECT_EQ(f.disparity.type(), CV_32FC1);
-  EXPECT_EQ(f.label.type(), CV_16UC1);
-}
-
 // --- Options --------------------------------------------------------------------------
 
 TEST(SceneValidateTest, RefusesUnusableOptions) {
-  EXPECT_NO_THROW(ValidateSceneOptions(PlainOptions()));
-  SceneOptions o = PlainOptions();
+  EXPECT_NO_THROW(ValidateSceneOptions(testing::DemoCameraScene()));
+  SceneOptions o = testing::DemoCameraScene();
   o.camera.focal_px = 0.0;
   EXPECT_THROW(Scene{o}, std::invalid_argument);
-  o = PlainOptions();
+  o = testing::DemoCameraScene();
   o.mounting.height_m = -0.1;
   EXPECT_THROW(ValidateSceneOptions(o), std::invalid_argument);
-  o = PlainOptions();
+  o = testing::DemoCameraScene();
   o.boxes.push_back(MakeBox(2.0, 0.0, 0.4, -0.4, 1.0));
   EXPECT_THROW(ValidateSceneOptions(o), std::invalid_argument);
-  o = PlainOptions();
+  o = testing::DemoCameraScene();
   o.noise.dropout_fraction = 1.5;
   EXPECT_THROW(ValidateSceneOptions(o), std::invalid_argument);
-  o = PlainOptions();
+  o = testing::DemoCameraScene();
   o.cylinders.push_back(Cylinder{{2.0, 0.0}, 0.0, 1.0, {0.0, 0.0}});
   EXPECT_THROW(ValidateSceneOptions(o), std::invalid_argument);
 }
 
 TEST(SceneGroundTruthTest, FootprintOfATurnedBox) {
-  SceneOptions o = PlainOptions();
+  SceneOptions o = testing::DemoCameraScene();
   o.boxes.push_back(MakeBox(2.0, 0.0, 0.4, 0.2, 0.5, 90.0 * kDegToRad));
   o.boxes.push_back(MakeBox(2.0, 1.0, 0.4, 0.4, 0.5, 45.0 * kDegToRad));
   const std::vector<GroundTruthObstacle> g = GroundTruthAt(o, 0.0);
