@@ -2,6 +2,7 @@ add_subdirectory(dds)
 add_subdirectory(interop)
 add_subdirectory(config)
 add_subdirectory(services)
+add_subdirectory(scene)
 add_subdirectory(docker)
 add_subdirectory(support)
 

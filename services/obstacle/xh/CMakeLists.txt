@@ -58,10 +58,6 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_xh_pictures_test
     SOURCES pictures_test.cpp
     LIBRARIES xhmap_xh_pictures OpenCV::imgcodecs)
-  xhmap_add_gtest(NAME xhmap_xh_scene_test
-    SOURCES scene_test.cpp
-    LIBRARIES xhmap_xh_pictures xhmap_scene
-    TIMEOUT 300)
   # Real disparity from shared/data (skips when it is not there).
   xhmap_add_gtest(NAME xhmap_xh_sidewalk_test
     SOURCES sidewalk_test.cpp
@@ -74,7 +70,7 @@ if(BUILD_TESTING)
   add_dependencies(xhmap_xh_calibrate_test xhmap-calibrate)
   xhmap_add_gtest(NAME xhmap_xh_options_test
     SOURCES xh_options_test.cpp
-    LIBRARIES xhmap_xh_options)
+    LIBRARIES xhmap_xh_options xhmap_test_support)
   target_compile_definitions(xhmap_xh_options_test PRIVATE
     XHMAP_CONFIG_DIR="${XHMAP_CONFIG_DIR}")
   # Links the allocation counter (replaces the allocation functions).

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "services/camera/scene/scene.h"
+#include "services/camera/scene/scene_testing.h"
 #include "services/obstacle/xh/demo_camera_testing.h"
 #include "services/obstacle/xh/pictures.h"
 #include "services/obstacle/xh/pipeline.h"
@@ -27,34 +28,17 @@ constexpr double kCalibrationPitch = 0.1;
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 constexpr double kGridCellM = 0.1;
 
+// The demo camera at the given tilt with noisy disparities.
 scene::SceneOptions BaseScene(double roll, double pitch, double sigma, double dropout) {
-  scene::SceneOptions o;
-  o.camera.focal_px = 486.0;
-  o.camera.baseline_m = 0.12;
-  o.mounting.height_m = kHeightM;
-  o.mounting.pitch_rad = pitch;
-  o.mounting.roll_rad = roll;
+  scene::SceneOptions o = scene::testing::DemoCameraScene(pitch, roll);
   o.noise.disparity_sigma_px = sigma;
   o.noise.dropout_fraction = dropout;
   o.noise.seed = 7;
   return o;
 }
 
-scene::Box MakeBox(double x, double y, double sx, double sy, double sz, double yaw = 0.0) {
-  scene::Box b;
-  b.center_m = {x, y};
-  b.size_m = {sx, sy, sz};
-  b.yaw_rad = yaw;
-  return b;
-}
-
-scene::Cylinder MakeCylinder(double x, double y, double r, double h) {
-  scene::Cylinder c;
-  c.center_m = {x, y};
-  c.radius_m = r;
-  c.height_m = h;
-  return c;
-}
+using scene::testing::MakeBox;
+using scene::testing::MakeCylinder;
 
 struct SceneCase {
   std::string name;
@@ -240,11 +224,11 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
   for (const auto v : f.grid.data) ASSERT_LT(v, kOccupancyOccupiedMin) << c.name;
   (void)l;
   // The measured figures, for the record.
-  std::printf("scene '%s': %d obstacles detected, worst %.3f m from the footprint; "
-              "floor pixels left %.3f%%, largest floor cell %u\n",
-              c.name.c_str(), in_range, worst_m,
-              100.0 * static_cast<double>(f.stats.pixels.accepted_pixels) / in_range_floor,
-              max_cell);
+  std::printf(
+      "scene '%s': %d obstacles detected, worst %.3f m from the footprint; "
+      "floor pixels left %.3f%%, largest floor cell %u\n",
+      c.name.c_str(), in_range, worst_m,
+      100.0 * static_cast<double>(f.stats.pixels.accepted_pixels) / in_range_floor, max_cell);
 
   const std::string dir = PictureDir();
   if (!dir.empty()) {
