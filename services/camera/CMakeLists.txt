@@ -63,7 +63,7 @@ if(BUILD_TESTING)
   # does. It links no source code: every source it opens comes from the module.
   xhmap_add_gtest(NAME xhmap_camera_media_module_test SOURCES media_module_test.cpp
                   LIBRARIES xhmap_camera_media_loader xhmap_disparity_io Eigen3::Eigen OpenCV::imgcodecs
-                            ${CMAKE_DL_LIBS})
+                            xhmap_test_support ${CMAKE_DL_LIBS})
   target_compile_definitions(xhmap_camera_media_module_test PRIVATE
     XHMAP_CAMERA_MEDIA_MODULE="$<TARGET_FILE:xhmap_camera_media>")
   add_dependencies(xhmap_camera_media_module_test xhmap_camera_media)
@@ -71,6 +71,7 @@ if(BUILD_TESTING)
   # Runs xhmap-camera (DDS on this machine only).
   xhmap_add_gtest(NAME xhmap_camera_main_test SOURCES camera_main_test.cpp
                   LIBRARIES xhmap_geometry Eigen3::Eigen OpenCV::core OpenCV::imgcodecs
+                            xhmap_test_support
                   LABELS dds)
   target_compile_definitions(xhmap_camera_main_test PRIVATE
     XHMAP_CAMERA_CLI="$<TARGET_FILE:xhmap-camera>"

@@ -22,6 +22,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/temp_dir.h"
 
 extern char** environ;
 
@@ -178,7 +179,7 @@ class CameraMainTest : public ::testing::Test {
 
   std::filesystem::path Log(const std::string& name) const { return dir_.path() / (name + ".log"); }
 
-  stereo::testing::TempDir dir_{"camera_main"};
+  xhmap::testing::TempDir dir_{"camera_main"};
 };
 
 TEST_F(CameraMainTest, DefaultConfigurationLoadsNoMediaLibraries) {

@@ -14,19 +14,18 @@
 
 #include "services/camera/stereo/stereo_test_util.h"
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/testing/error_of.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::camera {
 namespace {
 
 constexpr double kPrecision = 1e-9;
 
-std::string ErrorOf(const std::string& path) {
-  try {
+std::string LoadError(const std::string& path) {
+  return xhmap::testing::ErrorOf<MediaModuleError>([&] {
     LoadMediaModule(path);
-  } catch (const MediaModuleError& e) {
-    return e.what();
-  }
-  return "";
+  });
 }
 
 TEST(MediaModuleTest, IsFoundNextToTheProgram) {
@@ -43,7 +42,7 @@ TEST(MediaModuleTest, IsFoundNextToTheProgram) {
 }
 
 TEST(MediaModuleTest, ReadsImagePairs) {
-  const stereo::testing::TempDir dir("module_pairs");
+  const xhmap::testing::TempDir dir("module_pairs");
   for (int i = 0; i < 2; ++i) {
     cv::imwrite(dir.File("left_" + std::to_string(i) + ".png"),
                 cv::Mat(6, 8, CV_8UC1, cv::Scalar(10 + i)));
@@ -70,7 +69,7 @@ TEST(MediaModuleTest, ReadsImagePairs) {
 }
 
 TEST(MediaModuleTest, ReplaysDisparityFiles) {
-  const stereo::testing::TempDir dir("module_replay");
+  const xhmap::testing::TempDir dir("module_replay");
   cv::Mat disparity(6, 8, CV_32FC1, cv::Scalar(0.0f));
   disparity.at<float>(2, 3) = 7.5f;
   io::WriteDisparity(dir.File("d_0.png"), disparity);  // KITTI: 1/256 px steps
@@ -99,14 +98,14 @@ TEST(MediaModuleTest, ErrorsCrossTheModuleWithTheirTypes) {
 }
 
 TEST(MediaModuleTest, RefusesFilesThatAreNotTheModule) {
-  EXPECT_NE(ErrorOf("/nonexistent/xhmap_camera_media.so").find("cannot load the media module"),
+  EXPECT_NE(LoadError("/nonexistent/xhmap_camera_media.so").find("cannot load the media module"),
             std::string::npos);
-  const stereo::testing::TempDir dir("module_broken");
+  const xhmap::testing::TempDir dir("module_broken");
   std::ofstream(dir.File("broken.so")) << "not a shared object\n";
-  const std::string broken = ErrorOf(dir.File("broken.so"));
+  const std::string broken = LoadError(dir.File("broken.so"));
   EXPECT_NE(broken.find(dir.File("broken.so")), std::string::npos) << broken;
   // A real shared object without the entry point.
-  EXPECT_NE(ErrorOf("libm.so.6").find("is not the camera's media module"), std::string::npos);
+  EXPECT_NE(LoadError("libm.so.6").find("is not the camera's media module"), std::string::npos);
 }
 
 TEST(MediaModuleTest, RefusesAProgramOfAnotherInterface) {

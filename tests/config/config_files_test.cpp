@@ -16,6 +16,7 @@
 #include "services/camera/stereo/rectifier.h"
 #include "services/common/config/dictionary.h"
 #include "services/common/service/service_options.h"
+#include "services/common/testing/temp_dir.h"
 #include "services/obstacle/obstacle_options.h"
 #include "services/obstacle/xh/xh_options.h"
 #include "services/tilt/core/tilt_options.h"
@@ -120,8 +121,8 @@ class BadConfigTest : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(BadConfigTest, FailsNamingKeyAndValue) {
   const BadFile& bad = GetParam();
-  const fs::path path =
-      fs::temp_directory_path() / (std::string("xhmap_bad_") + bad.name + ".yaml");
+  const testing::TempDir dir("bad_config");
+  const fs::path path = dir.path() / (std::string(bad.name) + ".yaml");
   {
     std::FILE* f = std::fopen(path.c_str(), "w");
     ASSERT_NE(f, nullptr);
@@ -135,7 +136,6 @@ TEST_P(BadConfigTest, FailsNamingKeyAndValue) {
     EXPECT_NE(std::string(e.what()).find(bad.expected), std::string::npos)
         << bad.name << ": message was: " << e.what();
   }
-  fs::remove(path);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -1,6 +1,5 @@
 // Runs the xhmap-scene program and checks its exit status and output files.
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,21 +14,13 @@
 #include "services/camera/scene/scene.h"
 #include "services/camera/scene/scene_options.h"
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::scene {
 namespace {
 
 class SceneCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           (std::string("xhmap_scene_cli_") + info->name() + "_" +
-            std::to_string(static_cast<long>(::getpid())));
-    std::filesystem::remove_all(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   // Exit status of the program run with 'args'; output goes to a log file.
   int Run(const std::string& args) const {
     std::filesystem::create_directories(log_dir());
@@ -46,10 +37,12 @@ class SceneCliTest : public ::testing::Test {
     return s.str();
   }
 
-  std::filesystem::path log_dir() const { return dir_.string() + "_log"; }
+  std::filesystem::path log_dir() const { return root_.path() / "log"; }
   std::string Demo() const { return std::string(XHMAP_SCENES_DIR) + "/demo.yaml"; }
 
-  std::filesystem::path dir_;
+  // The program writes into dir_, which does not exist before it runs.
+  xhmap::testing::TempDir root_{"scene_cli"};
+  std::filesystem::path dir_ = root_.path() / "out";
 };
 
 TEST_F(SceneCliTest, HelpSucceeds) {

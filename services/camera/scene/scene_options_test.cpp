@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/temp_dir.h"
+
 namespace xhmap::scene {
 namespace {
 
@@ -253,8 +255,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 TEST(SceneOptionsTest, LoadSceneFileNamesTheFile) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "xhmap_scene_options_bad.yaml").string();
+  const xhmap::testing::TempDir dir("scene_options");
+  const std::string path = dir.File("bad.yaml");
   {
     std::ofstream out(path);
     out << kCamera << kMount << "boxes:\n  - {center_m: [2, 0], size_m: [1, 1, 1], yaw: 3}\n";

@@ -67,7 +67,7 @@ if(BUILD_TESTING)
               OpenCV::imgcodecs xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_camera_options_test
     SOURCES camera_info_test.cpp camera_options_test.cpp
-    LIBRARIES xhmap_camera_options xhmap_stereo_media)
+    LIBRARIES xhmap_camera_options xhmap_stereo_media xhmap_test_support)
 endif()
 
 if(XHMAP_BUILD_BENCHMARKS)

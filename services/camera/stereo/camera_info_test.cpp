@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/error_of.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -39,13 +41,9 @@ std::string CameraInfoYaml(const std::string& name, double tx) {
          std::to_string(tx) + ", 0, 470.0, 240.0, 0, 0, 0, 1, 0]\n";
 }
 
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    CreateCameraInfo(config::Dictionary::LoadString(yaml, "info.yaml"));
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
+std::string LoadError(const std::string& yaml) {
+  return xhmap::testing::ErrorOf<config::ConfigError>(
+      [&] { CreateCameraInfo(config::Dictionary::LoadString(yaml, "info.yaml")); });
 }
 
 TEST(CameraInfoTest, ReadsEveryMatrix) {
@@ -64,7 +62,7 @@ TEST(CameraInfoTest, ReadsEveryMatrix) {
 }
 
 TEST(CameraInfoTest, PairGivesTheRectifiedBaseline) {
-  const testing::TempDir dir("camera_info");
+  const xhmap::testing::TempDir dir("camera_info");
   std::ofstream(dir.File("left.yaml")) << CameraInfoYaml("left", 0.0);
   std::ofstream(dir.File("right.yaml")) << CameraInfoYaml("right", -470.0 * 0.12);
   const StereoCalibration c =
@@ -83,21 +81,22 @@ TEST(CameraInfoTest, PairGivesTheRectifiedBaseline) {
 TEST(CameraInfoTest, ErrorsNameTheKey) {
   std::string yaml = CameraInfoYaml("left", 0);
   yaml.replace(yaml.find("cols: 4"), 7, "cols: 3");
-  EXPECT_NE(ErrorOf(yaml).find("projection_matrix.cols"), std::string::npos) << ErrorOf(yaml);
+  EXPECT_NE(LoadError(yaml).find("projection_matrix.cols"), std::string::npos) << LoadError(yaml);
 
   yaml = CameraInfoYaml("left", 0);
   yaml.replace(yaml.find("[1, 0, 0, 0, 1, 0, 0, 0, 1]"), 27, "[1, 0, 0, 0, 1, 0, 0, 0]");
-  EXPECT_NE(ErrorOf(yaml).find("rectification_matrix.data"), std::string::npos) << ErrorOf(yaml);
+  EXPECT_NE(LoadError(yaml).find("rectification_matrix.data"), std::string::npos)
+      << LoadError(yaml);
 
   yaml = CameraInfoYaml("left", 0);
   yaml.replace(yaml.find("plumb_bob"), 9, "equidistant");
-  EXPECT_NE(ErrorOf(yaml).find("distortion_model"), std::string::npos) << ErrorOf(yaml);
+  EXPECT_NE(LoadError(yaml).find("distortion_model"), std::string::npos) << LoadError(yaml);
 
   yaml = CameraInfoYaml("left", 0);
   yaml.replace(yaml.find("image_width: 640\n"), 17, "");
-  EXPECT_NE(ErrorOf(yaml).find("image_width"), std::string::npos) << ErrorOf(yaml);
+  EXPECT_NE(LoadError(yaml).find("image_width"), std::string::npos) << LoadError(yaml);
 
-  const testing::TempDir dir("camera_info_unknown");
+  const xhmap::testing::TempDir dir("camera_info_unknown");
   std::ofstream(dir.File("extra.yaml")) << CameraInfoYaml("left", 0) << "lens: wide\n";
   try {
     LoadCameraInfoFile(dir.File("extra.yaml"));

@@ -9,6 +9,8 @@
 
 #include "services/camera/stereo/linked_media_sources.h"
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/error_of.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -31,15 +33,12 @@ std::string SceneYaml(const std::string& extra = "") {
 }
 
 // Loads YAML as a camera file would be, or returns the error message.
-std::string ErrorOf(const std::string& yaml) {
-  try {
+std::string LoadError(const std::string& yaml) {
+  return xhmap::testing::ErrorOf<config::ConfigError>([&] {
     const auto d = config::Dictionary::LoadString(yaml, "camera.yaml");
     CreateCameraOptions(d);
     d.CheckAllKeysUsed();
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  });
 }
 
 std::string ConfigDir() { return testing::SourceDir() + "/config"; }
@@ -89,7 +88,7 @@ TEST(CameraOptionsTest, ShippedFilesExampleLoads) {
 }
 
 TEST(CameraOptionsTest, ReadsEverySourceType) {
-  const testing::TempDir dir("camera_options");
+  const xhmap::testing::TempDir dir("camera_options");
   {
     const auto o = CreateCameraOptions(config::Dictionary::LoadString(
         SceneYaml("    mode: ground_truth\n    num_frames: 5\n") + "rate_hz: 10\nloop: false\n"));
@@ -139,7 +138,7 @@ TEST(CameraOptionsTest, ReadsEverySourceType) {
 }
 
 TEST(CameraOptionsTest, ReadsRosCalibrationWithPathsBesideTheFile) {
-  const testing::TempDir dir("camera_ros");
+  const xhmap::testing::TempDir dir("camera_ros");
   const auto info = [](double tx) {
     return "image_width: 640\nimage_height: 480\n"
            "camera_matrix: {rows: 3, cols: 3, data: [480, 0, 320, 0, 480, 240, 0, 0, 1]}\n"
@@ -238,7 +237,7 @@ TEST(CameraOptionsTest, BadFilesNameTheKey) {
        "source.replay.format"},
   };
   for (const BadCase& c : cases) {
-    const std::string message = ErrorOf(c.yaml);
+    const std::string message = LoadError(c.yaml);
     EXPECT_NE(message, "") << c.what;
     EXPECT_NE(message.find(c.key), std::string::npos)
         << c.what << ": expected '" << c.key << "' in: " << message;
@@ -282,7 +281,7 @@ TEST(CameraOptionsTest, ReadsImageSizeLimits) {
        "source.video.max_image_width"},
   };
   for (const BadCase& c : cases) {
-    const std::string message = ErrorOf(c.yaml);
+    const std::string message = LoadError(c.yaml);
     EXPECT_NE(message.find(c.key), std::string::npos)
         << c.what << ": expected '" << c.key << "' in: " << message;
   }

@@ -8,6 +8,7 @@
 
 #include "services/camera/stereo/stereo_test_util.h"
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/testing/temp_dir.h"
 #include "services/common/testing/text_assertions.h"
 
 namespace xhmap::stereo {
@@ -30,7 +31,7 @@ class ReplayFormatTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ReplayFormatTest, ReplaysWrittenFiles) {
   const std::string extension = GetParam();
-  const testing::TempDir dir("replay");
+  const xhmap::testing::TempDir dir("replay");
   for (int i = 0; i < 2; ++i) {
     io::WriteDisparity(dir.File("d_" + std::to_string(i) + extension), TestDisparity(i));
   }
@@ -60,7 +61,7 @@ INSTANTIATE_TEST_SUITE_P(Formats, ReplayFormatTest, ::testing::Values(".pfm", ".
                          });
 
 TEST(DisparityReplaySourceTest, StepFollowsTheFormat) {
-  const testing::TempDir dir("replay_step");
+  const xhmap::testing::TempDir dir("replay_step");
   io::WriteDisparity(dir.File("a.png"), TestDisparity(0));
   io::WriteDisparity(dir.File("a.pgm"), TestDisparity(0));
   io::WriteDisparity(dir.File("a.pfm"), TestDisparity(0));
@@ -84,7 +85,7 @@ TEST(DisparityReplaySourceTest, StepFollowsTheFormat) {
 }
 
 TEST(DisparityReplaySourceTest, LoopsAndRefusesMissingFiles) {
-  const testing::TempDir dir("replay_loop");
+  const xhmap::testing::TempDir dir("replay_loop");
   io::WriteDisparity(dir.File("only.pfm"), TestDisparity(0));
   DisparityReplayOptions o;
   o.files.files = {dir.File("*.pfm")};
@@ -122,7 +123,7 @@ std::string ReplayError(const std::string& path, const io::ImageSizeLimit& limit
 }
 
 TEST(DisparityReplaySourceTest, SizeLimitIsPinned) {
-  const testing::TempDir dir("replay_limit");
+  const xhmap::testing::TempDir dir("replay_limit");
   for (const char* extension : {".pfm", ".png", ".pgm"}) {
     const auto write = [&](int width, int height) {
       const std::string path =
@@ -144,7 +145,7 @@ TEST(DisparityReplaySourceTest, SizeLimitIsPinned) {
 }
 
 TEST(DisparityReplaySourceTest, HugeHeadersAreRefusedWhenOpening) {
-  const testing::TempDir dir("replay_headers");
+  const xhmap::testing::TempDir dir("replay_headers");
   std::ofstream(dir.File("huge.png"), std::ios::binary)
       .write(
           "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x40\x00\x00"

@@ -6,6 +6,7 @@
 
 #include "services/camera/stereo/frame_source.h"
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -30,7 +31,7 @@ TEST(NumberedPatternTest, RefusesPatternsWithoutExactlyOneIntegerField) {
 }
 
 TEST(ExpandGlobTest, SortsMatchesByName) {
-  const testing::TempDir dir("glob");
+  const xhmap::testing::TempDir dir("glob");
   for (const char* name : {"b_2.png", "a_10.png", "a_9.png", "c.txt"}) Touch(dir.File(name));
   const auto files = ExpandGlob(dir.File("*.png"));
   ASSERT_EQ(files.size(), 3u);
@@ -42,7 +43,7 @@ TEST(ExpandGlobTest, SortsMatchesByName) {
 }
 
 TEST(FileSequenceTest, PatternEndsAtTheFirstMissingFile) {
-  const testing::TempDir dir("sequence");
+  const xhmap::testing::TempDir dir("sequence");
   for (int i = 3; i <= 5; ++i) Touch(dir.File("f_" + std::to_string(i) + ".png"));
   FileSequenceSpec spec;
   spec.pattern = dir.File("f_%d.png");
@@ -55,7 +56,7 @@ TEST(FileSequenceTest, PatternEndsAtTheFirstMissingFile) {
 }
 
 TEST(FileSequenceTest, ListKeepsOrderAndExpandsGlobs) {
-  const testing::TempDir dir("list");
+  const xhmap::testing::TempDir dir("list");
   for (const char* name : {"x.png", "g2.png", "g1.png"}) Touch(dir.File(name));
   FileSequenceSpec spec;
   spec.files = {dir.File("x.png"), dir.File("g*.png")};

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/temp_dir.h"
 #include "services/common/testing/text_assertions.h"
 
 namespace xhmap::stereo {
@@ -39,7 +40,7 @@ class ImagePairSourceTest : public ::testing::Test {
     return o;
   }
 
-  testing::TempDir dir_{"pairs"};
+  xhmap::testing::TempDir dir_{"pairs"};
 };
 
 TEST_F(ImagePairSourceTest, ReadsPatternPairsUntilTheEnd) {
@@ -125,7 +126,7 @@ std::string FirstPairError(const std::string& left, const std::string& right,
 }
 
 TEST(ImagePairSourceLimitTest, SizeLimitIsPinned) {
-  const testing::TempDir dir("pairs_limit");
+  const xhmap::testing::TempDir dir("pairs_limit");
   const auto pair = [&](int width, int height) {
     const std::string stem = std::to_string(width) + "x" + std::to_string(height);
     cv::imwrite(dir.File("l_" + stem + ".png"), cv::Mat(height, width, CV_8UC1, cv::Scalar(1)));
@@ -149,7 +150,7 @@ TEST(ImagePairSourceLimitTest, SizeLimitIsPinned) {
 }
 
 TEST(ImagePairSourceLimitTest, HugeOrUncheckableHeadersAreRefusedBeforeDecoding) {
-  const testing::TempDir dir("pairs_headers");
+  const xhmap::testing::TempDir dir("pairs_headers");
   cv::imwrite(dir.File("right.png"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(2)));
   // Signature and IHDR of a 16384x16384 16-bit grey PNG, nothing after.
   std::ofstream(dir.File("huge.png"), std::ios::binary)
@@ -173,7 +174,7 @@ TEST(ImagePairSourceLimitTest, HugeOrUncheckableHeadersAreRefusedBeforeDecoding)
 }
 
 TEST(ImagePairSourceLimitTest, ReadsEveryCheckedFormat) {
-  const testing::TempDir dir("pairs_formats");
+  const xhmap::testing::TempDir dir("pairs_formats");
   for (const char* extension : {".png", ".jpg", ".bmp", ".pgm", ".ppm"}) {
     const bool grey = std::string(extension) == ".pgm";
     const cv::Mat image(6, 10, grey ? CV_8UC1 : CV_8UC3, cv::Scalar(40, 80, 120));

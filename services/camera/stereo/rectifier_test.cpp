@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -170,7 +171,7 @@ TEST(CalibrationProblemTest, NamesTheBrokenMatrix) {
 }
 
 TEST(LoadOpenCvStereoCalibrationTest, ReadsWhatOpenCvWrites) {
-  const testing::TempDir dir("calibration");
+  const xhmap::testing::TempDir dir("calibration");
   const StereoCalibration c = RotatedCalibration();
   {
     cv::FileStorage fs(dir.File("stereo.yaml"), cv::FileStorage::WRITE);
@@ -187,7 +188,7 @@ TEST(LoadOpenCvStereoCalibrationTest, ReadsWhatOpenCvWrites) {
 }
 
 TEST(LoadOpenCvStereoCalibrationTest, ErrorsNameTheFileAndEntry) {
-  const testing::TempDir dir("calibration_bad");
+  const xhmap::testing::TempDir dir("calibration_bad");
   const StereoCalibration c = RotatedCalibration();
   {
     cv::FileStorage fs(dir.File("no_p2.yaml"), cv::FileStorage::WRITE);

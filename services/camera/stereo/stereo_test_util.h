@@ -16,31 +16,6 @@
 
 namespace xhmap::stereo::testing {
 
-// A fresh empty folder below the system temp folder, removed by the
-// destructor.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name) {
-    std::random_device seed;
-    path_ = std::filesystem::temp_directory_path() /
-            ("xhmap_stereo_" + name + "_" + std::to_string(seed()));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
 // Uniform random grey image, deterministic for a seed.
 inline cv::Mat RandomImage(cv::Size size, unsigned seed) {
   cv::Mat image(size, CV_8UC1);

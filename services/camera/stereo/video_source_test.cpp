@@ -6,6 +6,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -105,7 +106,7 @@ TEST(VideoSourceOptionsTest, ProblemsNameTheKey) {
 // A side-by-side video file through the real capture path, where this
 // OpenCV build can write one.
 TEST(VideoSourceTest, ReadsASideBySideVideoFile) {
-  const testing::TempDir dir("video");
+  const xhmap::testing::TempDir dir("video");
   const std::string path = dir.File("sbs.avi");
   {
     cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0,

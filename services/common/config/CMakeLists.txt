@@ -5,5 +5,5 @@ target_link_libraries(xhmap_config PUBLIC xhmap_geometry PRIVATE yaml-cpp)
 xhmap_target_warnings(xhmap_config)
 
 if(BUILD_TESTING)
-  xhmap_add_gtest(NAME xhmap_config_test SOURCES dictionary_test.cpp LIBRARIES xhmap_config)
+  xhmap_add_gtest(NAME xhmap_config_test SOURCES dictionary_test.cpp LIBRARIES xhmap_config xhmap_test_support)
 endif()

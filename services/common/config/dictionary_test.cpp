@@ -6,21 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/error_of.h"
+
 namespace xhmap::config {
 namespace {
 
 constexpr double kPrecision = 1e-12;
 
-// Runs 'f' and returns the ConfigError message it threw, or "" if none.
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using xhmap::testing::ErrorOf;
 
 TEST(DictionaryTest, ReadsTypedValues) {
   const auto d =
@@ -38,27 +31,28 @@ TEST(DictionaryTest, FallbacksApplyOnlyToAbsentKeys) {
   const auto d = Dictionary::LoadString("present: 3\n");
   EXPECT_EQ(d.GetInt("absent", 9, {0, 10}), 9);
   EXPECT_EQ(d.GetInt("present", 9, {0, 10}), 3);
-  EXPECT_NE(ErrorOf([&] { d.GetInt("present", 9, {5, 10}); }), "");
+  EXPECT_NE(ErrorOf<ConfigError>([&] { d.GetInt("present", 9, {5, 10}); }), "");
 }
 
 TEST(DictionaryTest, UnknownKeyIsNamedWithItsPath) {
   const auto d = Dictionary::LoadString("floor:\n  base: 3\n  sprad: 4\n", "obstacle.yaml");
   d.GetDictionary("floor").GetDouble("base");
-  EXPECT_EQ(
-      ErrorOf([&] { d.CheckAllKeysUsed(); }).rfind("obstacle.yaml: floor.sprad: unknown key", 0),
-      0u);
+  EXPECT_EQ(ErrorOf<ConfigError>([&] {
+              d.CheckAllKeysUsed();
+            }).rfind("obstacle.yaml: floor.sprad: unknown key", 0),
+            0u);
 }
 
 TEST(DictionaryTest, UnknownKeyInsideListItem) {
   const auto d = Dictionary::LoadString("boxes:\n  - {x: 1}\n  - {x: 2, y: 3}\n");
   for (const auto& b : d.GetDictionaryList("boxes")) b.GetDouble("x");
-  EXPECT_NE(ErrorOf([&] { d.CheckAllKeysUsed(); }).find("boxes[1].y: unknown key"),
+  EXPECT_NE(ErrorOf<ConfigError>([&] { d.CheckAllKeysUsed(); }).find("boxes[1].y: unknown key"),
             std::string::npos);
 }
 
 TEST(DictionaryTest, WrongTypeNamesValueAndExpectation) {
   const auto d = Dictionary::LoadString("rate_hz: fast\n", "camera.yaml");
-  EXPECT_EQ(ErrorOf([&] {
+  EXPECT_EQ(ErrorOf<ConfigError>([&] {
               d.GetDouble("rate_hz", {0.1, 1000});
             }),
             "camera.yaml: rate_hz: got 'fast', expected a finite number in [0.1, 1000]");
@@ -66,7 +60,7 @@ TEST(DictionaryTest, WrongTypeNamesValueAndExpectation) {
 
 TEST(DictionaryTest, OutOfRangeNamesValueAndRange) {
   const auto d = Dictionary::LoadString("s:\n  bands: 0\n", "x.yaml");
-  EXPECT_EQ(ErrorOf([&] {
+  EXPECT_EQ(ErrorOf<ConfigError>([&] {
               d.GetDictionary("s").GetInt("bands", {1, 640});
             }),
             "x.yaml: s.bands: got 0, expected an integer in [1, 640]");
@@ -74,18 +68,18 @@ TEST(DictionaryTest, OutOfRangeNamesValueAndRange) {
 
 TEST(DictionaryTest, RejectsNonFiniteNumbers) {
   const auto d = Dictionary::LoadString("a: .nan\nb: .inf\n");
-  EXPECT_NE(ErrorOf([&] { d.GetDouble("a"); }), "");
-  EXPECT_NE(ErrorOf([&] { d.GetDouble("b"); }), "");
+  EXPECT_NE(ErrorOf<ConfigError>([&] { d.GetDouble("a"); }), "");
+  EXPECT_NE(ErrorOf<ConfigError>([&] { d.GetDouble("b"); }), "");
 }
 
 TEST(DictionaryTest, MissingRequiredKey) {
   const auto d = Dictionary::LoadString("a: 1\n", "f.yaml");
-  EXPECT_EQ(ErrorOf([&] { d.GetDouble("b"); }), "f.yaml: b: missing (required)");
+  EXPECT_EQ(ErrorOf<ConfigError>([&] { d.GetDouble("b"); }), "f.yaml: b: missing (required)");
 }
 
 TEST(DictionaryTest, ChoiceListsAlternatives) {
   const auto d = Dictionary::LoadString("matcher: census\n", "c.yaml");
-  EXPECT_EQ(ErrorOf([&] {
+  EXPECT_EQ(ErrorOf<ConfigError>([&] {
               d.GetChoice("matcher", {"bm", "sgbm"});
             }),
             "c.yaml: matcher: got 'census', expected one of: bm, sgbm");
@@ -93,16 +87,20 @@ TEST(DictionaryTest, ChoiceListsAlternatives) {
 
 TEST(DictionaryTest, ListLengthIsChecked) {
   const auto d = Dictionary::LoadString("k: [1, 2]\n");
-  EXPECT_NE(ErrorOf([&] { d.GetDoubleList("k", 3); }).find("got 2 numbers, expected 3"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf<ConfigError>([&] { d.GetDoubleList("k", 3); }).find("got 2 numbers, expected 3"),
+      std::string::npos);
 }
 
 TEST(DictionaryTest, TopLevelMustBeMapping) {
-  EXPECT_NE(ErrorOf([] { Dictionary::LoadString("- 1\n- 2\n"); }).find("must be a mapping"),
+  EXPECT_NE(
+      ErrorOf<ConfigError>([] { Dictionary::LoadString("- 1\n- 2\n"); }).find("must be a mapping"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf<ConfigError>([] { Dictionary::LoadString("a: [1,\n"); }).find("not valid YAML"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { Dictionary::LoadString("a: [1,\n"); }).find("not valid YAML"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf([] { Dictionary::LoadFile("/nonexistent/x.yaml"); }).find("cannot be read"),
+  EXPECT_NE(ErrorOf<ConfigError>([] {
+              Dictionary::LoadFile("/nonexistent/x.yaml");
+            }).find("cannot be read"),
             std::string::npos);
 }
 
@@ -124,47 +122,51 @@ TEST(DictionaryTest, MarkAllUsedCoversNestedKeys) {
 }
 
 TEST(DictionaryTest, NonScalarKeyIsNamedWithItsPathAndPosition) {
-  EXPECT_TRUE(Contains(ErrorOf([] { Dictionary::LoadString("? [x, y]\n: 1\n", "c.yaml"); }),
-                       {"c.yaml:1:", "[x, y]", "expected a string"}));
   EXPECT_TRUE(
-      Contains(ErrorOf([] { Dictionary::LoadString("dds:\n  ? {a: 1}\n  : 2\n", "c.yaml"); }),
-               {"c.yaml:2:", "dds", "{a: 1}", "expected a string"}));
-  EXPECT_TRUE(
-      Contains(ErrorOf([] { Dictionary::LoadString("~: 1\n", "c.yaml"); }), {"c.yaml:1:", "key"}));
-  EXPECT_TRUE(Contains(ErrorOf([] { Dictionary::LoadString("'': 1\n", "c.yaml"); }),
+      Contains(ErrorOf<ConfigError>([] { Dictionary::LoadString("? [x, y]\n: 1\n", "c.yaml"); }),
+               {"c.yaml:1:", "[x, y]", "expected a string"}));
+  EXPECT_TRUE(Contains(
+      ErrorOf<ConfigError>([] { Dictionary::LoadString("dds:\n  ? {a: 1}\n  : 2\n", "c.yaml"); }),
+      {"c.yaml:2:", "dds", "{a: 1}", "expected a string"}));
+  EXPECT_TRUE(Contains(ErrorOf<ConfigError>([] { Dictionary::LoadString("~: 1\n", "c.yaml"); }),
+                       {"c.yaml:1:", "key"}));
+  EXPECT_TRUE(Contains(ErrorOf<ConfigError>([] { Dictionary::LoadString("'': 1\n", "c.yaml"); }),
                        {"c.yaml:1:", "empty"}));
 }
 
 TEST(DictionaryTest, DottedKeyIsRefused) {
-  EXPECT_TRUE(
-      Contains(ErrorOf([] { Dictionary::LoadString("\"dds.transport\": udp\n", "c.yaml"); }),
-               {"c.yaml:1:", "dds.transport", "'.'", "nested"}));
-  EXPECT_TRUE(Contains(ErrorOf([] { Dictionary::LoadString("boxes:\n  'x[0]': 1\n", "c.yaml"); }),
-                       {"c.yaml:2:", "boxes.x[0]"}));
+  EXPECT_TRUE(Contains(
+      ErrorOf<ConfigError>([] { Dictionary::LoadString("\"dds.transport\": udp\n", "c.yaml"); }),
+      {"c.yaml:1:", "dds.transport", "'.'", "nested"}));
+  EXPECT_TRUE(Contains(
+      ErrorOf<ConfigError>([] { Dictionary::LoadString("boxes:\n  'x[0]': 1\n", "c.yaml"); }),
+      {"c.yaml:2:", "boxes.x[0]"}));
 }
 
 TEST(DictionaryTest, DuplicateKeyIsRefusedAtEveryLevel) {
-  EXPECT_EQ(ErrorOf([] {
+  EXPECT_EQ(ErrorOf<ConfigError>([] {
               Dictionary::LoadString("dds:\n  transport: udp\ndds:\n  transport: localhost\n",
                                      "c.yaml");
             }),
             "c.yaml:3:1: dds: duplicate key (first given at line 1)");
-  EXPECT_EQ(ErrorOf([] { Dictionary::LoadString("a: {b: 1, c: 2, b: 3}\n", "c.yaml"); }),
-            "c.yaml:1:17: a.b: duplicate key (first given at line 1)");
-  EXPECT_EQ(ErrorOf([] { Dictionary::LoadString("l:\n  - {x: 1}\n  - {x: 1, x: 2}\n", "c.yaml"); }),
+  EXPECT_EQ(
+      ErrorOf<ConfigError>([] { Dictionary::LoadString("a: {b: 1, c: 2, b: 3}\n", "c.yaml"); }),
+      "c.yaml:1:17: a.b: duplicate key (first given at line 1)");
+  EXPECT_EQ(ErrorOf<ConfigError>(
+                [] { Dictionary::LoadString("l:\n  - {x: 1}\n  - {x: 1, x: 2}\n", "c.yaml"); }),
             "c.yaml:3:12: l[1].x: duplicate key (first given at line 3)");
-  EXPECT_EQ(ErrorOf([] { Dictionary::LoadString("a: 1\nb: 2\n"); }), "");
+  EXPECT_EQ(ErrorOf<ConfigError>([] { Dictionary::LoadString("a: 1\nb: 2\n"); }), "");
 }
 
 TEST(DictionaryTest, ParseErrorsGiveFileAndPosition) {
-  EXPECT_EQ(ErrorOf([] { Dictionary::LoadString("a: 1\nb: [1,\n", "c.yaml"); }),
+  EXPECT_EQ(ErrorOf<ConfigError>([] { Dictionary::LoadString("a: 1\nb: [1,\n", "c.yaml"); }),
             "c.yaml:3:1: not valid YAML: end of sequence flow not found");
   const std::string path = ::testing::TempDir() + "/xhmap_dictionary_parse_error.yaml";
   {
     std::ofstream out(path);
     out << "# comment\na: 1\nb: {c: 2\nd: 3\n";
   }
-  EXPECT_EQ(ErrorOf([&] { Dictionary::LoadFile(path); }),
+  EXPECT_EQ(ErrorOf<ConfigError>([&] { Dictionary::LoadFile(path); }),
             path + ":4:2: not valid YAML: end of map flow not found");
   std::remove(path.c_str());
 }
@@ -175,7 +177,7 @@ TEST(DictionaryTest, LoadFileReportsPositionsOfTheFileItself) {
     std::ofstream out(path);
     out << "# a comment the loader must not lose\n\na: 1\n\n# more\na: 2\n";
   }
-  EXPECT_EQ(ErrorOf([&] { Dictionary::LoadFile(path); }),
+  EXPECT_EQ(ErrorOf<ConfigError>([&] { Dictionary::LoadFile(path); }),
             path + ":6:1: a: duplicate key (first given at line 3)");
   std::remove(path.c_str());
 }
@@ -186,25 +188,32 @@ TEST(DictionaryTest, DeepNestingIsAnErrorNotACrash) {
            std::string(static_cast<std::size_t>(depth), ']') + "\n";
   };
   // The top-level mapping is level 0, the value of 'a' level 1, each '[' one more.
-  EXPECT_EQ(ErrorOf([&] { Dictionary::LoadString(nested(Dictionary::kMaxDepth)); }), "");
-  EXPECT_TRUE(Contains(
-      ErrorOf([&] { Dictionary::LoadString(nested(Dictionary::kMaxDepth + 1), "c.yaml"); }),
-      {"c.yaml:1:", "a", "nested deeper than"}));
+  EXPECT_EQ(ErrorOf<ConfigError>([&] { Dictionary::LoadString(nested(Dictionary::kMaxDepth)); }),
+            "");
+  EXPECT_TRUE(Contains(ErrorOf<ConfigError>([&] {
+                         Dictionary::LoadString(nested(Dictionary::kMaxDepth + 1), "c.yaml");
+                       }),
+                       {"c.yaml:1:", "a", "nested deeper than"}));
   EXPECT_TRUE(
-      Contains(ErrorOf([&] { Dictionary::LoadString(nested(100000), "c.yaml"); }), {"c.yaml:"}));
+      Contains(ErrorOf<ConfigError>([&] { Dictionary::LoadString(nested(100000), "c.yaml"); }),
+               {"c.yaml:"}));
   std::string block;
   for (int i = 0; i < 100000; ++i) block += "- ";
-  EXPECT_TRUE(Contains(ErrorOf([&] { Dictionary::LoadString("a:\n  " + block + "x\n", "c.yaml"); }),
-                       {"c.yaml:"}));
+  EXPECT_TRUE(Contains(
+      ErrorOf<ConfigError>([&] { Dictionary::LoadString("a:\n  " + block + "x\n", "c.yaml"); }),
+      {"c.yaml:"}));
 }
 
 TEST(DictionaryTest, SelfReferringAliasIsAnError) {
-  EXPECT_TRUE(Contains(ErrorOf([] { Dictionary::LoadString("a: &x [1, *x]\n", "c.yaml"); }),
-                       {"c.yaml:1:", "a[1]: ", "cycle"}));
-  EXPECT_TRUE(Contains(ErrorOf([] { Dictionary::LoadString("a: &x {b: *x}\n", "c.yaml"); }),
-                       {"c.yaml:1:", "a.b: ", "cycle"}));
+  EXPECT_TRUE(
+      Contains(ErrorOf<ConfigError>([] { Dictionary::LoadString("a: &x [1, *x]\n", "c.yaml"); }),
+               {"c.yaml:1:", "a[1]: ", "cycle"}));
+  EXPECT_TRUE(
+      Contains(ErrorOf<ConfigError>([] { Dictionary::LoadString("a: &x {b: *x}\n", "c.yaml"); }),
+               {"c.yaml:1:", "a.b: ", "cycle"}));
   // The same list used twice, side by side, is no cycle.
-  EXPECT_EQ(ErrorOf([] { Dictionary::LoadString("a: &x [1, 2]\nb: [*x, *x]\n"); }), "");
+  EXPECT_EQ(ErrorOf<ConfigError>([] { Dictionary::LoadString("a: &x [1, 2]\nb: [*x, *x]\n"); }),
+            "");
 }
 
 TEST(DictionaryTest, AliasExpansionIsBounded) {
@@ -216,8 +225,8 @@ TEST(DictionaryTest, AliasExpansionIsBounded) {
     for (int j = 0; j < 10; ++j) yaml += (j ? ", " : "") + prev;
     yaml += "]\n";
   }
-  EXPECT_TRUE(
-      Contains(ErrorOf([&] { Dictionary::LoadString(yaml, "c.yaml"); }), {"c.yaml:", "more than"}));
+  EXPECT_TRUE(Contains(ErrorOf<ConfigError>([&] { Dictionary::LoadString(yaml, "c.yaml"); }),
+                       {"c.yaml:", "more than"}));
   // A few aliases are fine.
   const auto d = Dictionary::LoadString("base: &b {x: 1}\ncopy: *b\n");
   EXPECT_NEAR(d.GetDictionary("copy").GetDouble("x"), 1.0, kPrecision);
@@ -230,10 +239,11 @@ TEST(DictionaryTest, ValueCountIsPinned) {
     for (std::size_t i = 0; i < items; ++i) yaml += i ? ",0" : "0";
     return yaml + "]\n";
   };
-  EXPECT_EQ(ErrorOf([&] { Dictionary::LoadString(list(Dictionary::kMaxValues - 1)); }), "");
-  EXPECT_TRUE(
-      Contains(ErrorOf([&] { Dictionary::LoadString(list(Dictionary::kMaxValues), "c.yaml"); }),
-               {"c.yaml:", "more than 100000 values"}));
+  EXPECT_EQ(ErrorOf<ConfigError>([&] { Dictionary::LoadString(list(Dictionary::kMaxValues - 1)); }),
+            "");
+  EXPECT_TRUE(Contains(
+      ErrorOf<ConfigError>([&] { Dictionary::LoadString(list(Dictionary::kMaxValues), "c.yaml"); }),
+      {"c.yaml:", "more than 100000 values"}));
 }
 
 TEST(DictionaryTest, FileSizeIsPinned) {
@@ -244,9 +254,9 @@ TEST(DictionaryTest, FileSizeIsPinned) {
     out << head << std::string(bytes - head.size() - 1, 'x') << '\n';
   };
   write(Dictionary::kMaxFileBytes);
-  EXPECT_EQ(ErrorOf([&] { Dictionary::LoadFile(path).GetInt("a"); }), "");
+  EXPECT_EQ(ErrorOf<ConfigError>([&] { Dictionary::LoadFile(path).GetInt("a"); }), "");
   write(Dictionary::kMaxFileBytes + 1);
-  EXPECT_TRUE(Contains(ErrorOf([&] { Dictionary::LoadFile(path); }),
+  EXPECT_TRUE(Contains(ErrorOf<ConfigError>([&] { Dictionary::LoadFile(path); }),
                        {path.c_str(), "4194305 bytes", "at most 4194304"}));
   std::remove(path.c_str());
 }
@@ -254,7 +264,7 @@ TEST(DictionaryTest, FileSizeIsPinned) {
 TEST(DictionaryTest, KeysAndUnusedCheckNeverThrowYamlErrors) {
   const auto d = Dictionary::LoadString("a: 1\n'7': 2\nnull_value:\n");
   EXPECT_EQ(d.Keys(), (std::vector<std::string>{"a", "7", "null_value"}));
-  EXPECT_TRUE(Contains(ErrorOf([&] { d.CheckAllKeysUsed(); }), {"a: unknown key"}));
+  EXPECT_TRUE(Contains(ErrorOf<ConfigError>([&] { d.CheckAllKeysUsed(); }), {"a: unknown key"}));
 }
 
 }  // namespace

@@ -15,5 +15,5 @@ if(BUILD_TESTING)
                   SOURCES events_test.cpp stop_signal_test.cpp
                   LIBRARIES xhmap_dds)
   xhmap_add_gtest(NAME xhmap_dds_shm_cleanup_test SOURCES shm_cleanup_test.cpp
-                  LIBRARIES xhmap_dds)
+                  LIBRARIES xhmap_dds xhmap_test_support)
 endif()

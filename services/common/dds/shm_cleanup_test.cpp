@@ -12,11 +12,15 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::dds {
 namespace {
@@ -113,16 +117,14 @@ class StaleSharedMemoryTest : public ::testing::Test {
   void SetUp() override {
     // In /dev/shm when there is one: the file system Fast DDS uses (the
     // test whether a port is in use relies on file leases).
-    char name[] = "/dev/shm/xhmap_shm_cleanup_XXXXXX";
-    char fallback[] = "/tmp/xhmap_shm_cleanup_XXXXXX";
-    char* folder = ::mkdtemp(name);
-    if (folder == nullptr) folder = ::mkdtemp(fallback);
-    ASSERT_NE(folder, nullptr);
-    folder_ = folder;
-    folder_ = name;
+    try {
+      dir_ = std::make_unique<xhmap::testing::TempDir>("shm_cleanup", "/dev/shm");
+    } catch (const std::runtime_error&) {
+      dir_ = std::make_unique<xhmap::testing::TempDir>("shm_cleanup");
+    }
+    folder_ = dir_->path().string();
     options_.folder = folder_;
   }
-  void TearDown() override { std::filesystem::remove_all(folder_); }
 
   std::string Path(const std::string& name) const { return folder_ + "/" + name; }
 
@@ -185,6 +187,7 @@ class StaleSharedMemoryTest : public ::testing::Test {
     return v;
   }
 
+  std::unique_ptr<xhmap::testing::TempDir> dir_;
   std::string folder_;
   StaleSharedMemoryOptions options_;
 };
@@ -276,9 +279,9 @@ TEST_F(StaleSharedMemoryTest, KeepsAYoungLockItsCreatorMayNotHaveTakenYet) {
 }
 
 TEST_F(StaleSharedMemoryTest, LeavesSegmentsWithoutLockFilesAndOtherNamesAlone) {
-  for (const char* name : {kSegment, "fastrtps_port7411_xl", "fastrtps_01234567_el",
-                           "other_port7411_el", "fastrtps_0123456789ABCDEF_el",
-                           "fastrtps_port123456", "fastrtps_portx"}) {
+  for (const char* name :
+       {kSegment, "fastrtps_port7411_xl", "fastrtps_01234567_el", "other_port7411_el",
+        "fastrtps_0123456789ABCDEF_el", "fastrtps_port123456", "fastrtps_portx"}) {
     MakeFile(name);
   }
   const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);

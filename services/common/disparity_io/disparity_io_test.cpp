@@ -10,11 +10,10 @@
 #include <limits>
 #include <string>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/common/testing/temp_dir.h"
 #include "services/common/testing/text_assertions.h"
 
 namespace xhmap::io {
@@ -26,16 +25,7 @@ constexpr double kPrecision = 1e-6;
 
 class DisparityIoTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           (std::string("xhmap_disparity_io_") + info->name() + "_" +
-            std::to_string(static_cast<long>(::getpid())));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Path(const std::string& name) const { return dir_.File(name); }
 
   // A small disparity map with fractional, zero and large values.
   static cv::Mat Sample() {
@@ -47,7 +37,7 @@ class DisparityIoTest : public ::testing::Test {
     return d;
   }
 
-  std::filesystem::path dir_;
+  xhmap::testing::TempDir dir_{"disparity_io"};
 };
 
 void ExpectNear(const cv::Mat& a, const cv::Mat& b, double tolerance) {

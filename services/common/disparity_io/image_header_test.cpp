@@ -4,11 +4,11 @@
 #include <fstream>
 #include <string>
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/common/testing/error_of.h"
+#include "services/common/testing/temp_dir.h"
 #include "services/common/testing/text_assertions.h"
 
 namespace xhmap::io {
@@ -25,16 +25,7 @@ const char kHuge16BitPngHeader[] =
 
 class ImageHeaderTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           (std::string("xhmap_image_header_") + info->name() + "_" +
-            std::to_string(static_cast<long>(::getpid())));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Path(const std::string& name) const { return dir_.File(name); }
 
   std::string WriteBytes(const std::string& name, const std::string& bytes) const {
     std::ofstream(Path(name), std::ios::binary) << bytes;
@@ -46,19 +37,10 @@ class ImageHeaderTest : public ::testing::Test {
     return Path(name);
   }
 
-  std::filesystem::path dir_;
+  xhmap::testing::TempDir dir_{"image_header"};
 };
 
-// The message of the ImageHeaderError 'f' throws, or "".
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const ImageHeaderError& e) {
-    return e.what();
-  }
-  return "";
-}
+using xhmap::testing::ErrorOf;
 
 TEST_F(ImageHeaderTest, ReadsPngHeaders) {
   ImageHeader h = ReadImageHeader(WriteImage("g8.png", cv::Mat(3, 5, CV_8UC1, cv::Scalar(7))));
@@ -121,7 +103,7 @@ TEST_F(ImageHeaderTest, PfmHeaderIsStrict) {
   };
   for (const char* bad : kBad) {
     const std::string path = WriteBytes("bad.pfm", std::string(bad) + std::string(64, '\0'));
-    const std::string error = ErrorOf([&] { ReadImageHeader(path); });
+    const std::string error = ErrorOf<ImageHeaderError>([&] { ReadImageHeader(path); });
     EXPECT_EQ(error.rfind(path + ": ", 0), 0u) << "'" << bad << "': " << error;
   }
 }
@@ -141,12 +123,15 @@ TEST_F(ImageHeaderTest, ReadsJpegAndBmpHeaders) {
 }
 
 TEST_F(ImageHeaderTest, RefusesWhatItCannotCheck) {
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadImageHeader(WriteBytes("a.tiff", "II*\0abcdefgh")); }),
-                       {Path("a.tiff"), "not a PNG", "cannot be checked before decoding"}));
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadImageHeader(WriteBytes("t.png", "hello")); }),
-                       {Path("t.png"), "not a PNG"}));
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadImageHeader(WriteBytes("e.png", "")); }), {"is empty"}));
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadImageHeader(Path("missing.png")); }),
+  EXPECT_TRUE(Contains(
+      ErrorOf<ImageHeaderError>([&] { ReadImageHeader(WriteBytes("a.tiff", "II*\0abcdefgh")); }),
+      {Path("a.tiff"), "not a PNG", "cannot be checked before decoding"}));
+  EXPECT_TRUE(
+      Contains(ErrorOf<ImageHeaderError>([&] { ReadImageHeader(WriteBytes("t.png", "hello")); }),
+               {Path("t.png"), "not a PNG"}));
+  EXPECT_TRUE(Contains(ErrorOf<ImageHeaderError>([&] { ReadImageHeader(WriteBytes("e.png", "")); }),
+                       {"is empty"}));
+  EXPECT_TRUE(Contains(ErrorOf<ImageHeaderError>([&] { ReadImageHeader(Path("missing.png")); }),
                        {Path("missing.png"), "cannot be opened"}));
 }
 
@@ -155,7 +140,7 @@ TEST_F(ImageHeaderTest, RefusesGarbledPngHeaders) {
   EXPECT_EQ(ReadImageHeader(WriteBytes("ok.png", good)).width_px, 16384);
   const auto error = [&](std::string bytes) {
     const std::string path = WriteBytes("bad.png", bytes);
-    return ErrorOf([&] { ReadImageHeader(path); });
+    return ErrorOf<ImageHeaderError>([&] { ReadImageHeader(path); });
   };
   std::string bad_crc = good;
   bad_crc[32] = static_cast<char>(bad_crc[32] ^ 1);
@@ -171,39 +156,41 @@ TEST_F(ImageHeaderTest, SizeLimitIsPinned) {
   const ImageSizeLimit limit;
   EXPECT_EQ(limit.max_width_px, 8192);
   EXPECT_EQ(limit.max_height_px, 8192);
-  EXPECT_EQ(ErrorOf([&] { CheckImageSize("f.png", 8192, 8192, limit); }), "");
-  EXPECT_EQ(ErrorOf([&] { CheckImageSize("f.png", 8193, 8192, limit); }),
+  EXPECT_EQ(ErrorOf<ImageHeaderError>([&] { CheckImageSize("f.png", 8192, 8192, limit); }), "");
+  EXPECT_EQ(ErrorOf<ImageHeaderError>([&] { CheckImageSize("f.png", 8193, 8192, limit); }),
             "f.png: image of 8193x8192 px exceeds the limit of 8192x8192 px "
             "(max_image_width x max_image_height)");
-  EXPECT_NE(ErrorOf([&] { CheckImageSize("f.png", 8192, 8193, limit); }), "");
-  EXPECT_NE(ErrorOf([&] { CheckImageSize("f.png", 0, 1, limit); }), "");
+  EXPECT_NE(ErrorOf<ImageHeaderError>([&] { CheckImageSize("f.png", 8192, 8193, limit); }), "");
+  EXPECT_NE(ErrorOf<ImageHeaderError>([&] { CheckImageSize("f.png", 0, 1, limit); }), "");
   const ImageSizeLimit small{100, 50};
-  EXPECT_EQ(ErrorOf([&] { CheckImageSize("f.png", 100, 50, small); }), "");
-  EXPECT_NE(ErrorOf([&] { CheckImageSize("f.png", 101, 50, small); }), "");
-  EXPECT_NE(ErrorOf([&] { CheckImageSize("f.png", 100, 51, small); }), "");
+  EXPECT_EQ(ErrorOf<ImageHeaderError>([&] { CheckImageSize("f.png", 100, 50, small); }), "");
+  EXPECT_NE(ErrorOf<ImageHeaderError>([&] { CheckImageSize("f.png", 101, 50, small); }), "");
+  EXPECT_NE(ErrorOf<ImageHeaderError>([&] { CheckImageSize("f.png", 100, 51, small); }), "");
 }
 
 TEST_F(ImageHeaderTest, HugeHeadersAreRefusedBeforeDecoding) {
   const std::string png = WriteBytes("huge.png", std::string(kHuge16BitPngHeader, 33));
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadCheckedImageHeader(png, {}); }),
+  EXPECT_TRUE(Contains(ErrorOf<ImageHeaderError>([&] { ReadCheckedImageHeader(png, {}); }),
                        {png, "16384x16384", "8192x8192"}));
   const std::string pfm = WriteBytes("huge.pfm", "Pf\n65536 65536\n-1.0\n");
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadCheckedImageHeader(pfm, {}); }),
+  EXPECT_TRUE(Contains(ErrorOf<ImageHeaderError>([&] { ReadCheckedImageHeader(pfm, {}); }),
                        {pfm, "65536x65536", "8192x8192"}));
   // Sides past what an int holds are refused too, not wrapped.
   const std::string pgm = WriteBytes("huge.pgm", "P5 99999999999 1 255\n");
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadCheckedImageHeader(pgm, {}); }), {pgm, "99999999999"}));
+  EXPECT_TRUE(Contains(ErrorOf<ImageHeaderError>([&] { ReadCheckedImageHeader(pgm, {}); }),
+                       {pgm, "99999999999"}));
 }
 
 TEST_F(ImageHeaderTest, UncompressedRasterMustBeInTheFile) {
   const std::string header = "Pf\n4 4\n-1.0\n";
   const std::string full = WriteBytes("full.pfm", header + std::string(64, '\0'));
-  EXPECT_EQ(ErrorOf([&] { ReadCheckedImageHeader(full, {}); }), "");
+  EXPECT_EQ(ErrorOf<ImageHeaderError>([&] { ReadCheckedImageHeader(full, {}); }), "");
   const std::string short_by_one = WriteBytes("short.pfm", header + std::string(63, '\0'));
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadCheckedImageHeader(short_by_one, {}); }),
+  EXPECT_TRUE(Contains(ErrorOf<ImageHeaderError>([&] { ReadCheckedImageHeader(short_by_one, {}); }),
                        {short_by_one, "truncated PFM", "4x4", "64 bytes of raster", "75 bytes"}));
   const std::string pgm = WriteBytes("short.pgm", "P5\n3 3\n255\n" + std::string(8, '\0'));
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadCheckedImageHeader(pgm, {}); }), {"truncated PNM"}));
+  EXPECT_TRUE(Contains(ErrorOf<ImageHeaderError>([&] { ReadCheckedImageHeader(pgm, {}); }),
+                       {"truncated PNM"}));
 }
 
 TEST(DecodedSizeMatchesTest, EqualOrTransposed) {

@@ -4,7 +4,8 @@ add_library(xhmap_allocation_counter OBJECT allocation_counter.cpp)
 target_link_libraries(xhmap_allocation_counter PUBLIC xhmap_geometry)
 xhmap_target_warnings(xhmap_allocation_counter)
 
-# Helpers that test programs share: running a built program, text assertions.
-add_library(xhmap_test_support STATIC run_program.cpp text_assertions.cpp)
+# Helpers that test programs share: running a built program, text assertions,
+# temporary folders and exception messages (error_of.h).
+add_library(xhmap_test_support STATIC run_program.cpp temp_dir.cpp text_assertions.cpp)
 target_link_libraries(xhmap_test_support PUBLIC xhmap_geometry GTest::gtest)
 xhmap_target_warnings(xhmap_test_support)

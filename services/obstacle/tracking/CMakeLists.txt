@@ -16,5 +16,5 @@ if(BUILD_TESTING)
     LIBRARIES xhmap_tracking xhmap_allocation_counter)
   xhmap_add_gtest(NAME xhmap_tracking_options_test
     SOURCES tracker_options_test.cpp
-    LIBRARIES xhmap_tracking_options)
+    LIBRARIES xhmap_tracking_options xhmap_test_support)
 endif()

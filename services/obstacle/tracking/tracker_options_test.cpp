@@ -2,20 +2,21 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/error_of.h"
+
 namespace xhmap::tracking {
 namespace {
 
 constexpr double kPrecision = 1e-12;
 
-std::string ErrorOf(const std::string& yaml) {
-  try {
+std::string LoadError(const std::string& yaml) {
+  return xhmap::testing::ErrorOf<config::ConfigError>([&] {
     const auto d = config::Dictionary::LoadString(yaml, "obstacle.yaml");
+
     CreateTrackerOptions(d.GetDictionary("tracking"));
+
     d.CheckAllKeysUsed();
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  });
 }
 
 TEST(TrackerOptionsTest, EmptySectionKeepsDefaults) {
@@ -54,19 +55,19 @@ TEST(TrackerOptionsTest, ReadsEveryKey) {
 }
 
 TEST(TrackerOptionsTest, ErrorsNameTheKey) {
-  EXPECT_NE(ErrorOf("tracking: {confirm_hits: 6, confirm_window: 5}\n")
+  EXPECT_NE(LoadError("tracking: {confirm_hits: 6, confirm_window: 5}\n")
                 .find("tracking.confirm_hits: got 6, expected at most confirm_window = 5"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("tracking: {gate_chi2: -1}\n").find("tracking.gate_chi2"), std::string::npos);
-  EXPECT_NE(ErrorOf("tracking: {sigma_points: {scheme: unscented}}\n")
+  EXPECT_NE(LoadError("tracking: {gate_chi2: -1}\n").find("tracking.gate_chi2"), std::string::npos);
+  EXPECT_NE(LoadError("tracking: {sigma_points: {scheme: unscented}}\n")
                 .find("tracking.sigma_points.scheme"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("tracking: {sigma_points: {scheme: julier, kappa: -5}}\n")
+  EXPECT_NE(LoadError("tracking: {sigma_points: {scheme: julier, kappa: -5}}\n")
                 .find("julier needs n + kappa > 0"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("tracking: {gate_chi: 9}\n").find("tracking.gate_chi: unknown key"),
+  EXPECT_NE(LoadError("tracking: {gate_chi: 9}\n").find("tracking.gate_chi: unknown key"),
             std::string::npos);
-  EXPECT_EQ(ErrorOf("tracking: {max_misses: 3}\n"), "");
+  EXPECT_EQ(LoadError("tracking: {max_misses: 3}\n"), "");
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ if(BUILD_TESTING)
 
   xhmap_add_gtest(NAME xhmap_ukf_tools_test
     SOURCES filter_csv_test.cpp paper_experiment_test.cpp plot_test.cpp
-    LIBRARIES xhmap_ukf_tools xhmap_ukf_plot)
+    LIBRARIES xhmap_ukf_tools xhmap_ukf_plot xhmap_test_support)
   # The filter test also runs the built xhmap-ukf-filter program.
   add_dependencies(xhmap_ukf_tools_test xhmap-ukf-filter)
   target_compile_definitions(xhmap_ukf_tools_test PRIVATE

@@ -11,19 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/error_of.h"
+
 namespace xhmap::ukf {
 namespace {
 
-// Runs 'f' and returns the message of the exception E it threw, or "".
-template <typename E, typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "";
-}
+using xhmap::testing::ErrorOf;
 
 FilterCsvOptions Parse(const std::vector<std::string>& args) {
   FilterCsvOptions o;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/error_of.h"
+
 namespace xhmap::xh {
 namespace {
 
@@ -17,16 +19,7 @@ using config::Dictionary;
 
 std::string ConfigDir() { return XHMAP_CONFIG_DIR; }
 
-// Runs 'f' and returns the ConfigError message it threw, or "" if none.
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using xhmap::testing::ErrorOf;
 
 // The shipped pipeline file with one line replaced.
 std::string PipelineWith(const std::string& from, const std::string& to) {
@@ -103,34 +96,35 @@ TEST(XhOptionsTest, CalibrationRoundTrip) {
 }
 
 TEST(XhOptionsTest, BadValuesNameTheirKeyPath) {
-  EXPECT_NE(ErrorOf([] {
+  EXPECT_NE(ErrorOf<ConfigError>([] {
               FromText(PipelineWith("min_height_m: 0.10", "min_height_m: 2.50"));
             }).find("height_band.min_height_m: must be below max_height_m"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] {
+  EXPECT_NE(ErrorOf<ConfigError>([] {
               FromText(PipelineWith("max_disparity_px: 40.0", "max_disparity_px: 40.5"));
             }).find("xh_map.max_disparity_px"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] {
+  EXPECT_NE(ErrorOf<ConfigError>([] {
               FromText(PipelineWith("band_count: 20", "band_count: 0"));
             }).find("xh_map.band_count"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] {
+  EXPECT_NE(ErrorOf<ConfigError>([] {
               FromText(PipelineWith("saturation_area_m2: 0.05", "saturation_area_m2: 0.001"));
             }).find("evidence.saturation_area_m2"),
             std::string::npos);
-  EXPECT_NE(
-      ErrorOf([] { FromText(PipelineWith("mode: calibrated", "mode: magic")); }).find("floor.mode"),
-      std::string::npos);
-  EXPECT_NE(ErrorOf([] {
+  EXPECT_NE(ErrorOf<ConfigError>([] {
+              FromText(PipelineWith("mode: calibrated", "mode: magic"));
+            }).find("floor.mode"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf<ConfigError>([] {
               FromText(PipelineWith("resolution_m: 0.1", "resolution_m: -1"));
             }).find("grid.resolution_m"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] {
+  EXPECT_NE(ErrorOf<ConfigError>([] {
               FromText(PipelineWith("top_fraction: 0.3333", "top_fraction: 0.3333\n  sky: 1"));
             }).find("height_band.sky: unknown key"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] {
+  EXPECT_NE(ErrorOf<ConfigError>([] {
               FromText(PipelineWith("calibration_file: floor_calibration.yaml",
                                     "calibration_file: missing.yaml"));
             }).find("floor.calibration_file"),
@@ -156,11 +150,14 @@ TEST(XhOptionsTest, BadCalibrationFilesNameTheirKeys) {
   c.image_height = 480;
   std::string text = FloorCalibrationYaml(c);
   write(text.replace(text.find("increment_rows_per_px: 5"), 24, "increment_rows_per_px: -5"));
-  EXPECT_NE(ErrorOf([&] { LoadFloorCalibration(path); }).find("floor_band.increment_rows_per_px"),
+  EXPECT_NE(ErrorOf<ConfigError>([&] {
+              LoadFloorCalibration(path);
+            }).find("floor_band.increment_rows_per_px"),
             std::string::npos);
   text = FloorCalibrationYaml(c);
   write(text.replace(text.find("pitch_rad: 0"), 12, "pitch_rad: 3"));
-  EXPECT_NE(ErrorOf([&] { LoadFloorCalibration(path); }).find("tilt.pitch_rad"), std::string::npos);
+  EXPECT_NE(ErrorOf<ConfigError>([&] { LoadFloorCalibration(path); }).find("tilt.pitch_rad"),
+            std::string::npos);
   std::remove(path.c_str());
 }
 

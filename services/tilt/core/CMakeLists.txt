@@ -28,10 +28,10 @@ if(BUILD_TESTING)
       simulated_source_test.cpp
       source_factory_test.cpp
       tilt_estimator_test.cpp
-    LIBRARIES xhmap_tilt)
+    LIBRARIES xhmap_tilt xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_tilt_options_test
     SOURCES tilt_options_test.cpp
-    LIBRARIES xhmap_tilt_options)
+    LIBRARIES xhmap_tilt_options xhmap_test_support)
   target_compile_definitions(xhmap_tilt_options_test PRIVATE
     XHMAP_CONFIG_DIR="${XHMAP_CONFIG_DIR}")
 endif()

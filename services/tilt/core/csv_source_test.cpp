@@ -11,7 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "services/tilt/core/test_temp_dir.h"
+#include "services/common/testing/error_of.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -24,13 +25,8 @@ TiltLog Parse(const std::string& text) {
 }
 
 // The TiltSourceError message parsing 'text' gives, or "" if none.
-std::string ErrorOf(const std::string& text) {
-  try {
-    Parse(text);
-  } catch (const TiltSourceError& e) {
-    return e.what();
-  }
-  return "";
+std::string ParseError(const std::string& text) {
+  return xhmap::testing::ErrorOf<TiltSourceError>([&] { Parse(text); });
 }
 
 TEST(ParseTiltCsvTest, AngleLog) {
@@ -81,7 +77,7 @@ TEST(ParseTiltCsvTest, BadLinesNameTheirLineNumber) {
       {"t,ax,ay,az\n0,0,0,0\n", "log.csv:2: ax, ay, az: the acceleration is too small"},
   };
   for (const auto& c : kCases) {
-    const std::string error = ErrorOf(c.text);
+    const std::string error = ParseError(c.text);
     EXPECT_EQ(error.rfind(c.error, 0), 0u) << "input: '" << c.text << "'\nerror: " << error;
   }
 }
@@ -96,7 +92,7 @@ TEST(LoadTiltCsvTest, MissingFileIsNamed) {
 }
 
 TEST(LoadTiltCsvTest, ReadsFileAndNamesItInErrors) {
-  const TempDir dir("tilt_csv");
+  const xhmap::testing::TempDir dir("tilt_csv");
   const std::string good = dir.Write("good.csv", "t,roll,pitch\n0,0.1,0.2\n");
   const std::string bad = dir.Write("bad.csv", "t,roll,pitch\n0,0.1,0.2\n0.1,x,0\n");
   EXPECT_EQ(LoadTiltCsv(good).samples.size(), 1u);
@@ -187,11 +183,11 @@ TEST(ParseTiltCsvTest, RefusesAbsurdStampsAndSteps) {
       {"t,ax,ay,az\n-10000000000.001,0,0,9.8\n", "log.csv:2: t: -10000000000.001 s is outside"},
   };
   for (const auto& c : kCases) {
-    const std::string error = ErrorOf(c.text);
+    const std::string error = ParseError(c.text);
     EXPECT_EQ(error.rfind(c.error, 0), 0u) << "input: '" << c.text << "'\nerror: " << error;
   }
   // Just inside both bounds.
-  EXPECT_EQ(ErrorOf("t,roll,pitch\n-1e10,0,0\n0,0,0\n0.000001,0,0\n1e10,0,0\n"), "");
+  EXPECT_EQ(ParseError("t,roll,pitch\n-1e10,0,0\n0,0,0\n0.000001,0,0\n1e10,0,0\n"), "");
 }
 
 // Serves 'count' copies of one character, one 4096-byte chunk at a time,
@@ -223,15 +219,15 @@ TEST(ParseTiltCsvTest, LineLengthIsBounded) {
   const std::string row = "0,0.1,0.2";
   // Padded with blanks, which the parser trims, to exactly the bound.
   const std::string longest = std::string(kMaxTiltCsvLineChars - row.size(), ' ') + row;
-  EXPECT_EQ(ErrorOf(header + longest + "\n"), "");
-  EXPECT_EQ(ErrorOf(header + longest + "\r\n"), "");  // the '\r' of "\r\n" is not counted
-  EXPECT_EQ(ErrorOf(header + longest), "");           // no newline at the end
+  EXPECT_EQ(ParseError(header + longest + "\n"), "");
+  EXPECT_EQ(ParseError(header + longest + "\r\n"), "");  // the '\r' of "\r\n" is not counted
+  EXPECT_EQ(ParseError(header + longest), "");           // no newline at the end
   const std::string too_long = "log.csv:2: longer than 4096 characters";
-  EXPECT_EQ(ErrorOf(header + " " + longest + "\n").rfind(too_long, 0), 0u);
-  EXPECT_EQ(ErrorOf(header + " " + longest).rfind(too_long, 0), 0u);
-  EXPECT_EQ(ErrorOf(header + " " + longest + "\r\n").rfind(too_long, 0), 0u);
+  EXPECT_EQ(ParseError(header + " " + longest + "\n").rfind(too_long, 0), 0u);
+  EXPECT_EQ(ParseError(header + " " + longest).rfind(too_long, 0), 0u);
+  EXPECT_EQ(ParseError(header + " " + longest + "\r\n").rfind(too_long, 0), 0u);
   // A comment line is bounded too.
-  EXPECT_EQ(ErrorOf("#" + std::string(kMaxTiltCsvLineChars, 'x') + "\n" + header + row)
+  EXPECT_EQ(ParseError("#" + std::string(kMaxTiltCsvLineChars, 'x') + "\n" + header + row)
                 .rfind("log.csv:1: longer than 4096 characters", 0),
             0u);
 }
@@ -250,7 +246,7 @@ TEST(ParseTiltCsvTest, EndlessLineIsNotReadIntoMemory) {
 }
 
 TEST(LoadTiltCsvTest, LongLineErrorNamesTheFile) {
-  const TempDir dir("tilt_csv_long");
+  const xhmap::testing::TempDir dir("tilt_csv_long");
   const std::string path =
       dir.Write("long.csv", "t,roll,pitch\n0,0,0\n" + std::string(5000, '1') + "\n");
   try {

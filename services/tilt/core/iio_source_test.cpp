@@ -6,8 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/error_of.h"
+#include "services/common/testing/temp_dir.h"
 #include "services/tilt/core/orientation.h"
-#include "services/tilt/core/test_temp_dir.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -38,16 +39,11 @@ class IioSourceTest : public ::testing::Test {
     return o;
   }
   // The TiltSourceError message building a source gives, or "" if none.
-  std::string ErrorOf(const IioSourceOptions& o) {
-    try {
-      IioTiltSource source(o);
-    } catch (const TiltSourceError& e) {
-      return e.what();
-    }
-    return "";
+  std::string SourceError(const IioSourceOptions& o) {
+    return xhmap::testing::ErrorOf<TiltSourceError>([&] { IioTiltSource source(o); });
   }
 
-  TempDir root_;
+  xhmap::testing::TempDir root_;
 };
 
 TEST_F(IioSourceTest, ReadsScaledAccel) {
@@ -96,56 +92,59 @@ TEST_F(IioSourceTest, FindsDeviceByName) {
   EXPECT_EQ(source.device_path(), DevicePath());
 
   o.name = "bmi160";
-  EXPECT_EQ(ErrorOf(o), root_.path().string() +
-                            ": no IIO device named 'bmi160' (found: lsm6dsl_accel, some-adc)");
+  EXPECT_EQ(SourceError(o), root_.path().string() +
+                                ": no IIO device named 'bmi160' (found: lsm6dsl_accel, some-adc)");
   root_.Write("iio:device7/name", "lsm6dsl_accel");
   o.name = "lsm6dsl_accel";
-  EXPECT_NE(ErrorOf(o).find("2 IIO devices are named 'lsm6dsl_accel'"), std::string::npos);
+  EXPECT_NE(SourceError(o).find("2 IIO devices are named 'lsm6dsl_accel'"), std::string::npos);
   o.devices_root = (root_.path() / "absent").string();
-  EXPECT_NE(ErrorOf(o).find("absent: no such folder"), std::string::npos);
+  EXPECT_NE(SourceError(o).find("absent: no such folder"), std::string::npos);
 }
 
 TEST_F(IioSourceTest, MissingDeviceFolder) {
   IioSourceOptions o;
   o.device_path = (root_.path() / "iio:device9").string();
-  EXPECT_EQ(ErrorOf(o), o.device_path + ": no such IIO device folder");
+  EXPECT_EQ(SourceError(o), o.device_path + ": no such IIO device folder");
 }
 
 TEST_F(IioSourceTest, MissingRawFile) {
   std::filesystem::remove(root_.path() / "iio:device1/in_accel_y_raw");
-  EXPECT_EQ(ErrorOf(Options()), DevicePath() + "/in_accel_y_raw: missing (no such file)");
+  EXPECT_EQ(SourceError(Options()), DevicePath() + "/in_accel_y_raw: missing (no such file)");
 }
 
 TEST_F(IioSourceTest, MissingScale) {
   std::filesystem::remove(root_.path() / "iio:device1/in_accel_scale");
   Device("in_accel_x_scale", "0.01");  // x alone is not enough
-  EXPECT_EQ(ErrorOf(Options()), DevicePath() +
-                                    ": neither in_accel_y_scale nor in_accel_scale exists (the "
-                                    "scale to m/s^2 is required)");
+  EXPECT_EQ(SourceError(Options()), DevicePath() +
+                                        ": neither in_accel_y_scale nor in_accel_scale exists (the "
+                                        "scale to m/s^2 is required)");
 }
 
 TEST_F(IioSourceTest, GarbageContent) {
   Device("in_accel_z_raw", "12a\n");
-  EXPECT_EQ(ErrorOf(Options()), DevicePath() + "/in_accel_z_raw: expected an integer, got '12a'");
+  EXPECT_EQ(SourceError(Options()),
+            DevicePath() + "/in_accel_z_raw: expected an integer, got '12a'");
   Device("in_accel_z_raw", "\n");
-  EXPECT_EQ(ErrorOf(Options()), DevicePath() + "/in_accel_z_raw: expected an integer, got ''");
+  EXPECT_EQ(SourceError(Options()), DevicePath() + "/in_accel_z_raw: expected an integer, got ''");
   Device("in_accel_z_raw", "1.5\n");
-  EXPECT_EQ(ErrorOf(Options()), DevicePath() + "/in_accel_z_raw: expected an integer, got '1.5'");
+  EXPECT_EQ(SourceError(Options()),
+            DevicePath() + "/in_accel_z_raw: expected an integer, got '1.5'");
   Device("in_accel_z_raw", "1000\n");
   Device("in_accel_scale", "fast\n");
-  EXPECT_EQ(ErrorOf(Options()), DevicePath() + "/in_accel_scale: expected a number, got 'fast'");
+  EXPECT_EQ(SourceError(Options()),
+            DevicePath() + "/in_accel_scale: expected a number, got 'fast'");
   Device("in_accel_scale", "-0.01\n");
-  EXPECT_EQ(ErrorOf(Options()),
+  EXPECT_EQ(SourceError(Options()),
             DevicePath() + "/in_accel_scale: the scale must be positive, got -0.01");
   Device("in_accel_scale", "0.01\n");
   Device("in_accel_offset", "x\n");
-  EXPECT_EQ(ErrorOf(Options()), DevicePath() + "/in_accel_offset: expected a number, got 'x'");
+  EXPECT_EQ(SourceError(Options()), DevicePath() + "/in_accel_offset: expected a number, got 'x'");
 }
 
 TEST_F(IioSourceTest, FolderInsteadOfFile) {
   std::filesystem::remove(root_.path() / "iio:device1/in_accel_x_raw");
   std::filesystem::create_directory(root_.path() / "iio:device1/in_accel_x_raw");
-  EXPECT_EQ(ErrorOf(Options()),
+  EXPECT_EQ(SourceError(Options()),
             DevicePath() + "/in_accel_x_raw: is a folder, expected a sysfs attribute file");
 }
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "services/tilt/core/test_temp_dir.h"
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -17,7 +17,7 @@ TEST(SourceFactoryTest, BuildsTheChosenSource) {
   ASSERT_NE(dynamic_cast<SimulatedTiltSource*>(simulated.get()), nullptr);
   EXPECT_NEAR(simulated->Next(0.0)->roll_rad, 0.1, kPrecision);
 
-  const TempDir dir("tilt_factory");
+  const xhmap::testing::TempDir dir("tilt_factory");
   o.kind = SourceKind::kCsv;
   o.csv.path = dir.Write("log.csv", "t,roll,pitch\n0,0.2,0\n");
   auto csv = CreateTiltSource(o);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/testing/error_of.h"
 #include "services/tilt/core/orientation.h"
 
 namespace xhmap::tilt {
@@ -18,13 +19,8 @@ TiltOptions FromString(const std::string& yaml) {
 }
 
 // The ConfigError message reading 'yaml' gives, or "" if none.
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    FromString(yaml);
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
+std::string LoadError(const std::string& yaml) {
+  return xhmap::testing::ErrorOf<config::ConfigError>([&] { FromString(yaml); });
 }
 
 TEST(TiltOptionsTest, ShippedFileLoads) {
@@ -171,7 +167,7 @@ TEST(TiltOptionsTest, BadFilesNameTheKeyPath) {
       {sim + "rate: 50\n", "tilt.yaml: rate: unknown key"},
   };
   for (const auto& c : kCases) {
-    const std::string error = ErrorOf(c.yaml);
+    const std::string error = LoadError(c.yaml);
     EXPECT_EQ(error.rfind(c.error, 0), 0u) << "yaml:\n" << c.yaml << "\nerror: " << error;
   }
 }
