@@ -17,6 +17,7 @@ xhmap_target_warnings(xhmap_stereo_media_options)
 # the configuration.
 add_library(xhmap_stereo STATIC
   camera_core.cpp
+  camera_info.cpp
   disparity_pipeline.cpp
   rectifier.cpp
   scene_source.cpp
@@ -44,7 +45,7 @@ xhmap_target_warnings(xhmap_stereo_media)
 # Typed camera options from YAML (through config::Dictionary), including ROS
 # camera_info calibration files.
 add_library(xhmap_camera_options STATIC
-  camera_info.cpp
+  camera_info_options.cpp
   camera_options.cpp)
 target_link_libraries(xhmap_camera_options
   PUBLIC xhmap_stereo xhmap_config
@@ -55,6 +56,7 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_stereo_test
     SOURCES
       camera_core_test.cpp
+      camera_info_test.cpp
       disparity_pipeline_test.cpp
       disparity_replay_source_test.cpp
       file_sequence_test.cpp
@@ -66,7 +68,7 @@ if(BUILD_TESTING)
     LIBRARIES xhmap_stereo xhmap_stereo_media xhmap_disparity_io OpenCV::imgproc
               OpenCV::imgcodecs xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_camera_options_test
-    SOURCES camera_info_test.cpp camera_options_test.cpp
+    SOURCES camera_info_options_test.cpp camera_options_test.cpp
     LIBRARIES xhmap_camera_options xhmap_stereo_media xhmap_test_support)
 endif()
 

@@ -6,12 +6,11 @@
 #include <opencv2/core.hpp>
 
 #include "services/camera/stereo/rectifier.h"
-#include "services/common/config/dictionary.h"
 
 namespace xhmap::stereo {
 
 // One camera of a ROS camera_info calibration file (as the ROS camera
-// calibrator writes it):
+// calibrator writes it; camera_info_options.h reads the files):
 //   image_width, image_height        [px]
 //   camera_name                      (optional)
 //   distortion_model                 plumb_bob | rational_polynomial (optional)
@@ -25,21 +24,10 @@ struct CameraInfo {
   cv::Mat k, d, r, p;
 };
 
-// Reads the keys above; throws config::ConfigError naming the key. Unknown
-// keys are left for the caller's CheckAllKeysUsed().
-CameraInfo CreateCameraInfo(const config::Dictionary& dictionary);
-
-// Loads one camera_info file and refuses unknown keys.
-CameraInfo LoadCameraInfoFile(const std::string& path);
-
 // Combines the left and right camera_info into a stereo calibration. Throws
 // std::invalid_argument when the sizes differ or the pair breaks a rule of
 // FindCalibrationProblem.
 StereoCalibration StereoCalibrationFromCameraInfo(const CameraInfo& left, const CameraInfo& right);
-
-// Both files, combined; throws config::ConfigError naming the file.
-StereoCalibration LoadRosStereoCalibration(const std::string& left_path,
-                                           const std::string& right_path);
 
 }  // namespace xhmap::stereo
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "services/camera/scene/scene_options.h"
-#include "services/camera/stereo/camera_info.h"
+#include "services/camera/stereo/camera_info_options.h"
 
 namespace xhmap::stereo {
 namespace {
