@@ -18,7 +18,9 @@ target_link_libraries(xhmap_cyclone_msgs PUBLIC CycloneDDS::ddsc)
 set_target_properties(xhmap_cyclone_msgs PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 
-add_executable(xhmap_cyclone_peer cyclone_peer.c interop_pattern.h)
+add_executable(xhmap_cyclone_peer
+  cyclone_peer.c cyclone_peer_args.c cyclone_peer_disparity.c cyclone_peer_grid.c
+  cyclone_peer.h interop_pattern.h)
 target_link_libraries(xhmap_cyclone_peer PRIVATE xhmap_cyclone_msgs xhmap_geometry)
 set_target_properties(xhmap_cyclone_peer PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
