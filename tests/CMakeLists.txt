@@ -3,6 +3,7 @@ add_subdirectory(interop)
 add_subdirectory(config)
 add_subdirectory(services)
 add_subdirectory(programs)
+add_subdirectory(scene)
 add_subdirectory(docker)
 add_subdirectory(support)
 

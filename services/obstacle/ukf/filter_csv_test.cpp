@@ -15,19 +15,12 @@
 
 #include "services/common/program/command_line.h"
 
+#include "services/common/testing/error_of.h"
+
 namespace xhmap::ukf {
 namespace {
 
-// Runs 'f' and returns the message of the exception E it threw, or "".
-template <typename E, typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "";
-}
+using xhmap::testing::ErrorOf;
 
 // Parses 'args' as xhmap-ukf-filter's command line; 'error' gets what it
 // reports, 'status' the exit status or std::nullopt when it goes on.
