@@ -57,7 +57,7 @@ xhmap_add_fuzzer(NAME occupancy_grid SOURCES occupancy_grid_fuzzer.cpp
                  LIBRARIES ${message_libraries} xhmap_grid_text xhmap_grid_snapshots
                            xhmap_listener_conversions)
 xhmap_add_fuzzer(NAME service_probe CORPUS occupancy_grid SOURCES service_probe_fuzzer.cpp
-                 LIBRARIES ${message_libraries})
+                 LIBRARIES ${message_libraries} xhmap_command_line)
 xhmap_add_fuzzer(NAME obstacle_array SOURCES obstacle_array_fuzzer.cpp
                  LIBRARIES ${message_libraries} xhmap_grid_text xhmap_grid_snapshots
                            xhmap_listener_conversions)

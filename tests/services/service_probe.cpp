@@ -55,6 +55,8 @@ int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vec
   const double res = g.info().resolution();
   const double x0 = g.info().origin().position().x(), y0 = g.info().origin().position().y();
   if (g.data().size() != static_cast<std::size_t>(g.info().width()) * g.info().height()) return -1;
+  // A grid with no columns would still walk every claimed row (up to 2^32).
+  if (g.data().empty()) return 0;
   int count = 0;
   for (std::uint32_t row = 0; row < g.info().height(); ++row) {
     for (std::uint32_t col = 0; col < g.info().width(); ++col) {
