@@ -70,6 +70,13 @@ HOSTILE_REPEATS = 3
 # frames (4 MiB), 2 queued in the reader, 2 kept by the service, one being
 # reassembled, and 8 MiB for allocator slack.
 HOSTILE_RSS_MARGIN_KB = 5 * 4096 + 8192
+# Fast DDS reassembles a sample whole before the size check refuses it: the
+# 2048 x 2048 frames (16 MiB) are allocated and freed, and glibc may keep
+# that much in its heap afterwards (its mmap threshold rises to the size of
+# a freed mapping, so the next large buffers come from the heap). From that
+# case on the bound allows one such sample more [kB]. Measured here: 22 to
+# 30 MiB over the memory before the attack after those frames.
+LARGE_SAMPLE_KB = 2048 * 2048 * 4 // 1024
 
 
 def scenario_hostile_bytes(run):
@@ -84,6 +91,7 @@ def scenario_hostile_bytes(run):
     run.check(run.wait_good_grids(watch, 3, 30), "grids arrive before the attack")
     time.sleep(2)
     rss_before = rss_kb(obstacles.pid)
+    bound_kb = rss_before + HOSTILE_RSS_MARGIN_KB
     counted = {}
 
     def last_diag():
@@ -142,12 +150,14 @@ def scenario_hostile_bytes(run):
         if run.args.sanitized:
             continue  # ASan holds freed memory in quarantine: RSS is no bound
         rss = rss_kb(obstacles.pid)
-        while rss > rss_before + HOSTILE_RSS_MARGIN_KB and time.monotonic() < deadline:
+        if case == "large":
+            bound_kb += LARGE_SAMPLE_KB
+        while rss > bound_kb and time.monotonic() < deadline:
             time.sleep(0.2)
             rss = rss_kb(obstacles.pid)
-        run.check(0 < rss <= rss_before + HOSTILE_RSS_MARGIN_KB,
+        run.check(0 < rss <= bound_kb,
                   "%s: resident memory %d kB (before the attack %d kB, bound %d kB)"
-                  % (what, rss, rss_before, rss_before + HOSTILE_RSS_MARGIN_KB))
+                  % (what, rss, rss_before, bound_kb))
     values = last_diag()
     run.check(int(values.get("bad_samples.malformed", "0")) == counted["bad_disparity_malformed"] +
               counted["bad_imu_malformed"],
