@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks that every project source includes only what its layer may use.
 
-Layers, from the bottom (docs/architecture.md draws them):
+Layers, from the bottom:
   common   services/common/<lib>: shared libraries. The pure ones (no DDS,
            no generated types, no YAML) are listed in PURE_COMMON; the
            others are the edges (DDS, configuration, service scaffolding).
