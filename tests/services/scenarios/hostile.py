@@ -143,12 +143,12 @@ def scenario_hostile_bytes(run):
         mark = watch.line_count()
         run.check(run.wait_good_grids(watch, 2, 10, mark),
                   "%s: the camera's frames still give right grids" % what)
+        if run.args.sanitized:
+            continue  # ASan holds freed memory in quarantine: RSS is no bound
         # A huge sample that lost a fragment stays held, incomplete, until
         # the service, over limits.max_resident_mb, makes its readers again
         # (it looks once a second). Poll for that.
         deadline = time.monotonic() + 5
-        if run.args.sanitized:
-            continue  # ASan holds freed memory in quarantine: RSS is no bound
         rss = rss_kb(obstacles.pid)
         if case == "large":
             bound_kb += LARGE_SAMPLE_KB
