@@ -9,5 +9,5 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_service_options_test SOURCES service_options_test.cpp
                   LIBRARIES xhmap_service xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_service_main_test SOURCES service_main_test.cpp
-                  LIBRARIES xhmap_service)
+                  LIBRARIES xhmap_service xhmap_test_support)
 endif()

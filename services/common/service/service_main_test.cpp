@@ -1,20 +1,21 @@
 #include "services/common/service/service_main.h"
 
-#include <cstdio>
-#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "services/common/testing/temp_dir.h"
 
 namespace xhmap::service {
 namespace {
 
 // Runs ServiceMain on a configuration with only a dds: section and the
-// given 'run'.
+// given 'run'. Each call writes its own folder: ctest runs these tests as
+// concurrent processes, and one shared file was removed under another.
 template <typename Run>
 int RunService(Run run) {
-  const std::string path = ::testing::TempDir() + "/xhmap_service_main_test.yaml";
-  std::ofstream(path) << "dds: {transport: localhost}\n";
+  const xhmap::testing::TempDir folder("service_main_test");
+  const std::string path = folder.Write("service.yaml", "dds: {transport: localhost}\n");
   const std::string config_flag = "--config";
   std::string program = "xhmap-test", flag = config_flag, value = path;
   char* argv[] = {program.data(), flag.data(), value.data(), nullptr};
@@ -22,7 +23,6 @@ int RunService(Run run) {
   const int status = ServiceMain(
       3, argv, spec, [](const config::Dictionary&, const CommandLine&) { return 0; },
       [&run](const DdsOptions&, int, const CommandLine&, dds::StopSignal&) { return run(); });
-  std::remove(path.c_str());
   return status;
 }
 
