@@ -12,8 +12,10 @@
 //   DIAG name=NAME level=L tilt=... bad=N rate=R
 // Exit: 0 after the duration or K grids, 2 bad arguments, 4 DDS error.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -74,14 +76,33 @@ int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vec
   return count;
 }
 
+// True when an occupied cell (value >= 50) overlaps disc d.
 bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   const double res = g.info().resolution();
-  // Half-cell steps across the disc: none for a resolution that gives no
-  // step or too many (a received grid can claim any).
-  if (!(res > 0.0) || !(d.r / res < 1e4)) return false;
-  for (double dx = -d.r; dx <= d.r; dx += res / 2) {
-    for (double dy = -d.r; dy <= d.r; dy += res / 2) {
-      if (dx * dx + dy * dy <= d.r * d.r && CellAt(g, d.x + dx, d.y + dy) >= 50) return true;
+  const double x0 = g.info().origin().position().x(), y0 = g.info().origin().position().y();
+  const std::uint64_t width = g.info().width(), height = g.info().height();
+  // Only the cells the data holds are visited, so the walk is bounded by the
+  // sample's size whatever size and resolution a received grid claims.
+  if (!(res > 0.0) || g.data().size() != width * height || g.data().empty()) return false;
+  // Cell index range of the disc's bounding box, clipped to the grid (as
+  // doubles first: the origin and resolution can be anything).
+  const auto range = [res](double low, double high, double origin, std::uint64_t cells) {
+    const double first = std::max(0.0, std::floor((low - origin) / res));
+    const double last = std::min(static_cast<double>(cells) - 1.0, std::floor((high - origin) / res));
+    return std::make_pair(first, last);
+  };
+  const auto [col_first, col_last] = range(d.x - d.r, d.x + d.r, x0, width);
+  const auto [row_first, row_last] = range(d.y - d.r, d.y + d.r, y0, height);
+  if (!(col_first <= col_last && row_first <= row_last)) return false;
+  const auto rows_end = static_cast<std::uint64_t>(row_last) + 1;
+  const auto cols_end = static_cast<std::uint64_t>(col_last) + 1;
+  for (auto row = static_cast<std::uint64_t>(row_first); row < rows_end; ++row) {
+    for (auto col = static_cast<std::uint64_t>(col_first); col < cols_end; ++col) {
+      if (static_cast<int8_t>(g.data()[row * width + col]) < 50) continue;
+      // The point of the cell nearest to the disc's centre.
+      const double cx = std::clamp(d.x, x0 + col * res, x0 + (col + 1) * res);
+      const double cy = std::clamp(d.y, y0 + row * res, y0 + (row + 1) * res);
+      if (std::hypot(cx - d.x, cy - d.y) <= d.r) return true;
     }
   }
   return false;
