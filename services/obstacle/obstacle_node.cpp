@@ -163,7 +163,8 @@ int ObstacleNode::Run(dds::StopSignal& stop) {
     DrainImu();
     if (TakeFrame(view, geometry, stamp)) ProcessFrame(view, geometry, stamp);
     const auto now = std::chrono::steady_clock::now();
-    if (diagnostics_.Due(now)) {
+    // A tilt stream that comes back or goes stale is reported at once.
+    if (diagnostics_.Due(now, processor_.tilt().live != reported_tilt_live_)) {
       KeepMemoryBounded();
       ReportDiagnostics(now);
     }
@@ -309,6 +310,7 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   if (bad_total > 0) s.Raise(service::Level::kWarn, "bad samples dropped");
   if (frames == frames_at_report_) s.Raise(service::Level::kError, "no frames");
   diagnostics_.Publish(s, now);
+  reported_tilt_live_ = tilt.live;
   frames_at_report_ = frames;
   latency_sum_s_ = processing_sum_s_ = 0.0;
   latency_count_ = 0;

@@ -106,6 +106,7 @@ class ObstacleNode {
   double processing_sum_s_ = 0.0;
   std::uint64_t latency_count_ = 0;
   std::chrono::steady_clock::time_point last_report_;
+  bool reported_tilt_live_ = false;  // the 'tilt' value of the last report
 };
 
 }  // namespace xhmap::obstacle

@@ -24,7 +24,7 @@ xhmap_service_probe and checks one scenario:
               malformed disparity and IMU bytes of every kind are counted
               under their own keys, within the service's memory limits
   kill_cycle  SIGKILL camera, tilt and obstacles in turn, 10 kills, each restarted
-              1 s later: grids resume (tilt: live on the next diagnostics),
+              1 s later: grids resume (tilt: grids with live tilt again),
               recovery times are printed against the 1 s target (RECOVERY
               line), past the leases grids keep flowing, a late probe gets
               the last grid, and no shared-memory file a killed process

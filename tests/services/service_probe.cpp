@@ -88,7 +88,8 @@ bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   // doubles first: the origin and resolution can be anything).
   const auto range = [res](double low, double high, double origin, std::uint64_t cells) {
     const double first = std::max(0.0, std::floor((low - origin) / res));
-    const double last = std::min(static_cast<double>(cells) - 1.0, std::floor((high - origin) / res));
+    const double last =
+        std::min(static_cast<double>(cells) - 1.0, std::floor((high - origin) / res));
     return std::make_pair(first, last);
   };
   const auto [col_first, col_last] = range(d.x - d.r, d.x + d.r, x0, width);

@@ -8,6 +8,8 @@ xhmap_target_warnings(xhmap_service)
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_service_options_test SOURCES service_options_test.cpp
                   LIBRARIES xhmap_service xhmap_test_support)
+  xhmap_add_gtest(NAME xhmap_service_diagnostics_test SOURCES diagnostics_test.cpp
+                  LIBRARIES xhmap_service)
   xhmap_add_gtest(NAME xhmap_service_main_test SOURCES service_main_test.cpp
                   LIBRARIES xhmap_service xhmap_test_support)
 endif()

@@ -21,20 +21,28 @@ void Status::Raise(Level l, const std::string& why) {
   message = message.empty() || message == "ok" ? why : message + "; " + why;
 }
 
+ReportSchedule::ReportSchedule(std::chrono::milliseconds period, Clock::time_point now,
+                               std::chrono::milliseconds min_gap)
+    : period_(period), min_gap_(min_gap), last_(now - min_gap), next_(now) {}
+
+void ReportSchedule::Reported(Clock::time_point now) {
+  last_ = now;
+  next_ = now + period_;
+}
+
 DiagnosticsPublisher::DiagnosticsPublisher(dds::Participant& participant, const std::string& topic,
                                            std::string name, std::string hardware_id,
                                            std::chrono::milliseconds period)
     : writer_(participant, topic, "default"),
       name_(std::move(name)),
       hardware_id_(std::move(hardware_id)),
-      period_(period),
-      next_(std::chrono::steady_clock::now()) {
+      schedule_(period) {
   message_.status().resize(1);
 }
 
 void DiagnosticsPublisher::Publish(const Status& status,
                                    std::chrono::steady_clock::time_point now) {
-  next_ = now + period_;
+  schedule_.Reported(now);
   SetStamp(message_.header().stamp(), WallTime());
   auto& s = message_.status()[0];
   s.level(static_cast<std::uint8_t>(status.level));

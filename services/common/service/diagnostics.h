@@ -28,23 +28,50 @@ struct Status {
   void Raise(Level level, const std::string& why);
 };
 
+// When a status report is due: once per 'period', and at once when what
+// it reports has changed (a monitor then sees a state change within a
+// frame, not up to a period later), but never twice within 'min_gap', so
+// an input that flaps cannot flood the topic.
+class ReportSchedule {
+ public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::chrono::milliseconds kMinGap{100};
+
+  // The first report is due at once.
+  explicit ReportSchedule(std::chrono::milliseconds period, Clock::time_point now = Clock::now(),
+                          std::chrono::milliseconds min_gap = kMinGap);
+
+  bool Due(Clock::time_point now, bool changed = false) const {
+    return now >= next_ || (changed && now >= last_ + min_gap_);
+  }
+  // A report went out at 'now': the next one is due a period later.
+  void Reported(Clock::time_point now);
+
+ private:
+  std::chrono::milliseconds period_;
+  std::chrono::milliseconds min_gap_;
+  Clock::time_point last_;
+  Clock::time_point next_;
+};
+
 // Publishes one DiagnosticArray per call on rt/diagnostics ("default" QoS),
-// at most once per 'period' (Due() says when).
+// when its ReportSchedule says so (Due()).
 class DiagnosticsPublisher {
  public:
   DiagnosticsPublisher(dds::Participant& participant, const std::string& topic, std::string name,
                        std::string hardware_id,
                        std::chrono::milliseconds period = std::chrono::seconds(1));
 
-  bool Due(std::chrono::steady_clock::time_point now) const { return now >= next_; }
+  bool Due(std::chrono::steady_clock::time_point now, bool changed = false) const {
+    return schedule_.Due(now, changed);
+  }
   void Publish(const Status& status, std::chrono::steady_clock::time_point now);
 
  private:
   dds::Writer<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType> writer_;
   std::string name_;
   std::string hardware_id_;
-  std::chrono::milliseconds period_;
-  std::chrono::steady_clock::time_point next_;
+  ReportSchedule schedule_;
   diagnostic_msgs::msg::dds_::DiagnosticArray_ message_;
 };
 

@@ -20,13 +20,9 @@ DEAD_TIME_S = 1.0
 # Here, on 2 busy cores, recoveries took 0.2 to 3.3 s with Fast DDS's 3 s
 # participant announcements, the slow ones waiting on the restarted
 # participant learning of its peers; with the profiles' 250 ms, 0.15 to
-# 0.55 s, the tilt service 1.0 to 1.15 s: its restart falls just after a
-# diagnostics message, so live tilt shows on the next (see the RECOVERY line).
+# 0.55 s (see the RECOVERY line).
 GRID_RECOVERY_TARGET_S = 1.0
 GRID_RECOVERY_LIMIT_S = 5.0
-# A restarted tilt service shows on the obstacle service's diagnostics,
-# published once a second: one period more [s].
-TILT_RECOVERY_EXTRA_S = 1.0
 
 
 def grid_stamps(lines):
@@ -55,13 +51,13 @@ def wait_recovery(watch, name, mark, started_s, last_stamp, timeout_s):
     """Seconds from 'started_s' (the restarted service's start) to what shows
     it serves again, or None: the obstacle service's first grid; for the
     camera the first grid newer than 'last_stamp'; for the tilt service the
-    first grid after diagnostics report live tilt again."""
+    obstacle service's diagnostics reporting live tilt again (published as
+    soon as a grid is made with live tilt, not on the next 1 s report)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         lines = watch.timed(mark)
         if name == "tilt":
-            live = first_after(lines, is_live_tilt)
-            grid = live and first_after(lines, is_grid, live[0])
+            grid = first_after(lines, is_live_tilt)
         elif name == "camera":
             grid = first_after(lines, lambda r: is_grid(r) and r.stamp_s > last_stamp)
         else:
@@ -95,13 +91,11 @@ def kill_and_restart(run, watch, services, name, owned):
     mark = watch.line_count()
     started = time.monotonic()
     services[name] = run.start(name)
-    extra = TILT_RECOVERY_EXTRA_S if name == "tilt" else 0.0
-    limit = GRID_RECOVERY_LIMIT_S + extra
     recovery = wait_recovery(watch, name, mark, started, max(stamps or [0.0]), 10)
-    run.check(recovery is not None and recovery <= limit,
+    run.check(recovery is not None and recovery <= GRID_RECOVERY_LIMIT_S,
               "restarted %s: served again %s s after its start (target %.1f s, limit %.1f s)"
               % (name, "%.3f" % recovery if recovery is not None else "never",
-                 GRID_RECOVERY_TARGET_S + extra, limit))
+                 GRID_RECOVERY_TARGET_S, GRID_RECOVERY_LIMIT_S))
     run.check(run.wait_good_grids(watch, 3, 10, mark),
               "then 3 grids in a row mark the obstacles and the floor")
     # The restart removed, before creating its participant, what the killed
@@ -137,8 +131,8 @@ def recovery_summary(recoveries):
 
 def scenario_kill_cycle(run):
     """KILL_COUNT SIGKILLs, cycling through camera, tilt and obstacles, each
-    service restarted DEAD_TIME_S later: grids resume in time (tilt: live on
-    the next diagnostics), recovery times are printed against the target
+    service restarted DEAD_TIME_S later: grids resume in time (tilt: grids
+    with live tilt again), recovery times are printed against the target
     (RECOVERY line), the killed participants' leases run out without a
     reader going silent, a probe that joins late gets the last grid, and
     after a clean stop no shared-memory file of any killed process is left."""
@@ -156,11 +150,9 @@ def scenario_kill_cycle(run):
         killed_at = time.monotonic()
         recoveries.append((name, recovery))
         time.sleep(1.0)
-    met = sum(1 for n, r in recoveries if r is not None and
-              r <= GRID_RECOVERY_TARGET_S + (TILT_RECOVERY_EXTRA_S if n == "tilt" else 0.0))
-    print("RECOVERY %s; %d of %d within the %.1f s target (tilt %.1f s)" % (
-        recovery_summary(recoveries), met, len(recoveries), GRID_RECOVERY_TARGET_S,
-        GRID_RECOVERY_TARGET_S + TILT_RECOVERY_EXTRA_S), flush=True)
+    met = sum(1 for _, r in recoveries if r is not None and r <= GRID_RECOVERY_TARGET_S)
+    print("RECOVERY %s; %d of %d within the %.1f s target" % (
+        recovery_summary(recoveries), met, len(recoveries), GRID_RECOVERY_TARGET_S), flush=True)
 
     # Past the last killed participant's lease every reader still receives.
     time.sleep(max(0.0, killed_at + LEASE_DURATION_S + 3 - time.monotonic()))
