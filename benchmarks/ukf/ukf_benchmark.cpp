@@ -28,8 +28,8 @@ using xhmap::ukf::ConstantVelocityMeasurement;
 using xhmap::ukf::ConstantVelocityModel;
 
 constexpr double kFrameDt = 1.0 / 15.0;
-const xhmap::ukf::StereoIntrinsics kPaperCamera{1774.6155, 0.12, 0.0};
-const xhmap::ukf::StereoIntrinsics kCamera{486.0, 0.12, 319.5};
+const xhmap::geometry::StereoIntrinsics kPaperCamera{1774.6155, 0.12, 0.0};
+const xhmap::geometry::StereoIntrinsics kCamera{486.0, 0.12, 319.5};
 
 // A few measurements around the paper's d = 147.7, u = 17.5, cycled.
 const Eigen::Vector2d kMeasurements[4] = {

@@ -29,11 +29,13 @@ constexpr double kCameraHeightM = 0.6;
 constexpr double kPitchRad = 0.1;
 constexpr double kRolledRad = 0.0873;  // 5 degrees of roll to compensate
 
-FrameGeometry Geometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
+geometry::StereoIntrinsics Geometry() {
+  return geometry::StereoIntrinsics{486.0, 0.12, 319.5, 239.5};
+}
 
 // The exact floor line of the benchmark camera, with a spread for noise.
 FloorBand ExactBand() {
-  const FrameGeometry g = Geometry();
+  const geometry::StereoIntrinsics g = Geometry();
   FloorBand b;
   b.reference_disparity_px = 9.0;
   b.increment_rows_per_px = kCameraHeightM / (g.baseline_m * std::cos(kPitchRad));
@@ -101,7 +103,8 @@ PipelineOptions Options() {
 
 XhStageParams StageParams(const cv::Mat& frame, bool rolled) {
   const Pipeline pipeline(Options());
-  return pipeline.StageParams(frame.size(), Geometry(), Tilt{rolled ? kRolledRad : 0.0, kPitchRad});
+  return pipeline.StageParams(frame.size(), Geometry(),
+                              geometry::RollPitch{rolled ? kRolledRad : 0.0, kPitchRad});
 }
 
 void BM_Memcpy(benchmark::State& state, bool bytes) {
@@ -207,7 +210,7 @@ void BM_Pipeline(benchmark::State& state, Kernels kernels, bool bytes, bool roll
   PipelineOptions options = Options();
   options.kernels = kernels;
   Pipeline pipeline(options);
-  const Tilt tilt{rolled ? kRolledRad : 0.0, kPitchRad};
+  const geometry::RollPitch tilt{rolled ? kRolledRad : 0.0, kPitchRad};
   std::size_t detections = 0;
   for (auto _ : state) {
     const PipelineResult& r = pipeline.Process(frame, Geometry(), tilt);

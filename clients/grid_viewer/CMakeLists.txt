@@ -1,21 +1,24 @@
 add_library(xhmap_grid_text STATIC grid_text.cpp)
-target_link_libraries(xhmap_grid_text PUBLIC xhmap_geometry)
+target_include_directories(xhmap_grid_text PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_grid_text PRIVATE xhmap_grid)
 xhmap_target_warnings(xhmap_grid_text)
 
-# Messages back to core types for the PNG snapshots.
+# PNG snapshots of received grids, XH-maps and tracks.
 add_library(xhmap_grid_snapshots STATIC snapshots.cpp)
-target_link_libraries(xhmap_grid_snapshots PUBLIC xhmap_xh xhmap_xh_pictures xhmap_grid_text xhmap_msgs)
+target_include_directories(xhmap_grid_snapshots PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_grid_snapshots
+  PUBLIC xhmap_grid xhmap_pictures xhmap_grid_text xhmap_msgs)
 xhmap_target_warnings(xhmap_grid_snapshots)
 
 add_executable(xhmap-grid-viewer grid_viewer_main.cpp)
 target_link_libraries(xhmap-grid-viewer
-  PRIVATE xhmap_grid_text xhmap_grid_snapshots xhmap_dds xhmap_msgs xhmap_program)
+  PRIVATE xhmap_grid_text xhmap_grid_snapshots xhmap_grid_messages xhmap_dds xhmap_msgs xhmap_program)
 xhmap_target_warnings(xhmap-grid-viewer)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_grid_text_test SOURCES grid_text_test.cpp LIBRARIES xhmap_grid_text)
   xhmap_add_gtest(NAME xhmap_grid_snapshots_test SOURCES snapshots_test.cpp
-                  LIBRARIES xhmap_grid_snapshots xhmap_obstacle_conversions)
+                  LIBRARIES xhmap_grid_snapshots)
   # Runs the built program.
   xhmap_add_gtest(NAME xhmap_grid_viewer_main_test SOURCES grid_viewer_main_test.cpp LIBRARIES xhmap_test_support)
   add_dependencies(xhmap_grid_viewer_main_test xhmap-grid-viewer)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "services/common/grid/cell_values.h"
+
 namespace xhmap::clients {
 
 std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max_rows) {
@@ -26,7 +28,10 @@ std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max
           best = std::max<int>(best, grid.cells[cy * grid.width + cx]);
         }
       }
-      lines[s][k] = best < 0 ? ' ' : best == 0 ? '.' : best < 50 ? '+' : '#';
+      lines[s][k] = best < grid::kOccupancyFree    ? ' '
+                    : best == grid::kOccupancyFree ? '.'
+                    : grid::IsShownOccupied(best)  ? '#'
+                                                   : '+';
     }
   }
   // The cell of base_link's origin, if it is in the grid (tested as

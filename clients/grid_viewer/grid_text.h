@@ -21,8 +21,8 @@ struct GridView {
 
 // Draws the grid as text, forward up and left to the left, at most
 // 'max_columns' x 'max_rows' characters (cells are pooled, the most occupied
-// wins): '#' occupied >= 50, '+' 1..49, '.' free, ' ' unknown, '^' the robot
-// (base_link origin) when it lies inside the grid.
+// wins): '#' shown occupied (grid::IsShownOccupied, >= 50), '+' 1..49, '.' free, ' ' unknown, '^'
+// the robot (base_link origin) when it lies inside the grid.
 std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max_rows);
 
 // A track as the terminal lists it (base_link, metres and seconds).

@@ -26,6 +26,7 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
+#include "services/common/grid_messages/grid_messages.h"
 #include "services/common/program/guarded_main.h"
 
 namespace {
@@ -143,12 +144,12 @@ int Main(int argc, char** argv) {
         participant, "rt/obstacles/tracks", "default",
         dds::SampleLimit(dds::kTracksMaxSampleBytes));
     xhmap_msgs::msg::dds_::ObstacleArray_ tracks;
-    std::vector<xhmap::xh::TrackMark> track_marks;
+    std::vector<xhmap::pictures::TrackMark> track_marks;
     std::vector<xhmap::clients::TrackLine> track_lines;
     bool have_tracks = false;
     xhmap_msgs::msg::dds_::XHMap_ xhmap_msg;
-    xhmap::xh::XhMap xh_map;
-    xhmap::xh::OccupancyGrid core_grid;
+    xhmap::grid::XhMap xh_map;
+    xhmap::grid::OccupancyGrid core_grid;
     bool have_map = false;
     auto next_snapshot = std::chrono::steady_clock::now();
     nav_msgs::msg::dds_::OccupancyGrid_ grid;
@@ -157,7 +158,7 @@ int Main(int argc, char** argv) {
     while (!stop.stopped()) {
       reader.Wait(std::chrono::milliseconds(200));
       while (xhmap_reader.Take(xhmap_msg))
-        have_map = xhmap::clients::FromXHMapMessage(xhmap_msg, xh_map);
+        have_map = xhmap::grid::FromXHMapMessage(xhmap_msg, xh_map);
       bool new_tracks = false;
       while (tracks_reader.Take(tracks)) new_tracks = true;
       if (new_tracks) {
@@ -168,7 +169,7 @@ int Main(int argc, char** argv) {
         Show(grid, ++count, args.plain, have_tracks ? &track_lines : nullptr);
         const auto now = std::chrono::steady_clock::now();
         if (!args.snapshots.empty() && now >= next_snapshot &&
-            xhmap::clients::FromGridMessage(grid, core_grid)) {
+            xhmap::grid::FromOccupancyGridMessage(grid, core_grid)) {
           xhmap::clients::WriteSnapshots(args.snapshots, core_grid, have_map ? &xh_map : nullptr,
                                          track_marks);
           next_snapshot =

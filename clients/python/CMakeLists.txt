@@ -6,11 +6,13 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # Received DDS messages to the flat structs of the C API.
 add_library(xhmap_listener_conversions STATIC native/listener_conversions.cpp)
-target_link_libraries(xhmap_listener_conversions PUBLIC xhmap_geometry xhmap_msgs)
+target_include_directories(xhmap_listener_conversions PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_listener_conversions PUBLIC xhmap_msgs)
 set_target_properties(xhmap_listener_conversions PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_listener_conversions)
 
 add_library(xhmap_listener SHARED native/xhmap_listener.cpp)
+target_include_directories(xhmap_listener PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_listener PRIVATE xhmap_listener_conversions xhmap_dds xhmap_msgs)
 set_target_properties(xhmap_listener PROPERTIES
   CXX_VISIBILITY_PRESET hidden
@@ -50,7 +52,7 @@ add_custom_target(xhmap_listener_python ALL DEPENDS ${staged_files} xhmap_listen
 
 # The C API used from C, as the header documents it.
 add_executable(xhmap-listener-c-example examples/c_grid_listener.c)
-target_link_libraries(xhmap-listener-c-example PRIVATE xhmap_listener xhmap_geometry)
+target_link_libraries(xhmap-listener-c-example PRIVATE xhmap_listener xhmap_project_includes)
 set_target_properties(xhmap-listener-c-example PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 target_compile_options(xhmap-listener-c-example PRIVATE -Wpedantic)
 xhmap_target_warnings(xhmap-listener-c-example)

@@ -5,11 +5,13 @@ include(GNUInstallDirs)
 
 # The camera service: the stereo core behind a DDS node.
 add_library(xhmap_camera_conversions STATIC camera_conversions.cpp)
+target_include_directories(xhmap_camera_conversions PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_camera_conversions PUBLIC xhmap_stereo xhmap_service xhmap_msgs)
 xhmap_target_warnings(xhmap_camera_conversions)
 
 add_library(xhmap_camera_service_options STATIC camera_service_options.cpp)
-target_link_libraries(xhmap_camera_service_options PUBLIC xhmap_config xhmap_geometry)
+target_include_directories(xhmap_camera_service_options PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_camera_service_options PUBLIC xhmap_config)
 xhmap_target_warnings(xhmap_camera_service_options)
 
 # The media module: the file and device sources (xhmap_stereo_media, with
@@ -21,6 +23,7 @@ xhmap_target_warnings(xhmap_camera_service_options)
 # about 55 MB resident; a file, video or replay source, with the module and
 # OpenCV's codec stack loaded, at about 95 to 118 MB.
 add_library(xhmap_camera_media MODULE media_module_entry.cpp)
+target_include_directories(xhmap_camera_media PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_camera_media PRIVATE xhmap_stereo_media)
 target_link_options(xhmap_camera_media PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL)
 set_target_properties(xhmap_camera_media PROPERTIES
@@ -35,6 +38,7 @@ set(XHMAP_CAMERA_MEDIA_MODULE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/xhmap)
 file(RELATIVE_PATH XHMAP_CAMERA_MEDIA_MODULE_INSTALL_DIR
      ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/xhmap)
 add_library(xhmap_camera_media_loader STATIC media_module.cpp)
+target_include_directories(xhmap_camera_media_loader PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_camera_media_loader
   PUBLIC xhmap_stereo_media_options PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(xhmap_camera_media_loader PRIVATE
@@ -70,7 +74,7 @@ if(BUILD_TESTING)
 
   # Runs xhmap-camera (DDS on this machine only).
   xhmap_add_gtest(NAME xhmap_camera_main_test SOURCES camera_main_test.cpp
-                  LIBRARIES xhmap_geometry Eigen3::Eigen OpenCV::core OpenCV::imgcodecs
+                  LIBRARIES xhmap_project_includes Eigen3::Eigen OpenCV::core OpenCV::imgcodecs
                   LABELS dds)
   target_compile_definitions(xhmap_camera_main_test PRIVATE
     XHMAP_CAMERA_CLI="$<TARGET_FILE:xhmap-camera>"

@@ -5,8 +5,9 @@ add_subdirectory(tracking)
 # Edges of the obstacle service: validation of incoming DDS samples and
 # conversion of pipeline results to messages.
 add_library(xhmap_obstacle_conversions STATIC obstacle_conversions.cpp tilt_history.cpp)
+target_include_directories(xhmap_obstacle_conversions PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_obstacle_conversions
-  PUBLIC xhmap_xh xhmap_tracking xhmap_msgs xhmap_tilt OpenCV::core)
+  PUBLIC xhmap_xh xhmap_tracking xhmap_geometry xhmap_msgs OpenCV::core)
 xhmap_target_warnings(xhmap_obstacle_conversions)
 
 if(BUILD_TESTING)
@@ -18,13 +19,15 @@ endif()
 # The service: options, the per-frame work (no DDS entities), the DDS node
 # and main.
 add_library(xhmap_obstacle_options STATIC obstacle_options.cpp)
+target_include_directories(xhmap_obstacle_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_obstacle_options
   PUBLIC xhmap_xh xhmap_tracking PRIVATE xhmap_xh_options xhmap_tracking_options xhmap_config)
 xhmap_target_warnings(xhmap_obstacle_options)
 
 add_library(xhmap_obstacle_frame STATIC frame_processor.cpp)
+target_include_directories(xhmap_obstacle_frame PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_obstacle_frame
-  PUBLIC xhmap_obstacle_conversions PRIVATE xhmap_service)
+  PUBLIC xhmap_obstacle_conversions PRIVATE xhmap_grid_messages xhmap_service)
 xhmap_target_warnings(xhmap_obstacle_frame)
 
 if(BUILD_TESTING)

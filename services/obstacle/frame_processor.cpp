@@ -2,6 +2,7 @@
 
 #include <exception>
 
+#include "services/common/grid_messages/grid_messages.h"
 #include "services/common/service/diagnostics.h"
 
 namespace xhmap::obstacle {
@@ -40,8 +41,8 @@ TiltPairing FrameProcessor::PairTilt(double stamp_s) const {
   return obstacle::PairTilt(tilt_history_, stamp_s, tilt_timeout_s_, calibrated_tilt_);
 }
 
-FrameOutcome FrameProcessor::Process(const cv::Mat& disparity, const xh::FrameGeometry& geometry,
-                                     double stamp_s) {
+FrameOutcome FrameProcessor::Process(const cv::Mat& disparity,
+                                     const geometry::StereoIntrinsics& geometry, double stamp_s) {
   tilt_ = PairTilt(stamp_s);
   if (!tilt_.live) ++stale_tilt_frames_;
   const xh::PipelineResult* result = nullptr;
@@ -56,17 +57,15 @@ FrameOutcome FrameProcessor::Process(const cv::Mat& disparity, const xh::FrameGe
   }
   roll_compensation_rad_ = result->stats.roll_compensation_rad;
   service::SetStamp(header_.stamp(), stamp_s);
-  ToOccupancyGridMessage(result->grid, header_, grid_msg_);
-  if (publish_xhmap_) ToXHMapMessage(result->xh_map, geometry, header_, xhmap_msg_);
+  grid::ToOccupancyGridMessage(result->grid, header_, grid_msg_);
+  if (publish_xhmap_) grid::ToXHMapMessage(result->xh_map, geometry, header_, xhmap_msg_);
 
   detections_.clear();
   for (const auto& d : result->detections) {
     if (detections_.size() == detections_.capacity()) break;
     detections_.push_back(ToTrackerDetection(d));
   }
-  tracker_result_ = tracker_.Step(
-      stamp_s, ukf::StereoIntrinsics{geometry.focal_px, geometry.baseline_m, geometry.cx_px},
-      detections_);
+  tracker_result_ = tracker_.Step(stamp_s, geometry, detections_);
   if (tracker_result_.status != tracking::FrameStatus::kOk) ++tracker_refused_frames_;
   if (tracker_result_.reset) ++tracker_resets_;
   if (publish_tracks_) ToObstacleArrayMessage(tracker_.tracks(), header_, tracks_msg_);

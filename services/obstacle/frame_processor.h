@@ -34,7 +34,9 @@ class FrameProcessor {
   explicit FrameProcessor(const ObstacleServiceOptions& options);
 
   // A validated IMU sample.
-  void AddTilt(double stamp_s, const xh::Tilt& tilt) { tilt_history_.Add(stamp_s, tilt); }
+  void AddTilt(double stamp_s, const geometry::RollPitch& tilt) {
+    tilt_history_.Add(stamp_s, tilt);
+  }
   // IMU samples held for pairing (at most TiltHistory::kCapacity).
   std::size_t tilt_samples() const { return tilt_history_.size(); }
 
@@ -45,7 +47,8 @@ class FrameProcessor {
 
   // Runs one frame ('disparity' as ViewDisparity gives it). The XH-map and
   // tracks messages are filled only when publish_xhmap / publish_tracks.
-  FrameOutcome Process(const cv::Mat& disparity, const xh::FrameGeometry& geometry, double stamp_s);
+  FrameOutcome Process(const cv::Mat& disparity, const geometry::StereoIntrinsics& geometry,
+                       double stamp_s);
 
   const nav_msgs::msg::dds_::OccupancyGrid_& grid_message() const { return grid_msg_; }
   const xhmap_msgs::msg::dds_::XHMap_& xhmap_message() const { return xhmap_msg_; }
@@ -72,7 +75,7 @@ class FrameProcessor {
   bool publish_xhmap_;
   bool publish_tracks_;
   double tilt_timeout_s_;
-  xh::Tilt calibrated_tilt_;
+  geometry::RollPitch calibrated_tilt_;
   xh::Pipeline pipeline_;
   tracking::Tracker tracker_;
   TiltHistory tilt_history_;

@@ -10,10 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/geometry/angles.h"
 #include "services/common/testing/allocation_counter.h"
 
+#include "services/common/geometry/orientation.h"
 #include "services/common/service/diagnostics.h"
-#include "services/tilt/core/orientation.h"
 
 namespace xhmap::obstacle {
 namespace {
@@ -22,7 +23,7 @@ using xhmap::testing::CountAllocations;
 
 constexpr double kPrecision = 1e-9;
 constexpr double kPitchRad = 0.1;  // the demo camera's mounting
-constexpr double kDegree = M_PI / 180.0;
+constexpr double kDegree = geometry::kRadPerDeg;
 
 // The demo camera of config/pipeline.yaml: 640x480, f 486 px, B 0.12 m,
 // 0.6 m up, pitched 0.1 rad, with its exact floor band.
@@ -75,7 +76,9 @@ cv::Mat Frame(const std::vector<Block>& blocks, int seed) {
   return f;
 }
 
-xh::FrameGeometry Geometry() { return xh::FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
+geometry::StereoIntrinsics Geometry() {
+  return geometry::StereoIntrinsics{486.0, 0.12, 319.5, 239.5};
+}
 
 int OccupiedCells(const nav_msgs::msg::dds_::OccupancyGrid_& g) {
   int n = 0;
@@ -158,15 +161,15 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
     if (frame < 20 || frame >= 35) {
       for (int k = kImuPerFrame; k > 0; --k) {
         const double s = t - k * kFramePeriodS / kImuPerFrame;
-        const Eigen::Quaterniond q =
-            tilt::OrientationFromRollPitch(std::sin(0.7 * s) * kDegree, kPitchRad + 0.2 * kDegree);
+        const Eigen::Quaterniond q = geometry::OrientationFromRollPitch(std::sin(0.7 * s) * kDegree,
+                                                                        kPitchRad + 0.2 * kDegree);
         service::SetStamp(imu.header().stamp(), s);
         imu.orientation().w(q.w());
         imu.orientation().x(q.x());
         imu.orientation().y(q.y());
         imu.orientation().z(q.z());
         double stamp = 0.0;
-        xh::Tilt tilt;
+        geometry::RollPitch tilt;
         if (StampSeconds(imu.header().stamp(), stamp) != BadSample::kNone ||
             TiltFromImu(imu, tilt) != BadSample::kNone) {
           ++bad;
@@ -179,7 +182,7 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
     t += kFramePeriodS;
     ++frame;
     cv::Mat view;
-    xh::FrameGeometry geometry;
+    geometry::StereoIntrinsics geometry;
     double stamp = 0.0;
     if (ViewDisparity(msg, options.cx_px, options.cy_px, view, geometry) != BadSample::kNone ||
         StampSeconds(msg.header().stamp(), stamp) != BadSample::kNone) {
@@ -231,7 +234,7 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
 TEST(FrameProcessorTest, FillsTheMessagesOfTheFrame) {
   FrameProcessor processor(Options());
   const cv::Mat disparity = Frame({kBoxA}, 1);
-  processor.AddTilt(99.95, xh::Tilt{2.0 * kDegree, kPitchRad});
+  processor.AddTilt(99.95, geometry::RollPitch{2.0 * kDegree, kPitchRad});
   ASSERT_EQ(processor.Process(disparity, Geometry(), 100.25), FrameOutcome::kPublished);
 
   const auto& grid = processor.grid_message();
@@ -266,7 +269,7 @@ TEST(FrameProcessorTest, StaleTiltRunsOnTheCalibratedTilt) {
   ObstacleServiceOptions o = Options();
   o.pipeline.calibration.roll_rad = 1.5 * kDegree;
   FrameProcessor processor(o);
-  processor.AddTilt(99.0, xh::Tilt{4.0 * kDegree, kPitchRad});  // 1 s old: stale
+  processor.AddTilt(99.0, geometry::RollPitch{4.0 * kDegree, kPitchRad});  // 1 s old: stale
   ASSERT_EQ(processor.Process(Frame({}, 2), Geometry(), 100.0), FrameOutcome::kPublished);
   EXPECT_FALSE(processor.tilt().live);
   EXPECT_NEAR(processor.tilt().age_s, 1.0, 1e-9);
@@ -290,7 +293,7 @@ TEST(FrameProcessorTest, DisabledMessagesAreLeftEmpty) {
 TEST(FrameProcessorTest, RefusedFrameLeavesTheMessages) {
   FrameProcessor processor(Options());
   ASSERT_EQ(processor.Process(Frame({kBoxA}, 4), Geometry(), 100.0), FrameOutcome::kPublished);
-  xh::FrameGeometry bad = Geometry();
+  geometry::StereoIntrinsics bad = Geometry();
   bad.baseline_m = 0.0;
   EXPECT_EQ(processor.Process(Frame({kBoxA}, 5), bad, 101.0), FrameOutcome::kRefused);
   EXPECT_FALSE(processor.refusal().empty());

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "services/tilt/core/orientation.h"
+#include "services/common/geometry/orientation.h"
 
 namespace xhmap::obstacle {
 
@@ -36,7 +36,7 @@ const char* ToString(BadSample kind) {
 }
 
 BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, double cx_px,
-                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry,
+                        double cy_px, cv::Mat& view, geometry::StereoIntrinsics& geometry,
                         const FrameLimits& limits) {
   const auto& image = msg.image();
   double stamp = 0.0;
@@ -75,53 +75,15 @@ BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, doub
   return BadSample::kNone;
 }
 
-BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, xh::Tilt& tilt) {
+BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, geometry::RollPitch& tilt) {
   double stamp = 0.0;
   if (StampSeconds(msg.header().stamp(), stamp) != BadSample::kNone) return BadSample::kTimestamp;
   const auto& o = msg.orientation();
-  tilt::RollPitch rp;
-  if (tilt::RollPitchFromOrientation(Eigen::Quaterniond(o.w(), o.x(), o.y(), o.z()), &rp) !=
-      tilt::SampleStatus::kOk) {
+  if (geometry::RollPitchFromOrientation(Eigen::Quaterniond(o.w(), o.x(), o.y(), o.z()), &tilt) !=
+      geometry::OrientationStatus::kOk) {
     return BadSample::kOrientation;
   }
-  tilt.roll_rad = rp.roll_rad;
-  tilt.pitch_rad = rp.pitch_rad;
   return BadSample::kNone;
-}
-
-void ToOccupancyGridMessage(const xh::OccupancyGrid& grid,
-                            const std_msgs::msg::dds_::Header_& header,
-                            nav_msgs::msg::dds_::OccupancyGrid_& out) {
-  out.header(header);
-  out.info().map_load_time(header.stamp());
-  out.info().resolution(static_cast<float>(grid.resolution_m));
-  out.info().width(static_cast<std::uint32_t>(grid.width));
-  out.info().height(static_cast<std::uint32_t>(grid.height));
-  out.info().origin().position().x(grid.origin_x_m);
-  out.info().origin().position().y(grid.origin_y_m);
-  out.info().origin().position().z(0.0);
-  out.info().origin().orientation().x(0.0);
-  out.info().origin().orientation().y(0.0);
-  out.info().origin().orientation().z(0.0);
-  out.info().origin().orientation().w(1.0);
-  out.data().resize(grid.data.size());
-  std::memcpy(out.data().data(), grid.data.data(), grid.data.size());
-}
-
-void ToXHMapMessage(const xh::XhMap& map, const xh::FrameGeometry& geometry,
-                    const std_msgs::msg::dds_::Header_& header,
-                    xhmap_msgs::msg::dds_::XHMap_& out) {
-  const auto& l = map.layout;
-  out.header(header);
-  out.bands(static_cast<std::uint32_t>(l.bands()));
-  out.bins(static_cast<std::uint32_t>(l.bins()));
-  out.band_width(static_cast<std::uint32_t>(l.bands() > 0 ? l.image_width() / l.bands() : 0));
-  out.min_disparity(l.RangeLow());
-  out.max_disparity(l.RangeHigh());
-  out.f(static_cast<float>(geometry.focal_px));
-  out.t(static_cast<float>(geometry.baseline_m));
-  out.cx(static_cast<float>(geometry.cx_px));
-  out.counts().assign(map.counts.begin(), map.counts.end());
 }
 
 namespace {

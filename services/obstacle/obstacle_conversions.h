@@ -8,12 +8,10 @@
 #include "DisparityImagePubSubTypes.h"
 #include "ImuPubSubTypes.h"
 #include "ObstacleArrayPubSubTypes.h"
-#include "OccupancyGridPubSubTypes.h"
-#include "XHMapPubSubTypes.h"
+#include "services/common/geometry/roll_pitch.h"
+#include "services/common/geometry/stereo_camera.h"
 #include "services/obstacle/input_limits.h"
 #include "services/obstacle/tracking/tracker.h"
-#include "services/obstacle/xh/occupancy_grid.h"
-#include "services/obstacle/xh/xh_map.h"
 #include "services/obstacle/xh/xh_types.h"
 
 // The one place that knows the DDS message types of the obstacle service:
@@ -42,11 +40,11 @@ const char* ToString(BadSample kind);
 // image centre. NaN/Inf pixels are not an error: the pipeline treats them
 // as no match.
 BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, double cx_px,
-                        double cy_px, cv::Mat& view, xh::FrameGeometry& geometry,
+                        double cy_px, cv::Mat& view, geometry::StereoIntrinsics& geometry,
                         const FrameLimits& limits = FrameLimits());
 
 // Roll and pitch of an Imu orientation (yaw ignored).
-BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, xh::Tilt& tilt);
+BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, geometry::RollPitch& tilt);
 
 // Seconds of a header stamp; kTimestamp when it is not a valid time.
 template <typename Time>
@@ -64,15 +62,6 @@ BadSample StampNotAhead(const Time& stamp, double now_s, double max_ahead_s, dou
   if (StampSeconds(stamp, seconds) != BadSample::kNone) return BadSample::kTimestamp;
   return seconds - now_s > max_ahead_s ? BadSample::kFutureStamp : BadSample::kNone;
 }
-
-// Copies the grid into a nav_msgs/OccupancyGrid in 'frame_id', reusing the
-// message's buffers. Occupancy probabilities are in [0, 100]; unknown is -1.
-void ToOccupancyGridMessage(const xh::OccupancyGrid& grid,
-                            const std_msgs::msg::dds_::Header_& header,
-                            nav_msgs::msg::dds_::OccupancyGrid_& out);
-
-void ToXHMapMessage(const xh::XhMap& map, const xh::FrameGeometry& geometry,
-                    const std_msgs::msg::dds_::Header_& header, xhmap_msgs::msg::dds_::XHMap_& out);
 
 // Confirmed tracks as xhmap_msgs/ObstacleArray (tentative ones are left
 // out: the message has no flag for them). Positions are on the floor plane

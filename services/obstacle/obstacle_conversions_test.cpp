@@ -27,7 +27,7 @@ stereo_msgs::msg::dds_::DisparityImage_ GoodDisparity(unsigned w = 8, unsigned h
 TEST(ViewDisparityTest, ViewsPixelsAndGeometry) {
   const auto m = GoodDisparity();
   cv::Mat view;
-  xh::FrameGeometry g;
+  geometry::StereoIntrinsics g;
   ASSERT_EQ(ViewDisparity(m, -1.0, -1.0, view, g), BadSample::kNone);
   EXPECT_EQ(view.type(), CV_32FC1);
   EXPECT_EQ(view.cols, 8);
@@ -46,7 +46,7 @@ TEST(ViewDisparityTest, FrameLimitsAreInclusive) {
   limits.max_width_px = 8;
   limits.max_height_px = 4;
   cv::Mat view;
-  xh::FrameGeometry g;
+  geometry::StereoIntrinsics g;
   EXPECT_EQ(ViewDisparity(GoodDisparity(8, 4), -1, -1, view, g, limits), BadSample::kNone);
   EXPECT_EQ(ViewDisparity(GoodDisparity(9, 4), -1, -1, view, g, limits), BadSample::kDimensions);
   EXPECT_EQ(ViewDisparity(GoodDisparity(8, 5), -1, -1, view, g, limits), BadSample::kDimensions);
@@ -76,7 +76,7 @@ TEST(StampNotAheadTest, RefusesStampsBeyondTheAllowedSkew) {
 
 TEST(ViewDisparityTest, RefusesEachKindOfBadSample) {
   cv::Mat view;
-  xh::FrameGeometry g;
+  geometry::StereoIntrinsics g;
   auto m = GoodDisparity();
   m.image().encoding("rgb8");
   EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kEncoding);
@@ -108,7 +108,7 @@ TEST(TiltFromImuTest, ReadsRollPitchAndRefusesBadQuaternions) {
   // 0.1 rad roll about x.
   imu.orientation().x(std::sin(0.05));
   imu.orientation().w(std::cos(0.05));
-  xh::Tilt t;
+  geometry::RollPitch t;
   ASSERT_EQ(TiltFromImu(imu, t), BadSample::kNone);
   EXPECT_NEAR(t.roll_rad, 0.1, 1e-12);
   EXPECT_NEAR(t.pitch_rad, 0.0, 1e-12);
@@ -117,30 +117,6 @@ TEST(TiltFromImuTest, ReadsRollPitchAndRefusesBadQuaternions) {
   imu.orientation().x(0);
   imu.orientation().w(0);
   EXPECT_EQ(TiltFromImu(imu, t), BadSample::kOrientation);
-}
-
-TEST(ToOccupancyGridMessageTest, FollowsNavMsgsConventions) {
-  xh::OccupancyGrid grid;
-  grid.resolution_m = 0.1;
-  grid.width = 3;
-  grid.height = 2;
-  grid.origin_x_m = 0.0;
-  grid.origin_y_m = -0.1;
-  grid.data = {0, -1, 100, 50, 0, -1};
-  std_msgs::msg::dds_::Header_ header;
-  header.frame_id("base_link");
-  header.stamp().sec(5);
-  nav_msgs::msg::dds_::OccupancyGrid_ out;
-  ToOccupancyGridMessage(grid, header, out);
-  EXPECT_EQ(out.header().frame_id(), "base_link");
-  EXPECT_EQ(out.info().width(), 3u);
-  EXPECT_EQ(out.info().height(), 2u);
-  EXPECT_FLOAT_EQ(out.info().resolution(), 0.1f);
-  EXPECT_EQ(out.info().origin().position().y(), -0.1);
-  EXPECT_EQ(out.info().origin().orientation().w(), 1.0);
-  ASSERT_EQ(out.data().size(), 6u);
-  EXPECT_EQ(static_cast<std::int8_t>(out.data()[1]), -1);
-  EXPECT_EQ(static_cast<std::int8_t>(out.data()[2]), 100);
 }
 
 TEST(ToObstacleArrayMessageTest, PublishesConfirmedTracksOnly) {

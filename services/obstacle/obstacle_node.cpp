@@ -6,6 +6,7 @@
 
 #include "services/common/dds/environment.h"
 #include "services/common/dds/topic_limits.h"
+#include "services/common/geometry/angles.h"
 #include "services/obstacle/xh/xh_options.h"
 
 namespace xhmap::obstacle {
@@ -91,7 +92,7 @@ void ObstacleNode::CountDropped(const Reader& reader, const char* topic, ReaderD
 void ObstacleNode::DrainImu() {
   const double now = service::WallTime();
   while (inputs_->imu.Take(imu_)) {
-    xh::Tilt tilt;
+    geometry::RollPitch tilt;
     double stamp = 0.0;
     BadSample bad =
         StampNotAhead(imu_.header().stamp(), now, options_.limits.max_stamp_ahead_s, stamp);
@@ -105,7 +106,7 @@ void ObstacleNode::DrainImu() {
   CountDropped(inputs_->imu, "imu", imu_drops_);
 }
 
-bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double& stamp_s) {
+bool ObstacleNode::TakeFrame(cv::Mat& view, geometry::StereoIntrinsics& geometry, double& stamp_s) {
   bool have = false;
   // Take everything waiting; keep the newest valid frame (the others are
   // dropped: processing the latest keeps latency bounded).
@@ -113,7 +114,7 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double&
   const double now = service::WallTime();
   while (inputs_->disparity.Take(disparity_[slot])) {
     double stamp = 0.0;
-    xh::FrameGeometry g;
+    geometry::StereoIntrinsics g;
     cv::Mat v;
     BadSample bad = ViewDisparity(disparity_[slot], options_.cx_px, options_.cy_px, v, g,
                                   options_.limits.frame);
@@ -137,7 +138,7 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double&
   return have;
 }
 
-void ObstacleNode::ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& geometry,
+void ObstacleNode::ProcessFrame(const cv::Mat& view, const geometry::StereoIntrinsics& geometry,
                                 double stamp_s) {
   const auto start = std::chrono::steady_clock::now();
   if (processor_.Process(view, geometry, stamp_s) == FrameOutcome::kRefused) {
@@ -156,7 +157,7 @@ void ObstacleNode::ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& ge
 int ObstacleNode::Run(dds::StopSignal& stop) {
   const auto interrupt = stop.OnStop([this] { InterruptInputs(); });
   cv::Mat view;
-  xh::FrameGeometry geometry;
+  geometry::StereoIntrinsics geometry;
   double stamp = 0.0;
   while (!stop.stopped()) {
     inputs_->disparity.Wait(std::chrono::milliseconds(100));
@@ -197,7 +198,7 @@ int ObstacleNode::Calibrate(dds::StopSignal& stop) {
                                              : "no tilt stream: calibrating without one");
   xh::FloorCalibrator calibrator(run.fit);
   cv::Mat view;
-  xh::FrameGeometry geometry;
+  geometry::StereoIntrinsics geometry;
   double stamp = 0.0;
   double roll_sum_rad = 0.0, pitch_sum_rad = 0.0;
   int paired = 0, skipped = 0;
@@ -235,8 +236,9 @@ int ObstacleNode::Calibrate(dds::StopSignal& stop) {
   }
   // Level when no frame had a live IMU sample: the pipeline then runs on
   // this tilt and never compensates.
-  const xh::Tilt at =
-      paired > 0 ? xh::Tilt{roll_sum_rad / paired, pitch_sum_rad / paired} : xh::Tilt{};
+  const geometry::RollPitch at =
+      paired > 0 ? geometry::RollPitch{roll_sum_rad / paired, pitch_sum_rad / paired}
+                 : geometry::RollPitch{};
   const xh::CalibrationResult result = calibrator.Finish(geometry, at);
   if (result.status != xh::CalibrationStatus::kOk) {
     std::cerr << "xhmap-obstacles: calibration failed: " << result.message << "\n";
@@ -253,12 +255,13 @@ int ObstacleNode::Calibrate(dds::StopSignal& stop) {
     std::printf(
         "tilt at calibration: roll %.3f deg, pitch %.3f deg, measured: mean IMU tilt of %d of "
         "%d frames\n",
-        c.roll_rad * 180.0 / M_PI, c.pitch_rad * 180.0 / M_PI, paired, calibrator.frames());
+        geometry::DegreesFromRadians(c.roll_rad), geometry::DegreesFromRadians(c.pitch_rad), paired,
+        calibrator.frames());
   } else {
     std::printf(
         "tilt at calibration: roll %.3f deg, pitch %.3f deg, assumed level: no live IMU sample "
         "on rt/tilt/imu\n",
-        c.roll_rad * 180.0 / M_PI, c.pitch_rad * 180.0 / M_PI);
+        geometry::DegreesFromRadians(c.roll_rad), geometry::DegreesFromRadians(c.pitch_rad));
   }
   xh::SaveFloorCalibration(run.output_path, c);
   std::printf("wrote %s\n", run.output_path.c_str());
@@ -279,9 +282,9 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   // rotation that gave (measured minus calibrated roll).
   s.Add("tilt_age_s", tilt.age_s);
   s.Add("tilt", tilt.live ? "live" : "stale: using calibrated tilt");
-  s.Add("roll_deg", tilt.tilt.roll_rad * 180.0 / M_PI);
-  s.Add("pitch_deg", tilt.tilt.pitch_rad * 180.0 / M_PI);
-  s.Add("roll_compensation_deg", processor_.roll_compensation_rad() * 180.0 / M_PI);
+  s.Add("roll_deg", geometry::DegreesFromRadians(tilt.tilt.roll_rad));
+  s.Add("pitch_deg", geometry::DegreesFromRadians(tilt.tilt.pitch_rad));
+  s.Add("roll_compensation_deg", geometry::DegreesFromRadians(processor_.roll_compensation_rad()));
   s.Add("stale_tilt_frames", processor_.stale_tilt_frames());
   std::uint64_t bad_total = 0;
   for (int k = 1; k < static_cast<int>(BadSample::kCount); ++k) {

@@ -50,8 +50,9 @@ class ObstacleNode {
  private:
   void DrainImu();
   // Takes the newest valid disparity frame into 'disparity_'; false if none.
-  bool TakeFrame(cv::Mat& view, xh::FrameGeometry& geometry, double& stamp_s);
-  void ProcessFrame(const cv::Mat& view, const xh::FrameGeometry& geometry, double stamp_s);
+  bool TakeFrame(cv::Mat& view, geometry::StereoIntrinsics& geometry, double& stamp_s);
+  void ProcessFrame(const cv::Mat& view, const geometry::StereoIntrinsics& geometry,
+                    double stamp_s);
   // Samples a reader's type support dropped, as counted at the last look.
   struct ReaderDrops {
     std::uint64_t malformed = 0;

@@ -2,7 +2,7 @@
 
 namespace xhmap::obstacle {
 
-void TiltHistory::Add(double stamp_s, const xh::Tilt& tilt) {
+void TiltHistory::Add(double stamp_s, const geometry::RollPitch& tilt) {
   if (size_ == kCapacity) {  // drop the oldest
     begin_ = (begin_ + 1) % kCapacity;
     --size_;
@@ -17,7 +17,7 @@ void TiltHistory::Add(double stamp_s, const xh::Tilt& tilt) {
   ++size_;
 }
 
-bool TiltHistory::At(double time_s, xh::Tilt& tilt, double& stamp_s) const {
+bool TiltHistory::At(double time_s, geometry::RollPitch& tilt, double& stamp_s) const {
   for (std::size_t i = size_; i > 0; --i) {
     const Entry& e = Get(i - 1);
     if (e.stamp_s <= time_s) {
@@ -30,10 +30,10 @@ bool TiltHistory::At(double time_s, xh::Tilt& tilt, double& stamp_s) const {
 }
 
 TiltPairing PairTilt(const TiltHistory& history, double time_s, double timeout_s,
-                     const xh::Tilt& fallback) {
+                     const geometry::RollPitch& fallback) {
   TiltPairing p;
   p.tilt = fallback;
-  xh::Tilt measured;
+  geometry::RollPitch measured;
   double stamp = 0.0;
   if (!history.At(time_s, measured, stamp)) return p;
   p.age_s = time_s - stamp;

@@ -16,10 +16,10 @@ class TiltHistory {
 
   // Samples may arrive out of order; an older one than the newest kept is
   // still inserted in time order.
-  void Add(double stamp_s, const xh::Tilt& tilt);
+  void Add(double stamp_s, const geometry::RollPitch& tilt);
 
   // The newest sample with stamp <= time_s; false when there is none.
-  bool At(double time_s, xh::Tilt& tilt, double& stamp_s) const;
+  bool At(double time_s, geometry::RollPitch& tilt, double& stamp_s) const;
 
   std::size_t size() const { return size_; }
   void Clear() { size_ = 0; }
@@ -27,7 +27,7 @@ class TiltHistory {
  private:
   struct Entry {
     double stamp_s;
-    xh::Tilt tilt;
+    geometry::RollPitch tilt;
   };
   // Sorted by stamp, oldest first, in a ring starting at begin_.
   std::array<Entry, kCapacity> ring_{};
@@ -40,15 +40,15 @@ class TiltHistory {
 
 // The tilt one disparity frame is processed with.
 struct TiltPairing {
-  xh::Tilt tilt;        // the IMU's when live, else the fallback (the calibrated tilt)
-  bool live = false;    // an IMU sample at most the timeout older than the frame
-  double age_s = -1.0;  // [s] frame minus sample stamp; -1 when no sample is at or before it
+  geometry::RollPitch tilt;  // the IMU's when live, else the fallback (the calibrated tilt)
+  bool live = false;         // an IMU sample at most the timeout older than the frame
+  double age_s = -1.0;       // [s] frame minus sample stamp; -1 when no sample is at or before it
 };
 
 // Pairs a frame stamped 'time_s' with the newest sample not after it; that
 // sample is live when it is at most 'timeout_s' older. Otherwise 'fallback'.
 TiltPairing PairTilt(const TiltHistory& history, double time_s, double timeout_s,
-                     const xh::Tilt& fallback);
+                     const geometry::RollPitch& fallback);
 
 }  // namespace xhmap::obstacle
 

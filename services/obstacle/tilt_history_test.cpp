@@ -5,14 +5,14 @@
 namespace xhmap::obstacle {
 namespace {
 
-xh::Tilt Roll(double r) { return xh::Tilt{r, 0.0}; }
+geometry::RollPitch Roll(double r) { return geometry::RollPitch{r, 0.0}; }
 
 TEST(TiltHistoryTest, PairsWithNewestNotAfter) {
   TiltHistory h;
   h.Add(1.0, Roll(0.1));
   h.Add(2.0, Roll(0.2));
   h.Add(3.0, Roll(0.3));
-  xh::Tilt t;
+  geometry::RollPitch t;
   double stamp = 0;
   ASSERT_TRUE(h.At(2.5, t, stamp));
   EXPECT_EQ(stamp, 2.0);
@@ -27,7 +27,7 @@ TEST(TiltHistoryTest, OutOfOrderSamplesAreSorted) {
   h.Add(1.0, Roll(0.1));
   h.Add(3.0, Roll(0.3));
   h.Add(2.0, Roll(0.2));
-  xh::Tilt t;
+  geometry::RollPitch t;
   double stamp = 0;
   ASSERT_TRUE(h.At(2.9, t, stamp));
   EXPECT_EQ(t.roll_rad, 0.2);
@@ -39,7 +39,7 @@ TEST(TiltHistoryTest, KeepsTheNewestWhenFull) {
     h.Add(static_cast<double>(i), Roll(static_cast<double>(i)));
   }
   EXPECT_EQ(h.size(), TiltHistory::kCapacity);
-  xh::Tilt t;
+  geometry::RollPitch t;
   double stamp = 0;
   EXPECT_FALSE(h.At(5.0, t, stamp));  // dropped
   ASSERT_TRUE(h.At(1e9, t, stamp));
@@ -48,8 +48,8 @@ TEST(TiltHistoryTest, KeepsTheNewestWhenFull) {
 
 TEST(PairTiltTest, LiveWithinTheTimeout) {
   TiltHistory h;
-  h.Add(10.0, xh::Tilt{0.05, 0.1});
-  const TiltPairing p = PairTilt(h, 10.3, 0.5, xh::Tilt{0.0, 0.2});
+  h.Add(10.0, geometry::RollPitch{0.05, 0.1});
+  const TiltPairing p = PairTilt(h, 10.3, 0.5, geometry::RollPitch{0.0, 0.2});
   EXPECT_TRUE(p.live);
   EXPECT_EQ(p.tilt.roll_rad, 0.05);
   EXPECT_EQ(p.tilt.pitch_rad, 0.1);
@@ -58,8 +58,8 @@ TEST(PairTiltTest, LiveWithinTheTimeout) {
 
 TEST(PairTiltTest, StaleSampleGivesTheFallbackAndItsAge) {
   TiltHistory h;
-  h.Add(10.0, xh::Tilt{0.05, 0.1});
-  const TiltPairing p = PairTilt(h, 10.8, 0.5, xh::Tilt{0.0, 0.2});
+  h.Add(10.0, geometry::RollPitch{0.05, 0.1});
+  const TiltPairing p = PairTilt(h, 10.8, 0.5, geometry::RollPitch{0.0, 0.2});
   EXPECT_FALSE(p.live);
   EXPECT_EQ(p.tilt.roll_rad, 0.0);
   EXPECT_EQ(p.tilt.pitch_rad, 0.2);
@@ -68,12 +68,12 @@ TEST(PairTiltTest, StaleSampleGivesTheFallbackAndItsAge) {
 
 TEST(PairTiltTest, NoSampleAtOrBeforeTheFrame) {
   TiltHistory h;
-  const TiltPairing empty = PairTilt(h, 10.0, 0.5, xh::Tilt{0.01, 0.02});
+  const TiltPairing empty = PairTilt(h, 10.0, 0.5, geometry::RollPitch{0.01, 0.02});
   EXPECT_FALSE(empty.live);
   EXPECT_EQ(empty.age_s, -1.0);
   EXPECT_EQ(empty.tilt.roll_rad, 0.01);
-  h.Add(11.0, xh::Tilt{0.05, 0.1});  // only a sample after the frame
-  const TiltPairing later = PairTilt(h, 10.0, 0.5, xh::Tilt{0.01, 0.02});
+  h.Add(11.0, geometry::RollPitch{0.05, 0.1});  // only a sample after the frame
+  const TiltPairing later = PairTilt(h, 10.0, 0.5, geometry::RollPitch{0.01, 0.02});
   EXPECT_FALSE(later.live);
   EXPECT_EQ(later.age_s, -1.0);
   EXPECT_EQ(later.tilt.pitch_rad, 0.02);

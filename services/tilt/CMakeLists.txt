@@ -2,6 +2,7 @@ add_subdirectory(core)
 
 # The tilt service: the core's source and estimator behind a DDS node.
 add_library(xhmap_tilt_conversions STATIC tilt_conversions.cpp)
+target_include_directories(xhmap_tilt_conversions PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_tilt_conversions PUBLIC xhmap_tilt xhmap_service xhmap_msgs)
 xhmap_target_warnings(xhmap_tilt_conversions)
 

@@ -1,7 +1,7 @@
 #include "services/tilt/tilt_conversions.h"
 
 #include "services/common/service/diagnostics.h"
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 
@@ -9,7 +9,8 @@ void ToImuMessage(const TiltSample& sample, double stamp_s, const std::string& f
                   sensor_msgs::msg::dds_::Imu_& out) {
   service::SetStamp(out.header().stamp(), stamp_s);
   out.header().frame_id(frame_id);
-  const Eigen::Quaterniond q = OrientationFromRollPitch(sample.roll_rad, sample.pitch_rad);
+  const Eigen::Quaterniond q =
+      geometry::OrientationFromRollPitch(sample.roll_rad, sample.pitch_rad);
   out.orientation().x(q.x());
   out.orientation().y(q.y());
   out.orientation().z(q.z());

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -24,8 +24,8 @@ TEST(TiltConversionsTest, RoundTripsRollPitchThroughImu) {
   EXPECT_EQ(imu.header().frame_id(), "base_link");
   const Eigen::Quaterniond q(imu.orientation().w(), imu.orientation().x(), imu.orientation().y(),
                              imu.orientation().z());
-  RollPitch rp;
-  ASSERT_EQ(RollPitchFromOrientation(q, &rp), SampleStatus::kOk);
+  geometry::RollPitch rp;
+  ASSERT_EQ(geometry::RollPitchFromOrientation(q, &rp), geometry::OrientationStatus::kOk);
   EXPECT_NEAR(rp.roll_rad, 0.2, kPrecision);
   EXPECT_NEAR(rp.pitch_rad, -0.1, kPrecision);
   EXPECT_EQ(imu.orientation_covariance()[0], 1e-4);

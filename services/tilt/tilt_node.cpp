@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "services/common/dds/environment.h"
+#include "services/common/geometry/angles.h"
 #include "services/tilt/tilt_conversions.h"
 
 namespace xhmap::tilt {
@@ -63,8 +64,8 @@ void TiltNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) {
   s.Add("published", published_);
   s.Add("rejected", rejected_);
   s.Add("read_errors", read_errors_);
-  s.Add("roll_deg", last_.roll_rad * 180.0 / M_PI);
-  s.Add("pitch_deg", last_.pitch_rad * 180.0 / M_PI);
+  s.Add("roll_deg", geometry::DegreesFromRadians(last_.roll_rad));
+  s.Add("pitch_deg", geometry::DegreesFromRadians(last_.pitch_rad));
   s.Add("incompatible_qos", participant_.events().incompatible_qos.load());
   if (read_errors_ > 0) s.Raise(service::Level::kWarn, "source read errors");
   if (rejected_ > 0) {

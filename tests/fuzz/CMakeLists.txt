@@ -55,16 +55,17 @@ xhmap_add_fuzzer(NAME imu SOURCES imu_fuzzer.cpp
                            xhmap_listener_conversions)
 xhmap_add_fuzzer(NAME occupancy_grid SOURCES occupancy_grid_fuzzer.cpp
                  LIBRARIES ${message_libraries} xhmap_grid_text xhmap_grid_snapshots
+                           xhmap_grid_messages
                            xhmap_listener_conversions)
 xhmap_add_fuzzer(NAME service_probe CORPUS occupancy_grid SOURCES service_probe_fuzzer.cpp
-                 LIBRARIES ${message_libraries})
+                 LIBRARIES ${message_libraries} xhmap_grid)
 xhmap_add_fuzzer(NAME obstacle_array SOURCES obstacle_array_fuzzer.cpp
                  LIBRARIES ${message_libraries} xhmap_grid_text xhmap_grid_snapshots
                            xhmap_listener_conversions)
 xhmap_add_fuzzer(NAME diagnostic_array SOURCES diagnostic_array_fuzzer.cpp
                  LIBRARIES ${message_libraries} xhmap_listener_conversions)
 xhmap_add_fuzzer(NAME xhmap SOURCES xhmap_fuzzer.cpp
-                 LIBRARIES ${message_libraries} xhmap_grid_snapshots)
+                 LIBRARIES ${message_libraries} xhmap_grid_snapshots xhmap_grid_messages)
 xhmap_add_fuzzer(NAME disparity_pfm SOURCES disparity_pfm_fuzzer.cpp
                  LIBRARIES xhmap_disparity_io)
 xhmap_add_fuzzer(NAME disparity_png SOURCES disparity_png_fuzzer.cpp

@@ -45,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     XHMAP_FUZZ_CHECK(std::isfinite(stamp_s) && stamp_s >= 0.0);
   }
   cv::Mat view;
-  xhmap::xh::FrameGeometry geometry;
+  xhmap::geometry::StereoIntrinsics geometry;
   // Principal point from the image centre, and a configured one.
   for (const double c : {-1.0, 319.5}) {
     if (xhmap::obstacle::ViewDisparity(msg, c, c, view, geometry) !=

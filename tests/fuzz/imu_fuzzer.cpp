@@ -9,6 +9,7 @@
 #include "ImuPubSubTypes.h"
 #include "clients/python/native/listener_conversions.h"
 #include "services/common/dds/checked_type.h"
+#include "services/common/geometry/angles.h"
 #include "services/obstacle/obstacle_conversions.h"
 #include "tests/fuzz/fuzz_support.h"
 
@@ -23,13 +24,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       xhmap::obstacle::BadSample::kNone) {
     XHMAP_FUZZ_CHECK(std::isfinite(stamp_s) && stamp_s >= 0.0);
   }
-  xhmap::xh::Tilt tilt;
+  xhmap::geometry::RollPitch tilt;
   if (xhmap::obstacle::TiltFromImu(sample.message, tilt) == xhmap::obstacle::BadSample::kNone) {
     // Z-Y-X angles of a unit quaternion; a little slack for rounding.
     constexpr double kSlack = 1e-9;
-    XHMAP_FUZZ_CHECK(std::isfinite(tilt.roll_rad) && std::abs(tilt.roll_rad) <= M_PI + kSlack);
+    XHMAP_FUZZ_CHECK(std::isfinite(tilt.roll_rad) &&
+                     std::abs(tilt.roll_rad) <= xhmap::geometry::kPi + kSlack);
     XHMAP_FUZZ_CHECK(std::isfinite(tilt.pitch_rad) &&
-                     std::abs(tilt.pitch_rad) <= M_PI / 2 + kSlack);
+                     std::abs(tilt.pitch_rad) <= xhmap::geometry::kPi / 2 + kSlack);
   }
   xhmap::listener::Flatten(sample);
   xhmap::fuzz::Keep(std::strlen(sample.view.header.frame_id));

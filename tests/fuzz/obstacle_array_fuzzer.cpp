@@ -14,16 +14,16 @@
 #include "clients/grid_viewer/snapshots.h"
 #include "clients/python/native/listener_conversions.h"
 #include "services/common/dds/checked_type.h"
-#include "services/obstacle/xh/pictures.h"
+#include "services/common/pictures/pictures.h"
 #include "tests/fuzz/fuzz_support.h"
 
 namespace {
 
 // The grid the tracks are drawn on: the demo's 6 m x 6 m at 0.1 m, all
 // unknown.
-const xhmap::xh::OccupancyGrid& DemoGrid() {
-  static const xhmap::xh::OccupancyGrid grid = [] {
-    xhmap::xh::OccupancyGrid g;
+const xhmap::grid::OccupancyGrid& DemoGrid() {
+  static const xhmap::grid::OccupancyGrid grid = [] {
+    xhmap::grid::OccupancyGrid g;
     g.resolution_m = 0.1;
     g.width = 60;
     g.height = 60;
@@ -36,7 +36,7 @@ const xhmap::xh::OccupancyGrid& DemoGrid() {
 }
 
 void Viewer(const xhmap_msgs::msg::dds_::ObstacleArray_& msg) {
-  std::vector<xhmap::xh::TrackMark> marks;
+  std::vector<xhmap::pictures::TrackMark> marks;
   std::vector<xhmap::clients::TrackLine> lines;
   xhmap::clients::FromTracksMessage(msg, marks, lines);
   XHMAP_FUZZ_CHECK(marks.size() == lines.size());
@@ -48,7 +48,7 @@ void Viewer(const xhmap_msgs::msg::dds_::ObstacleArray_& msg) {
     XHMAP_FUZZ_CHECK(std::isfinite(mark.x_m) && std::isfinite(mark.y_m));
     XHMAP_FUZZ_CHECK(std::isfinite(mark.width_m) && mark.width_m >= 0.0);
   }
-  const cv::Mat picture = xhmap::xh::RenderOccupancyGrid(DemoGrid(), {}, 6, marks);
+  const cv::Mat picture = xhmap::pictures::RenderOccupancyGrid(DemoGrid(), {}, 6, marks);
   XHMAP_FUZZ_CHECK(!picture.empty());
 }
 

@@ -1,7 +1,7 @@
 // Bytes of an rt/obstacles/grid sample: deserialization, then what the
 // clients show of it: the terminal picture of xhmap-grid-viewer (the size
 // check and GridView of its Show(), then DrawGrid), its PNG snapshot
-// (FromGridMessage, RenderOccupancyGrid) and the Python listener's view
+// (FromOccupancyGridMessage, RenderOccupancyGrid) and the Python listener's view
 // (Flatten), read the way Python reads it.
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +14,8 @@
 #include "clients/grid_viewer/snapshots.h"
 #include "clients/python/native/listener_conversions.h"
 #include "services/common/dds/checked_type.h"
-#include "services/obstacle/xh/pictures.h"
+#include "services/common/grid_messages/grid_messages.h"
+#include "services/common/pictures/pictures.h"
 #include "tests/fuzz/fuzz_support.h"
 
 namespace {
@@ -41,12 +42,12 @@ void TerminalPicture(const Message& g) {
 }
 
 void Snapshot(const Message& g) {
-  xhmap::xh::OccupancyGrid grid;
-  if (!xhmap::clients::FromGridMessage(g, grid)) return;
+  xhmap::grid::OccupancyGrid grid;
+  if (!xhmap::grid::FromOccupancyGridMessage(g, grid)) return;
   XHMAP_FUZZ_CHECK(grid.width > 0 && grid.height > 0);
   XHMAP_FUZZ_CHECK(grid.data.size() == static_cast<std::size_t>(grid.width) * grid.height);
   if (grid.data.size() > kMaxRenderedCells) return;
-  const cv::Mat picture = xhmap::xh::RenderOccupancyGrid(grid, {}, 6, {});
+  const cv::Mat picture = xhmap::pictures::RenderOccupancyGrid(grid, {}, 6, {});
   XHMAP_FUZZ_CHECK(!picture.empty());
 }
 

@@ -21,6 +21,8 @@
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/dds/topic_limits.h"
+#include "services/common/grid/cell_values.h"
 
 #define main xhmap_service_probe_main
 #include "tests/services/service_probe.cpp"

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "services/common/geometry/angles.h"
 #include "services/tilt/core/csv_source.h"
 #include "tests/fuzz/fuzz_support.h"
 
@@ -54,8 +55,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     XHMAP_FUZZ_CHECK(std::isfinite(s.stamp_s));
     if (i > 0) XHMAP_FUZZ_CHECK(s.stamp_s > log.samples[i - 1].stamp_s);
     if (log.format == xhmap::tilt::CsvFormat::kAngles) {
-      XHMAP_FUZZ_CHECK(std::abs(s.roll_rad) <= M_PI + kSlack_rad);
-      XHMAP_FUZZ_CHECK(std::abs(s.pitch_rad) <= M_PI / 2 + kSlack_rad);
+      XHMAP_FUZZ_CHECK(std::abs(s.roll_rad) <= xhmap::geometry::kPi + kSlack_rad);
+      XHMAP_FUZZ_CHECK(std::abs(s.pitch_rad) <= xhmap::geometry::kPi / 2 + kSlack_rad);
     }
   }
   Replay(log, false);

@@ -7,7 +7,8 @@
 #include "XHMapPubSubTypes.h"
 #include "clients/grid_viewer/snapshots.h"
 #include "services/common/dds/checked_type.h"
-#include "services/obstacle/xh/pictures.h"
+#include "services/common/grid_messages/grid_messages.h"
+#include "services/common/pictures/pictures.h"
 #include "tests/fuzz/fuzz_support.h"
 
 namespace {
@@ -35,15 +36,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           data, size, msg, xhmap::fuzz::kMaxSampleBytes) != xhmap::dds::Received::kOk) {
     return 0;
   }
-  xhmap::xh::XhMap map;
-  if (!xhmap::clients::FromXHMapMessage(msg, map)) return 0;
+  xhmap::grid::XhMap map;
+  if (!xhmap::grid::FromXHMapMessage(msg, map)) return 0;
   XHMAP_FUZZ_CHECK(map.layout.bands() == static_cast<int>(msg.bands()));
   XHMAP_FUZZ_CHECK(map.counts.size() == static_cast<std::size_t>(map.layout.cells()));
   if (map.layout.cells() > kMaxRenderedCells || map.layout.bins() > kMaxRenderedBins ||
       Fnv1a(data, size) % kRenderEvery != 0) {
     return 0;
   }
-  const cv::Mat picture = xhmap::xh::RenderXhMap(map);
+  const cv::Mat picture = xhmap::pictures::RenderXhMap(map);
   XHMAP_FUZZ_CHECK(!picture.empty());
   return 0;
 }

@@ -19,14 +19,14 @@ set_target_properties(xhmap_cyclone_msgs PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 
 add_executable(xhmap_cyclone_peer cyclone_peer.c interop_pattern.h)
-target_link_libraries(xhmap_cyclone_peer PRIVATE xhmap_cyclone_msgs xhmap_geometry)
+target_link_libraries(xhmap_cyclone_peer PRIVATE xhmap_cyclone_msgs xhmap_project_includes)
 set_target_properties(xhmap_cyclone_peer PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 xhmap_target_warnings(xhmap_cyclone_peer)
 
 # The contract itself, pinned to literal values (and compiled as C++).
 xhmap_add_gtest(NAME interop_pattern_test SOURCES interop_pattern_test.cpp
-  LIBRARIES xhmap_geometry LABELS unit)
+  LIBRARIES xhmap_project_includes LABELS unit)
 
 # xhmap_interop_test(NAME name ARGS ...)
 # One ctest entry running run_peer_pair.py on the localhost-only Cyclone

@@ -3,8 +3,7 @@
 # localhost-only profile and watches them with xhmap_service_probe; its
 # scenarios are in scenarios/, the shared test code in tests/support.
 add_executable(xhmap_service_probe service_probe.cpp)
-target_link_libraries(xhmap_service_probe PRIVATE xhmap_dds xhmap_msgs)
-target_include_directories(xhmap_service_probe PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_service_probe PRIVATE xhmap_grid xhmap_dds xhmap_msgs)
 xhmap_target_warnings(xhmap_service_probe)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -26,6 +26,7 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
+#include "services/common/grid/cell_values.h"
 
 namespace {
 
@@ -67,7 +68,7 @@ int CellAt(const nav_msgs::msg::dds_::OccupancyGrid_& g, double x, double y) {
   return i < g.data().size() ? static_cast<int8_t>(g.data()[i]) : -2;
 }
 
-// Occupied cells (value >= 50) whose centre is farther than r + margin_m
+// Occupied cells (shown occupied: value >= 50) whose centre is farther than r + margin_m
 // from the centre of every disc; -1 when the data does not match the size.
 int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vector<Disc>& discs,
                     double margin_m) {
@@ -79,7 +80,7 @@ int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vec
     for (std::uint32_t col = 0; col < g.info().width(); ++col) {
       const int v =
           static_cast<int8_t>(g.data()[static_cast<std::size_t>(row) * g.info().width() + col]);
-      if (v < 50) continue;
+      if (!xhmap::grid::IsShownOccupied(v)) continue;
       const double x = x0 + (col + 0.5) * res, y = y0 + (row + 0.5) * res;
       bool near = false;
       for (const auto& d : discs) {
@@ -98,7 +99,10 @@ bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   if (!(res > 0.0) || !(d.r / res < 1e4)) return false;
   for (double dx = -d.r; dx <= d.r; dx += res / 2) {
     for (double dy = -d.r; dy <= d.r; dy += res / 2) {
-      if (dx * dx + dy * dy <= d.r * d.r && CellAt(g, d.x + dx, d.y + dy) >= 50) return true;
+      if (dx * dx + dy * dy <= d.r * d.r &&
+          xhmap::grid::IsShownOccupied(CellAt(g, d.x + dx, d.y + dy))) {
+        return true;
+      }
     }
   }
   return false;

@@ -1,4 +1,5 @@
 #include "services/camera/scene/scene.h"
+#include "services/common/geometry/angles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +20,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // obstacle's screen rectangle unbounded (it is then tested on every pixel).
 constexpr double kMinCornerDepthM = 1e-3;
 constexpr double kParallelEps = 1e-12;
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 // Number of entries of the normal deviate table (indexed by 16 random bits).
 constexpr int kNormalTableSize = 1 << 16;

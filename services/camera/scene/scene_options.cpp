@@ -1,4 +1,5 @@
 #include "services/camera/scene/scene_options.h"
+#include "services/common/geometry/angles.h"
 
 #include <stdexcept>
 #include <vector>
@@ -9,7 +10,7 @@ namespace {
 using config::Dictionary;
 using config::Range;
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = geometry::kRadPerDeg;
 
 // Limits that keep a scene renderable and catch unit mistakes (a pitch in
 // degrees written as radians, a size in millimetres).

@@ -1,4 +1,5 @@
 #include "services/camera/scene/scene_options.h"
+#include "services/common/geometry/angles.h"
 
 #include <cmath>
 #include <filesystem>
@@ -12,7 +13,7 @@ namespace xhmap::scene {
 namespace {
 
 constexpr double kPrecision = 1e-9;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = geometry::kRadPerDeg;
 
 std::string ScenesDir() { return XHMAP_SCENES_DIR; }
 

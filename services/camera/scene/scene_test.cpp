@@ -1,4 +1,5 @@
 #include "services/camera/scene/scene.h"
+#include "services/common/geometry/angles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ namespace xhmap::scene {
 namespace {
 
 constexpr double kPrecision = 1e-3;  // [px] disparities are stored as float
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = geometry::kRadPerDeg;
 
 // The demo camera at 0.6 m, no noise, no obstacles.
 SceneOptions PlainOptions(double pitch_rad = 0.0, double roll_rad = 0.0) {

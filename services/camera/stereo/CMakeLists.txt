@@ -5,6 +5,7 @@
 add_library(xhmap_stereo_media_options STATIC
   file_sequence.cpp
   media_source_options.cpp)
+target_include_directories(xhmap_stereo_media_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_stereo_media_options
   PUBLIC xhmap_geometry xhmap_disparity_format xhmap_image_header OpenCV::core)
 set_target_properties(xhmap_stereo_media_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -21,6 +22,7 @@ add_library(xhmap_stereo STATIC
   rectifier.cpp
   scene_source.cpp
   stereo_matcher.cpp)
+target_include_directories(xhmap_stereo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_stereo
   PUBLIC xhmap_geometry xhmap_scene xhmap_stereo_media_options
          OpenCV::core OpenCV::calib3d
@@ -35,6 +37,7 @@ add_library(xhmap_stereo_media STATIC
   image_pair_source.cpp
   linked_media_sources.cpp
   video_source.cpp)
+target_include_directories(xhmap_stereo_media PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_stereo_media
   PUBLIC xhmap_stereo_media_options OpenCV::core OpenCV::videoio
   PRIVATE xhmap_disparity_io OpenCV::imgproc OpenCV::imgcodecs)
@@ -46,6 +49,7 @@ xhmap_target_warnings(xhmap_stereo_media)
 add_library(xhmap_camera_options STATIC
   camera_info.cpp
   camera_options.cpp)
+target_include_directories(xhmap_camera_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_camera_options
   PUBLIC xhmap_stereo xhmap_config
   PRIVATE xhmap_scene_options)

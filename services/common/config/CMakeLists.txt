@@ -1,7 +1,8 @@
 # The one library that reads YAML: turns files into Dictionary views that
 # option factories read typed values from.
 add_library(xhmap_config STATIC dictionary.cpp)
-target_link_libraries(xhmap_config PUBLIC xhmap_geometry PRIVATE yaml-cpp)
+target_include_directories(xhmap_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_config PRIVATE yaml-cpp)
 xhmap_target_warnings(xhmap_config)
 
 if(BUILD_TESTING)

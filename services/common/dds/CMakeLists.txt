@@ -3,7 +3,8 @@
 # environment variables, and stop on SIGINT/SIGTERM.
 add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
                              sequence_checks.cpp shm_cleanup.cpp)
-target_link_libraries(xhmap_dds PUBLIC xhmap_geometry xhmap_msgs fastrtps fastcdr Threads::Threads)
+target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads)
 # Position independent: the Python listeners' shared library links it.
 set_target_properties(xhmap_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_dds)

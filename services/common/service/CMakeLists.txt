@@ -1,6 +1,7 @@
 # What every service executable shares: the 'dds:' options section, the
 # command line, and the 1 Hz diagnostics publisher.
 add_library(xhmap_service STATIC service_options.cpp diagnostics.cpp)
+target_include_directories(xhmap_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_service PUBLIC xhmap_dds xhmap_config xhmap_msgs xhmap_program)
 xhmap_target_warnings(xhmap_service)
 

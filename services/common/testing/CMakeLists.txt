@@ -1,10 +1,11 @@
 # Test support. The allocation counter replaces the program's allocation
 # functions, so only test programs link it.
 add_library(xhmap_allocation_counter OBJECT allocation_counter.cpp)
-target_link_libraries(xhmap_allocation_counter PUBLIC xhmap_geometry)
+target_include_directories(xhmap_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR})
 xhmap_target_warnings(xhmap_allocation_counter)
 
 # Helpers that test programs share: running a built program, text assertions.
 add_library(xhmap_test_support STATIC run_program.cpp text_assertions.cpp)
-target_link_libraries(xhmap_test_support PUBLIC xhmap_geometry GTest::gtest)
+target_include_directories(xhmap_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_test_support PUBLIC GTest::gtest)
 xhmap_target_warnings(xhmap_test_support)

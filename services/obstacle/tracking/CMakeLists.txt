@@ -2,11 +2,13 @@
 add_library(xhmap_tracking STATIC
   assignment.cpp
   tracker.cpp)
+target_include_directories(xhmap_tracking PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_tracking PUBLIC xhmap_ukf)
 xhmap_target_warnings(xhmap_tracking)
 
 # TrackerOptions from a configuration file section.
 add_library(xhmap_tracking_options STATIC tracker_options.cpp)
+target_include_directories(xhmap_tracking_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_tracking_options PUBLIC xhmap_tracking xhmap_config)
 xhmap_target_warnings(xhmap_tracking_options)
 

@@ -96,14 +96,14 @@ Tracker::Tracker(const TrackerOptions& options) : options_(options) {
   solver_.Reserve(options_.max_tracks, options_.max_detections);
 }
 
-FrameResult Tracker::Step(double time_s, const ukf::StereoIntrinsics& camera,
+FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camera,
                           const Detection* detections, std::size_t count) {
   FrameResult result;
   if (!std::isfinite(time_s)) {
     result.status = FrameStatus::kInvalidTime;
     return result;
   }
-  if (!ukf::IsValid(camera)) {
+  if (!geometry::IsValid(camera)) {
     result.status = FrameStatus::kInvalidCamera;
     return result;
   }
@@ -256,7 +256,7 @@ void Tracker::Assign(const Detection* detections, bool confirmed) {
   }
 }
 
-bool Tracker::Birth(const Detection& d, double time_s, const ukf::StereoIntrinsics& camera) {
+bool Tracker::Birth(const Detection& d, double time_s, const geometry::StereoIntrinsics& camera) {
   ukf::StereoPoint p;
   if (!ukf::Triangulate(camera, ukf::StereoMeasurement(d.d_px, d.u_px), R_, &p)) return false;
   if (!(p.z_m >= options_.min_depth_m)) return false;

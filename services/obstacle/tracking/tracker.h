@@ -101,9 +101,9 @@ class Tracker {
   // Throws std::invalid_argument if the options are unusable.
   explicit Tracker(const TrackerOptions& options = {});
 
-  FrameResult Step(double time_s, const ukf::StereoIntrinsics& camera, const Detection* detections,
-                   std::size_t count);
-  FrameResult Step(double time_s, const ukf::StereoIntrinsics& camera,
+  FrameResult Step(double time_s, const geometry::StereoIntrinsics& camera,
+                   const Detection* detections, std::size_t count);
+  FrameResult Step(double time_s, const geometry::StereoIntrinsics& camera,
                    const std::vector<Detection>& detections) {
     return Step(time_s, camera, detections.data(), detections.size());
   }
@@ -135,7 +135,7 @@ class Tracker {
 
   // Assigns the free detections to the confirmed or to the tentative tracks.
   void Assign(const Detection* detections, bool confirmed);
-  bool Birth(const Detection& detection, double time_s, const ukf::StereoIntrinsics& camera);
+  bool Birth(const Detection& detection, double time_s, const geometry::StereoIntrinsics& camera);
   void Publish(double time_s);
 
   TrackerOptions options_;

@@ -16,7 +16,7 @@ namespace {
 constexpr double kPrecision = 1e-12;
 constexpr double kDt = 1.0 / 15.0;
 
-ukf::StereoIntrinsics TestCamera() { return {486.0, 0.12, 319.5}; }
+geometry::StereoIntrinsics TestCamera() { return {486.0, 0.12, 319.5}; }
 
 // An obstacle moving at constant velocity in the optical frame.
 struct Truth {

@@ -4,6 +4,7 @@ add_library(xhmap_ukf STATIC
   sigma_points.cpp
   stereo_models.cpp
   unscented_kalman_filter.cpp)
+target_include_directories(xhmap_ukf PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_ukf PUBLIC xhmap_geometry Eigen3::Eigen)
 xhmap_target_warnings(xhmap_ukf)
 
@@ -11,11 +12,13 @@ xhmap_target_warnings(xhmap_ukf)
 add_library(xhmap_ukf_tools STATIC
   filter_csv.cpp
   paper_experiment.cpp)
+target_include_directories(xhmap_ukf_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_ukf_tools PUBLIC xhmap_ukf PRIVATE xhmap_text)
 xhmap_target_warnings(xhmap_ukf_tools)
 
 add_library(xhmap_ukf_plot STATIC plot.cpp)
-target_link_libraries(xhmap_ukf_plot PUBLIC xhmap_geometry OpenCV::core PRIVATE OpenCV::imgproc)
+target_include_directories(xhmap_ukf_plot PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_ukf_plot PUBLIC OpenCV::core PRIVATE OpenCV::imgproc)
 xhmap_target_warnings(xhmap_ukf_plot)
 
 add_executable(xhmap-ukf-filter ukf_filter_main.cpp)

@@ -19,7 +19,8 @@ enum class FilterModel {
 };
 
 struct FilterCsvOptions {
-  StereoIntrinsics camera;
+  // No defaults: the focal length and baseline must be given.
+  geometry::StereoIntrinsics camera{0.0, 0.0, 0.0, 0.0};
   FilterModel model = FilterModel::kConstantPosition;
   SigmaPointOptions sigma_points;
   // Diagonals of Q (added once per step), R [px^2] and P0; empty means the

@@ -1,4 +1,5 @@
 #include "services/obstacle/ukf/paper_experiment.h"
+#include "services/common/geometry/angles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,7 @@
 namespace xhmap::ukf {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 // Uniform and Gaussian variates from the standardised mt19937_64 sequence,
 // so runs are reproducible across standard libraries.
@@ -49,7 +50,7 @@ const char* ToString(NoiseModel noise) {
   return noise == NoiseModel::kGaussian ? "gaussian" : "uniform";
 }
 
-StereoIntrinsics PaperCamera(const PaperExperimentOptions& o) {
+geometry::StereoIntrinsics PaperCamera(const PaperExperimentOptions& o) {
   return {o.disparity_px * o.depth_m / o.baseline_m, o.baseline_m, o.cx_px};
 }
 
@@ -81,7 +82,7 @@ PaperPrior MakePaperPrior(const PaperExperimentOptions& o, double d_px, double u
 
 PaperRun RunPaperExperiment(const PaperExperimentOptions& o, std::uint64_t seed) {
   PaperRun run;
-  const StereoIntrinsics camera = PaperCamera(o);
+  const geometry::StereoIntrinsics camera = PaperCamera(o);
   run.truth_z_m = o.depth_m;
   run.truth_x_m = PaperTruthLateral(o);
   Noise noise(seed);

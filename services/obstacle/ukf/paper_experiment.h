@@ -39,7 +39,7 @@ struct PaperExperimentOptions {
 };
 
 // f = d Z / B, B, cx.
-StereoIntrinsics PaperCamera(const PaperExperimentOptions& options);
+geometry::StereoIntrinsics PaperCamera(const PaperExperimentOptions& options);
 
 // X = (u - cx) Z / f [m].
 double PaperTruthLateral(const PaperExperimentOptions& options);

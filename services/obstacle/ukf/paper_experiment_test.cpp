@@ -15,7 +15,7 @@ constexpr double kPrecision = 1e-12;
 
 TEST(PaperExperimentTest, CameraFollowsFromTruth) {
   const PaperExperimentOptions o;
-  const StereoIntrinsics c = PaperCamera(o);
+  const geometry::StereoIntrinsics c = PaperCamera(o);
   EXPECT_NEAR(c.focal_px * c.baseline_m, 147.7 * 1.4418, kPrecision);
   EXPECT_NEAR(c.focal_px, 147.7 * 1.4418 / 0.12, kPrecision);
   EXPECT_NEAR(PaperTruthLateral(o), 17.5 * 1.4418 / c.focal_px, kPrecision);

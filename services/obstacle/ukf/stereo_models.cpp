@@ -2,15 +2,6 @@
 
 namespace xhmap::ukf {
 
-bool IsValid(const StereoIntrinsics& camera) {
-  return std::isfinite(camera.focal_px) && camera.focal_px > 0.0 &&
-         std::isfinite(camera.baseline_m) && camera.baseline_m > 0.0 && std::isfinite(camera.cx_px);
-}
-
-StereoIntrinsics ToStereoIntrinsics(const geometry::StereoCamera& camera) {
-  return {camera.focal_px, camera.baseline_m, camera.cx_px};
-}
-
 bool IsValidStereoMeasurement(const StereoMeasurement& y) {
   return y.allFinite() && y[kDisparity] > 0.0;
 }
@@ -34,7 +25,7 @@ Eigen::Matrix4d ConstantVelocityProcessNoise(double dt_s, double accel_std_x_mps
   return q;
 }
 
-bool Triangulate(const StereoIntrinsics& camera, const StereoMeasurement& y,
+bool Triangulate(const geometry::StereoIntrinsics& camera, const StereoMeasurement& y,
                  const StereoMeasurementCovariance& R, StereoPoint* point) {
   if (!IsValid(camera) || !IsValidStereoMeasurement(y) || !R.allFinite()) return false;
   const double d = y[kDisparity];

@@ -10,19 +10,6 @@
 
 namespace xhmap::ukf {
 
-// The camera parameters the stereo measurement model needs; every frame
-// carries its own.
-struct StereoIntrinsics {
-  double focal_px = 0.0;    // [px]
-  double baseline_m = 0.0;  // [m]
-  double cx_px = 0.0;       // [px] principal point column
-};
-
-// Focal length and baseline positive and finite, cx finite.
-bool IsValid(const StereoIntrinsics& camera);
-
-StereoIntrinsics ToStereoIntrinsics(const geometry::StereoCamera& camera);
-
 // Measurement y = (d, u): disparity and column [px].
 inline constexpr int kMeasurementDim = 2;
 inline constexpr int kDisparity = 0;
@@ -69,7 +56,7 @@ Eigen::Matrix4d ConstantVelocityProcessNoise(double dt_s, double accel_std_x_mps
 // camera produces Inf or NaN.
 template <int kZIndex, int kXIndex>
 struct StereoMeasurementModel {
-  StereoIntrinsics camera;
+  geometry::StereoIntrinsics camera;
   double min_depth_m = 1e-3;  // [m]
 
   template <typename Derived>
@@ -100,7 +87,7 @@ struct StereoPoint {
 
 // Inverts the measurement model; false when the camera or the measurement
 // is invalid (d <= 0 included). 'R' is the covariance of (d, u) [px^2].
-bool Triangulate(const StereoIntrinsics& camera, const StereoMeasurement& y,
+bool Triangulate(const geometry::StereoIntrinsics& camera, const StereoMeasurement& y,
                  const StereoMeasurementCovariance& R, StereoPoint* point);
 
 }  // namespace xhmap::ukf

@@ -9,7 +9,7 @@ namespace {
 
 constexpr double kPrecision = 1e-12;
 
-StereoIntrinsics TestCamera() { return {500.0, 0.1, 320.0}; }
+geometry::StereoIntrinsics TestCamera() { return {500.0, 0.1, 320.0}; }
 
 TEST(StereoModelsTest, MeasurementIsThales) {
   ConstantPositionMeasurement h;
@@ -90,13 +90,13 @@ TEST(StereoModelsTest, IntrinsicsFromStereoCamera) {
   camera.focal_px = 700.0;
   camera.baseline_m = 0.5;
   camera.cx_px = 600.0;
-  const StereoIntrinsics k = ToStereoIntrinsics(camera);
+  const geometry::StereoIntrinsics& k = camera;
   EXPECT_EQ(k.focal_px, 700.0);
   EXPECT_EQ(k.baseline_m, 0.5);
   EXPECT_EQ(k.cx_px, 600.0);
   EXPECT_TRUE(IsValid(k));
-  EXPECT_FALSE(IsValid(StereoIntrinsics{}));
-  EXPECT_FALSE(IsValid({INFINITY, 0.5, 0.0}));
+  EXPECT_FALSE(IsValid(geometry::StereoIntrinsics{0.0, 0.0, 0.0, 0.0}));
+  EXPECT_FALSE(IsValid(geometry::StereoIntrinsics{INFINITY, 0.5, 0.0}));
 }
 
 }  // namespace

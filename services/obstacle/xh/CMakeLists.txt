@@ -22,16 +22,20 @@ add_library(xhmap_xh STATIC
   v_disparity.cpp
   xh_map.cpp
   xh_stage.cpp)
-target_link_libraries(xhmap_xh PUBLIC xhmap_geometry OpenCV::core)
+target_include_directories(xhmap_xh PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_xh PUBLIC xhmap_geometry xhmap_grid OpenCV::core)
 xhmap_target_warnings(xhmap_xh)
 
-# PNG pictures of the grid, the XH-map, the removed floor and the v-disparity.
-add_library(xhmap_xh_pictures STATIC pictures.cpp)
-target_link_libraries(xhmap_xh_pictures PUBLIC xhmap_xh PRIVATE OpenCV::imgproc OpenCV::imgcodecs)
+# PNG pictures of the core's stages (removed floor, v-disparity); the grid
+# and XH-map pictures are in services/common/pictures.
+add_library(xhmap_xh_pictures STATIC stage_pictures.cpp)
+target_include_directories(xhmap_xh_pictures PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_xh_pictures PUBLIC xhmap_xh xhmap_pictures PRIVATE OpenCV::imgproc)
 xhmap_target_warnings(xhmap_xh_pictures)
 
 # YAML options and floor calibration files, through the config Dictionary.
 add_library(xhmap_xh_options STATIC xh_options.cpp)
+target_include_directories(xhmap_xh_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_xh_options PUBLIC xhmap_xh xhmap_config)
 xhmap_target_warnings(xhmap_xh_options)
 
@@ -56,7 +60,7 @@ if(BUILD_TESTING)
       xh_stage_test.cpp
     LIBRARIES xhmap_xh)
   xhmap_add_gtest(NAME xhmap_xh_pictures_test
-    SOURCES pictures_test.cpp
+    SOURCES stage_pictures_test.cpp
     LIBRARIES xhmap_xh_pictures OpenCV::imgcodecs)
   xhmap_add_gtest(NAME xhmap_xh_scene_test
     SOURCES scene_test.cpp

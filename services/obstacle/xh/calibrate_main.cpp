@@ -15,19 +15,20 @@
 #include <vector>
 
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/geometry/angles.h"
 #include "services/common/program/guarded_main.h"
 #include "services/obstacle/xh/floor_calibration.h"
-#include "services/obstacle/xh/pictures.h"
+#include "services/obstacle/xh/stage_pictures.h"
 #include "services/obstacle/xh/xh_options.h"
 
 namespace {
 
+using xhmap::geometry::RollPitch;
+using xhmap::geometry::StereoIntrinsics;
 using xhmap::xh::CalibrationOptions;
 using xhmap::xh::CalibrationResult;
 using xhmap::xh::CalibrationStatus;
 using xhmap::xh::FloorCalibrator;
-using xhmap::xh::FrameGeometry;
-using xhmap::xh::Tilt;
 
 constexpr int kExitNoFloor = 1;
 constexpr int kExitUsage = 2;
@@ -76,7 +77,7 @@ struct Arguments {
   double cx = NAN;
   double cy = NAN;
   CalibrationOptions calibration;
-  Tilt tilt;
+  RollPitch tilt;
   std::string format = "auto";
   double scale16 = 1.0 / 256.0;
   xhmap::io::ImageSizeLimit size_limit;
@@ -208,7 +209,7 @@ void PrintFit(const CalibrationResult& r, const Arguments& a) {
               c.pitch_rad, c.frames, c.image_width, c.image_height);
   if (a.calibration.estimate_roll) {
     std::printf("roll:         %.4f rad (%.2f deg) relative to the floor, found in the frames\n",
-                c.estimated_roll_rad, c.estimated_roll_rad * 180.0 / 3.14159265358979323846);
+                c.estimated_roll_rad, xhmap::geometry::DegreesFromRadians(c.estimated_roll_rad));
   }
 }
 
@@ -252,7 +253,7 @@ int Main(int argc, char** argv) {
     return kExitUsage;
   }
 
-  FrameGeometry geometry;
+  StereoIntrinsics geometry;
   geometry.focal_px = args.focal;
   geometry.baseline_m = args.baseline;
   geometry.cx_px = std::isnan(args.cx) ? 0.5 * (size.width - 1) : args.cx;
@@ -261,7 +262,8 @@ int Main(int argc, char** argv) {
 
   if (!args.plot.empty()) {
     try {
-      xhmap::xh::WritePng(args.plot, xhmap::xh::RenderVDisparity(calibrator.vdisparity(), result));
+      xhmap::pictures::WritePng(args.plot,
+                                xhmap::xh::RenderVDisparity(calibrator.vdisparity(), result));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "xhmap-calibrate: %s\n", e.what());
       return kExitWrite;

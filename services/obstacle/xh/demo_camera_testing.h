@@ -14,13 +14,15 @@
 namespace xhmap::xh {
 
 // 640x480, f = 486 px, B = 0.12 m, principal point (319.5, 239.5).
-inline FrameGeometry DemoGeometry() { return FrameGeometry{486.0, 0.12, 319.5, 239.5}; }
+inline geometry::StereoIntrinsics DemoGeometry() {
+  return geometry::StereoIntrinsics{486.0, 0.12, 319.5, 239.5};
+}
 
 // The floor band of that camera 0.6 m above a flat floor, pitched 0.1 rad,
 // written out from v = cy - f tan(pitch) + d h / (B cos(pitch)) rather than
 // taken from the library, referenced at d = 9 px.
 inline FloorBand DemoFloorBand(double spread_rows = 6.0) {
-  const FrameGeometry g = DemoGeometry();
+  const geometry::StereoIntrinsics g = DemoGeometry();
   FloorBand b;
   b.reference_disparity_px = 9.0;
   b.increment_rows_per_px = 0.6 / (g.baseline_m * std::cos(0.1));
@@ -33,7 +35,7 @@ inline FloorBand DemoFloorBand(double spread_rows = 6.0) {
 // rad (optionally with a wall standing on it), with disparity noise and
 // dropouts; 8-bit frames are rounded.
 inline cv::Mat DemoFloorFrame(std::uint64_t seed, int type, bool wall = false, double sigma = 0.3) {
-  const FrameGeometry g = DemoGeometry();
+  const geometry::StereoIntrinsics g = DemoGeometry();
   cv::RNG rng(seed);
   cv::Mat f(480, 640, CV_32FC1);
   const double wall_d = 11.0;

@@ -29,12 +29,12 @@ bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
 
 std::int8_t OccupancyFromEvidence(std::uint32_t count, double disparity_px, double baseline_m,
                                   const EvidenceOptions& o) {
-  if (!IsObstacleCell(count, disparity_px, baseline_m, o)) return kOccupancyFree;
+  if (!IsObstacleCell(count, disparity_px, baseline_m, o)) return grid::kOccupancyFree;
   const double area = VisibleAreaM2(count, disparity_px, baseline_m);
   const double t = std::clamp(
       (area - o.occupied_min_area_m2) / (o.saturation_area_m2 - o.occupied_min_area_m2), 0.0, 1.0);
-  return static_cast<std::int8_t>(
-      std::lround(kOccupancyOccupiedMin + t * (kOccupancyOccupiedMax - kOccupancyOccupiedMin)));
+  return static_cast<std::int8_t>(std::lround(
+      grid::kOccupancyObstacleMin + t * (grid::kOccupancyMax - grid::kOccupancyObstacleMin)));
 }
 
 }  // namespace xhmap::xh

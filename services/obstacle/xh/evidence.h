@@ -3,14 +3,9 @@
 
 #include <cstdint>
 
-namespace xhmap::xh {
+#include "services/common/grid/cell_values.h"
 
-// Cell values follow nav_msgs/OccupancyGrid: occupancy probabilities are in
-// the range [0, 100], unknown is -1.
-constexpr std::int8_t kOccupancyUnknown = -1;
-constexpr std::int8_t kOccupancyFree = 0;
-constexpr std::int8_t kOccupancyOccupiedMin = 65;  // Nav2's default occupied threshold
-constexpr std::int8_t kOccupancyOccupiedMax = 100;
+namespace xhmap::xh {
 
 // How an XH-map cell's pixels become obstacle evidence. The paper sizes an
 // obstacle by its pixel count q; a pixel at disparity d covers (Z / f)^2 =
@@ -38,8 +33,8 @@ bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
                     const EvidenceOptions& options);
 
 // The one table from evidence to grid values: no obstacle is 0; an
-// obstacle cell rises linearly from kOccupancyOccupiedMin at
-// occupied_min_area_m2 to kOccupancyOccupiedMax at saturation_area_m2.
+// obstacle cell rises linearly from grid::kOccupancyObstacleMin at
+// occupied_min_area_m2 to grid::kOccupancyMax at saturation_area_m2.
 std::int8_t OccupancyFromEvidence(std::uint32_t count, double disparity_px, double baseline_m,
                                   const EvidenceOptions& options);
 

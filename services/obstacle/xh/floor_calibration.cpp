@@ -108,7 +108,8 @@ bool FloorCalibrator::EstimateRoll(double& roll_rad, std::string& why) const {
   return true;
 }
 
-CalibrationResult FloorCalibrator::Finish(const FrameGeometry& geometry, const Tilt& tilt) const {
+CalibrationResult FloorCalibrator::Finish(const geometry::StereoIntrinsics& geometry,
+                                          const geometry::RollPitch& tilt) const {
   if (!options_.estimate_roll || frames_ == 0) return Fit(vdisparity_, geometry, tilt);
   double roll = 0.0;
   std::string why;
@@ -132,8 +133,9 @@ CalibrationResult FloorCalibrator::Finish(const FrameGeometry& geometry, const T
   return result;
 }
 
-CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity, const FrameGeometry& geometry,
-                                       const Tilt& tilt) const {
+CalibrationResult FloorCalibrator::Fit(const VDisparity& vdisparity,
+                                       const geometry::StereoIntrinsics& geometry,
+                                       const geometry::RollPitch& tilt) const {
   CalibrationResult result;
   FloorCalibration& cal = result.calibration;
   cal.geometry = geometry;

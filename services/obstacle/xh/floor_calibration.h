@@ -18,9 +18,9 @@ namespace xhmap::xh {
 // camera it was measured with and the quality of the fit.
 struct FloorCalibration {
   FloorBand band;
-  double roll_rad = 0.0;   // [rad] tilt at calibration
-  double pitch_rad = 0.0;  // [rad]
-  FrameGeometry geometry;  // camera at calibration
+  double roll_rad = 0.0;                // [rad] tilt at calibration
+  double pitch_rad = 0.0;               // [rad]
+  geometry::StereoIntrinsics geometry;  // camera at calibration
   int image_width = 0;
   int image_height = 0;
   // Quality.
@@ -87,7 +87,8 @@ class FloorCalibrator {
   int frames() const { return frames_; }
 
   // Fits the band; 'geometry' and 'tilt' are recorded in the result.
-  CalibrationResult Finish(const FrameGeometry& geometry, const Tilt& tilt) const;
+  CalibrationResult Finish(const geometry::StereoIntrinsics& geometry,
+                           const geometry::RollPitch& tilt) const;
 
   // The v-disparity the last Finish fitted (before it: of the frames as
   // given; empty before the first frame).
@@ -97,8 +98,8 @@ class FloorCalibrator {
 
  private:
   // Fits the band to 'vdisparity' (frames already accumulated).
-  CalibrationResult Fit(const VDisparity& vdisparity, const FrameGeometry& geometry,
-                        const Tilt& tilt) const;
+  CalibrationResult Fit(const VDisparity& vdisparity, const geometry::StereoIntrinsics& geometry,
+                        const geometry::RollPitch& tilt) const;
   // Roll of the floor in the kept frames; false when it cannot be found.
   bool EstimateRoll(double& roll_rad, std::string& why) const;
 

@@ -16,7 +16,7 @@ constexpr double kHeight = 0.6;
 constexpr double kPitch = 0.1;
 
 double ExactRow(double d) {
-  const FrameGeometry g = DemoGeometry();
+  const geometry::StereoIntrinsics g = DemoGeometry();
   return g.cy_px - g.focal_px * std::tan(kPitch) + d * kHeight / (g.baseline_m * std::cos(kPitch));
 }
 
@@ -33,7 +33,7 @@ TEST_P(FloorCalibratorTest, RecoversTheExactFloorLine) {
   const int type = GetParam();
   FloorCalibrator c(Options());
   for (std::uint64_t seed = 1; seed <= 3; ++seed) c.AddFrame(DemoFloorFrame(seed, type));
-  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{0.01, kPitch});
+  const CalibrationResult r = c.Finish(DemoGeometry(), geometry::RollPitch{0.01, kPitch});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   const FloorCalibration& cal = r.calibration;
   EXPECT_NEAR(cal.band.reference_disparity_px, 9.0, kPrecision);
@@ -68,7 +68,7 @@ TEST_P(FloorCalibratorTest, RecoversTheExactFloorLine) {
 TEST_P(FloorCalibratorTest, AWallDoesNotPullTheFit) {
   FloorCalibrator c(Options());
   c.AddFrame(DemoFloorFrame(3, GetParam(), true));
-  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{});
+  const CalibrationResult r = c.Finish(DemoGeometry(), geometry::RollPitch{});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   EXPECT_NEAR(r.calibration.band.base_row_px, ExactRow(9.0), 1.0);
   EXPECT_NEAR(FloorRow(r.calibration.band, 40.0), ExactRow(40.0), 1.0);
@@ -82,13 +82,13 @@ TEST(FloorCalibratorRefusalTest, FramesWithoutFloor) {
   {
     FloorCalibrator c(Options());
     c.AddFrame(cv::Mat(480, 640, CV_32FC1, cv::Scalar(0.0f)));
-    EXPECT_EQ(c.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
+    EXPECT_EQ(c.Finish(DemoGeometry(), geometry::RollPitch{}).status, CalibrationStatus::kNoFloor);
   }
   // A wall straight ahead: one disparity everywhere.
   {
     FloorCalibrator c(Options());
     c.AddFrame(cv::Mat(480, 640, CV_32FC1, cv::Scalar(20.0f)));
-    const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{});
+    const CalibrationResult r = c.Finish(DemoGeometry(), geometry::RollPitch{});
     EXPECT_EQ(r.status, CalibrationStatus::kNoFloor);
     EXPECT_FALSE(r.message.empty());
   }
@@ -99,7 +99,7 @@ TEST(FloorCalibratorRefusalTest, FramesWithoutFloor) {
     rng.fill(noise, cv::RNG::UNIFORM, 1.0, 60.0);
     FloorCalibrator c(Options());
     c.AddFrame(noise);
-    EXPECT_EQ(c.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
+    EXPECT_EQ(c.Finish(DemoGeometry(), geometry::RollPitch{}).status, CalibrationStatus::kNoFloor);
   }
   // A ceiling (rows mirrored): slope of the wrong sign.
   {
@@ -107,10 +107,11 @@ TEST(FloorCalibratorRefusalTest, FramesWithoutFloor) {
     cv::flip(DemoFloorFrame(1, CV_32FC1), ceiling, 0);
     FloorCalibrator c(Options());
     c.AddFrame(ceiling);
-    EXPECT_EQ(c.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFloor);
+    EXPECT_EQ(c.Finish(DemoGeometry(), geometry::RollPitch{}).status, CalibrationStatus::kNoFloor);
   }
   FloorCalibrator none(Options());
-  EXPECT_EQ(none.Finish(DemoGeometry(), Tilt{}).status, CalibrationStatus::kNoFrames);
+  EXPECT_EQ(none.Finish(DemoGeometry(), geometry::RollPitch{}).status,
+            CalibrationStatus::kNoFrames);
 }
 
 TEST(FloorCalibratorRefusalTest, FramesMustShareTheirSize) {

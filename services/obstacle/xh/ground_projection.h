@@ -13,7 +13,7 @@ namespace xhmap::xh {
 // evidence is placed at half the camera height: a point at optical depth Z
 // and height z lies at x = Z / cos(theta) - (h - z) tan(theta).
 struct GroundProjection {
-  FrameGeometry geometry;
+  geometry::StereoIntrinsics geometry;
   double camera_height_m = 0.6;  // [m]
   double pitch_rad = 0.0;        // [rad] nose down positive
 

@@ -47,14 +47,14 @@ int FirstUsedRow(double top_fraction, int rows) {
   return std::clamp(static_cast<int>(std::lround(top_fraction * rows)), 0, rows);
 }
 
-double HeightAboveFloor(const FrameGeometry& g, double camera_height_m, double pitch_rad, double v,
-                        double disparity_px) {
+double HeightAboveFloor(const geometry::StereoIntrinsics& g, double camera_height_m,
+                        double pitch_rad, double v, double disparity_px) {
   const double s =
       g.baseline_m * ((v - g.cy_px) * std::cos(pitch_rad) + g.focal_px * std::sin(pitch_rad));
   return camera_height_m - s / disparity_px;
 }
 
-MetricBand MakeMetricBand(const HeightBandOptions& o, const FrameGeometry& g,
+MetricBand MakeMetricBand(const HeightBandOptions& o, const geometry::StereoIntrinsics& g,
                           double camera_height_m, double pitch_rad) {
   MetricBand m;
   m.enabled = o.metric_enabled;

@@ -26,8 +26,8 @@ int FirstUsedRow(double top_fraction, int rows);
 // Height above a flat floor [m] of the point seen at row v with disparity d
 // (> 0) by a camera at height h and pitch theta (nose down):
 //   h - (B / d) ((v - cy) cos(theta) + f sin(theta)).
-double HeightAboveFloor(const FrameGeometry& geometry, double camera_height_m, double pitch_rad,
-                        double v, double disparity_px);
+double HeightAboveFloor(const geometry::StereoIntrinsics& geometry, double camera_height_m,
+                        double pitch_rad, double v, double disparity_px);
 
 // The metric band of one frame. With s(v) = B ((v - cy) cos(theta) + f sin(theta))
 // a point is kept when h - max <= s(v) / d <= h - min.
@@ -39,8 +39,9 @@ struct MetricBand {
   double b = 0.0;  // h - min_height [m]
 };
 
-MetricBand MakeMetricBand(const HeightBandOptions& options, const FrameGeometry& geometry,
-                          double camera_height_m, double pitch_rad);
+MetricBand MakeMetricBand(const HeightBandOptions& options,
+                          const geometry::StereoIntrinsics& geometry, double camera_height_m,
+                          double pitch_rad);
 
 // Disparities of row v whose points lie inside the band (All() when the
 // band is disabled). Every implementation classifies with this interval.

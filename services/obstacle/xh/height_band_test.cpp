@@ -11,7 +11,9 @@ namespace {
 
 constexpr double kPrecision = 1e-9;
 
-FrameGeometry Geometry() { return FrameGeometry{500.0, 0.1, 320.0, 240.0}; }
+geometry::StereoIntrinsics Geometry() {
+  return geometry::StereoIntrinsics{500.0, 0.1, 320.0, 240.0};
+}
 
 HeightBandOptions Band(double lo, double hi) {
   HeightBandOptions o;
@@ -23,7 +25,7 @@ HeightBandOptions Band(double lo, double hi) {
 }
 
 TEST(HeightBandTest, HeightAboveFloorByHand) {
-  const FrameGeometry g = Geometry();
+  const geometry::StereoIntrinsics g = Geometry();
   // Level camera at 1 m: Z = fB / d = 50 / d; height = 1 - (v - cy) Z / f.
   EXPECT_NEAR(HeightAboveFloor(g, 1.0, 0.0, 240.0, 10.0), 1.0, kPrecision);  // optical axis
   EXPECT_NEAR(HeightAboveFloor(g, 1.0, 0.0, 340.0, 10.0), 0.0, kPrecision);  // Z = 5, 1 m below
@@ -39,7 +41,7 @@ TEST(HeightBandTest, FirstUsedRowRounds) {
 }
 
 TEST(HeightBandTest, IntervalMatchesHeightsAtItsEnds) {
-  const FrameGeometry g = Geometry();
+  const geometry::StereoIntrinsics g = Geometry();
   const double h = 0.6;
   for (const double pitch : {0.0, 0.1, -0.05}) {
     const MetricBand m = MakeMetricBand(Band(0.1, 0.5), g, h, pitch);
@@ -59,7 +61,7 @@ TEST(HeightBandTest, IntervalMatchesHeightsAtItsEnds) {
 }
 
 TEST(HeightBandTest, RowsAboveTheHorizonAndAtIt) {
-  const FrameGeometry g = Geometry();
+  const geometry::StereoIntrinsics g = Geometry();
   // Level camera at 0.6 m keeping 0.1..2.0 m: at row 140 (above the axis)
   // heights exceed 0.6, limited by 2.0 m: s = 0.1 (140 - 240) = -10,
   // 0.6 - (-10) / d <= 2.0 <=> d >= 10 / 1.4.
@@ -81,7 +83,7 @@ TEST(HeightBandTest, RowsAboveTheHorizonAndAtIt) {
 }
 
 TEST(HeightBandTest, ApplyHeightBandZeroesTopRowsAndOutOfBandPixels) {
-  const FrameGeometry g = Geometry();
+  const geometry::StereoIntrinsics g = Geometry();
   const MetricBand m = MakeMetricBand(Band(0.1, 0.5), g, 0.6, 0.0);
   // Row 290 (50 below the axis): height = 0.6 - 5 / d. Kept for d in [10, 50].
   cv::Mat src(300, 4, CV_32FC1, cv::Scalar(0.0f));

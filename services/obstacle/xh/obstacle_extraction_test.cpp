@@ -26,7 +26,7 @@ void SetCell(XhMap& m, int band, int bin, std::uint32_t count, double u, double 
 
 GroundProjection Projection() {
   GroundProjection p;
-  p.geometry = FrameGeometry{100.0, 0.2, 39.5, 30.0};  // f B = 20 px m
+  p.geometry = geometry::StereoIntrinsics{100.0, 0.2, 39.5, 30.0};  // f B = 20 px m
   p.camera_height_m = 0.5;
   return p;
 }

@@ -28,20 +28,6 @@ void ValidateGridOptions(const GridOptions& o) {
           "grid: origin must be finite");
 }
 
-bool OccupancyGrid::CellOf(double x_m, double y_m, int& col, int& row) const {
-  const double fx = std::floor((x_m - origin_x_m) / resolution_m);
-  const double fy = std::floor((y_m - origin_y_m) / resolution_m);
-  if (!(fx >= 0.0 && fx < width && fy >= 0.0 && fy < height)) return false;
-  col = static_cast<int>(fx);
-  row = static_cast<int>(fy);
-  return true;
-}
-
-void OccupancyGrid::CellCentre(int col, int row, double& x_m, double& y_m) const {
-  x_m = origin_x_m + (col + 0.5) * resolution_m;
-  y_m = origin_y_m + (row + 0.5) * resolution_m;
-}
-
 void XhCellValues(const XhMap& map, double baseline_m, const EvidenceOptions& evidence,
                   std::vector<std::int8_t>& out) {
   const XhMapLayout& l = map.layout;
@@ -53,13 +39,13 @@ void XhCellValues(const XhMap& map, double baseline_m, const EvidenceOptions& ev
     for (int bin = l.bins() - 1; bin >= 0; --bin) {
       const int i = l.Index(band, bin);
       out[i] = OccupancyFromEvidence(map.counts[i], CellDisparity(map, i), baseline_m, evidence);
-      if (nearest < 0 && out[i] != kOccupancyFree) nearest = bin;
+      if (nearest < 0 && out[i] != grid::kOccupancyFree) nearest = bin;
     }
     for (int bin = 0; bin < l.bins(); ++bin) {
       const int i = l.Index(band, bin);
-      if (out[i] != kOccupancyFree) continue;
-      out[i] =
-          (bin > nearest && map.floor_counts[i] >= free_floor) ? kOccupancyFree : kOccupancyUnknown;
+      if (out[i] != grid::kOccupancyFree) continue;
+      out[i] = (bin > nearest && map.floor_counts[i] >= free_floor) ? grid::kOccupancyFree
+                                                                    : grid::kOccupancyUnknown;
     }
   }
 }
@@ -119,7 +105,8 @@ void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& project
   grid.data.resize(xh_cell_of_grid_cell_.size());
   for (std::size_t i = 0; i < grid.data.size(); ++i) {
     const int cell = xh_cell_of_grid_cell_[i];
-    grid.data[i] = cell < 0 ? kOccupancyUnknown : cell_values_[static_cast<std::size_t>(cell)];
+    grid.data[i] =
+        cell < 0 ? grid::kOccupancyUnknown : cell_values_[static_cast<std::size_t>(cell)];
   }
 
   // Near bins are shallower than a grid cell, so cell centres may miss
@@ -128,7 +115,7 @@ void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& project
   const double fb = projection.geometry.focal_px * projection.geometry.baseline_m;
   for (int i = 0; i < l.cells(); ++i) {
     const std::int8_t cell_value = cell_values_[static_cast<std::size_t>(i)];
-    if (cell_value < kOccupancyOccupiedMin) continue;
+    if (cell_value < grid::kOccupancyObstacleMin) continue;
     const std::uint32_t count = map.counts[static_cast<std::size_t>(i)];
     const double depth = fb / (map.disparity_sum[static_cast<std::size_t>(i)] / count);
     const int band = i / l.bins();

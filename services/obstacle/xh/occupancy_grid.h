@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "services/common/grid/occupancy_grid.h"
 #include "services/obstacle/xh/evidence.h"
 #include "services/obstacle/xh/ground_projection.h"
 #include "services/obstacle/xh/xh_map.h"
@@ -22,23 +23,8 @@ struct GridOptions {
 
 void ValidateGridOptions(const GridOptions& options);
 
-// Core occupancy grid, laid out as nav_msgs/OccupancyGrid: data is
-// row-major from the origin cell, columns along x (unit orientation).
-struct OccupancyGrid {
-  double resolution_m = 0.1;
-  int width = 0;
-  int height = 0;
-  double origin_x_m = 0.0;
-  double origin_y_m = 0.0;
-  std::vector<std::int8_t> data;  // [row * width + col]
-
-  std::int8_t At(int col, int row) const {
-    return data[static_cast<std::size_t>(row) * width + col];
-  }
-  // Cell containing base_link point (x, y); false outside the grid.
-  bool CellOf(double x_m, double y_m, int& col, int& row) const;
-  void CellCentre(int col, int row, double& x_m, double& y_m) const;
-};
+// The grid data type is shared with clients.
+using grid::OccupancyGrid;
 
 // Per XH-map cell grid value: OccupancyFromEvidence for obstacle cells
 // (judged at the cell's mean disparity); free in front of (at larger

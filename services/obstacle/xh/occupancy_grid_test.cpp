@@ -41,14 +41,14 @@ void SetCell(XhMap& m, int band, int bin, std::uint32_t count, double u, double 
 TEST(OccupancyGridTest, EvidenceTable) {
   const EvidenceOptions e = Evidence();
   EXPECT_NEAR(VisibleAreaM2(70, 10.0, 1.0), 0.7, 1e-12);
-  EXPECT_EQ(OccupancyFromEvidence(0, 10.0, 1.0, e), kOccupancyFree);
-  EXPECT_EQ(OccupancyFromEvidence(19, 10.0, 1.0, e), kOccupancyFree);  // too few pixels
-  EXPECT_EQ(OccupancyFromEvidence(20, 10.0, 1.0, e), 65);              // 0.2 m^2
-  EXPECT_EQ(OccupancyFromEvidence(70, 10.0, 1.0, e), 83);              // 65 + 35 * 0.5
+  EXPECT_EQ(OccupancyFromEvidence(0, 10.0, 1.0, e), grid::kOccupancyFree);
+  EXPECT_EQ(OccupancyFromEvidence(19, 10.0, 1.0, e), grid::kOccupancyFree);  // too few pixels
+  EXPECT_EQ(OccupancyFromEvidence(20, 10.0, 1.0, e), 65);                    // 0.2 m^2
+  EXPECT_EQ(OccupancyFromEvidence(70, 10.0, 1.0, e), 83);                    // 65 + 35 * 0.5
   EXPECT_EQ(OccupancyFromEvidence(120, 10.0, 1.0, e), 100);
   EXPECT_EQ(OccupancyFromEvidence(100000, 10.0, 1.0, e), 100);
   // The same 70 pixels twice as near cover a quarter of the area: too small.
-  EXPECT_EQ(OccupancyFromEvidence(70, 20.0, 1.0, e), kOccupancyFree);
+  EXPECT_EQ(OccupancyFromEvidence(70, 20.0, 1.0, e), grid::kOccupancyFree);
   EXPECT_TRUE(IsObstacleCell(80, 20.0, 1.0, e));
   EXPECT_FALSE(IsObstacleCell(79, 20.0, 1.0, e));
   EXPECT_FALSE(IsObstacleCell(100, 0.0, 1.0, e));
@@ -63,19 +63,19 @@ TEST(OccupancyGridTest, CellValuesFreeInFrontUnknownBehind) {
   std::vector<std::int8_t> v;
   XhCellValues(m, 1.0, Evidence(), v);
   const XhMapLayout& l = m.layout;
-  EXPECT_EQ(v[l.Index(1, 4)], kOccupancyFree);  // nearer than the obstacle
-  EXPECT_EQ(v[l.Index(1, 3)], kOccupancyFree);
-  EXPECT_EQ(v[l.Index(1, 2)], 75);                 // 70 px at d = 12: 0.486 m^2
-  EXPECT_EQ(v[l.Index(1, 1)], kOccupancyUnknown);  // occluded
-  EXPECT_EQ(v[l.Index(1, 0)], 100);                // seen past the nearer one
-  EXPECT_EQ(v[l.Index(0, 0)], kOccupancyFree);     // no obstacle in band 0
-  EXPECT_EQ(v[l.Index(2, 4)], kOccupancyUnknown);  // not enough floor seen
-  EXPECT_EQ(v[l.Index(2, 3)], kOccupancyFree);
+  EXPECT_EQ(v[l.Index(1, 4)], grid::kOccupancyFree);  // nearer than the obstacle
+  EXPECT_EQ(v[l.Index(1, 3)], grid::kOccupancyFree);
+  EXPECT_EQ(v[l.Index(1, 2)], 75);                       // 70 px at d = 12: 0.486 m^2
+  EXPECT_EQ(v[l.Index(1, 1)], grid::kOccupancyUnknown);  // occluded
+  EXPECT_EQ(v[l.Index(1, 0)], 100);                      // seen past the nearer one
+  EXPECT_EQ(v[l.Index(0, 0)], grid::kOccupancyFree);     // no obstacle in band 0
+  EXPECT_EQ(v[l.Index(2, 4)], grid::kOccupancyUnknown);  // not enough floor seen
+  EXPECT_EQ(v[l.Index(2, 3)], grid::kOccupancyFree);
 }
 
 GroundProjection Projection() {
   GroundProjection p;
-  p.geometry = FrameGeometry{20.0, 1.0, 19.5, 10.0};  // f B = 20 px m
+  p.geometry = geometry::StereoIntrinsics{20.0, 1.0, 19.5, 10.0};  // f B = 20 px m
   p.camera_height_m = 0.5;
   p.pitch_rad = 0.0;
   return p;
@@ -89,24 +89,6 @@ GridOptions Grid() {
   g.origin_x_m = 0.0;
   g.origin_y_m = -2.0;
   return g;
-}
-
-TEST(OccupancyGridTest, CellGeometry) {
-  OccupancyGrid g;
-  g.resolution_m = 0.1;
-  g.width = 30;
-  g.height = 40;
-  g.origin_y_m = -2.0;
-  int col = 0, row = 0;
-  ASSERT_TRUE(g.CellOf(1.55, 0.05, col, row));
-  EXPECT_EQ(col, 15);
-  EXPECT_EQ(row, 20);
-  EXPECT_FALSE(g.CellOf(-0.01, 0.0, col, row));
-  EXPECT_FALSE(g.CellOf(1.0, 2.0, col, row));
-  double x = 0.0, y = 0.0;
-  g.CellCentre(15, 20, x, y);
-  EXPECT_NEAR(x, 1.55, kPrecision);
-  EXPECT_NEAR(y, 0.05, kPrecision);
 }
 
 TEST(OccupancyGridTest, RasterisesIntoBaseLink) {
@@ -129,15 +111,15 @@ TEST(OccupancyGridTest, RasterisesIntoBaseLink) {
   EXPECT_EQ(grid.data[static_cast<std::size_t>(row) * grid.width + col], 100);
   // Left of the image (positive y) and in front of it: free.
   ASSERT_TRUE(grid.CellOf(1.8, 0.3, col, row));
-  EXPECT_EQ(grid.At(col, row), kOccupancyFree);
+  EXPECT_EQ(grid.At(col, row), grid::kOccupancyFree);
   // Behind the obstacle in its band (d about 10.3): unknown.
   ASSERT_TRUE(grid.CellOf(1.9, -1.3, col, row));
-  EXPECT_EQ(grid.At(col, row), kOccupancyUnknown);
+  EXPECT_EQ(grid.At(col, row), grid::kOccupancyUnknown);
   // Outside the field of view (beside the robot) and nearer than the range.
   ASSERT_TRUE(grid.CellOf(0.5, 1.9, col, row));
-  EXPECT_EQ(grid.At(col, row), kOccupancyUnknown);
+  EXPECT_EQ(grid.At(col, row), grid::kOccupancyUnknown);
   ASSERT_TRUE(grid.CellOf(1.3, 0.0, col, row));  // d = 15.4 > 14.5
-  EXPECT_EQ(grid.At(col, row), kOccupancyUnknown);
+  EXPECT_EQ(grid.At(col, row), grid::kOccupancyUnknown);
   int occupied = 0;
   for (const auto v : grid.data) occupied += v > 0;
   EXPECT_GT(occupied, 0);
@@ -156,7 +138,7 @@ TEST(OccupancyGridTest, NarrowNearCellStillMarksItsCentroid) {
   const double z = 20.0 / 14.2;
   int col = 0, row = 0;
   ASSERT_TRUE(grid.CellOf(z, -(4.0 - 19.5) / 20.0 * z, col, row));
-  EXPECT_GE(grid.At(col, row), kOccupancyOccupiedMin);
+  EXPECT_GE(grid.At(col, row), grid::kOccupancyObstacleMin);
 }
 
 // A near bin shallower than a grid cell fills its band's whole width at
@@ -178,11 +160,11 @@ TEST(OccupancyGridTest, NearCellMarksItsBandsWidth) {
   int col = 0, row = 0;
   for (const double y : {0.1, 0.4, 0.6}) {
     ASSERT_TRUE(grid.CellOf(x, y, col, row));
-    EXPECT_GE(grid.At(col, row), kOccupancyOccupiedMin) << "y " << y;
+    EXPECT_GE(grid.At(col, row), grid::kOccupancyObstacleMin) << "y " << y;
   }
   for (const double y : {-0.1, 0.8}) {  // the neighbouring bands' columns
     ASSERT_TRUE(grid.CellOf(x, y, col, row));
-    EXPECT_LT(grid.At(col, row), kOccupancyOccupiedMin) << "y " << y;
+    EXPECT_LT(grid.At(col, row), grid::kOccupancyObstacleMin) << "y " << y;
   }
 }
 

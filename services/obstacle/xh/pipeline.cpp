@@ -44,8 +44,9 @@ Pipeline::Pipeline(PipelineOptions options)
   result_.detections.reserve(64);
 }
 
-XhStageParams Pipeline::StageParams(const cv::Size& size, const FrameGeometry& geometry,
-                                    const Tilt& tilt) const {
+XhStageParams Pipeline::StageParams(const cv::Size& size,
+                                    const geometry::StereoIntrinsics& geometry,
+                                    const geometry::RollPitch& tilt) const {
   XhStageParams p;
   p.layout =
       (layout_.image_width() == size.width) ? layout_ : XhMapLayout(options_.xh_map, size.width);
@@ -75,8 +76,9 @@ XhStageParams Pipeline::StageParams(const cv::Size& size, const FrameGeometry& g
   return p;
 }
 
-const PipelineResult& Pipeline::Process(const cv::Mat& disparity, const FrameGeometry& geometry,
-                                        const Tilt& tilt) {
+const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
+                                        const geometry::StereoIntrinsics& geometry,
+                                        const geometry::RollPitch& tilt) {
   if (disparity.empty() || (disparity.type() != CV_32FC1 && disparity.type() != CV_8UC1)) {
     throw std::invalid_argument(
         "pipeline: disparity must be a non-empty CV_32FC1 or CV_8UC1 image");

@@ -72,13 +72,14 @@ class Pipeline {
   // negative, NaN and Inf are no match. Throws std::invalid_argument for an
   // unusable frame, geometry or tilt. The result stays valid until the next
   // call.
-  const PipelineResult& Process(const cv::Mat& disparity, const FrameGeometry& geometry,
-                                const Tilt& tilt);
+  const PipelineResult& Process(const cv::Mat& disparity,
+                                const geometry::StereoIntrinsics& geometry,
+                                const geometry::RollPitch& tilt);
 
   // The XH stage parameters Process uses for a frame of this size, geometry
   // and tilt (in kOnline mode with the last estimated band).
-  XhStageParams StageParams(const cv::Size& size, const FrameGeometry& geometry,
-                            const Tilt& tilt) const;
+  XhStageParams StageParams(const cv::Size& size, const geometry::StereoIntrinsics& geometry,
+                            const geometry::RollPitch& tilt) const;
 
   const PipelineOptions& options() const { return options_; }
   const PipelineResult& result() const { return result_; }

@@ -47,7 +47,7 @@ cv::Mat Frame(int type) {
 TEST(PipelineTest, FindsTheBlock) {
   for (const int type : {CV_32FC1, CV_8UC1}) {
     Pipeline p(Options(FloorMode::kCalibrated));
-    const PipelineResult& r = p.Process(Frame(type), DemoGeometry(), Tilt{0.0, 0.1});
+    const PipelineResult& r = p.Process(Frame(type), DemoGeometry(), geometry::RollPitch{0.0, 0.1});
     ASSERT_EQ(r.detections.size(), 1u);
     const Detection& d = r.detections[0];
     const double z = 486.0 * 0.12 / 24.3;
@@ -60,9 +60,9 @@ TEST(PipelineTest, FindsTheBlock) {
     EXPECT_EQ(r.grid.data.size(), 80u * 80u);
     int col = 0, row = 0;
     ASSERT_TRUE(r.grid.CellOf(d.x_m, d.y_m, col, row));
-    EXPECT_GE(r.grid.At(col, row), kOccupancyOccupiedMin);
+    EXPECT_GE(r.grid.At(col, row), grid::kOccupancyObstacleMin);
     ASSERT_TRUE(r.grid.CellOf(1.6, 0.0, col, row));  // floor straight ahead
-    EXPECT_EQ(r.grid.At(col, row), kOccupancyFree);
+    EXPECT_EQ(r.grid.At(col, row), grid::kOccupancyFree);
   }
 }
 
@@ -72,8 +72,9 @@ TEST(PipelineTest, ReferenceStagesGiveTheSameResult) {
   o.reference_stages = true;
   Pipeline reference(o);
   const cv::Mat frame = Frame(CV_32FC1);
-  const PipelineResult a = fused.Process(frame, DemoGeometry(), Tilt{0.0, 0.12});
-  const PipelineResult& b = reference.Process(frame, DemoGeometry(), Tilt{0.0, 0.12});
+  const PipelineResult a = fused.Process(frame, DemoGeometry(), geometry::RollPitch{0.0, 0.12});
+  const PipelineResult& b =
+      reference.Process(frame, DemoGeometry(), geometry::RollPitch{0.0, 0.12});
   EXPECT_EQ(a.xh_map.counts, b.xh_map.counts);
   EXPECT_EQ(a.xh_map.floor_counts, b.xh_map.floor_counts);
   EXPECT_EQ(a.grid.data, b.grid.data);
@@ -82,7 +83,8 @@ TEST(PipelineTest, ReferenceStagesGiveTheSameResult) {
 
 TEST(PipelineTest, OnlineModeEstimatesTheFloor) {
   Pipeline p(Options(FloorMode::kOnline));
-  const PipelineResult& r = p.Process(Frame(CV_32FC1), DemoGeometry(), Tilt{0.0, 0.1});
+  const PipelineResult& r =
+      p.Process(Frame(CV_32FC1), DemoGeometry(), geometry::RollPitch{0.0, 0.1});
   EXPECT_TRUE(r.stats.ground_estimated);
   EXPECT_TRUE(r.stats.floor_removed);
   EXPECT_NEAR(FloorRow(r.stats.floor, 30.0), FloorRow(DemoFloorBand(), 30.0), 1.0);
@@ -91,7 +93,8 @@ TEST(PipelineTest, OnlineModeEstimatesTheFloor) {
 
 TEST(PipelineTest, PitchMovesTheCalibratedBand) {
   Pipeline p(Options(FloorMode::kCalibrated));
-  const PipelineResult& r = p.Process(Frame(CV_32FC1), DemoGeometry(), Tilt{0.0, 0.15});
+  const PipelineResult& r =
+      p.Process(Frame(CV_32FC1), DemoGeometry(), geometry::RollPitch{0.0, 0.15});
   EXPECT_NEAR(FloorRow(r.stats.floor, 9.0) - FloorRow(DemoFloorBand(), 9.0),
               -486.0 * (std::tan(0.15) - std::tan(0.1)), 0.5);
 }
@@ -101,13 +104,13 @@ TEST(PipelineTest, ProcessDoesNotAllocateAfterTheFirstFrame) {
     for (const int type : {CV_32FC1, CV_8UC1}) {
       Pipeline p(Options(mode));
       const cv::Mat frame = Frame(type);
-      p.Process(frame, DemoGeometry(), Tilt{0.0, 0.1});
+      p.Process(frame, DemoGeometry(), geometry::RollPitch{0.0, 0.1});
       long allocations = 0;
       {
         const xhmap::testing::CountAllocations counter;
         for (const double roll : {0.0, 0.05, -0.1}) {
           for (const double pitch : {0.1, 0.12, 0.05})
-            p.Process(frame, DemoGeometry(), Tilt{roll, pitch});
+            p.Process(frame, DemoGeometry(), geometry::RollPitch{roll, pitch});
         }
         allocations = counter.count();
       }
@@ -119,12 +122,14 @@ TEST(PipelineTest, ProcessDoesNotAllocateAfterTheFirstFrame) {
 TEST(PipelineTest, RefusesBadFramesAndOptions) {
   Pipeline p(Options(FloorMode::kCalibrated));
   const cv::Mat frame = Frame(CV_32FC1);
-  EXPECT_THROW(p.Process(cv::Mat(), DemoGeometry(), Tilt{}), std::invalid_argument);
-  EXPECT_THROW(p.Process(cv::Mat(480, 640, CV_16UC1), DemoGeometry(), Tilt{}),
+  EXPECT_THROW(p.Process(cv::Mat(), DemoGeometry(), geometry::RollPitch{}), std::invalid_argument);
+  EXPECT_THROW(p.Process(cv::Mat(480, 640, CV_16UC1), DemoGeometry(), geometry::RollPitch{}),
                std::invalid_argument);
-  EXPECT_THROW(p.Process(frame, FrameGeometry{0.0, 0.12, 319.5, 239.5}, Tilt{}),
+  EXPECT_THROW(
+      p.Process(frame, geometry::StereoIntrinsics{0.0, 0.12, 319.5, 239.5}, geometry::RollPitch{}),
+      std::invalid_argument);
+  EXPECT_THROW(p.Process(frame, DemoGeometry(), geometry::RollPitch{std::nan(""), 0.0}),
                std::invalid_argument);
-  EXPECT_THROW(p.Process(frame, DemoGeometry(), Tilt{std::nan(""), 0.0}), std::invalid_argument);
   PipelineOptions o = Options(FloorMode::kCalibrated);
   o.calibration.band.increment_rows_per_px = -1.0;
   EXPECT_THROW(Pipeline{o}, std::invalid_argument);

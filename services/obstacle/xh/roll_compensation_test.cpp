@@ -1,4 +1,5 @@
 #include "services/obstacle/xh/roll_compensation.h"
+#include "services/common/geometry/angles.h"
 
 #include <cmath>
 
@@ -54,7 +55,7 @@ TEST(RollCompensationTest, NearestNeighbourSamplesWithoutInterpolation) {
   for (int v = 0; v < 5; ++v) {
     for (int u = 0; u < 5; ++u) src.at<float>(v, u) = 10.0f * v + u + 1.0f;
   }
-  const ImageRotation r = RollCompensation(std::acos(-1.0) / 2.0, 0.0, 2.0, 2.0);
+  const ImageRotation r = RollCompensation(geometry::kPi / 2.0, 0.0, 2.0, 2.0);
   cv::Mat dst;
   CompensateRoll(src, r, dst);
   for (int v = 0; v < 5; ++v) {

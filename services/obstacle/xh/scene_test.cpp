@@ -15,16 +15,17 @@
 #include <gtest/gtest.h>
 
 #include "services/camera/scene/scene.h"
+#include "services/common/geometry/angles.h"
 #include "services/obstacle/xh/demo_camera_testing.h"
-#include "services/obstacle/xh/pictures.h"
 #include "services/obstacle/xh/pipeline.h"
+#include "services/obstacle/xh/stage_pictures.h"
 
 namespace xhmap::xh {
 namespace {
 
 constexpr double kHeightM = 0.6;
 constexpr double kCalibrationPitch = 0.1;
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
+constexpr double kDegree = geometry::kRadPerDeg;
 constexpr double kGridCellM = 0.1;
 
 scene::SceneOptions BaseScene(double roll, double pitch, double sigma, double dropout) {
@@ -108,7 +109,7 @@ FloorCalibration Calibrate(double sigma) {
   o.max_disparity_px = 48.0;
   FloorCalibrator c(o);
   for (int i = 0; i < 4; ++i) c.AddFrame(empty.Render(0.1 * i).disparity);
-  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{0.0, kCalibrationPitch});
+  const CalibrationResult r = c.Finish(DemoGeometry(), geometry::RollPitch{0.0, kCalibrationPitch});
   EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   return r.calibration;
 }
@@ -137,7 +138,7 @@ class CalibrationFromSceneTest : public ::testing::Test {};
 
 TEST_F(CalibrationFromSceneTest, RecoversTheExactFloorLine) {
   const FloorCalibration cal = Calibrate(0.25);
-  const FrameGeometry g = DemoGeometry();
+  const geometry::StereoIntrinsics g = DemoGeometry();
   // v_floor(d) = cy - f tan(theta) + d h / (B cos(theta)); the ray through
   // a pixel's centre hits the floor, so the line holds at pixel centres.
   const double increment = kHeightM / (g.baseline_m * std::cos(kCalibrationPitch));
@@ -168,7 +169,7 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
   so.boxes = c.boxes;
   so.cylinders = c.cylinders;
   const scene::Frame frame = scene::Scene(so).Render(0.0);
-  const Tilt tilt{c.roll, c.pitch};
+  const geometry::RollPitch tilt{c.roll, c.pitch};
   PipelineOptions options = Options(*calibration_);
   Pipeline pipeline(options);
   const PipelineResult& r = pipeline.Process(frame.disparity, DemoGeometry(), tilt);
@@ -205,7 +206,7 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
         }
       }
     }
-    EXPECT_GE(occupied, kOccupancyOccupiedMin) << c.name << ": obstacle " << o.index;
+    EXPECT_GE(occupied, grid::kOccupancyObstacleMin) << c.name << ": obstacle " << o.index;
   }
   EXPECT_EQ(in_range, static_cast<int>(frame.obstacles.size())) << c.name;
   // No detection without an obstacle under it.
@@ -237,14 +238,14 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
   for (const auto count : f.xh_map.counts) max_cell = std::max(max_cell, count);
   EXPECT_LT(max_cell, static_cast<std::uint32_t>(options.evidence.occupied_min_count)) << c.name;
   EXPECT_TRUE(f.detections.empty()) << c.name;
-  for (const auto v : f.grid.data) ASSERT_LT(v, kOccupancyOccupiedMin) << c.name;
+  for (const auto v : f.grid.data) ASSERT_LT(v, grid::kOccupancyObstacleMin) << c.name;
   (void)l;
   // The measured figures, for the record.
-  std::printf("scene '%s': %d obstacles detected, worst %.3f m from the footprint; "
-              "floor pixels left %.3f%%, largest floor cell %u\n",
-              c.name.c_str(), in_range, worst_m,
-              100.0 * static_cast<double>(f.stats.pixels.accepted_pixels) / in_range_floor,
-              max_cell);
+  std::printf(
+      "scene '%s': %d obstacles detected, worst %.3f m from the footprint; "
+      "floor pixels left %.3f%%, largest floor cell %u\n",
+      c.name.c_str(), in_range, worst_m,
+      100.0 * static_cast<double>(f.stats.pixels.accepted_pixels) / in_range_floor, max_cell);
 
   const std::string dir = PictureDir();
   if (!dir.empty()) {
@@ -253,14 +254,16 @@ TEST_P(SceneTest, ObstaclesFoundFloorRemovedNoFalseCells) {
             ? std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())
                   .substr(std::string("ObstaclesFoundFloorRemovedNoFalseCells/").size())
             : c.name;
-    WritePng(dir + "/scene_" + name + "_grid.png", RenderOccupancyGrid(r.grid, r.detections));
-    WritePng(dir + "/scene_" + name + "_xhmap.png", RenderXhMap(r.xh_map));
+    pictures::WritePng(dir + "/scene_" + name + "_grid.png",
+                       pictures::RenderOccupancyGrid(r.grid, DetectionMarks(r.detections)));
+    pictures::WritePng(dir + "/scene_" + name + "_xhmap.png", pictures::RenderXhMap(r.xh_map));
     ReferenceXhStage stage;
     const XhStageParams params = pipeline.StageParams(frame.disparity.size(), DemoGeometry(), tilt);
     XhMap map;
     XhStageStats stats;
     stage.Run(frame.disparity, params, map, stats);
-    WritePng(dir + "/scene_" + name + "_overlay.png", RenderFloorOverlay(stage, params, 45.0));
+    pictures::WritePng(dir + "/scene_" + name + "_overlay.png",
+                       RenderFloorOverlay(stage, params, 45.0));
   }
 }
 
@@ -316,9 +319,9 @@ TEST(RollSignTest, FusedCompensationMatchesTheLevelXhMap) {
   PipelineOptions o = Options(Calibrate(0.0));
   Pipeline pa(o), pb(o);
   const PipelineResult a = pa.Process(scene::Scene(rolled).Render(0.0).disparity, DemoGeometry(),
-                                      Tilt{roll, kCalibrationPitch});
+                                      geometry::RollPitch{roll, kCalibrationPitch});
   const PipelineResult& b = pb.Process(scene::Scene(level).Render(0.0).disparity, DemoGeometry(),
-                                       Tilt{0.0, kCalibrationPitch});
+                                       geometry::RollPitch{0.0, kCalibrationPitch});
   ASSERT_GT(b.xh_map.TotalCount(), 5000u);
   const double total = static_cast<double>(b.xh_map.TotalCount());
   double difference = 0.0;

@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "services/obstacle/xh/pictures.h"
 #include "services/obstacle/xh/pipeline.h"
+#include "services/obstacle/xh/stage_pictures.h"
 
 namespace xhmap::xh {
 namespace {
@@ -34,8 +34,8 @@ struct Region {
 
 struct FrameRun {
   cv::Mat disparity;
-  FrameGeometry geometry;
-  Tilt tilt;
+  geometry::StereoIntrinsics geometry;
+  geometry::RollPitch tilt;
   FloorCalibration calibration;
   PipelineOptions options;
 };
@@ -58,8 +58,8 @@ bool Prepare(const std::string& frame, FrameRun& run) {
   FloorCalibrator calibrator(co);
   calibrator.AddFrame(run.disparity);
   // 486 px at 640 columns, scaled to the frame's 512.
-  run.geometry = FrameGeometry{486.0 * 512.0 / 640.0, 1.0, 255.5, 191.5};
-  const CalibrationResult r = calibrator.Finish(run.geometry, Tilt{});
+  run.geometry = geometry::StereoIntrinsics{486.0 * 512.0 / 640.0, 1.0, 255.5, 191.5};
+  const CalibrationResult r = calibrator.Finish(run.geometry, geometry::RollPitch{});
   EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   run.calibration = r.calibration;
   // Pitch from the calibrated horizon; baseline from increment = h / (B cos).
@@ -67,7 +67,7 @@ bool Prepare(const std::string& frame, FrameRun& run) {
   const double horizon = b.base_row_px - b.increment_rows_per_px * b.reference_disparity_px;
   const double pitch = std::atan((run.geometry.cy_px - horizon) / run.geometry.focal_px);
   run.geometry.baseline_m = kAssumedHeightM / (b.increment_rows_per_px * std::cos(pitch));
-  run.tilt = Tilt{0.0, pitch};
+  run.tilt = geometry::RollPitch{0.0, pitch};
   run.calibration.pitch_rad = pitch;
   PipelineOptions& o = run.options;
   o.camera_height_m = kAssumedHeightM;
@@ -124,8 +124,8 @@ RegionResult Evaluate(const FrameRun& run, const PipelineResult& result, const R
       int col = 0, row = 0;
       if (!result.grid.CellOf(x, y, col, row)) continue;
       const std::int8_t value = result.grid.At(col, row);
-      r.occupied += value >= kOccupancyOccupiedMin;
-      r.free += value == kOccupancyFree;
+      r.occupied += value >= grid::kOccupancyObstacleMin;
+      r.free += value == grid::kOccupancyFree;
     }
   }
   std::printf("%-28s pixels %5d  obstacle cells %5.1f%%  grid occupied %5.1f%%  free %5.1f%%\n",
@@ -139,14 +139,15 @@ void WritePictures(const std::string& frame, const FrameRun& run, Pipeline& pipe
   const char* dir = std::getenv("XHMAP_PICTURES_DIR");
   if (!dir) return;
   const std::string base = std::string(dir) + "/sidewalk_" + frame;
-  WritePng(base + "_grid.png", RenderOccupancyGrid(result.grid, result.detections));
-  WritePng(base + "_xhmap.png", RenderXhMap(result.xh_map, 12));
+  pictures::WritePng(base + "_grid.png",
+                     pictures::RenderOccupancyGrid(result.grid, DetectionMarks(result.detections)));
+  pictures::WritePng(base + "_xhmap.png", pictures::RenderXhMap(result.xh_map, 12));
   ReferenceXhStage stage;
   const XhStageParams params = pipeline.StageParams(run.disparity.size(), run.geometry, run.tilt);
   XhMap map;
   XhStageStats stats;
   stage.Run(run.disparity, params, map, stats);
-  WritePng(base + "_overlay.png", RenderFloorOverlay(stage, params, 250.0));
+  pictures::WritePng(base + "_overlay.png", RenderFloorOverlay(stage, params, 250.0));
 }
 
 TEST(SidewalkTest, Frame4061PavementFreeBushesAndTreeOccupied) {

@@ -76,7 +76,7 @@ TEST(XhOptionsTest, CalibrationRoundTrip) {
   c.band = FloorBand{4.5, 123.456789012, 5.5, 7.25};
   c.roll_rad = -0.0123;
   c.pitch_rad = 0.0987;
-  c.geometry = FrameGeometry{700.5, 0.537, 601.9, 183.1};
+  c.geometry = geometry::StereoIntrinsics{700.5, 0.537, 601.9, 183.1};
   c.image_width = 1226;
   c.image_height = 370;
   c.frames = 12;
@@ -151,7 +151,7 @@ TEST(XhOptionsTest, BadCalibrationFilesNameTheirKeys) {
   auto write = [&](const std::string& text) { std::ofstream(path) << text; };
   FloorCalibration c;
   c.band = FloorBand{9.0, 236.0, 5.0, 6.0};
-  c.geometry = FrameGeometry{};
+  c.geometry = geometry::StereoIntrinsics{};
   c.image_width = 640;
   c.image_height = 480;
   std::string text = FloorCalibrationYaml(c);

@@ -5,16 +5,18 @@ add_library(xhmap_tilt STATIC
   csv_source.cpp
   iio_source.cpp
   low_pass_filter.cpp
-  orientation.cpp
+  accel_tilt.cpp
   simulated_source.cpp
   source_factory.cpp
   tilt_estimator.cpp
   tilt_sample.cpp)
+target_include_directories(xhmap_tilt PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_tilt PUBLIC xhmap_geometry Eigen3::Eigen PRIVATE xhmap_text)
 xhmap_target_warnings(xhmap_tilt)
 
 # Typed tilt options from the YAML dictionary.
 add_library(xhmap_tilt_options STATIC tilt_options.cpp)
+target_include_directories(xhmap_tilt_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_tilt_options PUBLIC xhmap_tilt xhmap_config)
 xhmap_target_warnings(xhmap_tilt_options)
 
@@ -24,7 +26,7 @@ if(BUILD_TESTING)
       csv_source_test.cpp
       iio_source_test.cpp
       low_pass_filter_test.cpp
-      orientation_test.cpp
+      accel_tilt_test.cpp
       simulated_source_test.cpp
       source_factory_test.cpp
       tilt_estimator_test.cpp

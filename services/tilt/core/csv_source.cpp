@@ -6,13 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "services/common/geometry/angles.h"
 #include "services/common/text/bounded_line.h"
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 // Slack on the angle ranges for values written with rounding [rad].
 constexpr double kAngleSlack_rad = 1e-9;
 // A row is due this early [s], so rounding of clock values (a double holds
@@ -134,12 +135,12 @@ TiltLog ParseTiltCsv(std::istream& in, const std::string& name) {
         throw fail(line_number,
                    "pitch: " + fields[2] + " is outside [-pi/2, pi/2] (radians expected)");
       }
-      s.roll_rad = WrapAngle(s.roll_rad);
+      s.roll_rad = geometry::WrapAngle(s.roll_rad);
       s.pitch_rad = std::clamp(s.pitch_rad, -0.5 * kPi, 0.5 * kPi);
     } else {
       s.accel_mps2 = Eigen::Vector3d(values[1], values[2], values[3]);
       s.has_accel = true;
-      RollPitch rp;
+      geometry::RollPitch rp;
       if (RollPitchFromAccel(s.accel_mps2, &rp) != SampleStatus::kOk) {
         throw fail(line_number, "ax, ay, az: the acceleration is too small to give a direction");
       }

@@ -10,7 +10,7 @@
 #include <system_error>
 #include <vector>
 
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -166,7 +166,7 @@ std::optional<TiltSample> IioTiltSource::Next(double now_s) {
   s.stamp_s = now_s;
   s.accel_mps2 = ReadAccel();
   s.has_accel = true;
-  RollPitch rp;
+  geometry::RollPitch rp;
   if (RollPitchFromAccel(s.accel_mps2, &rp) == SampleStatus::kOk) {
     s.roll_rad = rp.roll_rad;
     s.pitch_rad = rp.pitch_rad;

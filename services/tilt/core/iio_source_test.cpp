@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 #include "services/tilt/core/test_temp_dir.h"
 
 namespace xhmap::tilt {

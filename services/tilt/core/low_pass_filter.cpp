@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -38,20 +38,20 @@ double AngleLowPassFilter::Update(double stamp_s, double x_rad) {
   if (!initialized_ || !(stamp_s > stamp_s_)) {
     initialized_ = true;
     stamp_s_ = stamp_s;
-    value_rad_ = WrapAngle(x_rad);
+    value_rad_ = geometry::WrapAngle(x_rad);
     output_var_rad2_ = noise_var_rad2_;
     return value_rad_;
   }
   const double dt_s = stamp_s - stamp_s_;
   stamp_s_ = stamp_s;
 
-  const double e = WrapAngle(x_rad - value_rad_);
+  const double e = geometry::WrapAngle(x_rad - value_rad_);
   const double beta = Blend(dt_s, options_.variance_time_constant_s);
   noise_var_rad2_ += beta * (e * e - output_var_rad2_ - noise_var_rad2_);
   noise_var_rad2_ = std::max(noise_var_rad2_, min_var_rad2_);
 
   const double alpha = Blend(dt_s, time_constant_s_);
-  value_rad_ = WrapAngle(value_rad_ + alpha * e);
+  value_rad_ = geometry::WrapAngle(value_rad_ + alpha * e);
   const double keep = 1.0 - alpha;
   output_var_rad2_ = keep * keep * output_var_rad2_ + alpha * alpha * noise_var_rad2_;
   return value_rad_;

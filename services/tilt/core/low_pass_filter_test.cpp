@@ -1,4 +1,5 @@
 #include "services/tilt/core/low_pass_filter.h"
+#include "services/common/geometry/angles.h"
 
 #include <cmath>
 #include <random>
@@ -10,7 +11,7 @@ namespace xhmap::tilt {
 namespace {
 
 constexpr double kPrecision = 1e-12;
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 LowPassOptions WithCutoff(double cutoff_hz) {
   LowPassOptions o;

@@ -17,9 +17,9 @@ double Evaluate(const AxisMotion& m, double t_s) {
 SimulatedTiltSource::SimulatedTiltSource(const SimulatedSourceOptions& options)
     : options_(options), rng_(options.seed), noise_(0.0, 1.0) {}
 
-RollPitch SimulatedTiltSource::TrueTilt(double t_s) const {
-  RollPitch rp;
-  rp.roll_rad = WrapAngle(Evaluate(options_.roll, t_s));
+geometry::RollPitch SimulatedTiltSource::TrueTilt(double t_s) const {
+  geometry::RollPitch rp;
+  rp.roll_rad = geometry::WrapAngle(Evaluate(options_.roll, t_s));
   rp.pitch_rad = Evaluate(options_.pitch, t_s);
   return rp;
 }
@@ -29,7 +29,7 @@ std::optional<TiltSample> SimulatedTiltSource::Next(double now_s) {
     started_ = true;
     start_s_ = now_s;
   }
-  const RollPitch truth = TrueTilt(now_s - start_s_);
+  const geometry::RollPitch truth = TrueTilt(now_s - start_s_);
   // Both draws happen on every call, so the sequence only depends on the
   // seed and the number of calls.
   const double roll_noise = options_.noise_std_rad * noise_(rng_);
@@ -37,14 +37,14 @@ std::optional<TiltSample> SimulatedTiltSource::Next(double now_s) {
 
   TiltSample s;
   s.stamp_s = now_s;
-  s.roll_rad = WrapAngle(truth.roll_rad + roll_noise);
+  s.roll_rad = geometry::WrapAngle(truth.roll_rad + roll_noise);
   s.pitch_rad = truth.pitch_rad + pitch_noise;
   s.accel_mps2 = AccelFromRollPitch(s.roll_rad, s.pitch_rad, options_.gravity_mps2);
   s.has_accel = true;
   if (std::abs(s.pitch_rad) > kHalfPi) {
     // Noise pushed the nose past vertical: report the same "up" direction
     // with pitch back in [-pi/2, pi/2] (and roll turned by pi).
-    RollPitch canonical;
+    geometry::RollPitch canonical;
     RollPitchFromAccel(s.accel_mps2, &canonical);
     s.roll_rad = canonical.roll_rad;
     s.pitch_rad = canonical.pitch_rad;

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <random>
 
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 #include "services/tilt/core/tilt_source.h"
 
 namespace xhmap::tilt {
@@ -35,7 +35,7 @@ class SimulatedTiltSource : public TiltSource {
   std::optional<TiltSample> Next(double now_s) override;
 
   // Noise-free roll and pitch at 't_s' [s] after the first call.
-  RollPitch TrueTilt(double t_s) const;
+  geometry::RollPitch TrueTilt(double t_s) const;
 
  private:
   SimulatedSourceOptions options_;

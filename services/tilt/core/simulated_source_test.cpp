@@ -1,4 +1,5 @@
 #include "services/tilt/core/simulated_source.h"
+#include "services/common/geometry/angles.h"
 
 #include <cmath>
 #include <vector>
@@ -9,7 +10,7 @@ namespace xhmap::tilt {
 namespace {
 
 constexpr double kPrecision = 1e-12;
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 constexpr double kDeg = kPi / 180.0;
 
 TEST(SimulatedTiltSourceTest, SinusoidWithoutNoiseIsExact) {
@@ -27,7 +28,7 @@ TEST(SimulatedTiltSourceTest, SinusoidWithoutNoiseIsExact) {
   ASSERT_TRUE(peak.has_value());
   EXPECT_NEAR(peak->roll_rad, 6.0 * kDeg, kPrecision);
   EXPECT_NEAR(peak->pitch_rad, -5.0 * kDeg, kPrecision);  // -2 + 3 cos(pi)
-  const RollPitch truth = source.TrueTilt(1.0);
+  const geometry::RollPitch truth = source.TrueTilt(1.0);
   EXPECT_NEAR(truth.roll_rad, 6.0 * kDeg, kPrecision);
 }
 
@@ -42,7 +43,7 @@ TEST(SimulatedTiltSourceTest, AccelIsConsistentWithAngles) {
     ASSERT_TRUE(s.has_value());
     ASSERT_TRUE(s->has_accel);
     EXPECT_NEAR(s->accel_mps2.norm(), kStandardGravity_mps2, 1e-9);
-    RollPitch rp;
+    geometry::RollPitch rp;
     ASSERT_EQ(RollPitchFromAccel(s->accel_mps2, &rp), SampleStatus::kOk);
     EXPECT_NEAR(rp.roll_rad, s->roll_rad, 1e-12);
     EXPECT_NEAR(rp.pitch_rad, s->pitch_rad, 1e-12);

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 
@@ -36,7 +36,7 @@ SampleStatus TiltEstimator::Update(const TiltSample& raw, TiltSample* out) {
     up_body = options_.sensor_to_body * AccelFromRollPitch(raw.roll_rad, raw.pitch_rad, 1.0);
   }
 
-  RollPitch rp;
+  geometry::RollPitch rp;
   const SampleStatus status = RollPitchFromAccel(up_body, &rp);
   if (status != SampleStatus::kOk) return status;
 

@@ -11,7 +11,7 @@ namespace xhmap::tilt {
 struct TiltEstimatorOptions {
   // Mounting of the sensor on the body: v_body = sensor_to_body * v_sensor.
   // For a sensor whose axes are rotated by fixed-axis roll, pitch, yaw from
-  // base_link (URDF "rpy"), use RotationFromRollPitchYaw(roll, pitch, yaw).
+  // base_link (URDF "rpy"), use geometry::RotationFromRollPitchYaw(roll, pitch, yaw).
   Eigen::Matrix3d sensor_to_body = Eigen::Matrix3d::Identity();
   LowPassOptions filter;                        // applied to roll and pitch alike
   double gravity_mps2 = kStandardGravity_mps2;  // [m/s^2]

@@ -5,13 +5,14 @@
 
 #include <gtest/gtest.h>
 
-#include "services/tilt/core/orientation.h"
+#include "services/common/geometry/angles.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
 
 constexpr double kPrecision = 1e-12;
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kG = kStandardGravity_mps2;
 
@@ -59,9 +60,9 @@ TEST(TiltEstimatorTest, IdentityMountingKeepsAngles) {
 TEST(TiltEstimatorTest, SensorPitchedOnLevelBody) {
   // Sensor nose-down by 10 deg on a level body: it reads pitch +10 deg, the
   // body is level.
-  const Eigen::Matrix3d m = RotationFromRollPitchYaw(0.0, 10.0 * kDeg, 0.0);
+  const Eigen::Matrix3d m = geometry::RotationFromRollPitchYaw(0.0, 10.0 * kDeg, 0.0);
   const Eigen::Vector3d reading = SensorReading(m, 0.0, 0.0);
-  RollPitch sensor;
+  geometry::RollPitch sensor;
   ASSERT_EQ(RollPitchFromAccel(reading, &sensor), SampleStatus::kOk);
   EXPECT_NEAR(sensor.pitch_rad, 10.0 * kDeg, kPrecision);
 
@@ -76,9 +77,9 @@ TEST(TiltEstimatorTest, SensorPitchedOnLevelBody) {
 TEST(TiltEstimatorTest, SensorYawedNinetyDegreesSwapsAxes) {
   // Sensor x along body y (left): the body's roll shows up as the sensor's
   // nose going up, i.e. negative sensor pitch.
-  const Eigen::Matrix3d m = RotationFromRollPitchYaw(0.0, 0.0, 90.0 * kDeg);
+  const Eigen::Matrix3d m = geometry::RotationFromRollPitchYaw(0.0, 0.0, 90.0 * kDeg);
   const Eigen::Vector3d reading = SensorReading(m, 12.0 * kDeg, 0.0);
-  RollPitch sensor;
+  geometry::RollPitch sensor;
   ASSERT_EQ(RollPitchFromAccel(reading, &sensor), SampleStatus::kOk);
   EXPECT_NEAR(sensor.pitch_rad, -12.0 * kDeg, kPrecision);
   EXPECT_NEAR(sensor.roll_rad, 0.0, kPrecision);
@@ -91,7 +92,7 @@ TEST(TiltEstimatorTest, SensorYawedNinetyDegreesSwapsAxes) {
 }
 
 TEST(TiltEstimatorTest, UpsideDownMountingWithTilt) {
-  const Eigen::Matrix3d m = RotationFromRollPitchYaw(kPi, 0.0, 0.0);
+  const Eigen::Matrix3d m = geometry::RotationFromRollPitchYaw(kPi, 0.0, 0.0);
   TiltEstimator e(Unfiltered(m));
   TiltSample out;
   ASSERT_EQ(e.Update(AccelSample(0.0, SensorReading(m, -0.3, 0.25)), &out), SampleStatus::kOk);
@@ -100,9 +101,9 @@ TEST(TiltEstimatorTest, UpsideDownMountingWithTilt) {
 }
 
 TEST(TiltEstimatorTest, AngleSamplesAreRotatedLikeAccel) {
-  const Eigen::Matrix3d m = RotationFromRollPitchYaw(0.1, -0.2, 0.7);
+  const Eigen::Matrix3d m = geometry::RotationFromRollPitchYaw(0.1, -0.2, 0.7);
   const Eigen::Vector3d reading = SensorReading(m, 0.05, 0.15);
-  RollPitch sensor;
+  geometry::RollPitch sensor;
   ASSERT_EQ(RollPitchFromAccel(reading, &sensor), SampleStatus::kOk);
   TiltEstimator e(Unfiltered(m));
   TiltSample out;

@@ -6,7 +6,8 @@
 
 #include <Eigen/SVD>
 
-#include "services/tilt/core/orientation.h"
+#include "services/common/geometry/angles.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -14,7 +15,7 @@ namespace {
 using config::Dictionary;
 using config::Range;
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = geometry::kRadPerDeg;
 // Largest |pitch| the simulated source may reach [deg]; beyond it roll is
 // ill-defined.
 constexpr double kMaxSimulatedPitch_deg = 89.0;
@@ -107,7 +108,7 @@ Eigen::Matrix3d ReadMounting(const Dictionary& d) {
   const double roll = d.GetDouble("roll_deg", 0.0, {-180.0, 180.0});
   const double pitch = d.GetDouble("pitch_deg", 0.0, {-90.0, 90.0});
   const double yaw = d.GetDouble("yaw_deg", 0.0, {-180.0, 180.0});
-  return RotationFromRollPitchYaw(roll * kDegToRad, pitch * kDegToRad, yaw * kDegToRad);
+  return geometry::RotationFromRollPitchYaw(roll * kDegToRad, pitch * kDegToRad, yaw * kDegToRad);
 }
 
 void ReadFilter(const Dictionary& d, double rate_hz, TiltEstimatorOptions* o) {

@@ -5,13 +5,14 @@
 
 #include <gtest/gtest.h>
 
-#include "services/tilt/core/orientation.h"
+#include "services/common/geometry/angles.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
 
 constexpr double kPrecision = 1e-12;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = geometry::kRadPerDeg;
 
 TiltOptions FromString(const std::string& yaml) {
   return CreateTiltOptions(config::Dictionary::LoadString(yaml, "tilt.yaml"));
@@ -74,7 +75,8 @@ TEST(TiltOptionsTest, MountingAngles) {
   const TiltOptions o = FromString(
       "rate_hz: 50\nsource: simulated\nsimulated: {}\n"
       "mounting: {roll_deg: 180, pitch_deg: 10, yaw_deg: -90}\n");
-  const Eigen::Matrix3d expected = RotationFromRollPitchYaw(180 * kDeg, 10 * kDeg, -90 * kDeg);
+  const Eigen::Matrix3d expected =
+      geometry::RotationFromRollPitchYaw(180 * kDeg, 10 * kDeg, -90 * kDeg);
   EXPECT_TRUE(o.estimator.sensor_to_body.isApprox(expected, kPrecision));
 }
 

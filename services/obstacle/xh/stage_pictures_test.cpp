@@ -1,5 +1,4 @@
-#include "services/obstacle/xh/pictures.h"
-#include "services/obstacle/xh/demo_camera_testing.h"
+#include "services/obstacle/xh/stage_pictures.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -8,10 +7,15 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/obstacle/xh/demo_camera_testing.h"
 #include "services/obstacle/xh/pipeline.h"
 
 namespace xhmap::xh {
 namespace {
+
+using pictures::RenderOccupancyGrid;
+using pictures::RenderXhMap;
+using pictures::WritePng;
 
 // Floor with one block 2.4 m ahead, right of the axis.
 cv::Mat Frame() {
@@ -49,10 +53,10 @@ class PicturesTest : public ::testing::Test {
 
 TEST_F(PicturesTest, GridShowsRobotObstacleAndFreeSpace) {
   Pipeline p(options_);
-  const PipelineResult& r = p.Process(Frame(), DemoGeometry(), Tilt{0.0, 0.1});
+  const PipelineResult& r = p.Process(Frame(), DemoGeometry(), geometry::RollPitch{0.0, 0.1});
   ASSERT_EQ(r.detections.size(), 1u);
   const int cell = 6;
-  const cv::Mat image = RenderOccupancyGrid(r.grid, r.detections, cell);
+  const cv::Mat image = RenderOccupancyGrid(r.grid, DetectionMarks(r.detections), cell);
   ASSERT_EQ(image.type(), CV_8UC3);
   // Layout: 56 px left margin, 34 top; x up, y to the left.
   const int left = 56, top = 34;
@@ -83,44 +87,10 @@ TEST_F(PicturesTest, GridShowsRobotObstacleAndFreeSpace) {
   EXPECT_EQ(cv::imread(path).size(), image.size());
 }
 
-TEST_F(PicturesTest, GridShowsTracksInGreen) {
-  OccupancyGrid grid;
-  grid.resolution_m = 0.1;
-  grid.width = 80;
-  grid.height = 80;
-  grid.origin_y_m = -4.0;
-  grid.data.assign(80 * 80, kOccupancyUnknown);
-  TrackMark t;
-  t.id = 12;
-  t.x_m = 4.25;  // off the metre lines
-  t.y_m = 1.25;
-  t.vy_mps = -0.5;
-  t.width_m = 0.6;
-  const int cell = 6, left = 56, top = 34;
-  const cv::Mat with = RenderOccupancyGrid(grid, {}, cell, {t});
-  const cv::Mat without = RenderOccupancyGrid(grid, {}, cell);
-  // The circle's edge 0.3 m beside the track is green, and grey without it.
-  const int px = static_cast<int>(left + (4.0 - (t.y_m + 0.3)) / 0.1 * cell);
-  const int py = static_cast<int>(top + (8.0 - t.x_m) / 0.1 * cell);
-  int green = 0;
-  for (int dx = -2; dx <= 2; ++dx) {
-    const cv::Vec3b v = with.at<cv::Vec3b>(py, px + dx);
-    green += v[1] > 120 && v[0] < 100 && v[2] < 100;
-  }
-  EXPECT_GT(green, 0);
-  EXPECT_EQ(without.at<cv::Vec3b>(py, px), cv::Vec3b(150, 150, 150));
-  // The arrow points where it will be in 1 s (0.5 m to the right).
-  const int ax = static_cast<int>(left + (4.0 - (t.y_m - 0.45)) / 0.1 * cell);
-  const cv::Vec3b a = with.at<cv::Vec3b>(py, ax);
-  EXPECT_GT(a[1], 120);
-  EXPECT_LT(a[2], 100);
-  WritePng(PictureDir() + "/xh_grid_tracks.png", with);
-}
-
 TEST_F(PicturesTest, XhMapAndOverlay) {
   Pipeline p(options_);
   const cv::Mat frame = Frame();
-  const PipelineResult& r = p.Process(frame, DemoGeometry(), Tilt{0.0, 0.1});
+  const PipelineResult& r = p.Process(frame, DemoGeometry(), geometry::RollPitch{0.0, 0.1});
   const cv::Mat xh = RenderXhMap(r.xh_map, 18);
   EXPECT_EQ(xh.cols, 64 + 20 * 18 + 90);
   EXPECT_EQ(xh.rows, 34 + 32 * 18 + 44);
@@ -131,7 +101,8 @@ TEST_F(PicturesTest, XhMapAndOverlay) {
 
   // The overlay needs the reference stage's images: run it directly.
   ReferenceXhStage stage;
-  const XhStageParams params = p.StageParams(frame.size(), DemoGeometry(), Tilt{0.0, 0.1});
+  const XhStageParams params =
+      p.StageParams(frame.size(), DemoGeometry(), geometry::RollPitch{0.0, 0.1});
   XhMap map;
   XhStageStats stats;
   stage.Run(frame, params, map, stats);
@@ -150,7 +121,7 @@ TEST_F(PicturesTest, VDisparityShowsTheFit) {
   o.max_disparity_px = 48.0;
   FloorCalibrator c(o);
   c.AddFrame(Frame());
-  const CalibrationResult r = c.Finish(DemoGeometry(), Tilt{0.0, 0.1});
+  const CalibrationResult r = c.Finish(DemoGeometry(), geometry::RollPitch{0.0, 0.1});
   ASSERT_EQ(r.status, CalibrationStatus::kOk) << r.message;
   const cv::Mat image = RenderVDisparity(c.vdisparity(), r, 6);
   EXPECT_EQ(image.rows, 34 + 480 + 44);

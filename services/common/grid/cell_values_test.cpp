@@ -1,0 +1,29 @@
+#include "services/common/grid/cell_values.h"
+
+#include <gtest/gtest.h>
+
+namespace xhmap::grid {
+namespace {
+
+// The values every producer and consumer relies on (nav_msgs/OccupancyGrid).
+TEST(CellValuesTest, RosConventions) {
+  EXPECT_EQ(kOccupancyUnknown, -1);
+  EXPECT_EQ(kOccupancyFree, 0);
+  EXPECT_EQ(kOccupancyMax, 100);
+}
+
+// Nav2's default occupied_thresh: the service's weakest obstacle cell.
+TEST(CellValuesTest, ObstacleMinimumIsNav2Occupied) { EXPECT_EQ(kOccupancyObstacleMin, 65); }
+
+TEST(CellValuesTest, ShownOccupiedFromFifty) {
+  EXPECT_EQ(kOccupancyShownOccupiedMin, 50);
+  EXPECT_FALSE(IsShownOccupied(49));
+  EXPECT_TRUE(IsShownOccupied(50));
+  EXPECT_TRUE(IsShownOccupied(kOccupancyObstacleMin));
+  EXPECT_TRUE(IsShownOccupied(kOccupancyMax));
+  EXPECT_FALSE(IsShownOccupied(kOccupancyUnknown));
+  EXPECT_FALSE(IsShownOccupied(kOccupancyFree));
+}
+
+}  // namespace
+}  // namespace xhmap::grid
