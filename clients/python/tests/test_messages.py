@@ -1,11 +1,14 @@
 """The Python side without DDS: message helpers, topic names, the line
 formats and the command line's argument errors."""
 import math
+import os
+import re
 import unittest
 from array import array
 
 import support
 from xhmap_listener import Header, Imu, Listener, OccupancyGrid, Pose, Time, cli, resolve_topic
+from xhmap_listener import messages
 from xhmap_listener.messages import (DiagnosticArray, DiagnosticStatus, KeyValue, Obstacle,
                                      ObstacleArray)
 
@@ -66,6 +69,25 @@ class OccupancyGridTest(unittest.TestCase):
         self.assertEqual(a.shape, (2, 3))
         self.assertEqual(str(a.dtype), "int8")
         self.assertEqual(int(a[1, 2]), 100)
+
+
+class CellValuesTest(unittest.TestCase):
+    def test_same_values_as_the_cpp_definition(self):
+        # Python cannot include services/common/grid/cell_values.h: its
+        # copies are checked against it instead.
+        path = os.path.join(os.environ.get("XHMAP_SOURCE_DIR", "../../.."),
+                            "services/common/grid/cell_values.h")
+        with open(path, encoding="utf-8") as f:
+            header = f.read()
+
+        def value(name):
+            m = re.search(r"\b%s = (-?\d+);" % name, header)
+            self.assertIsNotNone(m, name)
+            return int(m.group(1))
+
+        self.assertEqual(messages.UNKNOWN, value("kOccupancyUnknown"))
+        self.assertEqual(messages.FREE, value("kOccupancyFree"))
+        self.assertEqual(messages.OCCUPIED_THRESHOLD, value("kOccupancyShownOccupiedMin"))
 
 
 class ImuTest(unittest.TestCase):

@@ -19,6 +19,8 @@ Covariance = Tuple[float, ...]  # 9 values, row-major 3x3
 # OccupancyGrid cell values (nav_msgs): -1 unknown, 0 free, 1..100 occupied
 # probability. A cell counts as occupied from this value up, as in the
 # project's grid viewer; 1..OCCUPIED_THRESHOLD-1 is "possibly occupied".
+# The values are those of services/common/grid/cell_values.h
+# (kOccupancyShownOccupiedMin); tests/test_messages.py checks they agree.
 UNKNOWN = -1
 FREE = 0
 OCCUPIED_THRESHOLD = 50
