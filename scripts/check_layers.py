@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks that every project source includes only what its layer may use.
 
-Layers, from the bottom:
+Layers, from the bottom (docs/architecture.md draws them):
   common   services/common/<lib>: shared libraries. The pure ones (no DDS,
            no generated types, no YAML) are listed in PURE_COMMON; the
            others are the edges (DDS, configuration, service scaffolding).
@@ -9,8 +9,9 @@ Layers, from the bottom:
            the pure common libraries and the cores of its own service; never
            DDS, generated message types, YAML, a node or a client. Its
            option loaders (*_options.{h,cpp}) also use the configuration
-           dictionary, and its programs (*_main.cpp) the configuration and
-           program libraries: they are separate targets from the core.
+           dictionary, and its programs (*_main.cpp) and their command
+           lines (*_command_line.{h,cpp}) the configuration and program
+           libraries: they are separate targets from the core.
   node     services/<service>/*.{h,cpp}: a service's executable and its
            conversions. May include common, its own cores, message types.
   client   clients/<name>: programs and libraries of users. May include
@@ -30,7 +31,7 @@ import re
 import sys
 
 # Shared libraries a core may use: no DDS, no generated types, no YAML.
-PURE_COMMON = {"geometry", "grid", "text", "disparity_io"}
+PURE_COMMON = {"geometry", "grid", "pictures", "text", "disparity_io"}
 # Edge libraries a core's option loaders and programs may use.
 OPTIONS_COMMON = {"config"}
 PROGRAM_COMMON = {"config", "program"}
@@ -106,7 +107,7 @@ def violation(includer, included, generated, system):
         allowed = set(PURE_COMMON)
         if re.search(r"_options\.(h|cpp)$", name):
             allowed |= OPTIONS_COMMON
-        if name.endswith("_main.cpp"):
+        if name.endswith("_main.cpp") or re.search(r"_command_line\.(h|cpp)$", name):
             allowed |= PROGRAM_COMMON
         if olayer == "common" and oowner not in allowed:
             return "a core uses only the pure common libraries (%s)" % ", ".join(

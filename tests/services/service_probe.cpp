@@ -28,6 +28,7 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
+#include "services/common/grid/cell_values.h"
 #include "services/common/program/command_line.h"
 
 namespace {
@@ -50,7 +51,7 @@ int CellAt(const nav_msgs::msg::dds_::OccupancyGrid_& g, double x, double y) {
   return i < g.data().size() ? static_cast<int8_t>(g.data()[i]) : -2;
 }
 
-// Occupied cells (value >= 50) whose centre is farther than r + margin_m
+// Occupied cells (shown occupied: value >= 50) whose centre is farther than r + margin_m
 // from the centre of every disc; -1 when the data does not match the size.
 int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vector<Disc>& discs,
                     double margin_m) {
@@ -64,7 +65,7 @@ int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vec
     for (std::uint32_t col = 0; col < g.info().width(); ++col) {
       const int v =
           static_cast<int8_t>(g.data()[static_cast<std::size_t>(row) * g.info().width() + col]);
-      if (v < 50) continue;
+      if (!xhmap::grid::IsShownOccupied(v)) continue;
       const double x = x0 + (col + 0.5) * res, y = y0 + (row + 0.5) * res;
       bool near = false;
       for (const auto& d : discs) {
@@ -76,7 +77,7 @@ int OccupiedOutside(const nav_msgs::msg::dds_::OccupancyGrid_& g, const std::vec
   return count;
 }
 
-// True when an occupied cell (value >= 50) overlaps disc d.
+// True when a cell shown occupied overlaps disc d.
 bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   const double res = g.info().resolution();
   const double x0 = g.info().origin().position().x(), y0 = g.info().origin().position().y();
@@ -99,7 +100,7 @@ bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   const auto cols_end = static_cast<std::uint64_t>(col_last) + 1;
   for (auto row = static_cast<std::uint64_t>(row_first); row < rows_end; ++row) {
     for (auto col = static_cast<std::uint64_t>(col_first); col < cols_end; ++col) {
-      if (static_cast<int8_t>(g.data()[row * width + col]) < 50) continue;
+      if (!xhmap::grid::IsShownOccupied(static_cast<int8_t>(g.data()[row * width + col]))) continue;
       // The point of the cell nearest to the disc's centre.
       const double cx = std::clamp(d.x, x0 + col * res, x0 + (col + 1) * res);
       const double cy = std::clamp(d.y, y0 + row * res, y0 + (row + 1) * res);

@@ -5,10 +5,12 @@
 #include <cstring>
 #include <random>
 
+#include "services/common/geometry/angles.h"
+
 namespace xhmap::scene {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 // Standard normal cumulative distribution.
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }

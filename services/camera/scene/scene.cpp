@@ -12,11 +12,12 @@
 #include "services/camera/scene/random.h"
 #include "services/camera/scene/ray_cast.h"
 #include "services/camera/scene/texture.h"
+#include "services/common/geometry/angles.h"
 
 namespace xhmap::scene {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 // Stream ids mixed into the frame seed so each kind of noise has its own
 // generator.

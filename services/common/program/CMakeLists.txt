@@ -1,12 +1,12 @@
 # What every program's main() shares: no exception ends it without a message
 # and a documented exit status. Header only, std only.
 add_library(xhmap_program INTERFACE)
-target_link_libraries(xhmap_program INTERFACE xhmap_geometry)
+target_include_directories(xhmap_program INTERFACE ${PROJECT_SOURCE_DIR})
 
 # The command line of every program: CLI11 with the project's exit statuses
 # and the options several programs share.
 add_library(xhmap_command_line STATIC command_line.cpp)
-target_link_libraries(xhmap_command_line PUBLIC xhmap_geometry CLI11::CLI11)
+target_link_libraries(xhmap_command_line PUBLIC xhmap_geometry CLI11::CLI11 PRIVATE xhmap_text)
 xhmap_target_warnings(xhmap_command_line)
 
 if(BUILD_TESTING)

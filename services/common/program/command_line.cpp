@@ -1,30 +1,18 @@
 #include "services/common/program/command_line.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <system_error>
 #include <utility>
 
+#include "services/common/text/fields.h"
+
 namespace xhmap::program {
 namespace {
-
-// The fields of 'text' between commas, empty ones included.
-std::vector<std::string> Fields(const std::string& text) {
-  std::vector<std::string> fields;
-  std::size_t begin = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', begin);
-    fields.push_back(text.substr(begin, comma - begin));
-    if (comma == std::string::npos) return fields;
-    begin = comma + 1;
-  }
-}
 
 // CLI11's messages are single lines but for a few that list choices.
 std::string OneLine(std::string text) {
@@ -56,16 +44,6 @@ std::optional<int> Run(CLI::App& app, std::ostream& out, std::ostream& err, Pars
 }
 
 }  // namespace
-
-bool ParseFinite(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
-}
 
 const std::vector<std::string>& TransportProfiles() {
   static const std::vector<std::string> kProfiles = {"default", "localhost", "udp",
@@ -126,7 +104,7 @@ CLI::Validator FiniteWhere(std::function<bool(double)> keep, const std::string& 
   return CLI::Validator(
       [keep = std::move(keep), rule](std::string& text) -> std::string {
         double v = 0.0;
-        if (ParseFinite(text, &v) && keep(v)) return "";
+        if (text::ParseFinite(text, &v) && keep(v)) return "";
         return "expected " + rule + ", got '" + text + "'";
       },
       "");
@@ -164,10 +142,10 @@ CLI::Validator AtLeast(int min) { return IntegerIn(min, std::numeric_limits<int>
 CLI::Validator FiniteList(std::size_t count) {
   return CLI::Validator(
       [count](std::string& text) -> std::string {
-        const std::vector<std::string> fields = Fields(text);
+        const std::vector<std::string> fields = text::Split(text, ',');
         double ignored = 0.0;
         const bool numbers = std::all_of(fields.begin(), fields.end(), [&](const std::string& f) {
-          return ParseFinite(f, &ignored);
+          return text::ParseFinite(f, &ignored);
         });
         if (!numbers) return "expected comma-separated finite numbers, got '" + text + "'";
         if (count != 0 && fields.size() != count) {
@@ -181,9 +159,9 @@ CLI::Validator FiniteList(std::size_t count) {
 
 std::vector<double> SplitFiniteList(const std::string& text) {
   std::vector<double> values;
-  for (const std::string& field : Fields(text)) {
+  for (const std::string& field : text::Split(text, ',')) {
     double v = 0.0;
-    if (ParseFinite(field, &v)) values.push_back(v);
+    if (text::ParseFinite(field, &v)) values.push_back(v);
   }
   return values;
 }

@@ -64,8 +64,6 @@ CLI::Option* AddChoiceOption(CLI::App& app, const std::string& name,
       ->check(CLI::IsMember(choices));
 }
 
-// True when the whole of 'text' is one finite number, then in 'value'.
-bool ParseFinite(const std::string& text, double* value);
 
 // Validators for what CLI11 converts too generously (it reads "nan", "inf"
 // and "1e999" as doubles): one finite number for which 'keep' holds, the

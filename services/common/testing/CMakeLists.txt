@@ -1,7 +1,7 @@
 # Test support. The allocation counter replaces the program's allocation
 # functions, so only test programs link it.
 add_library(xhmap_allocation_counter OBJECT allocation_counter.cpp)
-target_link_libraries(xhmap_allocation_counter PUBLIC xhmap_geometry)
+target_include_directories(xhmap_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR})
 xhmap_target_warnings(xhmap_allocation_counter)
 
 # Helpers that test programs share: running a built program and checking its
@@ -9,5 +9,6 @@ xhmap_target_warnings(xhmap_allocation_counter)
 # (error_of.h).
 add_library(xhmap_test_support STATIC
   command_line_checks.cpp run_program.cpp temp_dir.cpp text_assertions.cpp)
-target_link_libraries(xhmap_test_support PUBLIC xhmap_geometry GTest::gtest)
+target_include_directories(xhmap_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_test_support PUBLIC GTest::gtest)
 xhmap_target_warnings(xhmap_test_support)

@@ -4,6 +4,7 @@ add_library(xhmap_ukf STATIC
   sigma_points.cpp
   stereo_models.cpp
   unscented_kalman_filter.cpp)
+target_include_directories(xhmap_ukf PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_ukf PUBLIC xhmap_geometry Eigen3::Eigen)
 xhmap_target_warnings(xhmap_ukf)
 
@@ -11,19 +12,26 @@ xhmap_target_warnings(xhmap_ukf)
 add_library(xhmap_ukf_tools STATIC
   filter_csv.cpp
   paper_experiment.cpp)
-target_link_libraries(xhmap_ukf_tools PUBLIC xhmap_ukf xhmap_command_line PRIVATE xhmap_text)
+target_include_directories(xhmap_ukf_tools PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_ukf_tools PUBLIC xhmap_ukf PRIVATE xhmap_text)
 xhmap_target_warnings(xhmap_ukf_tools)
 
+# Their command lines (CLI11).
+add_library(xhmap_ukf_command_line STATIC filter_csv_command_line.cpp)
+target_link_libraries(xhmap_ukf_command_line PUBLIC xhmap_ukf_tools xhmap_command_line)
+xhmap_target_warnings(xhmap_ukf_command_line)
+
 add_library(xhmap_ukf_plot STATIC plot.cpp)
-target_link_libraries(xhmap_ukf_plot PUBLIC xhmap_geometry OpenCV::core PRIVATE OpenCV::imgproc)
+target_include_directories(xhmap_ukf_plot PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_ukf_plot PUBLIC OpenCV::core PRIVATE OpenCV::imgproc)
 xhmap_target_warnings(xhmap_ukf_plot)
 
 add_executable(xhmap-ukf-filter ukf_filter_main.cpp)
-target_link_libraries(xhmap-ukf-filter PRIVATE xhmap_ukf_tools xhmap_program)
+target_link_libraries(xhmap-ukf-filter PRIVATE xhmap_ukf_command_line xhmap_program)
 xhmap_target_warnings(xhmap-ukf-filter)
 
 add_executable(xhmap-ukf-sim ukf_sim_main.cpp)
-target_link_libraries(xhmap-ukf-sim PRIVATE xhmap_ukf_tools xhmap_ukf_plot xhmap_program
+target_link_libraries(xhmap-ukf-sim PRIVATE xhmap_ukf_command_line xhmap_ukf_plot xhmap_program
                                             OpenCV::imgcodecs)
 xhmap_target_warnings(xhmap-ukf-sim)
 
@@ -34,7 +42,7 @@ if(BUILD_TESTING)
 
   xhmap_add_gtest(NAME xhmap_ukf_tools_test
     SOURCES filter_csv_test.cpp paper_experiment_test.cpp plot_test.cpp
-    LIBRARIES xhmap_ukf_tools xhmap_ukf_plot xhmap_test_support)
+    LIBRARIES xhmap_ukf_command_line xhmap_ukf_plot xhmap_test_support)
   # The filter test also runs the built xhmap-ukf-filter program.
   add_dependencies(xhmap_ukf_tools_test xhmap-ukf-filter)
   target_compile_definitions(xhmap_ukf_tools_test PRIVATE

@@ -8,33 +8,15 @@
 #include <ostream>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
-
-#include "services/common/program/command_line.h"
 #include "services/common/text/bounded_line.h"
+#include "services/common/text/fields.h"
 
 namespace xhmap::ukf {
 namespace {
 
-std::string Trim(const std::string& s) {
-  const auto begin = s.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  const auto end = s.find_last_not_of(" \t\r");
-  return s.substr(begin, end - begin + 1);
-}
-
 // Strict: the whole text, spaces around it aside, one finite number.
 bool ParseNumber(const std::string& text, double* value) {
-  return program::ParseFinite(Trim(text), value);
-}
-
-std::vector<std::string> Split(const std::string& s, char separator) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream stream(s);
-  while (std::getline(stream, field, separator)) fields.push_back(field);
-  if (!s.empty() && s.back() == separator) fields.emplace_back();
-  return fields;
+  return text::ParseFinite(text::Trim(text), value);
 }
 
 int StateDim(FilterModel model) { return model == FilterModel::kConstantPosition ? 2 : 4; }
@@ -88,12 +70,12 @@ int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ost
       throw InputError("line " + std::to_string(line_number) + ": longer than " +
                        std::to_string(kMaxCsvLineChars) + " characters (not a 't,d,u' line)");
     }
-    const std::string trimmed = Trim(line);
+    const std::string trimmed = text::Trim(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     if (header_allowed) {
       header_allowed = false;
       double ignored = 0.0;
-      if (!ParseNumber(Split(trimmed, ',')[0], &ignored)) continue;
+      if (!ParseNumber(text::Split(trimmed, ',')[0], &ignored)) continue;
     }
     const CsvMeasurement m = ParseMeasurementLine(trimmed, line_number);
     if (!started) {
@@ -149,79 +131,6 @@ int Run(const FilterCsvOptions& o, std::istream& in, std::ostream& out, std::ost
 
 }  // namespace
 
-std::string FilterCsvDescription() {
-  return R"(Filters stereo measurements with the unscented Kalman filter:
-  xhmap-ukf-filter --focal PX --baseline M [options] < in.csv > out.csv
-Input lines are "t,d,u": time [s], disparity d [px] (> 0), column u [px]; an
-optional header line, blank lines and '#' comments are skipped. Output: a
-header, then per input line t, the posterior state and the posterior
-covariance row-major, 17 significant digits. The measurement model is
-d = f B / Z, u = f X / Z + cx.)";
-}
-
-std::string FilterCsvFooter() {
-  return R"(Each line is one predict + update. dt is t minus the previous line's t, and 0
-for the first line, whose prediction then only adds Q.
-
-Exit status: 0 done; 1 the filter refused a step (reported on standard error
-with its line number; that row holds the state the filter kept); 2 bad
-arguments or a bad input line (the message names the option or line); 3 any
-other error (out of memory, ...; the message says which).)";
-}
-
-void AddSigmaPointOptions(CLI::App& app, SigmaPointOptions* options) {
-  program::AddChoiceOption(app, "--scheme",
-                           {{"simon", SigmaScheme::kSimon},
-                            {"julier", SigmaScheme::kJulier},
-                            {"merwe", SigmaScheme::kMerwe}},
-                           &options->scheme,
-                           "sigma points (default simon: 2n points, weights 1/(2n))");
-  app.add_option("--alpha", options->alpha, "merwe: alpha (default 1)")->check(program::Finite());
-  app.add_option("--beta", options->beta, "merwe: beta (default 2)")->check(program::Finite());
-  app.add_option("--kappa", options->kappa, "merwe and julier: kappa (default 0)")
-      ->check(program::Finite());
-}
-
-void AddFilterCsvOptions(CLI::App& app, FilterCsvOptions* options) {
-  using program::Finite;
-  using program::FiniteList;
-  using program::SplitFiniteList;
-  app.add_option("--focal", options->camera.focal_px, "focal length [px]")
-      ->required()
-      ->type_name("PX")
-      ->check(Finite());
-  app.add_option("--baseline", options->camera.baseline_m, "baseline [m]")
-      ->required()
-      ->type_name("M")
-      ->check(Finite());
-  app.add_option("--cx", options->camera.cx_px,
-                 "principal point column [px] (default 0: u measured from the optical axis, as "
-                 "in the paper)")
-      ->type_name("PX")
-      ->check(Finite());
-  program::AddChoiceOption(app, "--model",
-                           {{"const-position", FilterModel::kConstantPosition},
-                            {"const-velocity", FilterModel::kConstantVelocity}},
-                           &options->model,
-                           "state [Z, X] or [X, Z, vX, vZ] (default const-position)");
-  AddSigmaPointOptions(app, &options->sigma_points);
-  // Diagonals, comma-separated, in state order.
-  const auto list = [&app](const char* name, std::vector<double>* values, const char* what) {
-    app.add_option_function<std::string>(
-           name, [values](const std::string& text) { *values = SplitFiniteList(text); }, what)
-        ->type_name("A,B,...")
-        ->check(FiniteList());
-  };
-  list("--q", &options->q,
-       "process noise diagonal, added once per step whatever dt is (default const-position "
-       "1e-6,1e-6 [m^2]; const-velocity 1e-4,1e-4,1e-2,1e-2)");
-  list("--r", &options->r, "variances of d and u [px^2] (default 0.1,0.1)");
-  list("--x0", &options->x0,
-       "initial state (default: triangulated from the first measurement, velocities 0)");
-  list("--p0", &options->p0,
-       "initial covariance diagonal (default const-position 1e-2,1e-2; const-velocity 1,1,1,1)");
-}
-
 FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options) {
   FilterCsvOptions o = options;
   const bool cp = o.model == FilterModel::kConstantPosition;
@@ -251,7 +160,7 @@ FilterCsvOptions CompleteFilterCsvOptions(const FilterCsvOptions& options) {
 
 CsvMeasurement ParseMeasurementLine(const std::string& line, long long line_number) {
   const std::string where = "line " + std::to_string(line_number) + ": ";
-  const std::vector<std::string> fields = Split(Trim(line), ',');
+  const std::vector<std::string> fields = text::Split(text::Trim(line), ',');
   if (fields.size() != 3) {
     throw InputError(where + "expected 3 fields 't,d,u', got " + std::to_string(fields.size()));
   }
@@ -259,18 +168,18 @@ CsvMeasurement ParseMeasurementLine(const std::string& line, long long line_numb
   double values[3];
   for (int i = 0; i < 3; ++i) {
     if (!ParseNumber(fields[i], &values[i])) {
-      throw InputError(where + kNames[i] + ": expected a finite number, got '" + Trim(fields[i]) +
-                       "'");
+      throw InputError(where + kNames[i] + ": expected a finite number, got '" +
+                       text::Trim(fields[i]) + "'");
     }
   }
   if (!(std::abs(values[0]) <= kMaxCsvTime_s)) {
     std::ostringstream why;
-    why << where << "t: " << Trim(fields[0]) << " s is outside [" << -kMaxCsvTime_s << ", "
+    why << where << "t: " << text::Trim(fields[0]) << " s is outside [" << -kMaxCsvTime_s << ", "
         << kMaxCsvTime_s << "] s";
     throw InputError(why.str());
   }
   if (!(values[1] > 0.0)) {
-    throw InputError(where + "d: disparity must be > 0, got '" + Trim(fields[1]) + "'");
+    throw InputError(where + "d: disparity must be > 0, got '" + text::Trim(fields[1]) + "'");
   }
   return {values[0], values[1], values[2]};
 }

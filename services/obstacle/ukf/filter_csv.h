@@ -9,10 +9,6 @@
 #include "services/obstacle/ukf/sigma_points.h"
 #include "services/obstacle/ukf/stereo_models.h"
 
-namespace CLI {
-class App;
-}  // namespace CLI
-
 // The core of xhmap-ukf-filter: filters a CSV of stereo measurements so the
 // filter can be compared with any other implementation.
 namespace xhmap::ukf {
@@ -23,7 +19,8 @@ enum class FilterModel {
 };
 
 struct FilterCsvOptions {
-  StereoIntrinsics camera;
+  // No defaults: the focal length and baseline must be given.
+  geometry::StereoIntrinsics camera{0.0, 0.0, 0.0, 0.0};
   FilterModel model = FilterModel::kConstantPosition;
   SigmaPointOptions sigma_points;
   // Diagonals of Q (added once per step), R [px^2] and P0; empty means the
@@ -46,18 +43,6 @@ class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-// What xhmap-ukf-filter's --help says before and after the options.
-std::string FilterCsvDescription();
-std::string FilterCsvFooter();
-
-// Adds --scheme, --alpha, --beta and --kappa to 'app', parsed into
-// 'options' (xhmap-ukf-sim has them too).
-void AddSigmaPointOptions(CLI::App& app, SigmaPointOptions* options);
-
-// Adds xhmap-ukf-filter's options to 'app', parsed into 'options', which
-// must outlive 'app'.
-void AddFilterCsvOptions(CLI::App& app, FilterCsvOptions* options);
 
 // Fills empty q, r, p0 with the model's defaults and checks all sizes and
 // values (focal * baseline must be finite). Throws UsageError.

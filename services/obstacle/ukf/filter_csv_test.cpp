@@ -1,4 +1,5 @@
 #include "services/obstacle/ukf/filter_csv.h"
+#include "services/obstacle/ukf/filter_csv_command_line.h"
 
 #include <sys/wait.h>
 

@@ -14,7 +14,7 @@
 
 #include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
-#include "services/obstacle/ukf/filter_csv.h"
+#include "services/obstacle/ukf/filter_csv_command_line.h"
 #include "services/obstacle/ukf/paper_experiment.h"
 #include "services/obstacle/ukf/plot.h"
 

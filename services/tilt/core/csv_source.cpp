@@ -6,42 +6,25 @@
 #include <fstream>
 #include <sstream>
 
+#include "services/common/geometry/angles.h"
 #include "services/common/text/bounded_line.h"
-#include "services/tilt/core/orientation.h"
+#include "services/common/text/fields.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 // Slack on the angle ranges for values written with rounding [rad].
 constexpr double kAngleSlack_rad = 1e-9;
 // A row is due this early [s], so rounding of clock values (a double holds
 // epoch seconds to about 0.2 us) cannot hold it back by one call.
 constexpr double kDueSlack_s = 1e-6;
 
-std::string Trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return "";
-  const auto last = s.find_last_not_of(" \t\r");
-  return s.substr(first, last - first + 1);
-}
-
 std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(Trim(field));
-  if (!line.empty() && line.back() == ',') fields.push_back("");
+  std::vector<std::string> fields = text::Split(line, ',');
+  for (std::string& field : fields) field = text::Trim(field);
   return fields;
-}
-
-// Parses the whole of 'text' as a finite number.
-bool ParseFinite(const std::string& text, double* value) {
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  const auto [ptr, ec] = std::from_chars(begin, end, *value);
-  return ec == std::errc() && ptr == end && begin != end && std::isfinite(*value);
 }
 
 // What is wrong with a row's stamp after 'previous' (null for the first
@@ -88,7 +71,7 @@ TiltLog ParseTiltCsv(std::istream& in, const std::string& name) {
       throw fail(line_number, "longer than " + std::to_string(kMaxTiltCsvLineChars) +
                                   " characters (the most a tilt log line may hold)");
     }
-    const std::string line = Trim(raw_line);
+    const std::string line = text::Trim(raw_line);
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> fields = SplitFields(line);
 
@@ -114,7 +97,7 @@ TiltLog ParseTiltCsv(std::istream& in, const std::string& name) {
     }
     std::vector<double> values(fields.size());
     for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (!ParseFinite(fields[i], &values[i])) {
+      if (!text::ParseFinite(fields[i], &values[i])) {
         throw fail(line_number,
                    (*columns)[i] + ": expected a finite number, got '" + fields[i] + "'");
       }
@@ -134,12 +117,12 @@ TiltLog ParseTiltCsv(std::istream& in, const std::string& name) {
         throw fail(line_number,
                    "pitch: " + fields[2] + " is outside [-pi/2, pi/2] (radians expected)");
       }
-      s.roll_rad = WrapAngle(s.roll_rad);
+      s.roll_rad = geometry::WrapAngle(s.roll_rad);
       s.pitch_rad = std::clamp(s.pitch_rad, -0.5 * kPi, 0.5 * kPi);
     } else {
       s.accel_mps2 = Eigen::Vector3d(values[1], values[2], values[3]);
       s.has_accel = true;
-      RollPitch rp;
+      geometry::RollPitch rp;
       if (RollPitchFromAccel(s.accel_mps2, &rp) != SampleStatus::kOk) {
         throw fail(line_number, "ax, ay, az: the acceleration is too small to give a direction");
       }

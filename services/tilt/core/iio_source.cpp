@@ -10,7 +10,8 @@
 #include <system_error>
 #include <vector>
 
-#include "services/tilt/core/orientation.h"
+#include "services/common/text/fields.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -18,13 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::array<char, 3> kAxes = {'x', 'y', 'z'};
-
-std::string Trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
-  const auto last = s.find_last_not_of(" \t\r\n");
-  return s.substr(first, last - first + 1);
-}
 
 // The trimmed content of a sysfs attribute, or nullopt when it does not
 // exist. Throws when it exists but cannot be read.
@@ -39,7 +33,7 @@ std::optional<std::string> ReadOptional(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw TiltSourceError(path + ": read error");
-  return Trim(text.str());
+  return text::Trim(text.str());
 }
 
 std::string ReadRequired(const std::string& path) {
@@ -104,7 +98,7 @@ std::string FindIioDevice(const std::string& devices_root, const std::string& na
     }
     if (!content) continue;
     seen.push_back(*content);
-    if (*content == Trim(name)) matches.push_back(entry.path().string());
+    if (*content == text::Trim(name)) matches.push_back(entry.path().string());
   }
   if (ec) throw TiltSourceError(devices_root + ": cannot be listed: " + ec.message());
   std::sort(matches.begin(), matches.end());
@@ -166,7 +160,7 @@ std::optional<TiltSample> IioTiltSource::Next(double now_s) {
   s.stamp_s = now_s;
   s.accel_mps2 = ReadAccel();
   s.has_accel = true;
-  RollPitch rp;
+  geometry::RollPitch rp;
   if (RollPitchFromAccel(s.accel_mps2, &rp) == SampleStatus::kOk) {
     s.roll_rad = rp.roll_rad;
     s.pitch_rad = rp.pitch_rad;

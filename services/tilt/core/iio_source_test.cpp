@@ -8,7 +8,7 @@
 
 #include "services/common/testing/error_of.h"
 #include "services/common/testing/temp_dir.h"
-#include "services/tilt/core/orientation.h"
+#include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
 namespace {
