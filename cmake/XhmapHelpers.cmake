@@ -1,10 +1,15 @@
 # Project-wide helpers: warning flags and test registration.
 
-# Turns on the project's warning set for code we write (never for generated code).
+# Turns on the project's warning set for code we write, as errors (generated
+# message code never calls this). -DXHMAP_WERROR=OFF keeps warnings as warnings, for a
+# compiler newer than the ones the project is built with.
+option(XHMAP_WERROR "Warnings in project code are errors" ON)
+
 function(xhmap_target_warnings target)
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>
-    $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra>)
+    $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra>
+    $<$<BOOL:${XHMAP_WERROR}>:-Werror>)
 endfunction()
 
 # xhmap_add_gtest(NAME name SOURCES ... LIBRARIES ... [LABELS unit] [TIMEOUT s])

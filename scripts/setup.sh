@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git clang-format-14
   libfastrtps-dev libfastcdr-dev fastddsgen
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
   libopencv-imgcodecs-dev libopencv-videoio-dev

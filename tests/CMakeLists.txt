@@ -6,6 +6,7 @@ add_subdirectory(programs)
 add_subdirectory(scene)
 add_subdirectory(docker)
 add_subdirectory(support)
+add_subdirectory(tooling)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME idl_ros2_msg_files_match

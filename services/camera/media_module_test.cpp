@@ -23,9 +23,7 @@ namespace {
 constexpr double kPrecision = 1e-9;
 
 std::string LoadError(const std::string& path) {
-  return xhmap::testing::ErrorOf<MediaModuleError>([&] {
-    LoadMediaModule(path);
-  });
+  return xhmap::testing::ErrorOf<MediaModuleError>([&] { LoadMediaModule(path); });
 }
 
 TEST(MediaModuleTest, IsFoundNextToTheProgram) {

@@ -64,7 +64,6 @@ CLI::Option* AddChoiceOption(CLI::App& app, const std::string& name,
       ->check(CLI::IsMember(choices));
 }
 
-
 // Validators for what CLI11 converts too generously (it reads "nan", "inf"
 // and "1e999" as doubles): one finite number for which 'keep' holds, the
 // message saying "expected <rule>"; any finite number; one > 0 or >= 0.

@@ -1,0 +1,11 @@
+# Checks of the tree itself: the layering rules (scripts/check_layers.py,
+# with tests of its rules) and the formatting (scripts/check_format.sh).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME check_layers
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME check_layers_rules
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.py)
+set_tests_properties(check_layers_rules PROPERTIES
+  LABELS "unit;python" ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
+add_test(NAME check_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(check_layers check_format PROPERTIES LABELS unit)
