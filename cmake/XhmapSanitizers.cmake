@@ -81,6 +81,7 @@ function(xhmap_sanitizers_finish)
   endif()
   if(TARGET xhmap_allocation_counter AND XHMAP_SANITIZE MATCHES "(^|,)(address|thread|memory)(,|$)")
     set_property(TARGET xhmap_allocation_counter PROPERTY SOURCES
+                 ${PROJECT_SOURCE_DIR}/services/common/testing/allocation_tally.cpp
                  ${PROJECT_SOURCE_DIR}/tests/sanitizers/allocation_counter_hooks.cpp)
   endif()
   # The synthetic scene renderer reads no outside input (its scene passed

@@ -2,6 +2,7 @@
 #define XHMAP_CLIENTS_GRID_TEXT_H_
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,26 @@ struct GridView {
   double origin_y_m = 0.0;
   const std::int8_t* cells = nullptr;
 };
+
+// The view of a received nav_msgs/OccupancyGrid (the generated type, or
+// anything with its accessors), which must outlive it; false when its
+// data does not hold width x height cells.
+template <typename GridMessage>
+bool ViewOfMessage(const GridMessage& g, GridView* view) {
+  constexpr std::uint32_t kMaxSide = std::numeric_limits<int>::max();
+  const std::uint32_t width = g.info().width(), height = g.info().height();
+  if (width > kMaxSide || height > kMaxSide ||
+      g.data().size() != static_cast<std::uint64_t>(width) * height) {
+    return false;
+  }
+  view->width = static_cast<int>(width);
+  view->height = static_cast<int>(height);
+  view->resolution_m = g.info().resolution();
+  view->origin_x_m = g.info().origin().position().x();
+  view->origin_y_m = g.info().origin().position().y();
+  view->cells = reinterpret_cast<const std::int8_t*>(g.data().data());
+  return true;
+}
 
 // Draws the grid as text, forward up and left to the left, at most
 // 'max_columns' x 'max_rows' characters (cells are pooled, the most occupied

@@ -1,9 +1,68 @@
 #include "clients/grid_viewer/grid_text.h"
 
+#include <cstdint>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace xhmap::clients {
 namespace {
+
+// The accessors of a generated nav_msgs/OccupancyGrid that ViewOfMessage
+// reads.
+struct FakeGridMessage {
+  struct Position {
+    double x_m, y_m;
+    double x() const { return x_m; }
+    double y() const { return y_m; }
+  };
+  struct Origin {
+    Position p;
+    const Position& position() const { return p; }
+  };
+  struct Info {
+    std::uint32_t w, h;
+    float res;
+    Origin o;
+    std::uint32_t width() const { return w; }
+    std::uint32_t height() const { return h; }
+    float resolution() const { return res; }
+    const Origin& origin() const { return o; }
+  };
+  Info i;
+  std::vector<std::uint8_t> cells;
+  const Info& info() const { return i; }
+  const std::vector<std::uint8_t>& data() const { return cells; }
+};
+
+TEST(GridTextTest, ViewOfAMessageWhoseDataMatchesItsSize) {
+  FakeGridMessage g{{3, 2, 0.5f, {{1.0, -2.0}}}, std::vector<std::uint8_t>(6, 100)};
+  GridView view;
+  ASSERT_TRUE(ViewOfMessage(g, &view));
+  EXPECT_EQ(view.width, 3);
+  EXPECT_EQ(view.height, 2);
+  EXPECT_EQ(view.resolution_m, 0.5);
+  EXPECT_EQ(view.origin_x_m, 1.0);
+  EXPECT_EQ(view.origin_y_m, -2.0);
+  EXPECT_EQ(view.cells, reinterpret_cast<const std::int8_t*>(g.cells.data()));
+  g.cells.resize(5);
+  EXPECT_FALSE(ViewOfMessage(g, &view));
+  g.cells.resize(7);
+  EXPECT_FALSE(ViewOfMessage(g, &view));
+}
+
+TEST(GridTextTest, ViewOfAMessageRefusesSidesBeyondInt) {
+  GridView view;
+  // No cells: 0 x (2^31 - 1) matches its data and still fits an int ...
+  FakeGridMessage g{{0, 2147483647u, 0.1f, {{0.0, 0.0}}}, {}};
+  EXPECT_TRUE(ViewOfMessage(g, &view));
+  EXPECT_EQ(view.height, 2147483647);
+  // ... one row more does not.
+  g.i.h = 2147483648u;
+  EXPECT_FALSE(ViewOfMessage(g, &view));
+  g.i = {2147483648u, 0, 0.1f, {{0.0, 0.0}}};
+  EXPECT_FALSE(ViewOfMessage(g, &view));
+}
 
 TEST(GridTextTest, ForwardIsUpAndLeftIsLeft) {
   // 3 cells along x (forward), 2 along y (left); origin puts the robot

@@ -59,17 +59,11 @@ constexpr char kDescription[] =
 void Show(const nav_msgs::msg::dds_::OccupancyGrid_& g, int count, bool plain,
           const std::vector<xhmap::clients::TrackLine>* tracks) {
   xhmap::clients::GridView view;
-  view.width = static_cast<int>(g.info().width());
-  view.height = static_cast<int>(g.info().height());
-  view.resolution_m = g.info().resolution();
-  view.origin_x_m = g.info().origin().position().x();
-  view.origin_y_m = g.info().origin().position().y();
-  if (g.data().size() != static_cast<std::size_t>(view.width) * view.height) {
+  if (!xhmap::clients::ViewOfMessage(g, &view)) {
     std::cout << "grid " << count << ": data size " << g.data().size()
               << " != width*height, skipped" << std::endl;
     return;
   }
-  view.cells = reinterpret_cast<const std::int8_t*>(g.data().data());
   std::string out;
   if (!plain) out += "\x1b[H\x1b[2J";
   char head[200];

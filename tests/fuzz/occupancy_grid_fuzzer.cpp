@@ -32,13 +32,7 @@ constexpr std::uint32_t kRenderEvery = 16;
 void TerminalPicture(const Message& g) {
   // As grid_viewer_main.cpp Show() builds its view.
   xhmap::clients::GridView view;
-  view.width = static_cast<int>(g.info().width());
-  view.height = static_cast<int>(g.info().height());
-  view.resolution_m = g.info().resolution();
-  view.origin_x_m = g.info().origin().position().x();
-  view.origin_y_m = g.info().origin().position().y();
-  if (g.data().size() != static_cast<std::size_t>(view.width) * view.height) return;
-  view.cells = reinterpret_cast<const std::int8_t*>(g.data().data());
+  if (!xhmap::clients::ViewOfMessage(g, &view)) return;
   const std::vector<std::string> lines = xhmap::clients::DrawGrid(view, 78, 40);
   XHMAP_FUZZ_CHECK(lines.size() <= 40);
   for (const std::string& line : lines) XHMAP_FUZZ_CHECK(line.size() <= 78);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -34,18 +35,18 @@ constexpr char kSharedPort[] = "fastrtps_port7400";
 constexpr char kSharedPortLock[] = "fastrtps_port7400_sl";
 constexpr char kSharedPortMutex[] = "sem.fastrtps_port7400_mutex";
 
-// A child process holding a flock on a file until it is stopped: a live
-// Fast DDS participant as far as the lock test can tell.
-class LockHolder {
+// A child process that does 'hold' (true when that worked), tells the
+// parent, then keeps what it holds until it is stopped: a live Fast DDS
+// process as far as the clean-up can tell.
+class HoldingChild {
  public:
-  LockHolder(const std::string& path, int operation) {
+  explicit HoldingChild(const std::function<bool()>& hold) {
     int ready[2];
     EXPECT_EQ(::pipe(ready), 0);
     pid_ = ::fork();
     if (pid_ == 0) {
       ::close(ready[0]);
-      const int fd = ::open(path.c_str(), O_RDONLY);
-      const char ok = fd >= 0 && ::flock(fd, operation | LOCK_NB) == 0 ? '1' : '0';
+      const char ok = hold() ? '1' : '0';
       if (::write(ready[1], &ok, 1) != 1) ::_exit(1);
       ::pause();
       ::_exit(0);
@@ -54,50 +55,12 @@ class LockHolder {
     char ok = '0';
     EXPECT_EQ(::read(ready[0], &ok, 1), 1);
     ::close(ready[0]);
-    locked_ = ok == '1';
+    holds_ = ok == '1';
   }
-  ~LockHolder() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool locked() const { return locked_; }
+  ~HoldingChild() { Stop(); }
+  HoldingChild(const HoldingChild&) = delete;
+  HoldingChild& operator=(const HoldingChild&) = delete;
 
- private:
-  pid_t pid_ = -1;
-  bool locked_ = false;
-};
-
-// A child process that has a file open or mapped until it is stopped, as a
-// Fast DDS process has the ports it writes to or reads from: mapped
-// read-write, its descriptor closed ('map'), or just open read-only.
-class FileUser {
- public:
-  FileUser(const std::string& path, bool map) {
-    int ready[2];
-    EXPECT_EQ(::pipe(ready), 0);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::close(ready[0]);
-      const int fd = ::open(path.c_str(), map ? O_RDWR : O_RDONLY);
-      bool ok = fd >= 0;
-      if (ok && map) {
-        ok = ::mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0) != MAP_FAILED;
-        ::close(fd);
-      }
-      const char c = ok ? '1' : '0';
-      if (::write(ready[1], &c, 1) != 1) ::_exit(1);
-      ::pause();
-      ::_exit(0);
-    }
-    ::close(ready[1]);
-    char ok = '0';
-    EXPECT_EQ(::read(ready[0], &ok, 1), 1);
-    ::close(ready[0]);
-    using_ = ok == '1';
-  }
-  ~FileUser() { Stop(); }
   void Stop() {
     if (pid_ > 0) {
       ::kill(pid_, SIGKILL);
@@ -105,12 +68,35 @@ class FileUser {
       pid_ = -1;
     }
   }
-  bool using_file() const { return using_; }
+  bool holds() const { return holds_; }
 
  private:
   pid_t pid_ = -1;
-  bool using_ = false;
+  bool holds_ = false;
 };
+
+// A child holding a flock on 'path' ('operation' LOCK_EX or LOCK_SH), as a
+// participant holds its segment's and ports' lock files.
+HoldingChild HoldLock(const std::string& path, int operation) {
+  return HoldingChild([&] {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    return fd >= 0 && ::flock(fd, operation | LOCK_NB) == 0;
+  });
+}
+
+// A child that has 'path' open or mapped, as a Fast DDS process has the
+// ports it writes to or reads from: mapped read-write, its descriptor
+// closed ('map'), or just open read-only.
+HoldingChild UseFile(const std::string& path, bool map) {
+  return HoldingChild([&] {
+    const int fd = ::open(path.c_str(), map ? O_RDWR : O_RDONLY);
+    if (fd < 0 || !map) return fd >= 0;
+    const bool mapped =
+        ::mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0) != MAP_FAILED;
+    ::close(fd);
+    return mapped;
+  });
+}
 
 class StaleSharedMemoryTest : public ::testing::Test {
  protected:
@@ -205,8 +191,8 @@ TEST_F(StaleSharedMemoryTest, RemovesTheFilesOfADeadParticipant) {
 
 TEST_F(StaleSharedMemoryTest, KeepsASegmentWhoseOwnerHoldsItsLock) {
   MakeDeadParticipant();
-  const LockHolder owner(Path(kSegmentLock), LOCK_EX);
-  ASSERT_TRUE(owner.locked());
+  const HoldingChild owner = HoldLock(Path(kSegmentLock), LOCK_EX);
+  ASSERT_TRUE(owner.holds());
   const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
   EXPECT_TRUE(Exists(kSegment));
   EXPECT_TRUE(Exists(kSegmentLock));
@@ -219,8 +205,8 @@ TEST_F(StaleSharedMemoryTest, KeepsASegmentWhoseOwnerHoldsItsLock) {
 
 TEST_F(StaleSharedMemoryTest, KeepsAPortWhoseReaderHoldsItsLock) {
   MakeDeadParticipant();
-  const LockHolder reader(Path(kPortLock), LOCK_EX);
-  ASSERT_TRUE(reader.locked());
+  const HoldingChild reader = HoldLock(Path(kPortLock), LOCK_EX);
+  ASSERT_TRUE(reader.holds());
   const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
   EXPECT_TRUE(Exists(kPort));
   EXPECT_TRUE(Exists(kPortLock));
@@ -235,8 +221,8 @@ TEST_F(StaleSharedMemoryTest, SharedPortGoesOnlyWhenNoReaderHoldsIt) {
   MakeFile(kSharedPortLock);
   MakeSemaphore(kSharedPortMutex, 1);
   {
-    const LockHolder reader(Path(kSharedPortLock), LOCK_SH);
-    ASSERT_TRUE(reader.locked());
+    const HoldingChild reader = HoldLock(Path(kSharedPortLock), LOCK_SH);
+    ASSERT_TRUE(reader.holds());
     RemoveStaleSharedMemory(options_);
     EXPECT_TRUE(Exists(kSharedPort));
     EXPECT_TRUE(Exists(kSharedPortLock));
@@ -308,8 +294,8 @@ TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderThatAWriterHasMapped) {
   MakeFile(kPort);
   ASSERT_EQ(::truncate(Path(kPort).c_str(), 4096), 0);
   MakeSemaphore(kPortMutex, 1);
-  FileUser writer(Path(kPort), true);
-  ASSERT_TRUE(writer.using_file());
+  HoldingChild writer = UseFile(Path(kPort), true);
+  ASSERT_TRUE(writer.holds());
   StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
   EXPECT_TRUE(report.removed.empty());
   EXPECT_EQ(report.kept, std::vector<std::string>{kPort});
@@ -324,8 +310,8 @@ TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderThatAWriterHasMapped) {
 TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderThatAProcessHasOpen) {
   MakeFile(kPort);
   MakeSemaphore(kPortMutex, 1);
-  const FileUser user(Path(kPort), false);
-  ASSERT_TRUE(user.using_file());
+  const HoldingChild user = UseFile(Path(kPort), false);
+  ASSERT_TRUE(user.holds());
   const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
   EXPECT_TRUE(report.removed.empty());
   EXPECT_TRUE(Exists(kPort));

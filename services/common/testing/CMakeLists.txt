@@ -1,6 +1,6 @@
 # Test support. The allocation counter replaces the program's allocation
 # functions, so only test programs link it.
-add_library(xhmap_allocation_counter OBJECT allocation_counter.cpp)
+add_library(xhmap_allocation_counter OBJECT allocation_tally.cpp allocation_counter.cpp)
 target_include_directories(xhmap_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR})
 xhmap_target_warnings(xhmap_allocation_counter)
 

@@ -1,6 +1,6 @@
 #include "services/common/testing/allocation_counter.h"
+#include "services/common/testing/allocation_tally.h"
 
-#include <atomic>
 #include <cerrno>
 #include <cstddef>
 #include <cstdlib>
@@ -17,21 +17,10 @@ void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
 
 namespace {
 
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-std::atomic<std::size_t> g_largest{0};
-
-void Count(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    std::size_t largest = g_largest.load(std::memory_order_relaxed);
-    while (size > largest && !g_largest.compare_exchange_weak(largest, size)) {
-    }
-  }
-}
+using xhmap::testing::internal::Tally;
 
 void* NewOrThrow(std::size_t size, std::size_t alignment) {
-  Count(size);
+  Tally(size);
   void* p = alignment > alignof(std::max_align_t) ? __libc_memalign(alignment, size ? size : 1)
                                                   : __libc_malloc(size ? size : 1);
   if (p == nullptr) throw std::bad_alloc();
@@ -40,45 +29,31 @@ void* NewOrThrow(std::size_t size, std::size_t alignment) {
 
 }  // namespace
 
-namespace xhmap::testing {
-
-CountAllocations::CountAllocations() {
-  g_allocations = 0;
-  g_largest = 0;
-  g_counting = true;
-}
-
-CountAllocations::~CountAllocations() { g_counting = false; }
-
-long CountAllocations::count() const { return g_allocations.load(); }
-
-std::size_t CountAllocations::largest_bytes() const { return g_largest.load(); }
-
-}  // namespace xhmap::testing
+void xhmap::testing::internal::PrepareCounting() {}
 
 extern "C" {
 void* malloc(std::size_t size) noexcept {
-  Count(size);
+  Tally(size);
   return __libc_malloc(size);
 }
 void* calloc(std::size_t count, std::size_t size) noexcept {
-  Count(count * size);
+  Tally(count * size);
   return __libc_calloc(count, size);
 }
 void* realloc(void* p, std::size_t size) noexcept {
-  Count(size);
+  Tally(size);
   return __libc_realloc(p, size);
 }
 void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  Count(size);
+  Tally(size);
   return __libc_memalign(alignment, size);
 }
 void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  Count(size);
+  Tally(size);
   return __libc_memalign(alignment, size);
 }
 int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  Count(size);
+  Tally(size);
   void* p = __libc_memalign(alignment, size);
   if (p == nullptr) return ENOMEM;
   *out = p;

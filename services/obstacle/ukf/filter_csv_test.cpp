@@ -68,6 +68,18 @@ const char* const kCsv =
     "0.25,149.5,17.6\n"
     "0.3,146.0,18.2\n";
 
+// The InputError message of filtering 'csv' with f = 500 px, B = 0.1 m
+// and every other option at its default ("" when none is thrown).
+std::string RunError(const std::string& csv) {
+  const auto o = CompleteFilterCsvOptions(Parse({"--focal", "500", "--baseline", "0.1"}));
+  return ErrorOf<InputError>([&] {
+    std::istringstream in(csv);
+    std::ostringstream out;
+    std::ostringstream err;
+    RunFilterCsv(o, in, out, err);
+  });
+}
+
 TEST(FilterCsvTest, ParsesEveryOption) {
   const auto o = Parse(
       {"--focal",  "700",    "--baseline=0.5", "--cx", "-3.5",     "--model", "const-velocity",
@@ -241,21 +253,13 @@ TEST(FilterCsvTest, ConstantVelocityMatchesLibrary) {
 }
 
 TEST(FilterCsvTest, BadLinesNameTheirNumber) {
-  const auto o = CompleteFilterCsvOptions(Parse({"--focal", "500", "--baseline", "0.1"}));
-  const auto run = [&](const std::string& csv) {
-    return ErrorOf<InputError>([&] {
-      std::istringstream in(csv);
-      std::ostringstream out;
-      std::ostringstream err;
-      RunFilterCsv(o, in, out, err);
-    });
-  };
-  EXPECT_EQ(run("t,d,u\n0,20,300\n1,nan,300\n"), "line 3: d: expected a finite number, got 'nan'");
-  EXPECT_EQ(run("0,20,300\n1,20,300\n0.5,20,300\n"),
+  EXPECT_EQ(RunError("t,d,u\n0,20,300\n1,nan,300\n"),
+            "line 3: d: expected a finite number, got 'nan'");
+  EXPECT_EQ(RunError("0,20,300\n1,20,300\n0.5,20,300\n"),
             "line 3: t = 0.5 is before the previous t = 1");
   // Only the first line may be a header.
-  EXPECT_EQ(run("0,20,300\nt,d,u\n"), "line 2: t: expected a finite number, got 't'");
-  EXPECT_EQ(run("0,0,300\n"), "line 1: d: disparity must be > 0, got '0'");
+  EXPECT_EQ(RunError("0,20,300\nt,d,u\n"), "line 2: t: expected a finite number, got 't'");
+  EXPECT_EQ(RunError("0,0,300\n"), "line 1: d: disparity must be > 0, got '0'");
 }
 
 TEST(FilterCsvTest, RefusedStepIsReportedAndStateKept) {
@@ -290,32 +294,24 @@ TEST(FilterCsvTest, TimeIsBounded) {
 }
 
 TEST(FilterCsvTest, RunRefusesAbsurdInput) {
-  const auto o = CompleteFilterCsvOptions(Parse({"--focal", "500", "--baseline", "0.1"}));
-  const auto run = [&](const std::string& csv) {
-    return ErrorOf<InputError>([&] {
-      std::istringstream in(csv);
-      std::ostringstream out;
-      std::ostringstream err;
-      RunFilterCsv(o, in, out, err);
-    });
-  };
   // A dt of 2e308 s does not exist: the second time is refused.
-  EXPECT_EQ(run("-1e10,20,300\n1e308,20,300\n"), "line 2: t: 1e308 s is outside [-1e+10, 1e+10] s");
+  EXPECT_EQ(RunError("-1e10,20,300\n1e308,20,300\n"),
+            "line 2: t: 1e308 s is outside [-1e+10, 1e+10] s");
   // The longest line allowed, then one character more.
   const std::string row = "0,20,300";
   const std::string longest = std::string(kMaxCsvLineChars - row.size(), ' ') + row;
-  EXPECT_EQ(run(longest + "\n"), "");
-  EXPECT_EQ(run(longest), "");  // no newline at the end
-  EXPECT_EQ(run("0,20,300\n " + longest + "\n"),
+  EXPECT_EQ(RunError(longest + "\n"), "");
+  EXPECT_EQ(RunError(longest), "");  // no newline at the end
+  EXPECT_EQ(RunError("0,20,300\n " + longest + "\n"),
             "line 2: longer than 4096 characters (not a 't,d,u' line)");
-  EXPECT_EQ(run("0,20,300\n " + longest),  // one more, and no newline at the end
+  EXPECT_EQ(RunError("0,20,300\n " + longest),  // one more, and no newline at the end
             "line 2: longer than 4096 characters (not a 't,d,u' line)");
-  EXPECT_EQ(run("0,20,300\n" + longest + "\r\n"), "");  // the '\r' of "\r\n" is not counted
-  EXPECT_EQ(run("0,20,300\n" + longest + "\r"), "");
-  EXPECT_EQ(run("0,20,300\n " + longest + "\r\n"),
+  EXPECT_EQ(RunError("0,20,300\n" + longest + "\r\n"), "");  // the '\r' of "\r\n" is not counted
+  EXPECT_EQ(RunError("0,20,300\n" + longest + "\r"), "");
+  EXPECT_EQ(RunError("0,20,300\n " + longest + "\r\n"),
             "line 2: longer than 4096 characters (not a 't,d,u' line)");
   // Stops at the limit instead of reading a huge line into memory.
-  EXPECT_EQ(run(std::string(1 << 22, '1')),
+  EXPECT_EQ(RunError(std::string(1 << 22, '1')),
             "line 1: longer than 4096 characters (not a 't,d,u' line)");
   // A first measurement that triangulates to no finite position.
   const auto far = CompleteFilterCsvOptions(Parse({"--focal", "1e6", "--baseline", "1e3"}));

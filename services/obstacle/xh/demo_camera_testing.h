@@ -31,6 +31,15 @@ inline FloorBand DemoFloorBand(double spread_rows = 6.0) {
   return b;
 }
 
+// 'frame' (32FC1) as a disparity map of 'type': itself for CV_32FC1,
+// rounded to 8 bits (and saturated) for CV_8UC1.
+inline cv::Mat AsDisparityType(const cv::Mat& frame, int type) {
+  if (type != CV_8UC1) return frame;
+  cv::Mat b;
+  frame.convertTo(b, CV_8U);
+  return b;
+}
+
 // A 640x480 frame of the demo camera 0.6 m above a flat floor, pitched 0.1
 // rad (optionally with a wall standing on it), with disparity noise and
 // dropouts; 8-bit frames are rounded.
@@ -51,12 +60,27 @@ inline cv::Mat DemoFloorFrame(std::uint64_t seed, int type, bool wall = false, d
       row[u] = static_cast<float>(d);
     }
   }
-  if (type == CV_8UC1) {
-    cv::Mat b;
-    f.convertTo(b, CV_8U);
-    return b;
+  return AsDisparityType(f, type);
+}
+
+// The demo floor (floor noise 0.2 px) with one block 2.4 m ahead right of
+// the axis: columns 400-479, rows 150-299 at d = 24.3 px, with noise
+// 'block_sigma' [px] when > 0.
+inline cv::Mat DemoBlockFrame(int type, double block_sigma) {
+  cv::RNG rng(3);
+  const FloorBand floor = DemoFloorBand();
+  cv::Mat f(480, 640, CV_32FC1);
+  for (int v = 0; v < 480; ++v) {
+    const double floor_d = FloorDisparityAtRow(floor, v);
+    for (int u = 0; u < 640; ++u) {
+      double d = floor_d > 0.0 ? floor_d + rng.gaussian(0.2) : 0.0;
+      if (u >= 400 && u < 480 && v >= 150 && v < 300) {
+        d = 24.3 + (block_sigma > 0.0 ? rng.gaussian(block_sigma) : 0.0);
+      }
+      f.at<float>(v, u) = static_cast<float>(d);
+    }
   }
-  return f;
+  return AsDisparityType(f, type);
 }
 
 }  // namespace xhmap::xh

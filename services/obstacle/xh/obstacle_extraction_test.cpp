@@ -2,27 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include "services/obstacle/xh/xh_map_testing.h"
+
 namespace xhmap::xh {
 namespace {
 
+using testing::MakeXhMap;
+using testing::SetCell;
+
 constexpr double kPrecision = 1e-9;
 
-XhMap Map() {
-  XhMapOptions o;
-  o.band_count = 8;
-  o.min_disparity_px = 10.0;
-  o.max_disparity_px = 20.0;
-  XhMap map;
-  map.Reset(XhMapLayout(o, 80));  // bands of 10 columns
-  return map;
-}
-
-void SetCell(XhMap& m, int band, int bin, std::uint32_t count, double u, double d) {
-  const int i = m.layout.Index(band, bin);
-  m.counts[i] = count;
-  m.column_sum[i] = u * count;
-  m.disparity_sum[i] = d * count;
-}
+XhMap Map() { return MakeXhMap(8, 10.0, 20.0, 80); }
 
 GroundProjection Projection() {
   GroundProjection p;

@@ -5,8 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include "services/obstacle/xh/xh_map_testing.h"
+
 namespace xhmap::xh {
 namespace {
+
+using testing::MakeXhMap;
+using testing::SetCell;
 
 constexpr double kPrecision = 1e-9;
 
@@ -21,22 +26,7 @@ EvidenceOptions Evidence() {
 }
 
 // 4 bands of 10 columns (40 px image), bins for d = 10..14.
-XhMap SmallMap() {
-  XhMapOptions o;
-  o.band_count = 4;
-  o.min_disparity_px = 10.0;
-  o.max_disparity_px = 14.0;
-  XhMap map;
-  map.Reset(XhMapLayout(o, 40));
-  return map;
-}
-
-void SetCell(XhMap& m, int band, int bin, std::uint32_t count, double u, double d) {
-  const int i = m.layout.Index(band, bin);
-  m.counts[i] = count;
-  m.column_sum[i] = u * count;
-  m.disparity_sum[i] = d * count;
-}
+XhMap SmallMap() { return MakeXhMap(4, 10.0, 14.0, 40); }
 
 TEST(OccupancyGridTest, EvidenceTable) {
   const EvidenceOptions e = Evidence();

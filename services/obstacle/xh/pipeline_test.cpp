@@ -24,25 +24,7 @@ PipelineOptions Options(FloorMode mode) {
 }
 
 // Floor with one block 2.4 m ahead (d = 24.3) right of the axis.
-cv::Mat Frame(int type) {
-  cv::RNG rng(3);
-  const FloorBand floor = DemoFloorBand();
-  cv::Mat f(480, 640, CV_32FC1);
-  for (int v = 0; v < 480; ++v) {
-    const double floor_d = FloorDisparityAtRow(floor, v);
-    for (int u = 0; u < 640; ++u) {
-      double d = floor_d > 0.0 ? floor_d + rng.gaussian(0.2) : 0.0;
-      if (u >= 400 && u < 480 && v >= 150 && v < 300) d = 24.3 + rng.gaussian(0.1);
-      f.at<float>(v, u) = static_cast<float>(d);
-    }
-  }
-  if (type == CV_8UC1) {
-    cv::Mat b;
-    f.convertTo(b, CV_8U);
-    return b;
-  }
-  return f;
-}
+cv::Mat Frame(int type) { return DemoBlockFrame(type, 0.1); }
 
 TEST(PipelineTest, FindsTheBlock) {
   for (const int type : {CV_32FC1, CV_8UC1}) {

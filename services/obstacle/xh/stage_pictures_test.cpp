@@ -18,20 +18,7 @@ using pictures::RenderXhMap;
 using pictures::WritePng;
 
 // Floor with one block 2.4 m ahead, right of the axis.
-cv::Mat Frame() {
-  cv::RNG rng(3);
-  const FloorBand floor = DemoFloorBand();
-  cv::Mat f(480, 640, CV_32FC1);
-  for (int v = 0; v < 480; ++v) {
-    const double floor_d = FloorDisparityAtRow(floor, v);
-    for (int u = 0; u < 640; ++u) {
-      double d = floor_d > 0.0 ? floor_d + rng.gaussian(0.2) : 0.0;
-      if (u >= 400 && u < 480 && v >= 150 && v < 300) d = 24.3;
-      f.at<float>(v, u) = static_cast<float>(d);
-    }
-  }
-  return f;
-}
+cv::Mat Frame() { return DemoBlockFrame(CV_32FC1, 0.0); }
 
 // Where the pictures go: XHMAP_PICTURES_DIR when set (to look at them),
 // else the test's temporary folder.

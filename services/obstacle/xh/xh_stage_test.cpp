@@ -52,11 +52,7 @@ cv::Mat TestFrame(int width, int rows, int type, std::uint64_t seed) {
       row[u] = static_cast<float>(d);
     }
   }
-  if (type == CV_8UC1) {
-    cv::Mat b;
-    f.convertTo(b, CV_8U);
-    return b;
-  }
+  if (type == CV_8UC1) return AsDisparityType(f, type);
   f.at<float>(rows - 1, 0) = std::numeric_limits<float>::quiet_NaN();
   f.at<float>(rows - 1, 1) = std::numeric_limits<float>::infinity();
   f.at<float>(rows - 1, 2) = -std::numeric_limits<float>::infinity();
