@@ -17,7 +17,7 @@ namespace {
 // The demo scene (config/scenes/demo.yaml) built in code.
 SceneOptions DemoOptions() {
   SceneOptions o;
-  o.camera = geometry::StereoCamera{486.0, 0.12, 319.5, 239.5, 640, 480};
+  o.camera = geometry::StereoCamera{{486.0, 0.12, 319.5, 239.5}, 640, 480};
   o.mounting = geometry::CameraMounting{0.6, 0.1, 0.0};
   o.max_range_m = 12.0;
   o.noise = NoiseOptions{0.15, 0.02, 2.0, 1};

@@ -56,7 +56,7 @@ TEST(SceneGeometryTest, OpticalAxesFollowTheMountingSigns) {
   EXPECT_TRUE(rolled.col(2).isApprox(Eigen::Vector3d::UnitX()));
   // The right camera sits a baseline to the right of the left one.
   const Eigen::Vector3d right =
-      RightCameraCentre({486.0, 0.12, 319.5, 239.5, 640, 480}, {0.6, 0.0, 0.0});
+      RightCameraCentre({{486.0, 0.12, 319.5, 239.5}, 640, 480}, {0.6, 0.0, 0.0});
   EXPECT_NEAR(right.y(), -0.12, kPrecision);
   EXPECT_NEAR(right.z(), 0.6, kPrecision);
 }

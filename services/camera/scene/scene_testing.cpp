@@ -6,7 +6,7 @@ namespace xhmap::scene::testing {
 
 SceneOptions DemoCameraScene(double pitch_rad, double roll_rad) {
   SceneOptions o;
-  o.camera = geometry::StereoCamera{486.0, 0.12, 319.5, 239.5, 640, 480};
+  o.camera = geometry::StereoCamera{{486.0, 0.12, 319.5, 239.5}, 640, 480};
   o.mounting.height_m = 0.6;
   o.mounting.pitch_rad = pitch_rad;
   o.mounting.roll_rad = roll_rad;

@@ -170,7 +170,7 @@ TEST_P(KittiPairTest, MatchesTheSparseGroundTruth) {
   files.left.files = {data + "/kitti/000010_10_left.png"};
   files.right.files = {data + "/kitti/000010_10_right.png"};
   DisparityPipelineOptions o;
-  o.camera = geometry::StereoCamera{707.0912, 0.537, 601.8873, 183.1104, 1226, 370};
+  o.camera = geometry::StereoCamera{{707.0912, 0.537, 601.8873, 183.1104}, 1226, 370};
   o.matcher.algorithm = GetParam().algorithm;
   o.matcher.num_disparities = 128;
   o.matcher.block_size = GetParam().block_size;

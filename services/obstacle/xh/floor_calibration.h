@@ -110,7 +110,6 @@ class FloorCalibrator {
   int frames_ = 0;
   int width_ = 0;
   int height_ = 0;
-  std::uint64_t valid_pixels_ = 0;
 };
 
 }  // namespace xhmap::xh

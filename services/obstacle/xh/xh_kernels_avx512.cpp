@@ -13,9 +13,12 @@
 
 #define XHMAP_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl,avx512dq")))
 
-// GCC 12 warns about its own AVX-512 intrinsics (GCC bug 105593).
+// GCC 12 warns about its own AVX-512 intrinsics (GCC bug 105593); clang
+// has no such warning.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 namespace xhmap::xh::internal {
 namespace {
@@ -195,5 +198,7 @@ const RowKernels& Avx512Kernels() {
 
 }  // namespace xhmap::xh::internal
 
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #endif  // XHMAP_XH_X86
