@@ -7,6 +7,8 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <utility>
 
 namespace xhmap::io {
 namespace {
@@ -168,6 +170,23 @@ long long PositiveInteger(const std::string& token) {
   return value;
 }
 
+// Width and height [px] of a PNM or PFM header ('format' names it in the
+// errors): two positive integers up to the side limit.
+std::pair<int, int> HeaderSize(const std::string& path, const std::string& format,
+                               const std::string& width_text, const std::string& height_text) {
+  const long long width = PositiveInteger(width_text);
+  const long long height = PositiveInteger(height_text);
+  if (width == 0 || height == 0) {
+    throw Fail(path, "garbled " + format + " header: size '" + width_text + "' x '" + height_text +
+                         "', expected two positive integers");
+  }
+  if (width > kMaxPngSide || height > kMaxPngSide) {
+    throw Fail(path,
+               format + " header declares " + width_text + "x" + height_text + ", out of range");
+  }
+  return {static_cast<int>(width), static_cast<int>(height)};
+}
+
 ImageHeader ParsePnm(const std::string& path, const std::string& head) {
   const char kind = head[1];
   TokenReader tokens(head, 2, true);
@@ -179,23 +198,15 @@ ImageHeader ParsePnm(const std::string& path, const std::string& head) {
     throw Fail(path, "garbled PNM header: width, height and maximum value not found in its first " +
                          std::to_string(kPrefixBytes) + " bytes");
   }
-  const long long width = PositiveInteger(width_text);
-  const long long height = PositiveInteger(height_text);
+  const auto [width, height] = HeaderSize(path, "PNM", width_text, height_text);
   const long long maxval = PositiveInteger(maxval_text);
-  if (width == 0 || height == 0) {
-    throw Fail(path, "garbled PNM header: size '" + width_text + "' x '" + height_text +
-                         "', expected two positive integers");
-  }
-  if (width > kMaxPngSide || height > kMaxPngSide) {
-    throw Fail(path, "PNM header declares " + width_text + "x" + height_text + ", out of range");
-  }
   if (maxval == 0 || maxval > 65535) {
     throw Fail(path, "garbled PNM header: maximum value '" + maxval_text + "', expected 1..65535");
   }
   ImageHeader h;
   h.format = ImageFileFormat::kPnm;
-  h.width_px = static_cast<int>(width);
-  h.height_px = static_cast<int>(height);
+  h.width_px = width;
+  h.height_px = height;
   h.channels = kind == '3' || kind == '6' ? 3 : 1;
   h.bit_depth = bitmap ? 1 : maxval > 255 ? 16 : 8;
   if (kind >= '4') {
@@ -221,15 +232,7 @@ ImageHeader ParsePfm(const std::string& path, const std::string& head) {
     throw Fail(path, "garbled PFM header: width, height and scale not found in its first " +
                          std::to_string(kMaxPfmHeaderBytes) + " bytes");
   }
-  const long long width = PositiveInteger(width_text);
-  const long long height = PositiveInteger(height_text);
-  if (width == 0 || height == 0) {
-    throw Fail(path, "garbled PFM header: size '" + width_text + "' x '" + height_text +
-                         "', expected two positive integers");
-  }
-  if (width > kMaxPngSide || height > kMaxPngSide) {
-    throw Fail(path, "PFM header declares " + width_text + "x" + height_text + ", out of range");
-  }
+  const auto [width, height] = HeaderSize(path, "PFM", width_text, height_text);
   char* end = nullptr;
   const double scale = std::strtod(scale_text.c_str(), &end);
   if (end != scale_text.c_str() + scale_text.size() || !std::isfinite(scale) || scale == 0.0) {
@@ -238,8 +241,8 @@ ImageHeader ParsePfm(const std::string& path, const std::string& head) {
   }
   ImageHeader h;
   h.format = ImageFileFormat::kPfm;
-  h.width_px = static_cast<int>(width);
-  h.height_px = static_cast<int>(height);
+  h.width_px = width;
+  h.height_px = height;
   h.channels = head[1] == 'F' ? 3 : 1;
   h.bit_depth = 32;
   h.pfm_scale = scale;

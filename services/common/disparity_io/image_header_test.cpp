@@ -108,6 +108,25 @@ TEST_F(ImageHeaderTest, PfmHeaderIsStrict) {
   }
 }
 
+TEST_F(ImageHeaderTest, PnmAndPfmSizesArePositiveAndWithinTheFormatsLimit) {
+  const auto error = [&](const std::string& name, const std::string& bytes) {
+    return ErrorOf<ImageHeaderError>([&] { ReadImageHeader(WriteBytes(name, bytes)); });
+  };
+  const std::string pgm = Path("s.pgm"), pfm = Path("s.pfm");
+  EXPECT_EQ(error("s.pgm", "P5\n0 3\n255\n"),
+            pgm + ": garbled PNM header: size '0' x '3', expected two positive integers");
+  EXPECT_EQ(error("s.pfm", "Pf\n5 0\n-1.0\n"),
+            pfm + ": garbled PFM header: size '5' x '0', expected two positive integers");
+  // 2^31 - 1 is the largest side a header may declare; the size cap of the
+  // readers comes after that.
+  EXPECT_EQ(ReadImageHeader(WriteBytes("m.pgm", "P5\n2147483647 1\n255\n")).width_px, 2147483647);
+  EXPECT_EQ(error("s.pgm", "P5\n2147483648 1\n255\n"),
+            pgm + ": PNM header declares 2147483648x1, out of range");
+  EXPECT_EQ(ReadImageHeader(WriteBytes("m.pfm", "Pf\n1 2147483647\n-1.0\n")).height_px, 2147483647);
+  EXPECT_EQ(error("s.pfm", "Pf\n1 2147483648\n-1.0\n"),
+            pfm + ": PFM header declares 1x2147483648, out of range");
+}
+
 TEST_F(ImageHeaderTest, ReadsJpegAndBmpHeaders) {
   ImageHeader h = ReadImageHeader(WriteImage("a.jpg", cv::Mat(7, 11, CV_8UC1, cv::Scalar(50))));
   EXPECT_EQ(h.format, ImageFileFormat::kJpeg);
