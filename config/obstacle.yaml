@@ -35,6 +35,7 @@ obstacle:
     max_frame_width_px: 4096
     max_frame_height_px: 4096
     max_queued_frames: 2     # disparity samples held before they are taken
+    max_queued_imu_samples: 50   # IMU samples held before they are taken (1 s at 50 Hz)
     max_writers: 16          # remote writers per topic
     max_stamp_ahead_s: 5.0   # samples stamped further ahead of this clock are refused [s]
     max_resident_mb: 512     # above it the readers are made again, freeing what peers left [MB]

@@ -24,6 +24,11 @@ target_link_libraries(xhmap_obstacle_options
   PUBLIC xhmap_xh xhmap_tracking PRIVATE xhmap_xh_options xhmap_tracking_options xhmap_config)
 xhmap_target_warnings(xhmap_obstacle_options)
 
+if(BUILD_TESTING)
+  xhmap_add_gtest(NAME xhmap_obstacle_options_test SOURCES obstacle_options_test.cpp
+                  LIBRARIES xhmap_obstacle_options xhmap_config xhmap_test_support)
+endif()
+
 add_library(xhmap_obstacle_frame STATIC frame_processor.cpp)
 target_include_directories(xhmap_obstacle_frame PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_obstacle_frame

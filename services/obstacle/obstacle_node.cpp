@@ -24,6 +24,7 @@ dds::ReaderLimits DisparityReaderLimits(const InputLimits& limits) {
 dds::ReaderLimits ImuReaderLimits(const InputLimits& limits) {
   dds::ReaderLimits r;
   r.max_sample_bytes = dds::kImuMaxSampleBytes;
+  r.max_samples = limits.max_queued_imu_samples;
   r.max_writers = limits.max_writers;
   return r;
 }

@@ -52,6 +52,8 @@ ObstacleServiceOptions CreateObstacleServiceOptions(const config::Dictionary& d,
         "max_frame_height_px", static_cast<int>(o.limits.frame.max_height_px), {1, 16384}));
     o.limits.max_queued_frames =
         l->GetInt("max_queued_frames", o.limits.max_queued_frames, {1, 100});
+    o.limits.max_queued_imu_samples =
+        l->GetInt("max_queued_imu_samples", o.limits.max_queued_imu_samples, {1, 1000});
     o.limits.max_writers = l->GetInt("max_writers", o.limits.max_writers, {1, 1000});
     o.limits.max_stamp_ahead_s =
         l->GetDouble("max_stamp_ahead_s", o.limits.max_stamp_ahead_s, {0.0, 1e6});

@@ -121,9 +121,12 @@ def scenario_hostile_bytes(run):
                 break
             time.sleep(0.2)
         counted[key] = got
-        # IMU samples share a keep-last 5 history with the tilt service's
-        # stream, which may push one out before it is taken: one of them
-        # must arrive. A 256 MiB sample goes in 4000 fragments, and best
+        # IMU samples share the reader's history with the tilt service's
+        # 50 Hz stream (it holds limits.max_queued_imu_samples, 50; with the
+        # profile's 5 all three were once pushed out before the 10 Hz loop
+        # took them), and on a loaded machine the first one can go out
+        # before the service's reader has matched the new writer: at least
+        # one must arrive. A 256 MiB sample goes in 4000 fragments, and best
         # effort often loses one: then Fast DDS drops it as lost, or keeps
         # the incomplete buffer until the service makes its readers again.
         lost = int(last_diag().get("samples_lost", "0")) - lost_before
