@@ -77,7 +77,7 @@ xhmap_add_fuzzer(NAME config SOURCES config_fuzzer.cpp
                  SEED_DIRS ${XHMAP_CONFIG_DIR})
 target_compile_definitions(xhmap_fuzz_config PRIVATE XHMAP_CONFIG_DIR="${XHMAP_CONFIG_DIR}")
 xhmap_add_fuzzer(NAME tilt_csv SOURCES tilt_csv_fuzzer.cpp LIBRARIES xhmap_tilt)
-xhmap_add_fuzzer(NAME ukf_csv SOURCES ukf_csv_fuzzer.cpp LIBRARIES xhmap_ukf_tools)
+xhmap_add_fuzzer(NAME ukf_csv SOURCES ukf_csv_fuzzer.cpp LIBRARIES xhmap_ukf_tools xhmap_text)
 
 # All fuzz targets at once (scripts/fuzz.sh builds this).
 add_custom_target(xhmap_fuzzers DEPENDS ${xhmap_fuzz_targets})

@@ -3,30 +3,26 @@
 // byte. The options are valid, so the one documented failure is InputError
 // (a bad line); a UsageError or any other exception escaping, or a row that
 // is not finite, is a finding.
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 
+#include "services/common/text/fields.h"
 #include "services/obstacle/ukf/filter_csv.h"
 #include "tests/fuzz/fuzz_support.h"
 
 namespace {
 
-// Every field of every row after the header is a finite number.
+// Every field of every row after the header is one whole finite number.
 bool RowsFinite(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string field;
-    while (std::getline(fields, field, ',')) {
-      char* end = nullptr;
-      const double v = std::strtod(field.c_str(), &end);
-      if (end == field.c_str() || !std::isfinite(v)) return false;
+    double v = 0.0;
+    for (const std::string& field : xhmap::text::Split(line, ',')) {
+      if (!xhmap::text::ParseFinite(field, &v)) return false;
     }
   }
   return true;
