@@ -44,6 +44,11 @@ evidence:
   occupied_min_area_m2: 0.004  # about 6 cm x 6 cm
   saturation_area_m2: 0.05     # occupancy 100 from this area
   free_min_floor_pixels: 10    # floor pixels a cell needs to be free
+  # What an obstacle cell holds: trinary writes 100, which Nav2's static
+  # layer with its defaults (lethal_cost_threshold 100, trinary_costmap
+  # true) reads as lethal; graded writes 65..100 by the area, for
+  # consumers that read a probability (Nav2 would take 65..99 as free).
+  cell_values: trinary
 
 # Occupancy grid in base_link (x forward, y left): 8 m x 8 m at 0.1 m.
 grid:

@@ -11,7 +11,8 @@ import unittest
 
 import support
 from xhmap_listener import Listener
-from xhmap_testing import scene
+from xhmap_listener.messages import OCCUPIED_THRESHOLD
+from xhmap_testing import nav2, scene
 from xhmap_testing.domains import random_domain
 from xhmap_testing.services import Services, dds_env
 
@@ -40,15 +41,22 @@ def near_each_obstacle(array):
     return found
 
 
+def disc_values(grid, obstacle):
+    """The values of the cells under points of 'obstacle's disc, on a
+    half-cell lattice."""
+    (cx, cy), r = obstacle.centre, obstacle.radius
+    step = grid.resolution / 2
+    offsets = [i * step - r for i in range(int(2 * r / step) + 1)]
+    return [grid.value_at(cx + dx, cy + dy)
+            for dx in offsets for dy in offsets if dx * dx + dy * dy <= r * r]
+
+
 def grid_marks_scene(grid):
     """True when every obstacle disc holds an occupied cell and every floor
     point is free (what xhmap_service_probe checks)."""
     for o in scene.OBSTACLES:
-        (cx, cy), r = o.centre, o.radius
-        step = grid.resolution / 2
-        offsets = [i * step - r for i in range(int(2 * r / step) + 1)]
-        if not any((grid.value_at(cx + dx, cy + dy) or -1) >= 50
-                   for dx in offsets for dy in offsets if dx * dx + dy * dy <= r * r):
+        if not any((v if v is not None else -1) >= OCCUPIED_THRESHOLD
+                   for v in disc_values(grid, o)):
             return False
     return all(grid.value_at(x, y) == 0 for x, y in scene.FREE_POINTS)
 
@@ -143,6 +151,25 @@ class ServicesTest(unittest.TestCase):
             self.assertEqual(g.origin.position, (0.0, -4.0, 0.0))
             self.assertEqual(g.origin.orientation, (0.0, 0.0, 0.0, 1.0))
             self.assertTrue(all(v == -1 or 0 <= v <= 100 for v in g.data))
+
+    def test_nav2_static_layer_reads_every_obstacle_cell_as_lethal(self):
+        """Nav2's static layer with its default parameters on the live
+        grids: each obstacle cell is lethal, each scene obstacle has lethal
+        cells, the floor points are free space."""
+        good = [g for g in self.received["grid"] if grid_marks_scene(g)]
+        self.assertGreaterEqual(len(good), 3, self.context())
+        for g in good:
+            obstacle_cells = [v for v in g.data if v > 0]
+            self.assertTrue(obstacle_cells)
+            costs = {v: nav2.interpret_value(v) for v in set(obstacle_cells)}
+            self.assertEqual({v for v, c in costs.items() if c != nav2.LETHAL_OBSTACLE}, set(),
+                             "cell values Nav2 does not read as lethal")
+            for o in scene.OBSTACLES:
+                self.assertIn(nav2.LETHAL_OBSTACLE,
+                              [nav2.interpret_value(v) for v in disc_values(g, o)
+                               if v is not None], "obstacle at %s" % (o.centre,))
+            for x, y in scene.FREE_POINTS:
+                self.assertEqual(nav2.interpret_value(g.value_at(x, y)), nav2.FREE_SPACE)
 
     def test_diagnostics_come_from_each_service(self):
         statuses = {}

@@ -13,11 +13,15 @@ inline constexpr std::int8_t kOccupancyUnknown = -1;
 inline constexpr std::int8_t kOccupancyFree = 0;
 inline constexpr std::int8_t kOccupancyMax = 100;
 
-// The lowest value the obstacle service writes for a cell it judged an
-// obstacle; its value rises from here to kOccupancyMax with the evidence
-// (services/obstacle/xh/evidence.h). It equals Nav2's default
-// occupied_thresh (0.65), so every obstacle cell is lethal to a Nav2 static
-// layer with default parameters. The service writes nothing in 1..64.
+// What the obstacle service writes for a cell it judged an obstacle. By
+// default (trinary) every obstacle cell is kOccupancyMax: Nav2's static
+// layer with its default parameters (lethal_cost_threshold 100,
+// trinary_costmap true) takes 100 as lethal and anything from 1 to 99 as
+// free. Graded grids (evidence.cell_values: graded) rise from
+// kOccupancyObstacleMin with the evidence (services/obstacle/xh/evidence.h)
+// to kOccupancyMax, for consumers that read a probability; the service
+// writes nothing in 1..64 either way.
+inline constexpr std::int8_t kOccupancyObstacle = kOccupancyMax;
 inline constexpr std::int8_t kOccupancyObstacleMin = 65;
 
 // Readers (the viewer, the probes) show and count a cell as occupied from

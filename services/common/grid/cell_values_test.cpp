@@ -12,8 +12,15 @@ TEST(CellValuesTest, RosConventions) {
   EXPECT_EQ(kOccupancyMax, 100);
 }
 
-// Nav2's default occupied_thresh: the service's weakest obstacle cell.
-TEST(CellValuesTest, ObstacleMinimumIsNav2Occupied) { EXPECT_EQ(kOccupancyObstacleMin, 65); }
+// Trinary obstacle cells are Nav2's default lethal_cost_threshold (100):
+// its static layer reads 99 as free.
+TEST(CellValuesTest, TrinaryObstacleIsNav2Lethal) { EXPECT_EQ(kOccupancyObstacle, 100); }
+
+// Graded obstacle cells start at 65, above what readers show as occupied.
+TEST(CellValuesTest, GradedObstacleMinimum) {
+  EXPECT_EQ(kOccupancyObstacleMin, 65);
+  EXPECT_LT(kOccupancyObstacleMin, kOccupancyObstacle);
+}
 
 TEST(CellValuesTest, ShownOccupiedFromFifty) {
   EXPECT_EQ(kOccupancyShownOccupiedMin, 50);

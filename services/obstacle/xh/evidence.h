@@ -13,11 +13,17 @@ namespace xhmap::xh {
 // for an object near or far. A cell is an obstacle when it has enough
 // pixels and they cover enough area; mismatched specks near the camera
 // (many pixels, little area) and single pixels far away are not.
+// What an obstacle cell holds: kOccupancyObstacle (100) always, which Nav2's
+// static layer with default parameters reads as lethal, or a value graded
+// from kOccupancyObstacleMin (65) to kOccupancyMax by the visible area.
+enum class CellValues { kTrinary, kGraded };
+
 struct EvidenceOptions {
   int occupied_min_count = 25;          // pixels a cell needs to be an obstacle
   double occupied_min_area_m2 = 0.004;  // [m^2] visible area it needs (0: none)
   double saturation_area_m2 = 0.05;     // [m^2] area at which it is certain (100)
   int free_min_floor_pixels = 10;       // floor pixels a cell needs to be called free
+  CellValues cell_values = CellValues::kTrinary;
 };
 
 // Throws std::invalid_argument naming the first unusable value.
@@ -33,8 +39,9 @@ bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
                     const EvidenceOptions& options);
 
 // The one table from evidence to grid values: no obstacle is 0; an
-// obstacle cell rises linearly from grid::kOccupancyObstacleMin at
-// occupied_min_area_m2 to grid::kOccupancyMax at saturation_area_m2.
+// obstacle cell is grid::kOccupancyObstacle (trinary), or (graded) rises
+// linearly from grid::kOccupancyObstacleMin at occupied_min_area_m2 to
+// grid::kOccupancyMax at saturation_area_m2.
 std::int8_t OccupancyFromEvidence(std::uint32_t count, double disparity_px, double baseline_m,
                                   const EvidenceOptions& options);
 

@@ -25,11 +25,18 @@ EvidenceOptions Evidence() {
   return e;
 }
 
+// The same with graded obstacle values (65..100).
+EvidenceOptions GradedEvidence() {
+  EvidenceOptions e = Evidence();
+  e.cell_values = CellValues::kGraded;
+  return e;
+}
+
 // 4 bands of 10 columns (40 px image), bins for d = 10..14.
 XhMap SmallMap() { return MakeXhMap(4, 10.0, 14.0, 40); }
 
-TEST(OccupancyGridTest, EvidenceTable) {
-  const EvidenceOptions e = Evidence();
+TEST(OccupancyGridTest, EvidenceTableGraded) {
+  const EvidenceOptions e = GradedEvidence();
   EXPECT_NEAR(VisibleAreaM2(70, 10.0, 1.0), 0.7, 1e-12);
   EXPECT_EQ(OccupancyFromEvidence(0, 10.0, 1.0, e), grid::kOccupancyFree);
   EXPECT_EQ(OccupancyFromEvidence(19, 10.0, 1.0, e), grid::kOccupancyFree);  // too few pixels
@@ -44,6 +51,16 @@ TEST(OccupancyGridTest, EvidenceTable) {
   EXPECT_FALSE(IsObstacleCell(100, 0.0, 1.0, e));
 }
 
+// Trinary (the default): the same cells, each obstacle cell 100.
+TEST(OccupancyGridTest, EvidenceTableTrinary) {
+  const EvidenceOptions e = Evidence();
+  ASSERT_EQ(e.cell_values, CellValues::kTrinary);
+  EXPECT_EQ(OccupancyFromEvidence(19, 10.0, 1.0, e), grid::kOccupancyFree);
+  EXPECT_EQ(OccupancyFromEvidence(20, 10.0, 1.0, e), grid::kOccupancyObstacle);
+  EXPECT_EQ(OccupancyFromEvidence(70, 10.0, 1.0, e), grid::kOccupancyObstacle);
+  EXPECT_EQ(OccupancyFromEvidence(70, 20.0, 1.0, e), grid::kOccupancyFree);
+}
+
 TEST(OccupancyGridTest, CellValuesFreeInFrontUnknownBehind) {
   XhMap m = SmallMap();
   for (auto& f : m.floor_counts) f = 10;     // floor seen everywhere
@@ -51,7 +68,7 @@ TEST(OccupancyGridTest, CellValuesFreeInFrontUnknownBehind) {
   SetCell(m, 1, 0, 200, 15.0, 10.0);         // a farther one behind it
   m.floor_counts[m.layout.Index(2, 4)] = 2;  // band 2, nearest bin: too little floor
   std::vector<std::int8_t> v;
-  XhCellValues(m, 1.0, Evidence(), v);
+  XhCellValues(m, 1.0, GradedEvidence(), v);
   const XhMapLayout& l = m.layout;
   EXPECT_EQ(v[l.Index(1, 4)], grid::kOccupancyFree);  // nearer than the obstacle
   EXPECT_EQ(v[l.Index(1, 3)], grid::kOccupancyFree);

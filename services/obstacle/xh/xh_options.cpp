@@ -163,6 +163,10 @@ PipelineOptions CreatePipelineOptions(const Dictionary& d) {
   if (o.evidence.saturation_area_m2 <= o.evidence.occupied_min_area_m2) {
     throw evidence.Error("saturation_area_m2", "must be above occupied_min_area_m2");
   }
+  o.evidence.cell_values =
+      evidence.GetChoice("cell_values", "trinary", {"trinary", "graded"}) == "graded"
+          ? CellValues::kGraded
+          : CellValues::kTrinary;
 
   const Dictionary grid = d.GetDictionary("grid");
   o.grid.resolution_m = grid.GetDouble("resolution_m", {0.001, 100.0});

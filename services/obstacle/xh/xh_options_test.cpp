@@ -53,7 +53,21 @@ TEST(XhOptionsTest, ShippedPipelineLoads) {
   EXPECT_EQ(o.grid.width_cells, 80);
   EXPECT_NEAR(o.grid.origin_y_m, -4.0, kPrecision);
   EXPECT_NEAR(o.evidence.occupied_min_area_m2, 0.004, kPrecision);
+  EXPECT_EQ(o.evidence.cell_values, CellValues::kTrinary);
   EXPECT_NO_THROW(Pipeline{o});
+}
+
+TEST(XhOptionsTest, CellValuesChoice) {
+  EXPECT_EQ(
+      FromText(PipelineWith("cell_values: trinary", "cell_values: graded")).evidence.cell_values,
+      CellValues::kGraded);
+  // Left out: trinary, what Nav2 reads with its defaults.
+  EXPECT_EQ(FromText(PipelineWith("  cell_values: trinary\n", "")).evidence.cell_values,
+            CellValues::kTrinary);
+  const std::string error = ErrorOf<ConfigError>(
+      [] { FromText(PipelineWith("cell_values: trinary", "cell_values: binary")); });
+  EXPECT_NE(error.find("evidence.cell_values"), std::string::npos) << error;
+  EXPECT_NE(error.find("graded"), std::string::npos) << error;
 }
 
 TEST(XhOptionsTest, ShippedCalibrationLoads) {
