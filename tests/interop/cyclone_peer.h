@@ -41,6 +41,7 @@ typedef struct {
   const char* config_path; /* NULL: CYCLONEDDS_URI or Cyclone's defaults */
   const char* corrupt;     /* NULL, or the field a sender writes wrong */
   bool live;               /* recv-grid: a live service's grid, not the pattern */
+  double rate_hz;          /* send-disparity: images a second */
 } PeerOptions;
 
 typedef struct {
@@ -106,7 +107,8 @@ int SendGrid(const PeerOptions* options, const Peer* peer);
 bool CheckDisparity(const stereo_msgs_msg_dds__DisparityImage_* disparity);
 void PrintDisparityOk(const stereo_msgs_msg_dds__DisparityImage_* disparity, const char* topic,
                       int32_t count);
-/* Waits for a reader, then writes options->count images 50 ms apart. */
+/* Waits for a reader, then writes options->count images at options->rate_hz,
+ * on a fixed schedule (a late write does not push the later ones back). */
 int SendDisparity(const PeerOptions* options, const Peer* peer);
 
 #endif /* XHMAP_INTEROP_CYCLONE_PEER_H_ */

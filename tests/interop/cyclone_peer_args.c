@@ -10,6 +10,7 @@
 
 static const double kDefaultTimeoutS = 10.0;
 static const int32_t kDefaultDisparityWrites = 20;
+static const double kDefaultDisparityRateHz = 20.0;
 
 static void PrintUsage(FILE* out) {
   fprintf(out,
@@ -19,12 +20,13 @@ static void PrintUsage(FILE* out) {
           "  --topic   full DDS topic name, e.g. rt/obstacles/grid\n"
           "  --timeout seconds to wait for a match or a sample (default %.0f)\n"
           "  --count   samples to write or to check (default: send-disparity %d, others 1)\n"
+          "  --rate    send-disparity: images a second, in (0, 1000] (default %.0f)\n"
           "  --config  Cyclone DDS XML configuration file (default: CYCLONEDDS_URI)\n"
           "  --live 1  recv-grid: accept any well-formed grid (a running service's): frame_id\n"
           "            set, data = width * height cells in -1..100, unit origin quaternion\n"
           "  --corrupt send one field wrong: header.frame_id | info.resolution | data (grid),\n"
           "            image.encoding | image.data | delta_d (disparity)\n",
-          kProgram, kDefaultTimeoutS, (int)kDefaultDisparityWrites);
+          kProgram, kDefaultTimeoutS, (int)kDefaultDisparityWrites, kDefaultDisparityRateHz);
 }
 
 static bool UsageError(const char* message, const char* value) {
@@ -48,12 +50,13 @@ static bool ParseInt(const char* text, long min, long max, int32_t* out) {
   return true;
 }
 
-static bool ParseSeconds(const char* text, double* out) {
+/* A number in (0, max]. */
+static bool ParsePositive(const char* text, double max, double* out) {
   char* end = NULL;
   errno = 0;
   const double value = strtod(text, &end);
   /* Written so that NaN fails too. */
-  if (errno != 0 || end == text || *end != '\0' || !(value > 0.0 && value <= 86400.0)) {
+  if (errno != 0 || end == text || *end != '\0' || !(value > 0.0 && value <= max)) {
     return false;
   }
   *out = value;
@@ -68,6 +71,7 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
   options->config_path = NULL;
   options->corrupt = NULL;
   options->live = false;
+  options->rate_hz = 0.0;
   if (argc < 2) {
     return UsageError("missing MODE", NULL);
   }
@@ -99,12 +103,16 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
       }
       options->topic = value;
     } else if (strcmp(flag, "--timeout") == 0) {
-      if (!ParseSeconds(value, &options->timeout_s)) {
+      if (!ParsePositive(value, 86400.0, &options->timeout_s)) {
         return UsageError("--timeout must be a number of seconds in (0, 86400]", value);
       }
     } else if (strcmp(flag, "--count") == 0) {
       if (!ParseInt(value, 1, 100000, &options->count)) {
         return UsageError("--count must be an integer in 1..100000", value);
+      }
+    } else if (strcmp(flag, "--rate") == 0) {
+      if (!ParsePositive(value, 1000.0, &options->rate_hz)) {
+        return UsageError("--rate must be a number of images a second in (0, 1000]", value);
       }
     } else if (strcmp(flag, "--config") == 0) {
       FILE* file = fopen(value, "r");
@@ -144,6 +152,12 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
     if (!known) {
       return UsageError("--corrupt names no field this mode can corrupt", options->corrupt);
     }
+  }
+  if (options->rate_hz != 0.0 && options->mode != kModeSendDisparity) {
+    return UsageError("--rate applies to send-disparity only", NULL);
+  }
+  if (options->rate_hz == 0.0) {
+    options->rate_hz = kDefaultDisparityRateHz;
   }
   if (options->count == 0) {
     options->count = options->mode == kModeSendDisparity ? kDefaultDisparityWrites : 1;

@@ -11,8 +11,6 @@
 #include "tests/interop/cyclone_peer.h"
 #include "tests/interop/interop_pattern.h"
 
-static const dds_duration_t kDisparityPeriod = DDS_MSECS(50);
-
 static void FillDisparity(stereo_msgs_msg_dds__DisparityImage_* disparity, char* frame_id,
                           char* encoding, uint8_t* pixels) {
   memset(disparity, 0, sizeof *disparity);
@@ -135,9 +133,12 @@ int SendDisparity(const PeerOptions* options, const Peer* peer) {
     CorruptDisparity(&disparity, options->corrupt);
   }
   int result = kExitOk;
+  const dds_duration_t period = (dds_duration_t)(1e9 / options->rate_hz);
+  const dds_time_t start = dds_time();
   for (int32_t i = 0; i < options->count; ++i) {
-    if (i > 0) {
-      dds_sleepfor(kDisparityPeriod);
+    const dds_duration_t wait = start + i * period - dds_time();
+    if (wait > 0) {
+      dds_sleepfor(wait);
     }
     if (!DdsOk(dds_write(peer->endpoint, &disparity), "dds_write")) {
       result = kExitDdsError;
@@ -148,8 +149,9 @@ int SendDisparity(const PeerOptions* options, const Peer* peer) {
   if (result != kExitOk) {
     return result;
   }
-  printf("WROTE DisparityImage %ux%u x%d on %s\n", XHMAP_INTEROP_DISPARITY_WIDTH,
-         XHMAP_INTEROP_DISPARITY_HEIGHT, (int)options->count, options->topic);
+  printf("WROTE DisparityImage %ux%u x%d at %.6g Hz in %.3f s on %s\n",
+         XHMAP_INTEROP_DISPARITY_WIDTH, XHMAP_INTEROP_DISPARITY_HEIGHT, (int)options->count,
+         options->rate_hz, (double)(dds_time() - start) * 1e-9, options->topic);
   dds_sleepfor(kLinger);
   return kExitOk;
 }

@@ -18,6 +18,9 @@ xhmap_service_probe and checks one scenario:
   restart     restart the obstacle service, stop the camera, and a probe that
               joins afterwards still receives the last grid (transient local)
   cyclone     a Cyclone DDS reader receives the live grid
+  cyclone_rate
+              a Cyclone DDS writer sends 640x480 32FC1 disparity at 30 Hz over
+              UDP: at least 95 % of the frames become grids (DELIVERY line)
   hostile     malformed disparity samples are counted on diagnostics and
               good frames keep being served
   hostile_bytes
@@ -54,6 +57,7 @@ SCENARIOS = {
     "tilt_kill_rolled": lambda run: tilt_kill.scenario_tilt_kill(run, rolled=True),
     "restart": basic.scenario_restart,
     "cyclone": basic.scenario_cyclone,
+    "cyclone_rate": basic.scenario_cyclone_rate,
     "hostile": hostile.scenario_hostile,
     "hostile_bytes": hostile.scenario_hostile_bytes,
     "kill_cycle": kill_cycle.scenario_kill_cycle,

@@ -2,7 +2,7 @@
 # writer and reader from XML profile names, status-event counting, ROS 2
 # environment variables, and stop on SIGINT/SIGTERM.
 add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
-                             sequence_checks.cpp shm_cleanup.cpp)
+                             sequence_checks.cpp shm_cleanup.cpp socket_buffers.cpp)
 target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads)
 # Position independent: the Python listeners' shared library links it.
@@ -15,6 +15,10 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_dds_test
                   SOURCES events_test.cpp stop_signal_test.cpp
                   LIBRARIES xhmap_dds)
+  xhmap_add_gtest(NAME xhmap_dds_socket_buffers_test SOURCES socket_buffers_test.cpp
+                  LIBRARIES xhmap_dds xhmap_test_support)
+  target_compile_definitions(xhmap_dds_socket_buffers_test PRIVATE
+    XHMAP_QOS_PROFILES_FILE="${XHMAP_QOS_PROFILES_FILE}")
   xhmap_add_gtest(NAME xhmap_dds_shm_cleanup_test SOURCES shm_cleanup_test.cpp
                   LIBRARIES xhmap_dds xhmap_test_support)
 endif()

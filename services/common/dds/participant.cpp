@@ -3,6 +3,8 @@
 #include <fastrtps/types/TypesBase.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "services/common/dds/socket_buffers.h"
+
 namespace xhmap::dds {
 
 namespace edds = eprosima::fastdds::dds;
@@ -18,6 +20,23 @@ void LoadProfilesFile(const std::string& path) {
   }
   loaded = path;
 }
+
+namespace {
+
+// Once per process: the kernel limit is the same for every participant.
+void WarnOfSmallReceiveBuffers(const edds::DomainParticipantQos& qos) {
+  static std::once_flag once;
+  const std::uint32_t requested = RequestedReceiveBuffer(qos);
+  if (requested == 0) return;
+  std::call_once(once, [requested] {
+    const auto limit = ReadReceiveBufferLimit(kReceiveBufferLimitFile);
+    if (!limit) return;
+    const std::string warning = ReceiveBufferWarning(requested, *limit);
+    if (!warning.empty()) Log().Warn("socket_buffers", warning);
+  });
+}
+
+}  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   if (options.domain_id < 0 || options.domain_id > 232) {
@@ -41,6 +60,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
         ")");
   }
   qos.name(options.name);
+  WarnOfSmallReceiveBuffers(qos);
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options.domain_id) +

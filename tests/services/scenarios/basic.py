@@ -1,5 +1,6 @@
 """The services running together: grids and tracks, a stopped and restarted
-tilt service, a restarted obstacle service, a Cyclone DDS reader."""
+tilt service, a restarted obstacle service, a Cyclone DDS reader and
+writer."""
 import math
 import signal
 import time
@@ -94,3 +95,46 @@ def scenario_cyclone(run):
     run.check(status == 0 and
               any(l.startswith("OK OccupancyGrid 80x80 live") for l in peer.lines()),
               "a Cyclone DDS reader receives the live 80x80 grid")
+
+
+# A ROS 2 stereo pipeline on rmw_cyclonedds: 640x480 32FC1 at 30 Hz, over
+# UDP (no shared memory across vendors), each frame a burst of ~20 datagrams.
+CYCLONE_FRAMES = 150
+CYCLONE_RATE_HZ = 30
+MIN_DELIVERY = 0.95
+
+
+def obstacle_frames(watch):
+    """The obstacle service's frame count in its last diagnostics, or None."""
+    reports = probe.diags(watch.lines(), "xhmap_obstacles")
+    return reports[-1].number("frames") if reports else None
+
+
+def scenario_cyclone_rate(run):
+    """A Cyclone DDS writer sends disparity at 30 Hz: the obstacle service
+    makes a grid of at least 95 % of the frames."""
+    run.start("obstacles")
+    watch = run.probe(90)
+    if not run.check(run.wait_for(watch, r"^DIAG name=xhmap_obstacles ", 30) is not None,
+                     "the obstacle service reports diagnostics"):
+        return
+    before = obstacle_frames(watch)
+    sender = run.spawn("cyclone", [run.bin("tests/interop/xhmap_cyclone_peer"), "send-disparity",
+                                   "--domain", str(run.domain), "--topic", "rt/stereo/disparity",
+                                   "--rate", str(CYCLONE_RATE_HZ), "--count",
+                                   str(CYCLONE_FRAMES), "--timeout", "30"])
+    status = sender.wait(60)
+    run.check(status == 0 and any(l.startswith("WROTE ") for l in sender.lines()),
+              "the Cyclone writer sent %d frames at %d Hz: %s"
+              % (CYCLONE_FRAMES, CYCLONE_RATE_HZ, sender.lines()[-1:]))
+    # Diagnostics come once a second: the first one that starts after the
+    # last frame counts all of them.
+    mark = watch.line_count()
+    run.wait_for(watch, r"^DIAG name=xhmap_obstacles ", 5, mark)
+    run.wait_for(watch, r"^DIAG name=xhmap_obstacles ", 5, watch.line_count())
+    made = obstacle_frames(watch) - before
+    print("DELIVERY cyclone %d Hz: %d frames sent, %d grids made (%.1f %%)"
+          % (CYCLONE_RATE_HZ, CYCLONE_FRAMES, made, 100.0 * made / CYCLONE_FRAMES), flush=True)
+    run.check(made >= MIN_DELIVERY * CYCLONE_FRAMES,
+              "at least %.0f %% of the frames became grids" % (100 * MIN_DELIVERY))
+    run.check(made <= CYCLONE_FRAMES, "no more grids than frames")
