@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "services/obstacle/ukf/sigma_schemes_testing.h"
+
 namespace xhmap::ukf {
 namespace {
 
@@ -107,11 +109,7 @@ TEST_P(SigmaPointsMomentsTest, RecoversMeanAndCovariance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, SigmaPointsMomentsTest,
-                         ::testing::Values(SigmaPointOptions{SigmaScheme::kSimon, 1, 2, 0},
-                                           SigmaPointOptions{SigmaScheme::kJulier, 1, 2, 1},
-                                           SigmaPointOptions{SigmaScheme::kJulier, 1, 2, -1},
-                                           SigmaPointOptions{SigmaScheme::kMerwe, 0.5, 2, 1},
-                                           SigmaPointOptions{SigmaScheme::kMerwe, 1e-3, 2, 0}));
+                         ::testing::ValuesIn(testing::TestSchemes()), testing::SchemeTestName);
 
 TEST(SigmaPointsTest, RefusesNonPositiveDefiniteCovariance) {
   const auto w = ComputeSigmaWeights<2>({});

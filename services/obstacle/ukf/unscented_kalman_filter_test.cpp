@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 
 #include "services/common/testing/allocation_counter.h"
+#include "services/obstacle/ukf/sigma_schemes_testing.h"
 #include "services/obstacle/ukf/stereo_models.h"
 
 namespace xhmap::ukf {
@@ -85,11 +87,7 @@ TEST_P(LinearEquivalenceTest, MatchesLinearKalmanFilter) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, LinearEquivalenceTest,
-                         ::testing::Values(SigmaPointOptions{SigmaScheme::kSimon, 1, 2, 0},
-                                           SigmaPointOptions{SigmaScheme::kJulier, 1, 2, 0.5},
-                                           SigmaPointOptions{SigmaScheme::kJulier, 1, 2, -1},
-                                           SigmaPointOptions{SigmaScheme::kMerwe, 0.5, 2, 0},
-                                           SigmaPointOptions{SigmaScheme::kMerwe, 1e-3, 2, 0}));
+                         ::testing::ValuesIn(testing::TestSchemes()), testing::SchemeTestName);
 
 ConstantPositionMeasurement PaperMeasurement() {
   ConstantPositionMeasurement h;
@@ -273,6 +271,34 @@ double ChiSquareQuantile(double k, double z) {
 }
 constexpr double kZ975 = 1.959964;
 
+// Normalised estimation error squared of the filter's state against 'truth'.
+template <typename Filter, typename State>
+double Nees(const Filter& ukf, const State& truth) {
+  const State e = truth - ukf.state();
+  return e.dot(ukf.covariance().llt().solve(e));
+}
+
+// The average NEES per step of 'runs' runs of a 'dim'-state filter against
+// its two-sided 95% chi-square bounds.
+struct NeesBounds {
+  double lo = 0.0;
+  double hi = 0.0;
+  int steps_inside = 0;
+  double mean = 0.0;  // over all steps
+};
+
+NeesBounds CheckNeesBounds(const std::vector<double>& nees_sum, int runs, int dim) {
+  NeesBounds b;
+  b.lo = ChiSquareQuantile(double(dim) * runs, -kZ975) / runs;
+  b.hi = ChiSquareQuantile(double(dim) * runs, kZ975) / runs;
+  for (const double sum : nees_sum) {
+    const double anees = sum / runs;
+    b.mean += anees / nees_sum.size();
+    if (anees >= b.lo && anees <= b.hi) ++b.steps_inside;
+  }
+  return b;
+}
+
 class ConsistencyTest : public ::testing::TestWithParam<SigmaPointOptions> {};
 
 // Truth drawn from the filter's prior and propagated with the modelled
@@ -312,94 +338,67 @@ TEST_P(ConsistencyTest, ConstantVelocityNeesWithinChiSquareBounds) {
       y += Eigen::Vector2d(0.3 * normal(rng), 1.0 * normal(rng));
       ASSERT_EQ(ukf.Predict(ConstantVelocityModel{}, kDt, Q), Status::kOk);
       ASSERT_EQ(ukf.Update(h, y, R), Status::kOk);
-      const Eigen::Vector4d e = truth - ukf.state();
-      nees_sum[k] += e.dot(ukf.covariance().llt().solve(e));
+      nees_sum[k] += Nees(ukf, truth);
     }
   }
-  const double lo = ChiSquareQuantile(4.0 * kRuns, -kZ975) / kRuns;
-  const double hi = ChiSquareQuantile(4.0 * kRuns, kZ975) / kRuns;
-  int inside = 0;
-  double total = 0.0;
-  for (int k = 0; k < kSteps; ++k) {
-    const double anees = nees_sum[k] / kRuns;
-    total += anees;
-    if (anees >= lo && anees <= hi) ++inside;
-  }
+  const NeesBounds b = CheckNeesBounds(nees_sum, kRuns, 4);
   // 95% bounds: expect about 57 of 60 steps inside; demand 51.
-  EXPECT_GE(inside, 51) << "bounds [" << lo << ", " << hi << "], mean " << total / kSteps;
-  EXPECT_NEAR(total / kSteps, 4.0, 0.4);
+  EXPECT_GE(b.steps_inside, 51) << "bounds [" << b.lo << ", " << b.hi << "], mean " << b.mean;
+  EXPECT_NEAR(b.mean, 4.0, 0.4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, ConsistencyTest,
                          ::testing::Values(SigmaPointOptions{SigmaScheme::kSimon, 1, 2, 0},
                                            SigmaPointOptions{SigmaScheme::kJulier, 1, 2, -1},
-                                           SigmaPointOptions{SigmaScheme::kMerwe, 1.0, 2, 0}));
+                                           SigmaPointOptions{SigmaScheme::kMerwe, 1.0, 2, 0}),
+                         testing::SchemeTestName);
 
-// The paper's 2-state model, a static point at 1.5 m and 2% disparity noise.
-TEST(ConsistencyTest, ConstantPositionNeesWithinChiSquareBounds) {
-  constexpr int kRuns = 200;
-  constexpr int kSteps = 40;
+// The paper's 2-state model: a point near 1.5 m seen with 3 px disparity
+// noise (2%) and 1 px column noise, filtered with measurement noise 'R'.
+// With 'walk' the point moves by the filter's process noise each step. Adds
+// each step's NEES of every run to 'nees_sum' (one entry per step).
+void SimulatePaperPoint(int runs, const Eigen::Matrix2d& R, bool walk,
+                        std::vector<double>& nees_sum) {
   auto h = PaperMeasurement();
   const double fb = h.camera.focal_px * h.camera.baseline_m;
   const Eigen::Vector2d prior_mean(1.5, 0.015);
   const Eigen::Matrix2d prior_cov = Eigen::Vector2d(0.03 * 0.03, 0.002 * 0.002).asDiagonal();
-  const Eigen::Matrix2d R = Eigen::Vector2d(3.0 * 3.0, 1.0).asDiagonal();
   const Eigen::Matrix2d Q = Eigen::Vector2d(1e-6, 1e-8).asDiagonal();
   std::mt19937_64 rng(99);
   std::normal_distribution<double> normal;
-  std::vector<double> nees_sum(kSteps, 0.0);
-  for (int run = 0; run < kRuns; ++run) {
+  for (int run = 0; run < runs; ++run) {
     Eigen::Vector2d truth = prior_mean + Eigen::Vector2d(0.03 * normal(rng), 0.002 * normal(rng));
     ConstantPositionFilter ukf;
     ASSERT_EQ(ukf.Reset(prior_mean, prior_cov), Status::kOk);
-    for (int k = 0; k < kSteps; ++k) {
-      truth += Eigen::Vector2d(1e-3 * normal(rng), 1e-4 * normal(rng));
+    for (double& step_sum : nees_sum) {
+      if (walk) truth += Eigen::Vector2d(1e-3 * normal(rng), 1e-4 * normal(rng));
       const Eigen::Vector2d y(fb / truth[0] + 3.0 * normal(rng),
                               h.camera.focal_px * truth[1] / truth[0] + normal(rng));
       ASSERT_EQ(ukf.Predict(ConstantPositionModel{}, 1.0, Q), Status::kOk);
       ASSERT_EQ(ukf.Update(h, y, R), Status::kOk);
-      const Eigen::Vector2d e = truth - ukf.state();
-      nees_sum[k] += e.dot(ukf.covariance().llt().solve(e));
+      step_sum += Nees(ukf, truth);
     }
   }
-  const double lo = ChiSquareQuantile(2.0 * kRuns, -kZ975) / kRuns;
-  const double hi = ChiSquareQuantile(2.0 * kRuns, kZ975) / kRuns;
-  int inside = 0;
-  for (int k = 0; k < kSteps; ++k) {
-    const double anees = nees_sum[k] / kRuns;
-    if (anees >= lo && anees <= hi) ++inside;
-  }
-  EXPECT_GE(inside, 34) << "bounds [" << lo << ", " << hi << "]";
+}
+
+TEST(ConsistencyTest, ConstantPositionNeesWithinChiSquareBounds) {
+  constexpr int kRuns = 200;
+  std::vector<double> nees_sum(40, 0.0);
+  ASSERT_NO_FATAL_FAILURE(
+      SimulatePaperPoint(kRuns, Eigen::Vector2d(3.0 * 3.0, 1.0).asDiagonal(), true, nees_sum));
+  const NeesBounds b = CheckNeesBounds(nees_sum, kRuns, 2);
+  EXPECT_GE(b.steps_inside, 34) << "bounds [" << b.lo << ", " << b.hi << "]";
 }
 
 // A deliberately overconfident filter (R 100x too small) must fail the same
 // check, so the check can fail.
 TEST(ConsistencyTest, OverconfidentFilterFailsTheCheck) {
   constexpr int kRuns = 100;
-  constexpr int kSteps = 20;
-  auto h = PaperMeasurement();
-  const double fb = h.camera.focal_px * h.camera.baseline_m;
-  const Eigen::Vector2d prior_mean(1.5, 0.015);
-  const Eigen::Matrix2d prior_cov = Eigen::Vector2d(0.03 * 0.03, 0.002 * 0.002).asDiagonal();
-  const Eigen::Matrix2d R = Eigen::Vector2d(0.09, 0.01).asDiagonal();
-  const Eigen::Matrix2d Q = Eigen::Vector2d(1e-6, 1e-8).asDiagonal();
-  std::mt19937_64 rng(99);
-  std::normal_distribution<double> normal;
-  double nees_total = 0.0;
-  for (int run = 0; run < kRuns; ++run) {
-    Eigen::Vector2d truth = prior_mean + Eigen::Vector2d(0.03 * normal(rng), 0.002 * normal(rng));
-    ConstantPositionFilter ukf;
-    ASSERT_EQ(ukf.Reset(prior_mean, prior_cov), Status::kOk);
-    for (int k = 0; k < kSteps; ++k) {
-      const Eigen::Vector2d y(fb / truth[0] + 3.0 * normal(rng),
-                              h.camera.focal_px * truth[1] / truth[0] + normal(rng));
-      ASSERT_EQ(ukf.Predict(ConstantPositionModel{}, 1.0, Q), Status::kOk);
-      ASSERT_EQ(ukf.Update(h, y, R), Status::kOk);
-      const Eigen::Vector2d e = truth - ukf.state();
-      nees_total += e.dot(ukf.covariance().llt().solve(e));
-    }
-  }
-  EXPECT_GT(nees_total / (kRuns * kSteps), 2.0 * ChiSquareQuantile(2.0 * kRuns, kZ975) / kRuns);
+  std::vector<double> nees_sum(20, 0.0);
+  ASSERT_NO_FATAL_FAILURE(
+      SimulatePaperPoint(kRuns, Eigen::Vector2d(0.09, 0.01).asDiagonal(), false, nees_sum));
+  const NeesBounds b = CheckNeesBounds(nees_sum, kRuns, 2);
+  EXPECT_GT(b.mean, 2.0 * b.hi);
 }
 
 }  // namespace
