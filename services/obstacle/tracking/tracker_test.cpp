@@ -294,36 +294,45 @@ TEST(TrackerTest, BadFramesChangeNothing) {
   EXPECT_STREQ(ToString(FrameStatus::kTimeWentBack), "time before the previous frame");
 }
 
-TEST(TrackerTest, AStepBackUpToTheResetThresholdIsRefused) {
-  TrackerOptions o;
-  o.reset_after_time_jump_s = 1.0;
-  Tracker tracker(o);
-  const Truth truth{0.0, 3.0, 0.0, 0.0};
-  ASSERT_EQ(tracker.Step(10.0, TestCamera(), {Exact(truth)}).status, FrameStatus::kOk);
-  const FrameResult r = tracker.Step(9.0, TestCamera(), {Exact(truth)});
+// A tracker that starts again after a step back of more than 1 s, fed one
+// static obstacle 3 m ahead.
+class TrackerTimeJumpTest : public ::testing::Test {
+ protected:
+  static TrackerOptions Options() {
+    TrackerOptions o;
+    o.reset_after_time_jump_s = 1.0;
+    return o;
+  }
+
+  FrameResult StepAt(double time_s) {
+    return tracker_.Step(time_s, TestCamera(), {Exact({0.0, 3.0, 0.0, 0.0})});
+  }
+
+  Tracker tracker_{Options()};
+};
+
+TEST_F(TrackerTimeJumpTest, AStepBackUpToTheResetThresholdIsRefused) {
+  ASSERT_EQ(StepAt(10.0).status, FrameStatus::kOk);
+  const FrameResult r = StepAt(9.0);
   EXPECT_EQ(r.status, FrameStatus::kTimeWentBack);
   EXPECT_FALSE(r.reset);
-  EXPECT_EQ(tracker.tracks().size(), 1u);
+  EXPECT_EQ(tracker_.tracks().size(), 1u);
 }
 
-TEST(TrackerTest, AJumpBackBeyondTheThresholdStartsTrackingAgain) {
+TEST_F(TrackerTimeJumpTest, AJumpBackBeyondTheThresholdStartsTrackingAgain) {
   // A frame stamped far in the future, then the real clock again: tracking
   // must not freeze for good.
-  TrackerOptions o;
-  o.reset_after_time_jump_s = 1.0;
-  Tracker tracker(o);
-  const Truth truth{0.0, 3.0, 0.0, 0.0};
-  ASSERT_EQ(tracker.Step(2147483647.0, TestCamera(), {Exact(truth)}).status, FrameStatus::kOk);
-  ASSERT_EQ(tracker.tracks().size(), 1u);
-  const std::uint64_t old_id = tracker.tracks()[0].id;
-  const FrameResult r = tracker.Step(100.0, TestCamera(), {Exact(truth)});
+  ASSERT_EQ(StepAt(2147483647.0).status, FrameStatus::kOk);
+  ASSERT_EQ(tracker_.tracks().size(), 1u);
+  const std::uint64_t old_id = tracker_.tracks()[0].id;
+  const FrameResult r = StepAt(100.0);
   EXPECT_EQ(r.status, FrameStatus::kOk);
   EXPECT_TRUE(r.reset);
-  ASSERT_EQ(tracker.tracks().size(), 1u);  // born again from this frame
-  EXPECT_GT(tracker.tracks()[0].id, old_id);
-  EXPECT_EQ(tracker.Step(100.1, TestCamera(), {Exact(truth)}).status, FrameStatus::kOk);
+  ASSERT_EQ(tracker_.tracks().size(), 1u);  // born again from this frame
+  EXPECT_GT(tracker_.tracks()[0].id, old_id);
+  EXPECT_EQ(StepAt(100.1).status, FrameStatus::kOk);
   // Just past the threshold.
-  EXPECT_TRUE(tracker.Step(100.1 - 1.001, TestCamera(), {Exact(truth)}).reset);
+  EXPECT_TRUE(StepAt(100.1 - 1.001).reset);
 }
 
 TEST(TrackerTest, CapacityLimitsBirths) {
