@@ -1,5 +1,7 @@
 #include "services/obstacle/tilt_history.h"
 
+#include <initializer_list>
+
 #include <gtest/gtest.h>
 
 namespace xhmap::obstacle {
@@ -7,11 +9,15 @@ namespace {
 
 geometry::RollPitch Roll(double r) { return geometry::RollPitch{r, 0.0}; }
 
-TEST(TiltHistoryTest, PairsWithNewestNotAfter) {
+// A history of roll = stamp / 10 added at 'stamps' in that order.
+TiltHistory RollTenthsAt(std::initializer_list<double> stamps) {
   TiltHistory h;
-  h.Add(1.0, Roll(0.1));
-  h.Add(2.0, Roll(0.2));
-  h.Add(3.0, Roll(0.3));
+  for (const double stamp : stamps) h.Add(stamp, Roll(stamp / 10.0));
+  return h;
+}
+
+TEST(TiltHistoryTest, PairsWithNewestNotAfter) {
+  const TiltHistory h = RollTenthsAt({1.0, 2.0, 3.0});
   geometry::RollPitch t;
   double stamp = 0;
   ASSERT_TRUE(h.At(2.5, t, stamp));
@@ -23,10 +29,7 @@ TEST(TiltHistoryTest, PairsWithNewestNotAfter) {
 }
 
 TEST(TiltHistoryTest, OutOfOrderSamplesAreSorted) {
-  TiltHistory h;
-  h.Add(1.0, Roll(0.1));
-  h.Add(3.0, Roll(0.3));
-  h.Add(2.0, Roll(0.2));
+  const TiltHistory h = RollTenthsAt({1.0, 3.0, 2.0});
   geometry::RollPitch t;
   double stamp = 0;
   ASSERT_TRUE(h.At(2.9, t, stamp));
@@ -46,24 +49,30 @@ TEST(TiltHistoryTest, KeepsTheNewestWhenFull) {
   EXPECT_EQ(stamp, static_cast<double>(TiltHistory::kCapacity + 9));
 }
 
-TEST(PairTiltTest, LiveWithinTheTimeout) {
+// One sample (0.05, 0.1) at 10 s, a 0.5 s timeout and the fallback (0, 0.2):
+// live up to the timeout, the fallback past it, the age either way.
+TEST(PairTiltTest, LiveUpToTheTimeoutThenTheFallbackAndItsAge) {
+  struct Case {
+    double frame_s;
+    bool live;
+    double roll_rad;
+    double pitch_rad;
+    double age_s;
+  };
+  const Case cases[] = {{10.3, true, 0.05, 0.1, 0.3},
+                        {10.5, true, 0.05, 0.1, 0.5},  // at the timeout: still live
+                        {10.501, false, 0.0, 0.2, 0.501},
+                        {10.8, false, 0.0, 0.2, 0.8}};
   TiltHistory h;
   h.Add(10.0, geometry::RollPitch{0.05, 0.1});
-  const TiltPairing p = PairTilt(h, 10.3, 0.5, geometry::RollPitch{0.0, 0.2});
-  EXPECT_TRUE(p.live);
-  EXPECT_EQ(p.tilt.roll_rad, 0.05);
-  EXPECT_EQ(p.tilt.pitch_rad, 0.1);
-  EXPECT_NEAR(p.age_s, 0.3, 1e-9);
-}
-
-TEST(PairTiltTest, StaleSampleGivesTheFallbackAndItsAge) {
-  TiltHistory h;
-  h.Add(10.0, geometry::RollPitch{0.05, 0.1});
-  const TiltPairing p = PairTilt(h, 10.8, 0.5, geometry::RollPitch{0.0, 0.2});
-  EXPECT_FALSE(p.live);
-  EXPECT_EQ(p.tilt.roll_rad, 0.0);
-  EXPECT_EQ(p.tilt.pitch_rad, 0.2);
-  EXPECT_NEAR(p.age_s, 0.8, 1e-9);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.frame_s);
+    const TiltPairing p = PairTilt(h, c.frame_s, 0.5, geometry::RollPitch{0.0, 0.2});
+    EXPECT_EQ(p.live, c.live);
+    EXPECT_EQ(p.tilt.roll_rad, c.roll_rad);
+    EXPECT_EQ(p.tilt.pitch_rad, c.pitch_rad);
+    EXPECT_NEAR(p.age_s, c.age_s, 1e-9);
+  }
 }
 
 TEST(PairTiltTest, NoSampleAtOrBeforeTheFrame) {
