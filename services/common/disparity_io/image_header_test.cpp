@@ -42,12 +42,17 @@ class ImageHeaderTest : public ::testing::Test {
 
 using xhmap::testing::ErrorOf;
 
+void ExpectImage(const ImageHeader& h, ImageFileFormat format, int width_px, int height_px,
+                 int channels) {
+  EXPECT_EQ(h.format, format);
+  EXPECT_EQ(h.width_px, width_px);
+  EXPECT_EQ(h.height_px, height_px);
+  EXPECT_EQ(h.channels, channels);
+}
+
 TEST_F(ImageHeaderTest, ReadsPngHeaders) {
   ImageHeader h = ReadImageHeader(WriteImage("g8.png", cv::Mat(3, 5, CV_8UC1, cv::Scalar(7))));
-  EXPECT_EQ(h.format, ImageFileFormat::kPng);
-  EXPECT_EQ(h.width_px, 5);
-  EXPECT_EQ(h.height_px, 3);
-  EXPECT_EQ(h.channels, 1);
+  ExpectImage(h, ImageFileFormat::kPng, 5, 3, 1);
   EXPECT_EQ(h.bit_depth, 8);
   EXPECT_EQ(h.raster_bytes, 0u);
   h = ReadImageHeader(WriteImage("g16.png", cv::Mat(2, 9, CV_16UC1, cv::Scalar(700))));
@@ -61,9 +66,7 @@ TEST_F(ImageHeaderTest, ReadsPngHeaders) {
 TEST_F(ImageHeaderTest, ReadsPnmHeadersWithComments) {
   ImageHeader h = ReadImageHeader(
       WriteBytes("a.pgm", "P5\n# made by hand\n5 3 # size\n255\n" + std::string(15, '\x01')));
-  EXPECT_EQ(h.format, ImageFileFormat::kPnm);
-  EXPECT_EQ(h.width_px, 5);
-  EXPECT_EQ(h.height_px, 3);
+  ExpectImage(h, ImageFileFormat::kPnm, 5, 3, 1);
   EXPECT_EQ(h.bit_depth, 8);
   EXPECT_EQ(h.raster_offset, 33u);
   EXPECT_EQ(h.raster_bytes, 15u);
@@ -81,10 +84,7 @@ TEST_F(ImageHeaderTest, ReadsPnmHeadersWithComments) {
 TEST_F(ImageHeaderTest, ReadsPfmHeader) {
   const ImageHeader h =
       ReadImageHeader(WriteBytes("d.pfm", "Pf\n5 3\n-1.0\n" + std::string(60, '\0')));
-  EXPECT_EQ(h.format, ImageFileFormat::kPfm);
-  EXPECT_EQ(h.width_px, 5);
-  EXPECT_EQ(h.height_px, 3);
-  EXPECT_EQ(h.channels, 1);
+  ExpectImage(h, ImageFileFormat::kPfm, 5, 3, 1);
   EXPECT_EQ(h.pfm_scale, -1.0);
   EXPECT_EQ(h.raster_offset, 12u);
   EXPECT_EQ(h.raster_bytes, 60u);
@@ -129,16 +129,11 @@ TEST_F(ImageHeaderTest, PnmAndPfmSizesArePositiveAndWithinTheFormatsLimit) {
 
 TEST_F(ImageHeaderTest, ReadsJpegAndBmpHeaders) {
   ImageHeader h = ReadImageHeader(WriteImage("a.jpg", cv::Mat(7, 11, CV_8UC1, cv::Scalar(50))));
-  EXPECT_EQ(h.format, ImageFileFormat::kJpeg);
-  EXPECT_EQ(h.width_px, 11);
-  EXPECT_EQ(h.height_px, 7);
-  EXPECT_EQ(h.channels, 1);
+  ExpectImage(h, ImageFileFormat::kJpeg, 11, 7, 1);
   h = ReadImageHeader(WriteImage("c.jpg", cv::Mat(7, 11, CV_8UC3, cv::Scalar(50, 60, 70))));
   EXPECT_EQ(h.channels, 3);
   h = ReadImageHeader(WriteImage("a.bmp", cv::Mat(5, 13, CV_8UC3, cv::Scalar(1, 2, 3))));
-  EXPECT_EQ(h.format, ImageFileFormat::kBmp);
-  EXPECT_EQ(h.width_px, 13);
-  EXPECT_EQ(h.height_px, 5);
+  ExpectImage(h, ImageFileFormat::kBmp, 13, 5, 3);
 }
 
 TEST_F(ImageHeaderTest, RefusesWhatItCannotCheck) {
