@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -87,6 +88,7 @@ bool Prepare(const std::string& frame, FrameRun& run) {
 }
 
 struct RegionResult {
+  std::string name;
   int pixels = 0;            // valid, in the XH-map range
   int in_obstacle_cell = 0;  // their XH-map cell reaches the threshold
   int occupied = 0;          // the grid cell under them is occupied
@@ -105,6 +107,7 @@ RegionResult Evaluate(const FrameRun& run, const PipelineResult& result, const R
   projection.pitch_rad = run.tilt.pitch_rad;
   const double fb = run.geometry.focal_px * run.geometry.baseline_m;
   RegionResult r;
+  r.name = region.name;
   for (int v = region.rect.y; v < region.rect.y + region.rect.height; ++v) {
     for (int u = region.rect.x; u < region.rect.x + region.rect.width; ++u) {
       const float d = run.disparity.at<std::uint8_t>(v, u);
@@ -150,68 +153,78 @@ void WritePictures(const std::string& frame, const FrameRun& run, Pipeline& pipe
   pictures::WritePng(base + "_overlay.png", RenderFloorOverlay(stage, params, 250.0));
 }
 
-TEST(SidewalkTest, Frame4061PavementFreeBushesAndTreeOccupied) {
-  FrameRun run;
-  if (!Prepare("4061", run)) GTEST_SKIP() << "no sidewalk data under " << DataDir();
-  Pipeline pipeline(run.options);
-  const PipelineResult& result = pipeline.Process(run.disparity, run.geometry, run.tilt);
-  WritePictures("4061", run, pipeline, result);
-  // The rig is rolled a few degrees; the calibration finds it.
-  EXPECT_GT(std::abs(run.calibration.estimated_roll_rad), 0.02);
-  EXPECT_GT(run.calibration.inlier_fraction, 0.7);
-  // Near cobblestones in front of the camera, left of the grass.
-  const RegionResult pavement = Evaluate(run, result, {"near pavement", {100, 300, 180, 70}});
-  ASSERT_GT(pavement.pixels, 8000);
-  EXPECT_LT(pavement.in_obstacle_cell, 0.02 * pavement.pixels);
-  EXPECT_EQ(pavement.occupied, 0);
-  EXPECT_GT(pavement.free, 0.9 * pavement.pixels);
-  // Far pavement under the trees, and the grass on the right: ground too.
-  const RegionResult far = Evaluate(run, result, {"middle pavement", {150, 240, 150, 40}});
-  EXPECT_LT(far.in_obstacle_cell, 0.05 * far.pixels);
-  const RegionResult grass = Evaluate(run, result, {"grass, right", {360, 250, 130, 60}});
-  EXPECT_LT(grass.in_obstacle_cell, 0.1 * grass.pixels);
-  // The bush on the left and the tree trunk on the right.
-  const RegionResult bush = Evaluate(run, result, {"bush, left", {5, 165, 55, 70}});
-  ASSERT_GT(bush.pixels, 2000);
-  EXPECT_GT(bush.in_obstacle_cell, 0.8 * bush.pixels);
-  EXPECT_GT(bush.occupied, 0.8 * bush.pixels);
-  const RegionResult trunk = Evaluate(run, result, {"tree trunk, right", {410, 60, 25, 110}});
-  ASSERT_GT(trunk.pixels, 1000);
-  EXPECT_GT(trunk.in_obstacle_cell, 0.8 * trunk.pixels);
-  EXPECT_GT(trunk.occupied, 0.8 * trunk.pixels);
+// Ground the grid must show free: nearly no pixel in an obstacle cell, none
+// under an occupied grid cell, nine in ten under free ones.
+void ExpectFreeGround(const RegionResult& r, int min_pixels) {
+  SCOPED_TRACE(r.name);
+  ASSERT_GT(r.pixels, min_pixels);
+  EXPECT_LT(r.in_obstacle_cell, 0.02 * r.pixels);
+  EXPECT_EQ(r.occupied, 0);
+  EXPECT_GT(r.free, 0.9 * r.pixels);
 }
 
-TEST(SidewalkTest, Frame5642PavementFreeWallTreesShrubsOccupied) {
-  FrameRun run;
-  if (!Prepare("5642", run)) GTEST_SKIP() << "no sidewalk data under " << DataDir();
-  Pipeline pipeline(run.options);
-  const PipelineResult& result = pipeline.Process(run.disparity, run.geometry, run.tilt);
-  WritePictures("5642", run, pipeline, result);
-  EXPECT_GT(std::abs(run.calibration.estimated_roll_rad), 0.05);
-  EXPECT_GT(run.calibration.inlier_fraction, 0.8);
-  const RegionResult pavement = Evaluate(run, result, {"near pavement", {120, 300, 200, 70}});
-  ASSERT_GT(pavement.pixels, 8000);
-  EXPECT_LT(pavement.in_obstacle_cell, 0.02 * pavement.pixels);
-  EXPECT_EQ(pavement.occupied, 0);
-  EXPECT_GT(pavement.free, 0.9 * pavement.pixels);
+// An obstacle: more than 'share' of its pixels in obstacle cells and under
+// occupied grid cells.
+void ExpectOccupied(const RegionResult& r, int min_pixels, double share) {
+  SCOPED_TRACE(r.name);
+  ASSERT_GT(r.pixels, min_pixels);
+  EXPECT_GT(r.in_obstacle_cell, share * r.pixels);
+  EXPECT_GT(r.occupied, share * r.pixels);
+}
+
+class SidewalkTest : public ::testing::Test {
+ protected:
+  // Calibrates and processes a frame and writes its pictures; false when the
+  // data is not there.
+  bool Run(const std::string& frame) {
+    if (!Prepare(frame, run_)) return false;
+    pipeline_.emplace(run_.options);
+    result_ = &pipeline_->Process(run_.disparity, run_.geometry, run_.tilt);
+    WritePictures(frame, run_, *pipeline_, *result_);
+    return true;
+  }
+
+  RegionResult Evaluate(const Region& region) const { return xh::Evaluate(run_, *result_, region); }
+
+  FrameRun run_;
+  std::optional<Pipeline> pipeline_;
+  const PipelineResult* result_ = nullptr;
+};
+
+TEST_F(SidewalkTest, Frame4061PavementFreeBushesAndTreeOccupied) {
+  if (!Run("4061")) GTEST_SKIP() << "no sidewalk data under " << DataDir();
+  // The rig is rolled a few degrees; the calibration finds it.
+  EXPECT_GT(std::abs(run_.calibration.estimated_roll_rad), 0.02);
+  EXPECT_GT(run_.calibration.inlier_fraction, 0.7);
+  // Near cobblestones in front of the camera, left of the grass.
+  ExpectFreeGround(Evaluate({"near pavement", {100, 300, 180, 70}}), 8000);
+  // Far pavement under the trees, and the grass on the right: ground too.
+  const RegionResult far = Evaluate({"middle pavement", {150, 240, 150, 40}});
+  EXPECT_LT(far.in_obstacle_cell, 0.05 * far.pixels);
+  const RegionResult grass = Evaluate({"grass, right", {360, 250, 130, 60}});
+  EXPECT_LT(grass.in_obstacle_cell, 0.1 * grass.pixels);
+  // The bush on the left and the tree trunk on the right.
+  ExpectOccupied(Evaluate({"bush, left", {5, 165, 55, 70}}), 2000, 0.8);
+  ExpectOccupied(Evaluate({"tree trunk, right", {410, 60, 25, 110}}), 1000, 0.8);
+}
+
+TEST_F(SidewalkTest, Frame5642PavementFreeWallTreesShrubsOccupied) {
+  if (!Run("5642")) GTEST_SKIP() << "no sidewalk data under " << DataDir();
+  EXPECT_GT(std::abs(run_.calibration.estimated_roll_rad), 0.05);
+  EXPECT_GT(run_.calibration.inlier_fraction, 0.8);
+  ExpectFreeGround(Evaluate({"near pavement", {120, 300, 200, 70}}), 8000);
   // Ground: the grass on the right is removed with the pavement.
-  const RegionResult grass = Evaluate(run, result, {"grass, right", {420, 300, 80, 70}});
+  const RegionResult grass = Evaluate({"grass, right", {420, 300, 80, 70}});
   ASSERT_GT(grass.pixels, 3000);
   EXPECT_LT(grass.in_obstacle_cell, 0.02 * grass.pixels);
   // The building wall on the right, the small trees on the left and the
   // shrubs in front of the building (about a third of their pixels, the
   // lowest, lie within the floor spread at that distance).
-  const RegionResult wall = Evaluate(run, result, {"building wall", {440, 60, 50, 100}});
-  ASSERT_GT(wall.pixels, 3000);
-  EXPECT_GT(wall.in_obstacle_cell, 0.9 * wall.pixels);
-  EXPECT_GT(wall.occupied, 0.9 * wall.pixels);
-  const RegionResult trees = Evaluate(run, result, {"trees, left", {60, 95, 60, 40}});
+  ExpectOccupied(Evaluate({"building wall", {440, 60, 50, 100}}), 3000, 0.9);
+  const RegionResult trees = Evaluate({"trees, left", {60, 95, 60, 40}});
   ASSERT_GT(trees.pixels, 100);
   EXPECT_GT(trees.in_obstacle_cell, 0.7 * trees.pixels);
-  const RegionResult shrubs = Evaluate(run, result, {"shrubs by the wall", {305, 128, 35, 20}});
-  ASSERT_GT(shrubs.pixels, 400);
-  EXPECT_GT(shrubs.in_obstacle_cell, 0.6 * shrubs.pixels);
-  EXPECT_GT(shrubs.occupied, 0.6 * shrubs.pixels);
+  ExpectOccupied(Evaluate({"shrubs by the wall", {305, 128, 35, 20}}), 400, 0.6);
 }
 
 }  // namespace
