@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,50 +46,52 @@ TEST(MatcherOptionsTest, DefaultsAreValidForBothAlgorithms) {
   EXPECT_FALSE(FindMatcherOptionsProblem(o));
 }
 
+// Each change to the default options and the field the problem names ("" for
+// none).
 TEST(MatcherOptionsTest, ProblemsNameTheField) {
-  const auto key_of = [](MatcherOptions o) {
-    const auto p = FindMatcherOptionsProblem(o);
-    return p ? p->key : std::string();
+  using Change = void (*)(MatcherOptions&);
+  const std::pair<Change, const char*> cases[] = {
+      {[](MatcherOptions& o) { o.num_disparities = 40; }, "num_disparities"},
+      {[](MatcherOptions& o) { o.num_disparities = 0; }, "num_disparities"},
+      {[](MatcherOptions& o) { o.block_size = 14; }, "block_size"},
+      {[](MatcherOptions& o) { o.block_size = 3; }, "block_size"},  // below StereoBM's 5
+      {[](MatcherOptions& o) {
+         o.algorithm = MatcherAlgorithm::kSemiGlobal;  // SGBM accepts 3
+         o.block_size = 3;
+       },
+       ""},
+      {[](MatcherOptions& o) {
+         o.algorithm = MatcherAlgorithm::kSemiGlobal;
+         o.block_size = 257;
+       },
+       "block_size"},
+      {[](MatcherOptions& o) { o.min_disparity = -1; }, "min_disparity"},
+      {[](MatcherOptions& o) { o.uniqueness_ratio = 101; }, "uniqueness_ratio"},
+      {[](MatcherOptions& o) { o.pre_filter_cap = 64; }, "pre_filter_cap"},
+      {[](MatcherOptions& o) { o.pre_filter_size = 4; }, "pre_filter_size"},
+      {[](MatcherOptions& o) { o.disp12_max_diff_px = -2; }, "disp12_max_diff_px"},
+      {[](MatcherOptions& o) {
+         o.algorithm = MatcherAlgorithm::kSemiGlobal;
+         o.block_size = 5;
+         o.p1 = 200;
+         o.p2 = 100;
+       },
+       "p2"},
+      {[](MatcherOptions& o) {
+         o.algorithm = MatcherAlgorithm::kSemiGlobal;
+         o.block_size = 5;
+         o.p1 = 200;
+         o.p2 = 0;  // 32 * 25 = 800 > 200
+       },
+       ""},
   };
+  for (std::size_t i = 0; i < std::size(cases); ++i) {
+    MatcherOptions o;
+    cases[i].first(o);
+    const auto problem = FindMatcherOptionsProblem(o);
+    EXPECT_EQ(problem ? problem->key : std::string(), cases[i].second) << "case " << i;
+  }
   MatcherOptions o;
-  o.num_disparities = 40;
-  EXPECT_EQ(key_of(o), "num_disparities");
-  o = MatcherOptions{};
-  o.num_disparities = 0;
-  EXPECT_EQ(key_of(o), "num_disparities");
-  o = MatcherOptions{};
-  o.block_size = 14;
-  EXPECT_EQ(key_of(o), "block_size");
-  o.block_size = 3;  // below StereoBM's 5
-  EXPECT_EQ(key_of(o), "block_size");
-  o.algorithm = MatcherAlgorithm::kSemiGlobal;  // SGBM accepts 3
-  EXPECT_EQ(key_of(o), "");
-  o.block_size = 257;
-  EXPECT_EQ(key_of(o), "block_size");
-  o = MatcherOptions{};
-  o.min_disparity = -1;
-  EXPECT_EQ(key_of(o), "min_disparity");
-  o = MatcherOptions{};
-  o.uniqueness_ratio = 101;
-  EXPECT_EQ(key_of(o), "uniqueness_ratio");
-  o = MatcherOptions{};
-  o.pre_filter_cap = 64;
-  EXPECT_EQ(key_of(o), "pre_filter_cap");
-  o = MatcherOptions{};
-  o.pre_filter_size = 4;
-  EXPECT_EQ(key_of(o), "pre_filter_size");
-  o = MatcherOptions{};
-  o.disp12_max_diff_px = -2;
-  EXPECT_EQ(key_of(o), "disp12_max_diff_px");
-  o = MatcherOptions{};
-  o.algorithm = MatcherAlgorithm::kSemiGlobal;
-  o.block_size = 5;
-  o.p1 = 200;
-  o.p2 = 100;
-  EXPECT_EQ(key_of(o), "p2");
-  o.p2 = 0;  // 32 * 25 = 800 > 200
-  EXPECT_EQ(key_of(o), "");
-  o = MatcherOptions{};
   o.num_disparities = 20;
   EXPECT_THROW(StereoMatcher{o}, std::invalid_argument);
 }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -43,21 +44,26 @@ TEST(OnlineGroundEstimatorTest, RefusesUnusableOptions) {
     return "";
   };
   EXPECT_EQ(refusal(OnlineGroundOptions{}), "");
+  using Change = void (*)(OnlineGroundOptions&);
+  const std::pair<Change, const char*> cases[] = {
+      {[](OnlineGroundOptions& o) { o.max_disparity_px = std::numeric_limits<double>::infinity(); },
+       "online ground: max_disparity_px must be above min_disparity_px"},
+      {[](OnlineGroundOptions& o) { o.max_disparity_px = 400.0; },
+       "online ground: at most 256 levels"},
+      {[](OnlineGroundOptions& o) { o.min_inlier_levels = 1; },
+       "online ground: min_inlier_levels must be at least 2"},
+      {[](OnlineGroundOptions& o) { o.column_step = 0; },
+       "online ground: column_step must be at least 1"},
+      {[](OnlineGroundOptions& o) { o.spread_rows = -1.0; },
+       "online ground: spread_rows must be >= 0"},
+  };
+  for (const auto& [change, message] : cases) {
+    OnlineGroundOptions o;
+    change(o);
+    EXPECT_EQ(refusal(o), message);
+  }
   OnlineGroundOptions o;
-  o.max_disparity_px = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(refusal(o), "online ground: max_disparity_px must be above min_disparity_px");
-  o = OnlineGroundOptions{};
-  o.max_disparity_px = 400.0;
-  EXPECT_EQ(refusal(o), "online ground: at most 256 levels");
-  o = OnlineGroundOptions{};
-  o.min_inlier_levels = 1;
-  EXPECT_EQ(refusal(o), "online ground: min_inlier_levels must be at least 2");
-  o = OnlineGroundOptions{};
-  o.column_step = 0;
-  EXPECT_EQ(refusal(o), "online ground: column_step must be at least 1");
-  o = OnlineGroundOptions{};
   o.spread_rows = -1.0;
-  EXPECT_EQ(refusal(o), "online ground: spread_rows must be >= 0");
   EXPECT_THROW(OnlineGroundEstimator{o}, std::invalid_argument);
 }
 
