@@ -74,6 +74,26 @@ cv::Point2d RawOf(const cv::Mat& k, const cv::Mat& d, const cv::Mat& r, const cv
           k.at<double>(1, 1) * yd + k.at<double>(1, 2)};
 }
 
+// A left and a right point of one stereo pair.
+struct PointPair {
+  cv::Point2d left;
+  cv::Point2d right;
+};
+
+// Rectifies a pair of one-spot images with the spots at 'raw' and expects
+// the spots' centroids at 'rectified'.
+void ExpectSpotsRectifiedTo(const Rectifier& rectifier, cv::Size size, const PointPair& raw,
+                            const PointPair& rectified) {
+  cv::Mat left_rect, right_rect;
+  rectifier.Rectify(Spot(size, raw.left), Spot(size, raw.right), &left_rect, &right_rect);
+  const cv::Point2d left_found = Centroid(left_rect);
+  const cv::Point2d right_found = Centroid(right_rect);
+  EXPECT_NEAR(left_found.x, rectified.left.x, kSpotTolerancePx);
+  EXPECT_NEAR(left_found.y, rectified.left.y, kSpotTolerancePx);
+  EXPECT_NEAR(right_found.x, rectified.right.x, kSpotTolerancePx);
+  EXPECT_NEAR(right_found.y, rectified.right.y, kSpotTolerancePx);
+}
+
 TEST(RectifierTest, IdentityCalibrationLeavesImagesUnchanged) {
   const geometry::StereoCamera camera;
   const Rectifier rectifier(IdentityCalibration(camera));
@@ -102,16 +122,10 @@ TEST(RectifierTest, MapsRawPointsThroughTheRectifyingHomography) {
   const Rectifier rectifier(c);
   for (const cv::Point2d raw :
        {cv::Point2d(320, 240), cv::Point2d(100.3, 80.7), cv::Point2d(540.5, 400.2)}) {
-    cv::Mat left_rect, right_rect;
-    rectifier.Rectify(Spot(c.image_size, raw), Spot(c.image_size, raw), &left_rect, &right_rect);
-    const cv::Point2d left_expected = RectifiedOf(c.k1, c.r1, c.p1, raw);
-    const cv::Point2d right_expected = RectifiedOf(c.k2, c.r2, c.p2, raw);
-    const cv::Point2d left_found = Centroid(left_rect);
-    const cv::Point2d right_found = Centroid(right_rect);
-    EXPECT_NEAR(left_found.x, left_expected.x, kSpotTolerancePx) << raw;
-    EXPECT_NEAR(left_found.y, left_expected.y, kSpotTolerancePx) << raw;
-    EXPECT_NEAR(right_found.x, right_expected.x, kSpotTolerancePx) << raw;
-    EXPECT_NEAR(right_found.y, right_expected.y, kSpotTolerancePx) << raw;
+    SCOPED_TRACE(raw);
+    ExpectSpotsRectifiedTo(
+        rectifier, c.image_size, {raw, raw},
+        {RectifiedOf(c.k1, c.r1, c.p1, raw), RectifiedOf(c.k2, c.r2, c.p2, raw)});
   }
 }
 
@@ -122,17 +136,10 @@ TEST(RectifierTest, UndoesLensDistortion) {
   const Rectifier rectifier(c);
   for (const cv::Point2d rect :
        {cv::Point2d(310, 250), cv::Point2d(90.0, 60.5), cv::Point2d(560.25, 420.75)}) {
-    const cv::Point2d raw_left = RawOf(c.k1, c.d1, c.r1, c.p1, rect);
-    const cv::Point2d raw_right = RawOf(c.k2, c.d2, c.r2, c.p2, rect);
-    cv::Mat left_rect, right_rect;
-    rectifier.Rectify(Spot(c.image_size, raw_left), Spot(c.image_size, raw_right), &left_rect,
-                      &right_rect);
-    const cv::Point2d left_found = Centroid(left_rect);
-    const cv::Point2d right_found = Centroid(right_rect);
-    EXPECT_NEAR(left_found.x, rect.x, kSpotTolerancePx) << rect;
-    EXPECT_NEAR(left_found.y, rect.y, kSpotTolerancePx) << rect;
-    EXPECT_NEAR(right_found.x, rect.x, kSpotTolerancePx) << rect;
-    EXPECT_NEAR(right_found.y, rect.y, kSpotTolerancePx) << rect;
+    SCOPED_TRACE(rect);
+    ExpectSpotsRectifiedTo(
+        rectifier, c.image_size,
+        {RawOf(c.k1, c.d1, c.r1, c.p1, rect), RawOf(c.k2, c.d2, c.r2, c.p2, rect)}, {rect, rect});
   }
 }
 
