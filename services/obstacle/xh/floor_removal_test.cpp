@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "services/obstacle/xh/xh_map_testing.h"
+
 namespace xhmap::xh {
 namespace {
 
@@ -112,13 +114,7 @@ TEST(FloorRemovalTest, RemoveFloorZeroesOnlyFloorPixels) {
 
 TEST(FloorRemovalTest, FloorEvidenceUsesTheBinOfTheRowsFloorLine) {
   FloorBand b = Band();  // row 120 -> floor at d = 14, row 125 -> 15
-  XhMapOptions o;
-  o.band_count = 2;
-  o.min_disparity_px = 10.0;
-  o.max_disparity_px = 20.0;
-  o.bin_width_px = 1.0;
-  XhMap map;
-  map.Reset(XhMapLayout(o, 4));
+  XhMap map = testing::MakeXhMap(2, 10.0, 20.0, 4);
   cv::Mat removed(130, 4, CV_8UC1, cv::Scalar(0));
   removed.at<std::uint8_t>(120, 0) = 255;
   removed.at<std::uint8_t>(120, 3) = 255;

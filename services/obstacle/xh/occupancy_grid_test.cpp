@@ -71,14 +71,24 @@ GroundProjection Projection() {
   return p;
 }
 
-GridOptions Grid() {
+// A grid from x = 0 and y = -2 m; by default 0.1 m cells, x in [0, 3) and y
+// in [-2, 2).
+GridOptions Grid(double resolution_m = 0.1, int width_cells = 30, int height_cells = 40) {
   GridOptions g;
-  g.resolution_m = 0.1;
-  g.width_cells = 30;   // x in [0, 3)
-  g.height_cells = 40;  // y in [-2, 2)
+  g.resolution_m = resolution_m;
+  g.width_cells = width_cells;
+  g.height_cells = height_cells;
   g.origin_x_m = 0.0;
   g.origin_y_m = -2.0;
   return g;
+}
+
+// 'm' rasterised into a grid of 'g' with Evidence() and Projection().
+OccupancyGrid Rasterized(const XhMap& m, const GridOptions& g) {
+  GridRasterizer r(g, Evidence());
+  OccupancyGrid grid;
+  r.Rasterize(m, Projection(), grid);
+  return grid;
 }
 
 TEST(OccupancyGridTest, RasterisesIntoBaseLink) {
@@ -87,9 +97,7 @@ TEST(OccupancyGridTest, RasterisesIntoBaseLink) {
   // d = 12 -> Z = 20 / 12 = 1.667 m. Band 3 (columns 30..39) is right of the
   // axis: base_link y < 0. Centroid column 35 -> X = 15.5 / 20 * 1.667.
   SetCell(m, 3, 2, 200, 35.0, 12.0);
-  GridRasterizer r(Grid(), Evidence());
-  OccupancyGrid grid;
-  r.Rasterize(m, Projection(), grid);
+  const OccupancyGrid grid = Rasterized(m, Grid());
   ASSERT_EQ(grid.data.size(), 30u * 40u);
   EXPECT_EQ(grid.width, 30);
   EXPECT_EQ(grid.height, 40);
@@ -117,14 +125,8 @@ TEST(OccupancyGridTest, RasterisesIntoBaseLink) {
 
 TEST(OccupancyGridTest, NarrowNearCellStillMarksItsCentroid) {
   XhMap m = SmallMap();
-  SetCell(m, 0, 4, 60, 4.0, 14.2);  // one near cell, about 4 cm deep
-  GridOptions g = Grid();
-  g.resolution_m = 0.5;  // much coarser than the cell
-  g.width_cells = 6;
-  g.height_cells = 8;
-  GridRasterizer r(g, Evidence());
-  OccupancyGrid grid;
-  r.Rasterize(m, Projection(), grid);
+  SetCell(m, 0, 4, 60, 4.0, 14.2);                            // one near cell, about 4 cm deep
+  const OccupancyGrid grid = Rasterized(m, Grid(0.5, 6, 8));  // cells much coarser than the bin
   const double z = 20.0 / 14.2;
   int col = 0, row = 0;
   ASSERT_TRUE(grid.CellOf(z, -(4.0 - 19.5) / 20.0 * z, col, row));
@@ -139,13 +141,7 @@ TEST(OccupancyGridTest, NearCellMarksItsBandsWidth) {
   // to 0.679 m (column 10). The bin spans Z 1.379..1.481 m; the grid cell
   // centres at x = 1.375 m lie outside it.
   SetCell(m, 1, 4, 100, 14.5, 14.0);
-  GridOptions g = Grid();
-  g.resolution_m = 0.25;
-  g.width_cells = 12;
-  g.height_cells = 16;
-  GridRasterizer r(g, Evidence());
-  OccupancyGrid grid;
-  r.Rasterize(m, Projection(), grid);
+  const OccupancyGrid grid = Rasterized(m, Grid(0.25, 12, 16));
   const double x = 20.0 / 14.0;
   int col = 0, row = 0;
   for (const double y : {0.1, 0.4, 0.6}) {
