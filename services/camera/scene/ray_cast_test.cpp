@@ -11,13 +11,13 @@
 
 #include "services/camera/scene/scene.h"
 #include "services/camera/scene/scene_testing.h"
+#include "services/common/geometry/angles.h"
 
 namespace xhmap::scene {
 namespace {
 
 using testing::DispAt;
 using testing::Fb;
-using testing::kDegToRad;
 using testing::LabelAt;
 using testing::MakeBox;
 
@@ -72,7 +72,7 @@ TEST(SceneObstacleTest, BoxStraightAheadShowsItsFrontFace) {
 TEST(SceneObstacleTest, YawTurnsTheBox) {
   // A box turned by 90 degrees is the same as one with its sizes swapped.
   SceneOptions a = testing::DemoCameraScene(0.1);
-  a.boxes.push_back(MakeBox(2.5, 0.3, 0.6, 0.3, 0.5, 90.0 * kDegToRad));
+  a.boxes.push_back(MakeBox(2.5, 0.3, 0.6, 0.3, 0.5, 90.0 * geometry::kRadPerDeg));
   SceneOptions b = testing::DemoCameraScene(0.1);
   b.boxes.push_back(MakeBox(2.5, 0.3, 0.3, 0.6, 0.5));
   const Frame fa = Scene(a).Render(0.0);
@@ -83,7 +83,7 @@ TEST(SceneObstacleTest, YawTurnsTheBox) {
   // x_c = x - sx / sqrt(2); the faces recede at 45 degrees, so the ray of
   // column u sees depth z = x_c + |u - cx| z / f.
   SceneOptions c = testing::DemoCameraScene(0.0);
-  c.boxes.push_back(MakeBox(3.0, 0.0, 0.4, 0.4, 1.0, 45.0 * kDegToRad));
+  c.boxes.push_back(MakeBox(3.0, 0.0, 0.4, 0.4, 1.0, 45.0 * geometry::kRadPerDeg));
   const Frame fc = Scene(c).Render(0.0);
   const double corner = 3.0 - 0.4 / std::sqrt(2.0);
   for (const int u : {300, 319, 320, 335}) {

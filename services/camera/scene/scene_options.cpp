@@ -10,8 +10,6 @@ namespace {
 using config::Dictionary;
 using config::Range;
 
-constexpr double kDegToRad = geometry::kRadPerDeg;
-
 // Limits that keep a scene renderable and catch unit mistakes (a pitch in
 // degrees written as radians, a size in millimetres).
 constexpr double kMaxTiltDeg = 60.0;
@@ -30,8 +28,8 @@ double GetAngle(const Dictionary& d, const std::string& name, double max_deg) {
   if (d.Has(rad_key) && d.Has(deg_key)) {
     throw d.Error(deg_key, "give " + rad_key + " or " + deg_key + ", not both");
   }
-  if (d.Has(deg_key)) return d.GetDouble(deg_key, {-max_deg, max_deg}) * kDegToRad;
-  const double max_rad = max_deg * kDegToRad;
+  if (d.Has(deg_key)) return d.GetDouble(deg_key, {-max_deg, max_deg}) * geometry::kRadPerDeg;
+  const double max_rad = max_deg * geometry::kRadPerDeg;
   return d.GetDouble(rad_key, 0.0, {-max_rad, max_rad});
 }
 

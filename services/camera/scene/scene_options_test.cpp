@@ -15,7 +15,6 @@ namespace xhmap::scene {
 namespace {
 
 constexpr double kPrecision = 1e-9;
-constexpr double kDegToRad = geometry::kRadPerDeg;
 
 std::string ScenesDir() { return XHMAP_SCENES_DIR; }
 
@@ -107,9 +106,10 @@ TEST(SceneOptionsTest, TestScenesDifferFromTheDemoAsNamed) {
   const SceneOptions pitched = LoadSceneFile(ScenesDir() + "/pitched.yaml");
   const SceneOptions empty = LoadSceneFile(ScenesDir() + "/empty_floor.yaml");
   const SceneOptions cluttered = LoadSceneFile(ScenesDir() + "/cluttered.yaml");
-  EXPECT_NEAR(rolled.mounting.roll_rad, 10.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(rolled.mounting.roll_rad, 10.0 * geometry::kRadPerDeg, 1e-12);
   EXPECT_NEAR(rolled.mounting.pitch_rad, demo.mounting.pitch_rad, 1e-12);
-  EXPECT_NEAR(pitched.mounting.pitch_rad - demo.mounting.pitch_rad, 4.0 * kDegToRad, 1e-6);
+  EXPECT_NEAR(pitched.mounting.pitch_rad - demo.mounting.pitch_rad, 4.0 * geometry::kRadPerDeg,
+              1e-6);
   EXPECT_NEAR(pitched.mounting.roll_rad, 0.0, 1e-12);
   EXPECT_TRUE(empty.boxes.empty());
   EXPECT_TRUE(empty.cylinders.empty());
@@ -128,7 +128,7 @@ cylinders:
   - {center_m: [4.0, 0.0], radius_m: 0.2, height_m: 0.9, velocity_mps: [-0.1, 0.0]}
 )");
   EXPECT_NEAR(o.mounting.height_m, 0.7, kPrecision);
-  EXPECT_NEAR(o.mounting.pitch_rad, 5.0 * kDegToRad, kPrecision);
+  EXPECT_NEAR(o.mounting.pitch_rad, 5.0 * geometry::kRadPerDeg, kPrecision);
   EXPECT_NEAR(o.mounting.roll_rad, -0.1, kPrecision);
   EXPECT_NEAR(o.noise.disparity_sigma_px, 0.2, kPrecision);
   EXPECT_NEAR(o.noise.dropout_fraction, 0.03, kPrecision);
@@ -138,7 +138,7 @@ cylinders:
   ASSERT_EQ(o.boxes.size(), 2u);
   EXPECT_NEAR(o.boxes[0].center_m.y(), 0.5, kPrecision);
   EXPECT_NEAR(o.boxes[0].size_m.z(), 0.5, kPrecision);
-  EXPECT_NEAR(o.boxes[0].yaw_rad, 30.0 * kDegToRad, kPrecision);
+  EXPECT_NEAR(o.boxes[0].yaw_rad, 30.0 * geometry::kRadPerDeg, kPrecision);
   EXPECT_NEAR(o.boxes[0].velocity_mps.y(), -0.2, kPrecision);
   EXPECT_NEAR(o.boxes[1].yaw_rad, 0.25, kPrecision);
   EXPECT_NEAR(o.boxes[1].velocity_mps.norm(), 0.0, kPrecision);

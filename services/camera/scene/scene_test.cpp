@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "services/camera/scene/scene_testing.h"
+#include "services/common/geometry/angles.h"
 
 namespace xhmap::scene {
 namespace {
@@ -15,7 +16,6 @@ namespace {
 using testing::Bilinear;
 using testing::DispAt;
 using testing::Fb;
-using testing::kDegToRad;
 using testing::LabelAt;
 using testing::MakeBox;
 
@@ -118,7 +118,7 @@ TEST(SceneFloorTest, MaxRangeCutsTheFloor) {
 
 TEST(SceneRollTest, RolledFrameIsTheLevelFrameRotatedAboutThePrincipalPoint) {
   constexpr double kPitch = 0.1;
-  const double roll = 10.0 * kDegToRad;
+  const double roll = 10.0 * geometry::kRadPerDeg;
   SceneOptions level = testing::DemoCameraScene(kPitch, 0.0);
   level.boxes.push_back(MakeBox(2.5, 0.4, 0.4, 0.4, 0.8));
   level.boxes.push_back(MakeBox(3.5, -0.8, 0.6, 0.3, 1.2, 0.3));
@@ -231,8 +231,8 @@ TEST(SceneValidateTest, RefusesUnusableOptions) {
 
 TEST(SceneGroundTruthTest, FootprintOfATurnedBox) {
   SceneOptions o = testing::DemoCameraScene();
-  o.boxes.push_back(MakeBox(2.0, 0.0, 0.4, 0.2, 0.5, 90.0 * kDegToRad));
-  o.boxes.push_back(MakeBox(2.0, 1.0, 0.4, 0.4, 0.5, 45.0 * kDegToRad));
+  o.boxes.push_back(MakeBox(2.0, 0.0, 0.4, 0.2, 0.5, 90.0 * geometry::kRadPerDeg));
+  o.boxes.push_back(MakeBox(2.0, 1.0, 0.4, 0.4, 0.5, 45.0 * geometry::kRadPerDeg));
   const std::vector<GroundTruthObstacle> g = GroundTruthAt(o, 0.0);
   ASSERT_EQ(g.size(), 2u);
   EXPECT_NEAR(g[0].footprint_m.x(), 0.2, 1e-12);

@@ -8,11 +8,8 @@
 #include <opencv2/core.hpp>
 
 #include "services/camera/scene/scene.h"
-#include "services/common/geometry/angles.h"
 
 namespace xhmap::scene::testing {
-
-constexpr double kDegToRad = geometry::kRadPerDeg;
 
 // The demo camera (640x480, f = 486 px, B = 0.12 m, principal point
 // (319.5, 239.5)) 0.6 m above the floor, no noise, no obstacles, range 20 m.

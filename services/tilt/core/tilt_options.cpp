@@ -15,7 +15,6 @@ namespace {
 using config::Dictionary;
 using config::Range;
 
-constexpr double kDegToRad = geometry::kRadPerDeg;
 // Largest |pitch| the simulated source may reach [deg]; beyond it roll is
 // ill-defined.
 constexpr double kMaxSimulatedPitch_deg = 89.0;
@@ -35,14 +34,14 @@ AxisMotion ReadAxisMotion(const Dictionary& d, Range<double> offset_deg,
   const double offset = d.GetDouble("offset_deg", 0.0, offset_deg);
   const double amplitude = d.GetDouble("amplitude_deg", 0.0, amplitude_deg);
   m.frequency_hz = d.GetDouble("frequency_hz", 0.0, {0.0, 100.0});
-  m.phase_rad = d.GetDouble("phase_deg", 0.0, {-360.0, 360.0}) * kDegToRad;
+  m.phase_rad = d.GetDouble("phase_deg", 0.0, {-360.0, 360.0}) * geometry::kRadPerDeg;
   if (std::abs(offset) + amplitude > max_reach_deg) {
     throw d.Error("amplitude_deg", "|offset_deg| + amplitude_deg must not exceed " +
                                        Number(max_reach_deg) + ", got " + Number(offset) + " and " +
                                        Number(amplitude));
   }
-  m.offset_rad = offset * kDegToRad;
-  m.amplitude_rad = amplitude * kDegToRad;
+  m.offset_rad = offset * geometry::kRadPerDeg;
+  m.amplitude_rad = amplitude * geometry::kRadPerDeg;
   return m;
 }
 
@@ -55,7 +54,7 @@ SimulatedSourceOptions ReadSimulated(const Dictionary& d) {
     o.pitch = ReadAxisMotion(*pitch, {-kMaxSimulatedPitch_deg, kMaxSimulatedPitch_deg},
                              {0.0, kMaxSimulatedPitch_deg}, kMaxSimulatedPitch_deg);
   }
-  o.noise_std_rad = d.GetDouble("noise_deg", 0.0, {0.0, 30.0}) * kDegToRad;
+  o.noise_std_rad = d.GetDouble("noise_deg", 0.0, {0.0, 30.0}) * geometry::kRadPerDeg;
   o.seed = static_cast<std::uint64_t>(d.GetInt("seed", 1, Range<int>::AtLeast(0)));
   return o;
 }
@@ -108,7 +107,8 @@ Eigen::Matrix3d ReadMounting(const Dictionary& d) {
   const double roll = d.GetDouble("roll_deg", 0.0, {-180.0, 180.0});
   const double pitch = d.GetDouble("pitch_deg", 0.0, {-90.0, 90.0});
   const double yaw = d.GetDouble("yaw_deg", 0.0, {-180.0, 180.0});
-  return geometry::RotationFromRollPitchYaw(roll * kDegToRad, pitch * kDegToRad, yaw * kDegToRad);
+  return geometry::RotationFromRollPitchYaw(
+      roll * geometry::kRadPerDeg, pitch * geometry::kRadPerDeg, yaw * geometry::kRadPerDeg);
 }
 
 void ReadFilter(const Dictionary& d, double rate_hz, TiltEstimatorOptions* o) {
@@ -122,8 +122,10 @@ void ReadFilter(const Dictionary& d, double rate_hz, TiltEstimatorOptions* o) {
   f.variance_time_constant_s =
       d.GetDouble("variance_time_constant_s", f.variance_time_constant_s, {0.0, 3600.0});
   f.initial_std_rad =
-      d.GetDouble("initial_std_deg", f.initial_std_rad / kDegToRad, {0.0, 90.0}) * kDegToRad;
-  f.min_std_rad = d.GetDouble("min_std_deg", f.min_std_rad / kDegToRad, {0.0, 10.0}) * kDegToRad;
+      d.GetDouble("initial_std_deg", f.initial_std_rad / geometry::kRadPerDeg, {0.0, 90.0}) *
+      geometry::kRadPerDeg;
+  f.min_std_rad = d.GetDouble("min_std_deg", f.min_std_rad / geometry::kRadPerDeg, {0.0, 10.0}) *
+                  geometry::kRadPerDeg;
   o->max_accel_deviation_mps2 =
       d.GetDouble("max_accel_deviation_mps2", o->max_accel_deviation_mps2, {0.0, 100.0});
 }
