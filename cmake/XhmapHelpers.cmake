@@ -1,4 +1,4 @@
-# Project-wide helpers: warning flags and test registration.
+# Project-wide helpers: warning flags, libraries and test registration.
 
 # Turns on the project's warning set for code we write, as errors (generated
 # message code never calls this). -DXHMAP_WERROR=OFF keeps warnings as warnings, for a
@@ -10,6 +10,18 @@ function(xhmap_target_warnings target)
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>
     $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra>
     $<$<BOOL:${XHMAP_WERROR}>:-Werror>)
+endfunction()
+
+# xhmap_add_library(NAME name SOURCES ... [PUBLIC libs...] [PRIVATE libs...])
+# A static library of project code: its users include its headers from the
+# project root ("services/..."), it links the given libraries and builds
+# with the warning set.
+function(xhmap_add_library)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(${ARG_NAME} STATIC ${ARG_SOURCES})
+  target_include_directories(${ARG_NAME} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${ARG_NAME} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  xhmap_target_warnings(${ARG_NAME})
 endfunction()
 
 # xhmap_add_gtest(NAME name SOURCES ... LIBRARIES ... [LABELS unit] [TIMEOUT s])

@@ -1,14 +1,9 @@
-add_library(xhmap_grid_text STATIC grid_text.cpp)
-target_include_directories(xhmap_grid_text PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_grid_text PRIVATE xhmap_grid)
-xhmap_target_warnings(xhmap_grid_text)
+xhmap_add_library(NAME xhmap_grid_text SOURCES grid_text.cpp PRIVATE xhmap_grid)
 
 # PNG snapshots of received grids, XH-maps and tracks.
-add_library(xhmap_grid_snapshots STATIC snapshots.cpp)
-target_include_directories(xhmap_grid_snapshots PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_grid_snapshots
+xhmap_add_library(NAME xhmap_grid_snapshots
+  SOURCES snapshots.cpp
   PUBLIC xhmap_grid xhmap_pictures xhmap_grid_text xhmap_msgs)
-xhmap_target_warnings(xhmap_grid_snapshots)
 
 add_executable(xhmap-grid-viewer grid_viewer_main.cpp)
 target_link_libraries(xhmap-grid-viewer

@@ -4,15 +4,13 @@ add_subdirectory(stereo)
 include(GNUInstallDirs)
 
 # The camera service: the stereo core behind a DDS node.
-add_library(xhmap_camera_conversions STATIC camera_conversions.cpp)
-target_include_directories(xhmap_camera_conversions PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_camera_conversions PUBLIC xhmap_stereo xhmap_service xhmap_msgs)
-xhmap_target_warnings(xhmap_camera_conversions)
+xhmap_add_library(NAME xhmap_camera_conversions
+  SOURCES camera_conversions.cpp
+  PUBLIC xhmap_stereo xhmap_service xhmap_msgs)
 
-add_library(xhmap_camera_service_options STATIC camera_service_options.cpp)
-target_include_directories(xhmap_camera_service_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_camera_service_options PUBLIC xhmap_config)
-xhmap_target_warnings(xhmap_camera_service_options)
+xhmap_add_library(NAME xhmap_camera_service_options
+  SOURCES camera_service_options.cpp
+  PUBLIC xhmap_config)
 
 # The media module: the file and device sources (xhmap_stereo_media, with
 # OpenCV's imgcodecs and videoio and everything they pull in) as a shared

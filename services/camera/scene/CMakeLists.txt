@@ -1,15 +1,13 @@
 # Synthetic stereo scenes with ground truth: ray-cast disparity, labels and
 # textured left/right images of a floor with boxes and cylinders.
-add_library(xhmap_scene STATIC random.cpp ray_cast.cpp scene.cpp texture.cpp)
-target_include_directories(xhmap_scene PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_scene PUBLIC xhmap_geometry OpenCV::core Eigen3::Eigen)
-xhmap_target_warnings(xhmap_scene)
+xhmap_add_library(NAME xhmap_scene
+  SOURCES random.cpp ray_cast.cpp scene.cpp texture.cpp
+  PUBLIC xhmap_geometry OpenCV::core Eigen3::Eigen)
 
 # Scene files (YAML) into SceneOptions.
-add_library(xhmap_scene_options STATIC scene_options.cpp)
-target_include_directories(xhmap_scene_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_scene_options PUBLIC xhmap_scene xhmap_config)
-xhmap_target_warnings(xhmap_scene_options)
+xhmap_add_library(NAME xhmap_scene_options
+  SOURCES scene_options.cpp
+  PUBLIC xhmap_scene xhmap_config)
 
 # Renders a scene file to disparity, label and image files.
 add_executable(xhmap-scene scene_main.cpp)

@@ -1,16 +1,10 @@
 # Multi-obstacle tracking with one constant-velocity UKF per obstacle.
-add_library(xhmap_tracking STATIC
-  assignment.cpp
-  tracker.cpp)
-target_include_directories(xhmap_tracking PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_tracking PUBLIC xhmap_ukf)
-xhmap_target_warnings(xhmap_tracking)
+xhmap_add_library(NAME xhmap_tracking SOURCES assignment.cpp tracker.cpp PUBLIC xhmap_ukf)
 
 # TrackerOptions from a configuration file section.
-add_library(xhmap_tracking_options STATIC tracker_options.cpp)
-target_include_directories(xhmap_tracking_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_tracking_options PUBLIC xhmap_tracking xhmap_config)
-xhmap_target_warnings(xhmap_tracking_options)
+xhmap_add_library(NAME xhmap_tracking_options
+  SOURCES tracker_options.cpp
+  PUBLIC xhmap_tracking xhmap_config)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_tracking_test

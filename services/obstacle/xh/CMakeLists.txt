@@ -1,43 +1,39 @@
 # XH-map obstacle core: roll compensation, floor removal, height band,
 # XH-map, occupancy grid and obstacle extraction, floor calibration.
 # Pure library: OpenCV core and plain data only.
-add_library(xhmap_xh STATIC
-  evidence.cpp
-  floor_calibration.cpp
-  floor_line_fit.cpp
-  floor_removal.cpp
-  height_band.cpp
-  obstacle_extraction.cpp
-  occupancy_grid.cpp
-  online_ground.cpp
-  pipeline.cpp
-  reference_xh_stage.cpp
-  roll_compensation.cpp
-  row_sampler.cpp
-  xh_kernels.cpp
-  xh_kernels_avx2.cpp
-  xh_kernels_avx512.cpp
-  xh_kernels_portable.cpp
-  xh_kernels_sse2.cpp
-  v_disparity.cpp
-  xh_map.cpp
-  xh_stage.cpp)
-target_include_directories(xhmap_xh PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_xh PUBLIC xhmap_geometry xhmap_grid OpenCV::core)
-xhmap_target_warnings(xhmap_xh)
+xhmap_add_library(NAME xhmap_xh
+  SOURCES
+    evidence.cpp
+    floor_calibration.cpp
+    floor_line_fit.cpp
+    floor_removal.cpp
+    height_band.cpp
+    obstacle_extraction.cpp
+    occupancy_grid.cpp
+    online_ground.cpp
+    pipeline.cpp
+    reference_xh_stage.cpp
+    roll_compensation.cpp
+    row_sampler.cpp
+    xh_kernels.cpp
+    xh_kernels_avx2.cpp
+    xh_kernels_avx512.cpp
+    xh_kernels_portable.cpp
+    xh_kernels_sse2.cpp
+    v_disparity.cpp
+    xh_map.cpp
+    xh_stage.cpp
+  PUBLIC xhmap_geometry xhmap_grid OpenCV::core)
 
 # PNG pictures of the core's stages (removed floor, v-disparity); the grid
 # and XH-map pictures are in services/common/pictures.
-add_library(xhmap_xh_pictures STATIC stage_pictures.cpp)
-target_include_directories(xhmap_xh_pictures PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_xh_pictures PUBLIC xhmap_xh xhmap_pictures PRIVATE OpenCV::imgproc)
-xhmap_target_warnings(xhmap_xh_pictures)
+xhmap_add_library(NAME xhmap_xh_pictures
+  SOURCES stage_pictures.cpp
+  PUBLIC xhmap_xh xhmap_pictures
+  PRIVATE OpenCV::imgproc)
 
 # YAML options and floor calibration files, through the config Dictionary.
-add_library(xhmap_xh_options STATIC xh_options.cpp)
-target_include_directories(xhmap_xh_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_xh_options PUBLIC xhmap_xh xhmap_config)
-xhmap_target_warnings(xhmap_xh_options)
+xhmap_add_library(NAME xhmap_xh_options SOURCES xh_options.cpp PUBLIC xhmap_xh xhmap_config)
 
 # Floor calibration from disparity files of an empty floor.
 add_executable(xhmap-calibrate calibrate_main.cpp)

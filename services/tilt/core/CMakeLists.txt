@@ -1,24 +1,21 @@
 # Tilt estimation core: roll and pitch from accelerometer readings or angle
 # logs, mounting rotation, low-pass filtering with variances, and the
 # sources (simulated, CSV replay, Linux IIO). Eigen and std only.
-add_library(xhmap_tilt STATIC
-  csv_source.cpp
-  iio_source.cpp
-  low_pass_filter.cpp
-  accel_tilt.cpp
-  simulated_source.cpp
-  source_factory.cpp
-  tilt_estimator.cpp
-  tilt_sample.cpp)
-target_include_directories(xhmap_tilt PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_tilt PUBLIC xhmap_geometry Eigen3::Eigen PRIVATE xhmap_text)
-xhmap_target_warnings(xhmap_tilt)
+xhmap_add_library(NAME xhmap_tilt
+  SOURCES
+    csv_source.cpp
+    iio_source.cpp
+    low_pass_filter.cpp
+    accel_tilt.cpp
+    simulated_source.cpp
+    source_factory.cpp
+    tilt_estimator.cpp
+    tilt_sample.cpp
+  PUBLIC xhmap_geometry Eigen3::Eigen
+  PRIVATE xhmap_text)
 
 # Typed tilt options from the YAML dictionary.
-add_library(xhmap_tilt_options STATIC tilt_options.cpp)
-target_include_directories(xhmap_tilt_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_tilt_options PUBLIC xhmap_tilt xhmap_config)
-xhmap_target_warnings(xhmap_tilt_options)
+xhmap_add_library(NAME xhmap_tilt_options SOURCES tilt_options.cpp PUBLIC xhmap_tilt xhmap_config)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_tilt_test
