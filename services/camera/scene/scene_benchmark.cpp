@@ -46,29 +46,28 @@ void BM_CopyFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_CopyFrame);
 
-void BM_RenderDisparity(benchmark::State& state) {
-  SceneOptions o = DemoOptions();
-  if (state.range(0) == 0) o.noise = NoiseOptions{};
-  const Scene scene(o);
+// Renders a frame of 'scene' per iteration, 30 frames a second of scene
+// time, with or without the camera images.
+void RenderFrames(benchmark::State& state, const Scene& scene, bool with_images) {
   Frame frame;
   double t = 0.0;
   for (auto _ : state) {
-    scene.RenderInto(t, false, frame);
+    scene.RenderInto(t, with_images, frame);
     benchmark::DoNotOptimize(frame.disparity.data);
+    benchmark::DoNotOptimize(frame.right.data);
     t += 1.0 / 30.0;
   }
+}
+
+void BM_RenderDisparity(benchmark::State& state) {
+  SceneOptions o = DemoOptions();
+  if (state.range(0) == 0) o.noise = NoiseOptions{};
+  RenderFrames(state, Scene(o), false);
 }
 BENCHMARK(BM_RenderDisparity)->Arg(0)->Arg(1)->ArgName("noise")->Unit(benchmark::kMillisecond);
 
 void BM_RenderWithImages(benchmark::State& state) {
-  const Scene scene(DemoOptions());
-  Frame frame;
-  double t = 0.0;
-  for (auto _ : state) {
-    scene.RenderInto(t, true, frame);
-    benchmark::DoNotOptimize(frame.right.data);
-    t += 1.0 / 30.0;
-  }
+  RenderFrames(state, Scene(DemoOptions()), true);
 }
 BENCHMARK(BM_RenderWithImages)->Unit(benchmark::kMillisecond);
 
