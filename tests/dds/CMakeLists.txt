@@ -28,33 +28,26 @@ set(fastdds_peer $<TARGET_FILE:xhmap_fastdds_peer>)
 set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE})
 function(xhmap_dds_pair_test)
   cmake_parse_arguments(ARG "" "NAME" "ARGS" ${ARGN})
-  xhmap_add_peer_pair_test(NAME ${ARG_NAME} LABEL dds ARGS ${fastdds_env} ${ARG_ARGS})
+  xhmap_add_peer_pair_test(NAME ${ARG_NAME} LABEL dds ${ARG_UNPARSED_ARGUMENTS}
+                           ARGS ${fastdds_env} ${ARG_ARGS})
 endfunction()
 
 # A 640x480 32FC1 disparity with the sensor_data profile (best effort):
 # the reader is up first and must see 3 intact frames.
-xhmap_dds_pair_test(NAME dds_disparity_sensor_data ARGS
-  --a "${fastdds_peer} recv-disparity --domain {domain} --topic rt/stereo/disparity --timeout 30 --count 3"
-  --b "${fastdds_peer} send-disparity --domain {domain} --topic rt/stereo/disparity --timeout 30"
-  --b-after "^READY "
-  --a-match "^OK DisparityImage 640x480 32FC1 ")
+xhmap_dds_pair_test(NAME dds_disparity_sensor_data SAMPLE disparity
+  WRITER ${fastdds_peer} WRITER_OPTIONS "--timeout 30"
+  READER ${fastdds_peer} READER_OPTIONS "--timeout 30")
 
 # The map profile: the reader joins after the writer's last write and still
 # gets the grid (transient local).
-xhmap_dds_pair_test(NAME dds_grid_map_late_joiner ARGS
-  --a "${fastdds_peer} send-grid --domain {domain} --topic rt/obstacles/grid --count 5 --linger 8"
-  --b "${fastdds_peer} recv-grid --domain {domain} --topic rt/obstacles/grid --timeout 20"
-  --b-after "^WROTE " --b-delay 1.0
-  --b-match "^OK OccupancyGrid 37x23 ")
+xhmap_dds_pair_test(NAME dds_grid_map_late_joiner SAMPLE grid
+  WRITER ${fastdds_peer} WRITER_OPTIONS "--count 5 --linger 8"
+  READER ${fastdds_peer} READER_OPTIONS "--timeout 20")
 
 # The field checks can fail: spoiled samples are rejected by name.
-xhmap_dds_pair_test(NAME dds_grid_rejects_bad_cell ARGS
-  --a "${fastdds_peer} send-grid --domain {domain} --topic rt/obstacles/grid --corrupt data --linger 8"
-  --b "${fastdds_peer} recv-grid --domain {domain} --topic rt/obstacles/grid --timeout 20"
-  --b-after "^WROTE " --b-expect 1
-  --b-match "^MISMATCH OccupancyGrid data\\[")
-xhmap_dds_pair_test(NAME dds_disparity_rejects_bad_focal ARGS
-  --a "${fastdds_peer} recv-disparity --domain {domain} --topic rt/stereo/disparity --timeout 30"
-  --b "${fastdds_peer} send-disparity --domain {domain} --topic rt/stereo/disparity --timeout 30 --corrupt f"
-  --b-after "^READY " --a-expect 1
-  --a-match "^MISMATCH DisparityImage f: ")
+xhmap_dds_pair_test(NAME dds_grid_rejects_bad_cell SAMPLE grid
+  WRITER ${fastdds_peer} WRITER_OPTIONS "--linger 8"
+  READER ${fastdds_peer} READER_OPTIONS "--timeout 20" CORRUPT data MISMATCH "data\\[[0-9]+\\]")
+xhmap_dds_pair_test(NAME dds_disparity_rejects_bad_focal SAMPLE disparity
+  WRITER ${fastdds_peer} WRITER_OPTIONS "--timeout 30"
+  READER ${fastdds_peer} READER_OPTIONS "--timeout 30" CORRUPT f MISMATCH "f: ")

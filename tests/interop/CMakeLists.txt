@@ -30,13 +30,14 @@ xhmap_target_warnings(xhmap_cyclone_peer)
 xhmap_add_gtest(NAME interop_pattern_test SOURCES interop_pattern_test.cpp
   LIBRARIES xhmap_project_includes LABELS unit)
 
-# xhmap_interop_test(NAME name ARGS ...)
+# xhmap_interop_test(NAME name [ARGS ...] [SAMPLE ... (an exchange)])
 # One ctest entry running run_peer_pair.py on the localhost-only Cyclone
-# configuration; the runner picks a fresh random domain id for every run.
+# configuration (see xhmap_add_peer_pair_test); the runner picks a fresh
+# random domain id for every run.
 set(XHMAP_CYCLONE_LOCALHOST_XML ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_localhost.xml)
 function(xhmap_interop_test)
   cmake_parse_arguments(ARG "" "NAME" "ARGS" ${ARGN})
-  xhmap_add_peer_pair_test(NAME ${ARG_NAME} LABEL interop
+  xhmap_add_peer_pair_test(NAME ${ARG_NAME} LABEL interop ${ARG_UNPARSED_ARGUMENTS}
                            ARGS --cyclone-config ${XHMAP_CYCLONE_LOCALHOST_XML} ${ARG_ARGS})
 endfunction()
 
@@ -46,18 +47,12 @@ set(disparity_topic "--topic rt/stereo/disparity")
 
 # The reader starts only after the grid has been written: it must get it
 # from the writer's transient-local history.
-xhmap_interop_test(NAME interop_cyclone_grid_late_joiner ARGS
-  --a "${peer} send-grid --domain {domain} ${grid_topic} --timeout 30"
-  --b "${peer} recv-grid --domain {domain} ${grid_topic} --timeout 30"
-  --b-after "^WROTE " --b-delay 1.0
-  --b-match "^OK OccupancyGrid 37x23 ")
+xhmap_interop_test(NAME interop_cyclone_grid_late_joiner SAMPLE grid
+  WRITER ${peer} WRITER_OPTIONS "--timeout 30" READER ${peer} READER_OPTIONS "--timeout 30")
 
 # The reader is up first; the writer waits for the match, then streams.
-xhmap_interop_test(NAME interop_cyclone_disparity ARGS
-  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30 --count 3"
-  --b "${peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30"
-  --b-after "^READY "
-  --a-match "^OK DisparityImage 640x480 32FC1 ")
+xhmap_interop_test(NAME interop_cyclone_disparity SAMPLE disparity
+  WRITER ${peer} WRITER_OPTIONS "--timeout 30" READER ${peer} READER_OPTIONS "--timeout 30")
 
 # The writer is up first and must wait until a reader appears.
 xhmap_interop_test(NAME interop_cyclone_disparity_writer_first ARGS
@@ -68,16 +63,12 @@ xhmap_interop_test(NAME interop_cyclone_disparity_writer_first ARGS
 
 # The checks can fail: a writer that corrupts one field is rejected, and the
 # reader names that field.
-xhmap_interop_test(NAME interop_cyclone_grid_rejects_bad_cell ARGS
-  --a "${peer} send-grid --domain {domain} ${grid_topic} --timeout 30 --corrupt data"
-  --b "${peer} recv-grid --domain {domain} ${grid_topic} --timeout 30"
-  --b-after "^WROTE " --b-expect 1
-  --b-match "^MISMATCH OccupancyGrid data\\[")
-xhmap_interop_test(NAME interop_cyclone_disparity_rejects_bad_pixel ARGS
-  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30"
-  --b "${peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30 --corrupt image.data"
-  --b-after "^READY " --a-expect 1
-  --a-match "^MISMATCH DisparityImage image.data\\(u=")
+xhmap_interop_test(NAME interop_cyclone_grid_rejects_bad_cell SAMPLE grid
+  WRITER ${peer} WRITER_OPTIONS "--timeout 30" READER ${peer} READER_OPTIONS "--timeout 30"
+  CORRUPT data MISMATCH "data\\[[0-9]+\\]")
+xhmap_interop_test(NAME interop_cyclone_disparity_rejects_bad_pixel SAMPLE disparity
+  WRITER ${peer} WRITER_OPTIONS "--timeout 30" READER ${peer} READER_OPTIONS "--timeout 30"
+  CORRUPT image.data MISMATCH "image.data\\(u=")
 
 # A reader with no writer times out with status 3; bad arguments give 2.
 xhmap_interop_test(NAME interop_cyclone_recv_timeout ARGS
@@ -92,32 +83,29 @@ xhmap_interop_test(NAME interop_cyclone_bad_arguments ARGS
 set(fastdds_peer $<TARGET_FILE:xhmap_fastdds_peer>)
 set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE})
 
-# Our map-profile grid reaches a Cyclone reader that joins after the last write.
-xhmap_interop_test(NAME interop_fastdds_grid_to_cyclone ARGS ${fastdds_env}
-  --a "${fastdds_peer} send-grid --domain {domain} ${grid_topic} --count 3 --linger 10"
-  --b "${peer} recv-grid --domain {domain} ${grid_topic} --timeout 20"
-  --b-after "^WROTE " --b-delay 1.0
-  --b-match "^OK OccupancyGrid 37x23 ")
-# A Cyclone writer's DisparityImage arrives intact on our sensor_data reader.
-xhmap_interop_test(NAME interop_cyclone_disparity_to_fastdds ARGS ${fastdds_env}
-  --a "${fastdds_peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30 --count 3"
-  --b "${peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30"
-  --b-after "^READY "
-  --a-match "^OK DisparityImage 640x480 32FC1 ")
-# The mirror directions.
-xhmap_interop_test(NAME interop_cyclone_grid_to_fastdds ARGS ${fastdds_env}
-  --a "${peer} send-grid --domain {domain} ${grid_topic} --timeout 30"
-  --b "${fastdds_peer} recv-grid --domain {domain} ${grid_topic} --timeout 20"
-  --b-after "^WROTE " --b-delay 1.0
-  --b-match "^OK OccupancyGrid 37x23 ")
-xhmap_interop_test(NAME interop_fastdds_disparity_to_cyclone ARGS ${fastdds_env}
-  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30 --count 3"
-  --b "${fastdds_peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30"
-  --b-after "^READY "
-  --a-match "^OK DisparityImage 640x480 32FC1 ")
+# Each way, a map-profile grid reaches a reader of the other vendor that
+# joins after the last write, and a sensor_data DisparityImage stream arrives
+# intact. The Fast DDS peer writes a fixed number of grids and lingers; the
+# Cyclone peer writes once a reader matches.
+set(fastdds_program ${fastdds_peer})
+set(fastdds_grid_writer_options "--count 3 --linger 10")
+set(cyclone_program ${peer})
+set(cyclone_grid_writer_options "--timeout 30")
+foreach(writer IN ITEMS fastdds cyclone)
+  if(writer STREQUAL "fastdds")
+    set(reader cyclone)
+  else()
+    set(reader fastdds)
+  endif()
+  xhmap_interop_test(NAME interop_${writer}_grid_to_${reader} ARGS ${fastdds_env} SAMPLE grid
+    WRITER ${${writer}_program} WRITER_OPTIONS "${${writer}_grid_writer_options}"
+    READER ${${reader}_program} READER_OPTIONS "--timeout 20")
+  xhmap_interop_test(NAME interop_${writer}_disparity_to_${reader} ARGS ${fastdds_env}
+    SAMPLE disparity WRITER ${${writer}_program} WRITER_OPTIONS "--timeout 30"
+    READER ${${reader}_program} READER_OPTIONS "--timeout 30")
+endforeach()
+
 # A spoiled sample from our side is caught by the other vendor's checks.
 xhmap_interop_test(NAME interop_fastdds_bad_pixel_rejected_by_cyclone ARGS ${fastdds_env}
-  --a "${peer} recv-disparity --domain {domain} ${disparity_topic} --timeout 30"
-  --b "${fastdds_peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30 --corrupt image.data"
-  --b-after "^READY " --a-expect 1
-  --a-match "^MISMATCH DisparityImage image.data\\(u=")
+  SAMPLE disparity WRITER ${fastdds_peer} WRITER_OPTIONS "--timeout 30"
+  READER ${peer} READER_OPTIONS "--timeout 30" CORRUPT image.data MISMATCH "image.data\\(u=")
