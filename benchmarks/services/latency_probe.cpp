@@ -37,15 +37,24 @@ double Percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
+// The disparity stream, raw: the topic and the profile the camera service
+// publishes it with.
+constexpr char kDisparityTopic[] = "rt/stereo/disparity";
+constexpr char kDisparityProfile[] = "sensor_data";
+
+xhmap::dds::ParticipantOptions ProbeParticipant(int domain, const char* name) {
+  xhmap::dds::ParticipantOptions po;
+  po.domain_id = domain;
+  po.name = name;
+  return po;
+}
+
 int Publish(int domain, double rate_hz, double seconds, const std::string& scene_file) {
   const xhmap::scene::Scene scene(xhmap::scene::LoadSceneFile(scene_file));
   const xhmap::scene::Frame frame = scene.Render(0.0);
-  xhmap::dds::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "xhmap_latency_publisher";
-  xhmap::dds::Participant participant(po);
+  xhmap::dds::Participant participant(ProbeParticipant(domain, "xhmap_latency_publisher"));
   xhmap::dds::Writer<stereo_msgs::msg::dds_::DisparityImage_PubSubType> writer(
-      participant, "rt/stereo/disparity", "sensor_data");
+      participant, kDisparityTopic, kDisparityProfile);
   if (!writer.WaitForReaders(2, std::chrono::seconds(20))) {
     std::fprintf(stderr, "latency probe: readers did not match\n");
     return 3;
@@ -85,12 +94,9 @@ int Publish(int domain, double rate_hz, double seconds, const std::string& scene
 }
 
 int Measure(int domain, double seconds) {
-  xhmap::dds::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "xhmap_latency_measure";
-  xhmap::dds::Participant participant(po);
+  xhmap::dds::Participant participant(ProbeParticipant(domain, "xhmap_latency_measure"));
   xhmap::dds::Reader<stereo_msgs::msg::dds_::DisparityImage_PubSubType> raw(
-      participant, "rt/stereo/disparity", "sensor_data");
+      participant, kDisparityTopic, kDisparityProfile);
   xhmap::dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grids(
       participant, "rt/obstacles/grid", "map");
   stereo_msgs::msg::dds_::DisparityImage_ d;
