@@ -6,6 +6,7 @@ profile of qos_profiles/xhmap_profiles.xml."""
 import os
 import subprocess
 import sys
+import unittest
 
 from xhmap_testing.process import Process
 
@@ -24,6 +25,20 @@ def required_path(variable):
 def keep_dds_local():
     """Makes listeners of this process use the localhost profile."""
     os.environ["ROS_LOCALHOST_ONLY"] = "1"
+
+
+class LocalDdsTestCase(unittest.TestCase):
+    """A test case whose listeners use the localhost profile. PATHS maps
+    class attributes to the environment variables (set by ctest) that name
+    the files they hold; each must exist."""
+
+    PATHS = {}
+
+    @classmethod
+    def setUpClass(cls):
+        keep_dds_local()
+        for attribute, variable in cls.PATHS.items():
+            setattr(cls, attribute, required_path(variable))
 
 
 def publisher_env():

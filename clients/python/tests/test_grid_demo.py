@@ -85,11 +85,8 @@ def grid_mismatch(grid):
     return ""
 
 
-class GridDemoTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        support.keep_dds_local()
-        cls.demo_path = support.required_path("XHMAP_GRID_DEMO")
+class GridDemoTest(support.LocalDdsTestCase):
+    PATHS = {"demo_path": "XHMAP_GRID_DEMO"}
 
     def start_demo(self, domain):
         demo = support.start([self.demo_path, "--domain", domain, "--rate", 20])

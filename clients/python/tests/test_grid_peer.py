@@ -45,12 +45,8 @@ def grid_mismatch(grid):
     return ""
 
 
-class GridPeerTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        support.keep_dds_local()
-        cls.peer_path = support.required_path("XHMAP_FASTDDS_PEER")
-        cls.profiles = support.required_path("XHMAP_QOS_PROFILES_FILE")
+class GridPeerTest(support.LocalDdsTestCase):
+    PATHS = {"peer_path": "XHMAP_FASTDDS_PEER", "profiles": "XHMAP_QOS_PROFILES_FILE"}
 
     def receive_late(self, *peer_options):
         """Starts the peer, waits for its last write, then subscribes."""

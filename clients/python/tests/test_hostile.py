@@ -9,12 +9,8 @@ from xhmap_listener import Listener
 from xhmap_testing.domains import random_domain
 
 
-class HostileInputTest(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        support.keep_dds_local()
-        cls.publisher = support.required_path("XHMAP_RAW_PUBLISHER")
-        cls.profiles = support.required_path("XHMAP_QOS_PROFILES_FILE")
+class HostileInputTest(support.LocalDdsTestCase):
+    PATHS = {"publisher": "XHMAP_RAW_PUBLISHER", "profiles": "XHMAP_QOS_PROFILES_FILE"}
 
     def send(self, domain, case, count):
         peer = support.start([self.publisher, "--domain", domain, "--type", "imu", "--case",
