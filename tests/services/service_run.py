@@ -164,3 +164,17 @@ def check_all_diagnostics(run, lines):
     senders = {d.name for d in probe.diags(lines)}
     run.check({"xhmap_obstacles", "xhmap_camera", "xhmap_tilt"} <= senders,
               "and diagnostics of all three services: %s" % sorted(senders))
+
+
+def check_flow_past_lease(run, watch, killed_at, what):
+    """Waits until the lease of a participant SIGKILLed at 'killed_at'
+    (time.monotonic()) has run out and its peers have dropped it, then
+    checks that 4 s of 'watch' still hold grids (check_grids_flow, 'what')
+    and diagnostics of every service; returns those lines."""
+    time.sleep(max(0.0, killed_at + LEASE_DURATION_S + 3 - time.monotonic()))
+    mark = watch.line_count()
+    time.sleep(4)
+    tail = watch.lines(mark)
+    check_grids_flow(run, probe.grids(tail), 4, what)
+    check_all_diagnostics(run, tail)
+    return tail

@@ -5,8 +5,7 @@ import time
 
 from xhmap_testing import probe, shm
 
-from service_run import (LEASE_DURATION_S, LIVE_TILT, STALE_TILT, check_all_diagnostics,
-                         check_grids_flow, median)
+from service_run import LIVE_TILT, STALE_TILT, check_flow_past_lease, median
 
 # The services killed in turn, and how many kills a run makes.
 KILL_ORDER = ("camera", "tilt", "obstacles")
@@ -155,12 +154,7 @@ def scenario_kill_cycle(run):
         recovery_summary(recoveries), met, len(recoveries), GRID_RECOVERY_TARGET_S), flush=True)
 
     # Past the last killed participant's lease every reader still receives.
-    time.sleep(max(0.0, killed_at + LEASE_DURATION_S + 3 - time.monotonic()))
-    mark = watch.line_count()
-    time.sleep(4)
-    tail = watch.lines(mark)
-    check_grids_flow(run, probe.grids(tail), 4, "past the killed participants' leases, grids")
-    check_all_diagnostics(run, tail)
+    check_flow_past_lease(run, watch, killed_at, "past the killed participants' leases, grids")
 
     # Transient local: with the camera stopped, a probe that joins gets the
     # last grid the restarted obstacle service published.

@@ -6,7 +6,7 @@ import time
 
 from xhmap_testing import probe, scene
 
-from service_run import (LEASE_DURATION_S, LIVE_TILT, STALE_TILT, check_all_diagnostics,
+from service_run import (LEASE_DURATION_S, LIVE_TILT, STALE_TILT, check_flow_past_lease,
                          check_grids_flow, last_matching, median)
 
 # Tilt the shipped floor calibration (config/floor_calibration.yaml) was
@@ -102,11 +102,7 @@ def scenario_tilt_kill(run, rolled):
 
     # The killed participant's lease runs out: its peers drop it. Every
     # reader must keep receiving (a probe once went silent after a kill).
-    time.sleep(max(0.0, killed_at + LEASE_DURATION_S + 3 - time.monotonic()))
-    mark = watch.line_count()
-    time.sleep(4)
-    tail = watch.lines(mark)
-    check_grids_flow(run, probe.grids(tail), 4, "after the killed participant's lease, grids")
-    check_all_diagnostics(run, tail)
+    tail = check_flow_past_lease(run, watch, killed_at,
+                                 "after the killed participant's lease, grids")
     run.check(last_matching(tail, LIVE_TILT) is not None and last_matching(tail, STALE_TILT)
               is None, "the tilt stays live")
