@@ -72,13 +72,8 @@ int Main(int argc, char** argv) {
 
   xhmap::dds::StopSignal stop;
   try {
-    const auto env = xhmap::dds::ReadRosEnvironment();
-    xhmap::dds::ParticipantOptions options;
-    options.domain_id = domain >= 0 ? domain : env.domain_id;
-    options.transport_profile = xhmap::dds::EffectiveTransportProfile(env, transport);
-    options.profiles_file = profiles;
-    options.name = "xhmap_grid_demo";
-    xhmap::dds::Participant participant(options);
+    xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
+        xhmap::dds::ReadRosEnvironment(), domain, transport, profiles, "xhmap_grid_demo"));
     xhmap::dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> writer(
         participant, "rt/obstacles/grid", "map");
     nav_msgs::msg::dds_::OccupancyGrid_ grid;

@@ -101,13 +101,9 @@ int Main(int argc, char** argv) {
 
   xhmap::dds::StopSignal stop;
   try {
-    const xhmap::dds::RosEnvironment env = xhmap::dds::ReadRosEnvironment();
-    xhmap::dds::ParticipantOptions options;
-    options.domain_id = args.domain >= 0 ? args.domain : env.domain_id;
-    options.transport_profile = xhmap::dds::EffectiveTransportProfile(env, args.transport);
-    options.profiles_file = args.profiles;
-    options.name = "xhmap_grid_viewer";
-    xhmap::dds::Participant participant(options);
+    xhmap::dds::Participant participant(
+        xhmap::dds::RosParticipantOptions(xhmap::dds::ReadRosEnvironment(), args.domain,
+                                          args.transport, args.profiles, "xhmap_grid_viewer"));
     namespace dds = xhmap::dds;
     dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(
         participant, args.topic, "map", dds::SampleLimit(dds::kGridMaxSampleBytes));

@@ -14,6 +14,7 @@
 #include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "clients/python/native/listener_conversions.h"
 #include "services/common/dds/endpoints.h"
@@ -37,15 +38,16 @@ namespace {
 // The longest single wait of a take without limit [ms]; it then waits again.
 constexpr int kUnlimitedWaitSliceMs = 1000;
 
-// Listeners with equal (domain, transport profile, profiles file) share a
-// participant; it is deleted with the last listener that holds it.
+// Listeners with equal (domain, transport profile, profiles file, discovery)
+// share a participant; it is deleted with the last listener that holds it.
 std::shared_ptr<dds::Participant> AcquireParticipant(const dds::ParticipantOptions& options) {
-  using Key = std::tuple<int, std::string, std::string>;
+  using Key = std::tuple<int, std::string, std::string, bool, std::vector<std::string>>;
   static std::mutex mutex;
   static std::map<Key, std::weak_ptr<dds::Participant>> pool;
   std::lock_guard<std::mutex> lock(mutex);
   std::weak_ptr<dds::Participant>& slot =
-      pool[Key{options.domain_id, options.transport_profile, options.profiles_file}];
+      pool[Key{options.domain_id, options.transport_profile, options.profiles_file,
+               options.discovery_off, options.initial_peers}];
   if (auto shared = slot.lock()) return shared;
   auto created = std::make_shared<dds::Participant>(options);
   slot = created;
@@ -135,13 +137,9 @@ xhmap_listener* Create(int32_t kind, int32_t domain_id, const char* ros_namespac
     throw std::invalid_argument("domain id " + std::to_string(domain_id) +
                                 ": expected 0..232, or -1 for ROS_DOMAIN_ID");
   }
-  const dds::RosEnvironment env = dds::ReadRosEnvironment();
-  dds::ParticipantOptions options;
-  options.domain_id = domain_id >= 0 ? domain_id : env.domain_id;
-  options.transport_profile =
-      dds::EffectiveTransportProfile(env, OrDefault(transport_profile, "localhost"));
-  options.profiles_file = OrDefault(profiles_file, "");
-  options.name = "xhmap_listener";
+  const dds::ParticipantOptions options = dds::RosParticipantOptions(
+      dds::ReadRosEnvironment(), domain_id, OrDefault(transport_profile, "localhost"),
+      OrDefault(profiles_file, ""), "xhmap_listener");
   const std::string ns = OrDefault(ros_namespace, "");
   const std::uint32_t max_bytes =
       max_sample_bytes > 0 ? max_sample_bytes : DefaultMaxSampleBytes(kind);

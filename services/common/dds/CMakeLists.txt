@@ -4,7 +4,8 @@
 add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
                              sequence_checks.cpp shm_cleanup.cpp)
 target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads)
+target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads
+                                PRIVATE xhmap_text)
 # Position independent: the Python listeners' shared library links it.
 set_target_properties(xhmap_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_dds)

@@ -2,24 +2,80 @@
 #define XHMAP_DDS_ENVIRONMENT_H_
 
 #include <string>
+#include <vector>
 
 namespace xhmap::dds {
 
-// What the ROS 2 environment variables ask for, as ROS 2 users expect:
-// ROS_DOMAIN_ID selects the domain (0 when unset), ROS_LOCALHOST_ONLY=1
-// forces the localhost transport profile whatever the configuration says.
+// ROS_AUTOMATIC_DISCOVERY_RANGE (ROS 2 Jazzy and later).
+enum class DiscoveryRange { kOff, kLocalhost, kSubnet, kSystemDefault };
+
+// "OFF", "LOCALHOST", "SUBNET", "SYSTEM_DEFAULT".
+const char* DiscoveryRangeName(DiscoveryRange range);
+
+// What the ROS 2 environment variables ask for, read by rcl's rules:
+//   ROS_DOMAIN_ID                  unset or empty: 0. Otherwise a number as
+//                                  strtoul reads it with base 0 (leading
+//                                  blanks skipped, 0x hex, leading 0 octal);
+//                                  characters after a number are ignored
+//                                  (with a warning here), no number at all
+//                                  is an error, and so is a value outside
+//                                  0..232 (Fast DDS' ports end there).
+//   ROS_LOCALHOST_ONLY             deprecated; a value starting with '1'
+//                                  means LOCALHOST with no static peers,
+//                                  whatever the two variables below say.
+//   ROS_AUTOMATIC_DISCOVERY_RANGE  unset or empty: SUBNET; OFF, LOCALHOST,
+//                                  SUBNET, SYSTEM_DEFAULT; anything else:
+//                                  LOCALHOST with a warning, as rcl does.
+//   ROS_STATIC_PEERS               ';'-separated addresses or host names,
+//                                  empty items skipped, items of 256
+//                                  characters or more skipped with a
+//                                  warning; not read when the range is OFF.
 struct RosEnvironment {
   int domain_id = 0;
-  bool localhost_only = false;
+  DiscoveryRange range = DiscoveryRange::kSubnet;
+  // True when a variable chose the discovery: ROS_LOCALHOST_ONLY=1, a
+  // non-empty ROS_AUTOMATIC_DISCOVERY_RANGE or non-empty ROS_STATIC_PEERS.
+  // When false the configured transport profile applies unchanged.
+  bool discovery_set = false;
+  std::vector<std::string> static_peers;
+  // What rcl would warn about (one line each, naming the variable).
+  std::vector<std::string> warnings;
 };
 
-// Throws std::invalid_argument naming the variable when ROS_DOMAIN_ID is not
-// an integer in [0, 232].
+// Reads the variables. Throws std::invalid_argument naming ROS_DOMAIN_ID and
+// the accepted values when it holds no number or one outside 0..232.
 RosEnvironment ReadRosEnvironment();
 
-// The transport profile to use: "localhost" when localhost_only, else
-// 'configured'.
-std::string EffectiveTransportProfile(const RosEnvironment& env, const std::string& configured);
+// What the participant is made of once the environment has had its say.
+struct Discovery {
+  // Participant profile of the XML file; empty for SYSTEM_DEFAULT: the
+  // factory's default participant QoS (Fast DDS' defaults, or the XML
+  // profile marked is_default_profile).
+  std::string transport_profile;
+  bool off = false;  // discover no other participant
+  // Locators the participant announces itself to, besides the profile's:
+  // the static peers, and for SUBNET with peers also the multicast group
+  // (which a non-empty list would otherwise replace).
+  std::vector<std::string> initial_peers;
+};
+
+// Our profiles per range, when 'env.discovery_set':
+//   OFF             localhost, discovering no other participant and
+//                   announcing itself to no one
+//   LOCALHOST       localhost (127.0.0.1 and shared memory, 32 participants a
+//                   host) plus the static peers, which it reaches on the
+//                   loopback only, then 127.0.0.1 (as rmw_fastrtps adds it)
+//   SUBNET          'configured' when it is default or udp, else default;
+//                   plus the static peers and then the multicast group
+//   SYSTEM_DEFAULT  no profile: Fast DDS' defaults (static peers not used)
+// Otherwise 'configured' as it is.
+Discovery ResolveDiscovery(const RosEnvironment& env, const std::string& configured);
+
+// The peer LOCALHOST always announces to.
+inline constexpr const char* kLoopbackPeer = "127.0.0.1";
+
+// The multicast group Fast DDS announces participants to by default.
+inline constexpr const char* kDefaultMulticastGroup = "239.255.0.1";
 
 // Prefixes a ROS 2 topic name for DDS: "rt/" + namespace + "/" + name.
 // TopicName("", "obstacles/grid") == "rt/obstacles/grid",

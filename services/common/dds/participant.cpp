@@ -1,11 +1,66 @@
 #include "services/common/dds/participant.h"
 
 #include <fastrtps/types/TypesBase.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 namespace xhmap::dds {
 
 namespace edds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+// The first IPv4 address of 'peer' (an address or a host name).
+rtps::Locator_t PeerLocator(const std::string& peer) {
+  const auto addresses = rtps::IPLocator::resolveNameDNS(peer);
+  if (addresses.first.empty()) {
+    throw DdsError("initial peer '" + peer + "' (ROS_STATIC_PEERS) has no IPv4 address");
+  }
+  rtps::Locator_t locator;
+  rtps::IPLocator::setIPv4(locator, *addresses.first.begin());
+  return locator;
+}
+
+// What rmw_fastrtps does to the participant QoS for the discovery range,
+// over the profile's QoS.
+void ApplyDiscovery(const ParticipantOptions& options, edds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  if (options.discovery_off) {
+    // Room for this participant alone: every remote one is ignored.
+    qos.allocation().participants.initial = 1;
+    qos.allocation().participants.maximum = 1;
+    qos.allocation().participants.increment = 0;
+    builtin.metatrafficMulticastLocatorList.clear();
+    builtin.initialPeersList.clear();  // with no multicast either: announce to no one
+    // A unicast locator keeps Fast DDS from adding its default multicast one.
+    if (builtin.metatrafficUnicastLocatorList.empty()) {
+      builtin.metatrafficUnicastLocatorList.push_back(rtps::Locator_t());
+    }
+  }
+  // A locator without a port stands for the well-known ports of the first
+  // maxInitialPeersRange participants at that address.
+  for (const std::string& peer : options.initial_peers) {
+    builtin.initialPeersList.push_back(PeerLocator(peer));
+  }
+}
+
+}  // namespace
+
+ParticipantOptions RosParticipantOptions(const RosEnvironment& env, int domain_id,
+                                         const std::string& configured_transport,
+                                         const std::string& profiles_file,
+                                         const std::string& name) {
+  const Discovery discovery = ResolveDiscovery(env, configured_transport);
+  ParticipantOptions p;
+  p.domain_id = domain_id >= 0 ? domain_id : env.domain_id;
+  p.transport_profile = discovery.transport_profile;
+  p.discovery_off = discovery.off;
+  p.initial_peers = discovery.initial_peers;
+  p.profiles_file = profiles_file;
+  p.name = name;
+  return p;
+}
 
 void LoadProfilesFile(const std::string& path) {
   static std::mutex mutex;
@@ -32,19 +87,22 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   } else {
     LoadProfilesFile(options.profiles_file);
   }
-  edds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(options.transport_profile, qos) !=
-      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+  edds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (!options.transport_profile.empty() &&
+      factory->get_participant_qos_from_profile(options.transport_profile, qos) !=
+          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     throw DdsError(
         "no participant profile '" + options.transport_profile + "' in the QoS profiles (file: " +
         (options.profiles_file.empty() ? "FASTRTPS_DEFAULT_PROFILES_FILE" : options.profiles_file) +
         ")");
   }
+  ApplyDiscovery(options, qos);
   qos.name(options.name);
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options.domain_id) +
-                   " with profile '" + options.transport_profile + "'");
+                   " with profile '" + options.transport_profile + "'" +
+                   (options.discovery_off ? " and discovery off" : ""));
   }
 }
 

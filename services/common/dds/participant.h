@@ -6,12 +6,14 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "services/common/dds/checked_type.h"
+#include "services/common/dds/environment.h"
 #include "services/common/dds/events.h"
 
 namespace xhmap::dds {
@@ -25,13 +27,25 @@ class DdsError : public std::runtime_error {
 struct ParticipantOptions {
   int domain_id = 0;
   // Participant (transport) profile from the XML file: default, localhost,
-  // udp, discovery_client.
+  // udp, discovery_client; empty: the factory's default participant QoS.
   std::string transport_profile = "localhost";
+  // ROS 2 discovery over the profile (see ResolveDiscovery): no other
+  // participant is discovered, and no one is announced to.
+  bool discovery_off = false;
+  // Added to the profile's initial peers: IPv4 addresses or host names, each
+  // resolved to its first IPv4 address.
+  std::vector<std::string> initial_peers;
   // XML profiles file; empty uses FASTRTPS_DEFAULT_PROFILES_FILE, which Fast
   // DDS also loads by itself.
   std::string profiles_file;
   std::string name = "xhmap";
 };
+
+// The options for 'configured_transport' once the ROS 2 environment has had
+// its say (ResolveDiscovery); 'domain_id' -1 takes env.domain_id.
+ParticipantOptions RosParticipantOptions(const RosEnvironment& env, int domain_id,
+                                         const std::string& configured_transport,
+                                         const std::string& profiles_file, const std::string& name);
 
 // Loads 'path' into Fast DDS' profile manager once per process. Throws
 // DdsError when the file cannot be parsed.

@@ -95,7 +95,8 @@ CLI::Option* AddProfilesOption(CLI::App& app, std::string* profiles_file) {
 CLI::Option* AddTransportOption(CLI::App& app, std::string* transport) {
   return app
       .add_option("--transport", *transport,
-                  "participant profile; ROS_LOCALHOST_ONLY=1 forces localhost")
+                  "participant profile; a set ROS_LOCALHOST_ONLY=1, "
+                  "ROS_AUTOMATIC_DISCOVERY_RANGE or ROS_STATIC_PEERS replaces it")
       ->check(CLI::IsMember(TransportProfiles()))
       ->capture_default_str();
 }

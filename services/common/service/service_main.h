@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "services/common/config/dictionary.h"
+#include "services/common/dds/environment.h"
 #include "services/common/dds/shm_cleanup.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/program/command_line.h"
@@ -28,8 +29,8 @@ struct ServiceMainSpec {
 // takes the file's root and the command line and returns the service's
 // options; the dds: section and unknown keys are handled here), --profiles
 // and --domain override the dds: section, then 'run' serves.
-// Exit status: 0 after --help or a clean stop, 2 on bad arguments or
-// configuration (the message names the key), otherwise what 'run' returns,
+// Exit status: 0 after --help or a clean stop, 2 on bad arguments,
+// configuration (the message names the key) or ROS_DOMAIN_ID, otherwise what 'run' returns,
 // or 1 when it throws.
 // The body of ServiceMain.
 template <typename ReadOptions, typename Run>
@@ -47,6 +48,11 @@ int ServeWithStop(int argc, char** argv, const ServiceMainSpec& spec, ReadOption
     if (const auto d = config.GetOptionalDictionary("dds")) dds = CreateDdsOptions(*d);
     options = read_options(config, cli);
     config.CheckAllKeysUsed();
+    // A bad ROS_DOMAIN_ID is bad configuration too; what rcl only warns
+    // about is said once here.
+    for (const std::string& warning : dds::ReadRosEnvironment().warnings) {
+      std::cerr << spec.name << ": warning: " << warning << "\n";
+    }
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": " << e.what() << "\n";
     return program::kExitUsage;

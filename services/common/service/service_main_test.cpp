@@ -1,5 +1,6 @@
 #include "services/common/service/service_main.h"
 
+#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -40,6 +41,35 @@ TEST(ServiceMainTest, AnythingElseThatEscapesIsStatus1TooNotAnAbort) {
   EXPECT_EQ(RunService([]() -> int { throw 42; }), 1);
   const std::string error = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(error.find("xhmap-test: unexpected error"), std::string::npos) << error;
+}
+
+TEST(ServiceMainTest, BadRosDomainIdIsStatus2BeforeRun) {
+  setenv("ROS_DOMAIN_ID", "233", 1);
+  bool ran = false;
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunService([&ran] {
+              ran = true;
+              return 0;
+            }),
+            2);
+  const std::string error = ::testing::internal::GetCapturedStderr();
+  unsetenv("ROS_DOMAIN_ID");
+  EXPECT_FALSE(ran);
+  EXPECT_NE(error.find("xhmap-test: ROS_DOMAIN_ID: got '233', expected an integer in [0, 232]"),
+            std::string::npos)
+      << error;
+}
+
+TEST(ServiceMainTest, WhatRclWarnsAboutIsSaidOnce) {
+  setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "nearby", 1);
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunService([] { return 0; }), 0);
+  const std::string error = ::testing::internal::GetCapturedStderr();
+  unsetenv("ROS_AUTOMATIC_DISCOVERY_RANGE");
+  const std::string expected =
+      "xhmap-test: warning: ROS_AUTOMATIC_DISCOVERY_RANGE: got 'nearby', expected OFF, "
+      "LOCALHOST, SUBNET or SYSTEM_DEFAULT; using LOCALHOST as rcl does\n";
+  EXPECT_EQ(error, expected);
 }
 
 }  // namespace

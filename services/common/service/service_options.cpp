@@ -16,13 +16,8 @@ DdsOptions CreateDdsOptions(const config::Dictionary& dds) {
 
 dds::ParticipantOptions ResolveParticipantOptions(const DdsOptions& options,
                                                   const std::string& name) {
-  const dds::RosEnvironment env = dds::ReadRosEnvironment();
-  dds::ParticipantOptions p;
-  p.domain_id = options.domain_id >= 0 ? options.domain_id : env.domain_id;
-  p.transport_profile = dds::EffectiveTransportProfile(env, options.transport);
-  p.profiles_file = options.profiles_file;
-  p.name = name;
-  return p;
+  return dds::RosParticipantOptions(dds::ReadRosEnvironment(), options.domain_id, options.transport,
+                                    options.profiles_file, name);
 }
 
 void AddServiceOptions(CLI::App& app, const std::string& default_config,

@@ -26,8 +26,11 @@ struct DdsOptions {
 
 DdsOptions CreateDdsOptions(const config::Dictionary& dds);
 
-// Participant options after the ROS 2 environment has had its say:
-// ROS_DOMAIN_ID when domain_id is -1, ROS_LOCALHOST_ONLY=1 forces localhost.
+// Participant options after the ROS 2 environment has had its say
+// (dds::ReadRosEnvironment, dds::ResolveDiscovery): ROS_DOMAIN_ID when
+// domain_id is -1; ROS_LOCALHOST_ONLY=1, ROS_AUTOMATIC_DISCOVERY_RANGE or
+// ROS_STATIC_PEERS, when set, replace 'transport'. Throws
+// std::invalid_argument for a bad ROS_DOMAIN_ID.
 dds::ParticipantOptions ResolveParticipantOptions(const DdsOptions& options,
                                                   const std::string& name);
 

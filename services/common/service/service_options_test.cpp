@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -104,7 +105,20 @@ TEST(ServiceOptionsTest, DdsSection) {
   }
 }
 
-TEST(ServiceOptionsTest, EnvironmentOverridesAsRos2Does) {
+// Each test leaves the ROS 2 variables unset.
+class ServiceEnvironmentTest : public ::testing::Test {
+ protected:
+  void SetUp() override { UnsetAll(); }
+  void TearDown() override { UnsetAll(); }
+  static void UnsetAll() {
+    for (const char* name : {"ROS_DOMAIN_ID", "ROS_LOCALHOST_ONLY", "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                             "ROS_STATIC_PEERS"}) {
+      unsetenv(name);
+    }
+  }
+};
+
+TEST_F(ServiceEnvironmentTest, EnvironmentOverridesAsRos2Does) {
   setenv("ROS_DOMAIN_ID", "33", 1);
   setenv("ROS_LOCALHOST_ONLY", "1", 1);
   DdsOptions o;
@@ -112,10 +126,43 @@ TEST(ServiceOptionsTest, EnvironmentOverridesAsRos2Does) {
   const auto p = ResolveParticipantOptions(o, "n");
   EXPECT_EQ(p.domain_id, 33);
   EXPECT_EQ(p.transport_profile, "localhost");
+  EXPECT_EQ(p.name, "n");
   o.domain_id = 5;
   EXPECT_EQ(ResolveParticipantOptions(o, "n").domain_id, 5);
-  unsetenv("ROS_DOMAIN_ID");
-  unsetenv("ROS_LOCALHOST_ONLY");
+}
+
+TEST_F(ServiceEnvironmentTest, NothingSetKeepsTheYamlTransport) {
+  DdsOptions o;
+  o.transport = "discovery_client";
+  o.profiles_file = "p.xml";
+  const auto p = ResolveParticipantOptions(o, "n");
+  EXPECT_EQ(p.domain_id, 0);
+  EXPECT_EQ(p.transport_profile, "discovery_client");
+  EXPECT_EQ(p.profiles_file, "p.xml");
+  EXPECT_FALSE(p.discovery_off);
+  EXPECT_TRUE(p.initial_peers.empty());
+}
+
+TEST_F(ServiceEnvironmentTest, RangeAndPeersReplaceTheYamlTransport) {
+  DdsOptions o;
+  o.transport = "udp";
+  setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF", 1);
+  auto p = ResolveParticipantOptions(o, "n");
+  EXPECT_EQ(p.transport_profile, "localhost");
+  EXPECT_TRUE(p.discovery_off);
+  setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "SYSTEM_DEFAULT", 1);
+  EXPECT_EQ(ResolveParticipantOptions(o, "n").transport_profile, "");
+  unsetenv("ROS_AUTOMATIC_DISCOVERY_RANGE");
+  setenv("ROS_STATIC_PEERS", "10.0.0.7", 1);
+  o.transport = "localhost";
+  p = ResolveParticipantOptions(o, "n");
+  EXPECT_EQ(p.transport_profile, "default");
+  EXPECT_EQ(p.initial_peers, (std::vector<std::string>{"10.0.0.7", "239.255.0.1"}));
+}
+
+TEST_F(ServiceEnvironmentTest, BadDomainIdThrows) {
+  setenv("ROS_DOMAIN_ID", "233", 1);
+  EXPECT_THROW(ResolveParticipantOptions(DdsOptions(), "n"), std::invalid_argument);
 }
 
 }  // namespace
