@@ -13,8 +13,9 @@
   Participant (transport) profiles:
     default           shared memory + UDPv4 on all interfaces (Fast DDS defaults)
     localhost         shared memory + UDPv4 bound to 127.0.0.1, unicast discovery
-                      to 127.0.0.1 only, no multicast: nothing leaves the machine;
-                      announcements every 250 ms, so restarts are found at once
+                      to participant ids 0..31 on 127.0.0.1 only, no multicast:
+                      nothing leaves the machine; announcements every 250 ms, so
+                      restarts are found at once
     udp               UDPv4 only (e.g. between containers without a shared /dev/shm)
     discovery_client  discovery server client of a server on 127.0.0.1:11811
                       (start one with: fastdds discovery -i 0 -l 127.0.0.1 -p 11811)
@@ -44,6 +45,12 @@
              /proc/net/snmp) and loses the best-effort sample. 4 MiB holds
              three such maps. Linux caps the request at net.core.rmem_max. -->
         <receiveBufferSize>4194304</receiveBufferSize>
+        <!-- An initial peer without a port stands for the well-known ports
+             of participant ids 0..N-1 at its address. Fast DDS' N is 4, so
+             a fifth process on the host (ids count up from 0) and the
+             fourth would never meet; 32, as rmw_fastrtps' LOCALHOST range
+             uses, at the cost of 32 datagrams per announcement. -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
@@ -98,7 +105,7 @@
             </locator>
           </metatrafficUnicastLocatorList>
           <!-- Discovery goes to the well-known unicast ports of participant
-               ids 0..maxInitialPeersRange on 127.0.0.1. -->
+               ids 0..31 (maxInitialPeersRange) on 127.0.0.1. -->
           <initialPeersList>
             <locator>
               <udpv4>

@@ -58,3 +58,23 @@ xhmap_dds_pair_test(NAME dds_disparity_rejects_bad_focal ARGS
   --b "${fastdds_peer} send-disparity --domain {domain} --topic rt/stereo/disparity --timeout 30 --corrupt f"
   --b-after "^READY " --a-expect 1
   --a-match "^MISMATCH DisparityImage f: ")
+
+# Discovery as ROS_AUTOMATIC_DISCOVERY_RANGE, ROS_STATIC_PEERS and the
+# localhost profile's participant range make it, between processes
+# (discovery_test.py says what each case asserts).
+add_executable(xhmap_discovery_peer discovery_peer.cpp)
+target_link_libraries(xhmap_discovery_peer PRIVATE xhmap_service xhmap_dds xhmap_msgs xhmap_text
+                                                   xhmap_command_line)
+target_include_directories(xhmap_discovery_peer PRIVATE ${PROJECT_SOURCE_DIR})
+xhmap_target_warnings(xhmap_discovery_peer)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(case crowd crowd_range_4 off static_peers)
+  add_test(NAME dds_discovery_${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/discovery_test.py
+            --peer $<TARGET_FILE:xhmap_discovery_peer> --profiles ${XHMAP_QOS_PROFILES_FILE}
+            --test-profiles ${CMAKE_CURRENT_SOURCE_DIR}/discovery_profiles.xml ${case})
+  # Ten processes at once: alone, so that 2 cores are not shared with more.
+  set_tests_properties(dds_discovery_${case} PROPERTIES LABELS dds TIMEOUT 150 RUN_SERIAL TRUE
+    ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
+endforeach()
