@@ -11,7 +11,7 @@ PACKAGES=(
   libopencv-imgcodecs-dev libopencv-videoio-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools fastdds-tools iproute2
   python3
 )
 if [ $# -gt 0 ]; then PACKAGES=("$@"); fi

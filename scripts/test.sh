@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the whole test suite: every label (unit, dds,
+# Sets up, builds and runs the whole test suite: every label (unit, dds, netns,
 # interop, python, docker) in the release tree; then, in the sanitized tree
 # (scripts/build.sh --sanitize: clang, ASan + UBSan, libFuzzer), the labels
 # unit and dds again and a short run of every fuzz target (label fuzz).

@@ -1,4 +1,5 @@
 add_subdirectory(dds)
+add_subdirectory(netns)
 add_subdirectory(interop)
 add_subdirectory(config)
 add_subdirectory(services)

@@ -26,26 +26,17 @@ import time
 
 from xhmap_testing import domains
 from xhmap_testing.process import Process, exit_on_signals
+from xhmap_testing.services import clean_dds_env as clean_env
 
 CROWD = 10
 # Long enough for two LOCALHOST processes (250 ms announcements) to meet
 # many times over on a loaded machine; the negative cases wait as long.
 MEET_S = 20.0
 APART_S = 8.0
-ROS_VARIABLES = ("ROS_DOMAIN_ID", "ROS_LOCALHOST_ONLY", "ROS_AUTOMATIC_DISCOVERY_RANGE",
-                 "ROS_STATIC_PEERS")
 
 
 class Failure(Exception):
     pass
-
-
-def clean_env(profiles, **ros):
-    """The environment without any ROS 2 variable but those given."""
-    env = {k: v for k, v in os.environ.items() if k not in ROS_VARIABLES}
-    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profiles
-    env.update(ros)
-    return env
 
 
 class Peers:

@@ -4,6 +4,9 @@
 //
 //   xhmap_service_probe --domain N [--duration S] [--max-grids K]
 //       [--occupied X,Y,R]... [--free X,Y]... [--margin M]
+//       [--transport NAME] [--profiles FILE]
+// The participant is the services' one: the transport profile (default
+// localhost) after the ROS 2 environment variables.
 // Lines:
 //   GRID n=K stamp=T occupied=A/B free=C/D size=WxH outside=E
 //     (E: occupied cells, value >= 50, farther than 'margin' from every
@@ -139,6 +142,10 @@ int main(int argc, char** argv) {
       ->type_name("X,Y")
       ->allow_extra_args(false)
       ->check(xhmap::program::FiniteList(2));
+  std::string transport = "localhost";
+  std::string profiles;
+  xhmap::program::AddTransportOption(app, &transport);
+  xhmap::program::AddProfilesOption(app, &profiles);
   if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   std::vector<Disc> occupied;
   for (const std::string& text : occupied_text) {
@@ -152,10 +159,8 @@ int main(int argc, char** argv) {
   }
   xhmap::dds::StopSignal stop;
   try {
-    xhmap::dds::ParticipantOptions options;
-    options.domain_id = domain;
-    options.name = "xhmap_service_probe";
-    xhmap::dds::Participant participant(options);
+    xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
+        xhmap::dds::ReadRosEnvironment(), domain, transport, profiles, "xhmap_service_probe"));
     namespace dds = xhmap::dds;
     dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grids(
         participant, "rt/obstacles/grid", "map", dds::SampleLimit(dds::kGridMaxSampleBytes));

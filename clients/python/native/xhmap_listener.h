@@ -155,7 +155,9 @@ XHMAP_LISTENER_API size_t xhmap_listener_struct_size(const char* name);
  *   ros_namespace      inserted after "rt/" in the topic name; NULL or "" for none
  *   transport_profile  participant profile of the XML file ("localhost",
  *                      "default", "udp", "discovery_client"); NULL or "" for
- *                      "localhost". ROS_LOCALHOST_ONLY=1 forces "localhost".
+ *                      "localhost". A set ROS_LOCALHOST_ONLY=1,
+ *                      ROS_AUTOMATIC_DISCOVERY_RANGE or ROS_STATIC_PEERS
+ *                      replaces it (see the README's ROS 2 variables).
  *   profiles_file      Fast DDS XML profiles file; NULL or "" for the one
  *                      FASTRTPS_DEFAULT_PROFILES_FILE names
  * Returns NULL on failure and writes why into 'error' (NUL-terminated, cut

@@ -15,6 +15,20 @@ PROGRAMS = {
 PROBE = "tests/services/xhmap_service_probe"
 
 
+# The ROS 2 variables that choose the domain and the discovery.
+ROS_VARIABLES = ("ROS_DOMAIN_ID", "ROS_LOCALHOST_ONLY", "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                 "ROS_STATIC_PEERS", "ROS_DISCOVERY_SERVER")
+
+
+def clean_dds_env(profiles_file, **ros):
+    """This process's environment without any ROS_VARIABLES but those given
+    in 'ros', with the Fast DDS profiles 'profiles_file'."""
+    env = {k: v for k, v in os.environ.items() if k not in ROS_VARIABLES}
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profiles_file
+    env.update(ros)
+    return env
+
+
 def dds_env(profiles_file, cyclone_config=None, base=None):
     """The environment of a DDS process: 'base' (default: this process's)
     with the Fast DDS profiles, localhost only, and a Cyclone DDS
