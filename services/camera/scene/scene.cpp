@@ -73,21 +73,8 @@ void ValidateSceneOptions(const SceneOptions& o) {
           "too many obstacles for 16-bit labels");
 }
 
-Eigen::Matrix3d OpticalToBaseRotation(const geometry::CameraMounting& m) {
-  Eigen::Matrix3d r0;
-  // Columns: optical x, y, z expressed in base_link for an unrotated camera.
-  r0 << 0.0, 0.0, 1.0,  //
-      -1.0, 0.0, 0.0,   //
-      0.0, -1.0, 0.0;
-  const Eigen::Matrix3d pitch =
-      Eigen::AngleAxisd(m.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const Eigen::Matrix3d roll =
-      Eigen::AngleAxisd(m.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  return pitch * roll * r0;
-}
-
 Eigen::Vector3d LeftCameraCentre(const geometry::CameraMounting& m) {
-  return Eigen::Vector3d(0.0, 0.0, m.height_m);
+  return geometry::BaseToCameraLink(m).translation_m;
 }
 
 Eigen::Vector3d RightCameraCentre(const geometry::StereoCamera& c,

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "services/common/geometry/frames.h"
 #include "services/common/geometry/stereo_camera.h"
 
 namespace xhmap::scene {
@@ -79,8 +80,9 @@ void ValidateSceneOptions(const SceneOptions& options);
 // z forward) to base_link: Ry(pitch) * Rx(roll) * R0, where R0 maps the optical
 // axes of an unrotated camera to base_link (z -> x, x -> -y, y -> -z). Roll is
 // therefore a rotation about the optical axis: a rolled frame is the unrolled
-// one rotated about the principal point.
-Eigen::Matrix3d OpticalToBaseRotation(const geometry::CameraMounting& mounting);
+// one rotated about the principal point. The same rotation the camera service
+// publishes on rt/tf_static (geometry/frames.h).
+using geometry::OpticalToBaseRotation;
 
 // Optical centres in base_link [m]: the left one at (0, 0, height), the right
 // one 'baseline' further along the left camera's optical x axis.
