@@ -34,13 +34,10 @@ RigidTransform BaseToCameraLink(const CameraMounting& mounting) {
 }
 
 RigidTransform CameraLinkToOptical() {
-  Eigen::Matrix3d r;
-  // Columns: optical x, y, z expressed in camera_link.
-  r << 0.0, 0.0, 1.0,  //
-      -1.0, 0.0, 0.0,  //
-      0.0, -1.0, 0.0;
   RigidTransform t;
-  t.rotation = Eigen::Quaterniond(r);
+  // (w, x, y, z): the rotation whose matrix has as columns optical x, y, z
+  // in camera_link, (0, -1, 0), (0, 0, -1), (1, 0, 0); w kept positive.
+  t.rotation = Eigen::Quaterniond(0.5, -0.5, 0.5, -0.5);
   return t;
 }
 

@@ -31,12 +31,14 @@ TEST(FrameIdTest, RefusesWhatTf2AndRosNamesRefuse) {
 
 TEST(FramesTest, OpticalQuaternionIsTheRep103One) {
   const Eigen::Quaterniond q = CameraLinkToOptical().rotation;
-  // tf2's quaternion for rpy (-pi/2, 0, -pi/2), up to sign.
-  const double s = q.w() < 0.0 ? -1.0 : 1.0;
-  EXPECT_NEAR(s * q.x(), -0.5, kPrecision);
-  EXPECT_NEAR(s * q.y(), 0.5, kPrecision);
-  EXPECT_NEAR(s * q.z(), -0.5, kPrecision);
-  EXPECT_NEAR(s * q.w(), 0.5, kPrecision);
+  // tf2's quaternion for rpy (-pi/2, 0, -pi/2).
+  EXPECT_NEAR(q.x(), -0.5, kPrecision);
+  EXPECT_NEAR(q.y(), 0.5, kPrecision);
+  EXPECT_NEAR(q.z(), -0.5, kPrecision);
+  EXPECT_NEAR(q.w(), 0.5, kPrecision);
+  const Eigen::Quaterniond rpy = Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitX());
+  EXPECT_TRUE(q.isApprox(rpy, kPrecision));
   EXPECT_TRUE(CameraLinkToOptical().translation_m.isZero());
   // Optical z forward, x right, y down in camera_link (x forward, y left, z up).
   EXPECT_TRUE((q * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX(), kPrecision));
