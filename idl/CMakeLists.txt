@@ -10,6 +10,9 @@ set(XHMAP_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry_msgs/msg/Quaternion.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry_msgs/msg/Pose.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/geometry_msgs/msg/PoseWithCovariance.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/geometry_msgs/msg/Transform.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/geometry_msgs/msg/TransformStamped.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/tf2_msgs/msg/TFMessage.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/nav_msgs/msg/MapMetaData.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/nav_msgs/msg/OccupancyGrid.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/sensor_msgs/msg/Image.idl

@@ -12,6 +12,8 @@
 #include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "PoseWithCovariancePubSubTypes.h"
+#include "TFMessagePubSubTypes.h"
+#include "TransformStampedPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
 
 namespace {
@@ -33,6 +35,9 @@ TEST(TypeNamesTest, RosTypesUseRosidlNames) {
             "diagnostic_msgs::msg::dds_::DiagnosticArray_");
   EXPECT_EQ(NameOf<geometry_msgs::msg::dds_::PoseWithCovariance_PubSubType>(),
             "geometry_msgs::msg::dds_::PoseWithCovariance_");
+  EXPECT_EQ(NameOf<tf2_msgs::msg::dds_::TFMessage_PubSubType>(), "tf2_msgs::msg::dds_::TFMessage_");
+  EXPECT_EQ(NameOf<geometry_msgs::msg::dds_::TransformStamped_PubSubType>(),
+            "geometry_msgs::msg::dds_::TransformStamped_");
 }
 
 TEST(TypeNamesTest, ProjectTypesFollowTheSameConvention) {
@@ -70,6 +75,22 @@ TEST(TypeNamesTest, OccupancyGridWireLayout) {
   // 4 encapsulation + 8 stamp + 4+10 frame_id (+2 pad) + 8 load time
   // + 4 resolution + 4 width + 4 height (+4 pad) + 56 pose + 4+6 data.
   EXPECT_EQ(payload.length, 4u + 8u + 14u + 2u + 8u + 4u + 4u + 4u + 4u + 56u + 4u + 6u);
+}
+
+// TFMessage of one transform: 4 encapsulation + 4 sequence length, then the
+// TransformStamped: 8 stamp + 4+10 "base_link" (+2 pad) + 4+12 "camera_link"
+// (+4 pad: the doubles start at body offset 48) + 24 translation + 32
+// rotation.
+TEST(TypeNamesTest, TfMessageWireLayout) {
+  tf2_msgs::msg::dds_::TFMessage_PubSubType type;
+  tf2_msgs::msg::dds_::TFMessage_ message;
+  message.transforms().resize(1);
+  message.transforms()[0].header().frame_id("base_link");
+  message.transforms()[0].child_frame_id("camera_link");
+  EXPECT_EQ(message.transforms()[0].transform().rotation().w(), 1.0);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&message)());
+  ASSERT_TRUE(type.serialize(&message, &payload));
+  EXPECT_EQ(payload.length, 4u + 4u + 8u + 14u + 2u + 16u + 4u + 24u + 32u);
 }
 
 }  // namespace
