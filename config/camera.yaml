@@ -9,7 +9,18 @@
 #   dds:                 transport: default | localhost | udp | discovery_client;
 #                        namespace (inserted after rt/); profiles_file; domain_id
 #                        (-1 = ROS_DOMAIN_ID)
-#   frame_id             header.frame_id of every message (default stereo_left)
+#   frames:              frame ids (REP-103): base (default base_link, the
+#                        obstacle service's grid frame), camera (default
+#                        camera_link), optical (default camera_left_optical_frame,
+#                        header.frame_id of every message); letters, digits,
+#                        '_' and '/', no leading '/'
+#   mounting:            how the left camera sits on base: height_m [m] above
+#                        the base origin on the floor, pitch_deg | pitch_rad
+#                        (positive: nose down), roll_deg | roll_rad (positive:
+#                        left side up); not with a scene source (its own
+#                        mounting is used). Published once as base -> camera ->
+#                        optical on rt/tf_static (reliable, transient local, as
+#                        ROS 2's static broadcaster); without it, nothing is.
 #   publish_left_image   also publish the rectified left image (default false)
 #   camera:              the camera core, schema below
 #
@@ -49,7 +60,7 @@
 #                  {format: ros, left, right} (two camera_info YAML files)
 #   matcher:       (not with replay or ground truth) every key optional:
 #     algorithm           bm (cv::StereoBM, default) | sgbm (cv::StereoSGBM)
-#     min_disparity       [px] >= 0 (0 marks no match in the output)
+#     min_disparity       [px] >= 0
 #     num_disparities     [px] search range, a multiple of 16 (default 64)
 #     block_size          [px] odd; bm 5..255 (default 15), sgbm 1..255 (default 5)
 #     uniqueness_ratio    [%] 0..100 (default 15)
@@ -63,14 +74,18 @@
 #     sgbm only: p1, p2 (0 = 8 and 32 * block_size^2), sgbm_mode
 #                sgbm | hh | sgbm_3way | hh4
 # Output: CV_32FC1 disparities [px] (OpenCV's 1/16 px fixed point divided by
-# 16, no match = 0), min/max disparity = min_disparity and
-# min_disparity + num_disparities - 1, delta_d = 1/16, and the valid window.
+# 16), max disparity = min_disparity + num_disparities - 1, delta_d = 1/16,
+# and the valid window. min disparity is the smallest match reported,
+# min_disparity or 1/16 when that is 0; no match is written as 0, below it
+# (stereo_msgs/DisparityImage: any value below min_disparity is invalid).
+# Ready disparities (replay, ground truth) state min = the source's step, or
+# the frame's smallest positive value when lower.
 
 dds:
   transport: localhost   # default | localhost | udp | discovery_client
   namespace: ""
 
-frame_id: stereo_left
+frames: {base: base_link, camera: camera_link, optical: camera_left_optical_frame}
 publish_left_image: false
 
 camera:

@@ -15,7 +15,10 @@ dds:
   transport: localhost   # default | localhost | udp | discovery_client
   namespace: ""
 
-frame_id: stereo_left
+frames: {base: base_link, camera: camera_link, optical: camera_left_optical_frame}
+# How the left camera sits on base_link, for the transforms on rt/tf_static
+# (without it none are sent).
+mounting: {height_m: 0.6, pitch_deg: 5.7296, roll_deg: 0}
 publish_left_image: false
 
 camera:

@@ -4,15 +4,18 @@ add_subdirectory(stereo)
 include(GNUInstallDirs)
 
 # The camera service: the stereo core behind a DDS node.
-add_library(xhmap_camera_conversions STATIC camera_conversions.cpp)
-target_include_directories(xhmap_camera_conversions PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_camera_conversions PUBLIC xhmap_stereo xhmap_service xhmap_msgs)
-xhmap_target_warnings(xhmap_camera_conversions)
-
 add_library(xhmap_camera_service_options STATIC camera_service_options.cpp)
 target_include_directories(xhmap_camera_service_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_camera_service_options PUBLIC xhmap_config)
+target_link_libraries(xhmap_camera_service_options PUBLIC xhmap_stereo xhmap_config xhmap_geometry
+                                                   PRIVATE xhmap_scene_options)
 xhmap_target_warnings(xhmap_camera_service_options)
+
+add_library(xhmap_camera_conversions STATIC camera_conversions.cpp)
+target_include_directories(xhmap_camera_conversions PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_camera_conversions PUBLIC xhmap_stereo xhmap_camera_service_options
+                                                      xhmap_geometry xhmap_service xhmap_msgs)
+xhmap_target_warnings(xhmap_camera_conversions)
+
 
 # The media module: the file and device sources (xhmap_stereo_media, with
 # OpenCV's imgcodecs and videoio and everything they pull in) as a shared
@@ -60,8 +63,9 @@ install(TARGETS xhmap_camera_media LIBRARY DESTINATION ${XHMAP_CAMERA_MEDIA_MODU
         COMPONENT xhmap_camera)
 
 if(BUILD_TESTING)
-  xhmap_add_gtest(NAME xhmap_camera_conversions_test SOURCES camera_conversions_test.cpp
-                  LIBRARIES xhmap_camera_conversions)
+  xhmap_add_gtest(NAME xhmap_camera_conversions_test
+                  SOURCES camera_conversions_test.cpp camera_service_options_test.cpp
+                  LIBRARIES xhmap_camera_conversions xhmap_camera_options xhmap_test_support)
 
   # Built in this folder, next to the module, which it finds as xhmap-camera
   # does. It links no source code: every source it opens comes from the module.

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "services/common/geometry/frames.h"
 #include "services/common/service/diagnostics.h"
 
 namespace xhmap::camera {
@@ -36,6 +37,22 @@ void CopyImage(const cv::Mat& image, const char* encoding,
   }
 }
 
+void FillTransform(const std::string& parent, const std::string& child,
+                   const geometry::RigidTransform& t, double stamp_s,
+                   geometry_msgs::msg::dds_::TransformStamped_& out) {
+  service::SetStamp(out.header().stamp(), stamp_s);
+  out.header().frame_id(parent);
+  out.child_frame_id(child);
+  out.transform().translation().x(t.translation_m.x());
+  out.transform().translation().y(t.translation_m.y());
+  out.transform().translation().z(t.translation_m.z());
+  const Eigen::Quaterniond q = t.rotation.normalized();
+  out.transform().rotation().x(q.x());
+  out.transform().rotation().y(q.y());
+  out.transform().rotation().z(q.z());
+  out.transform().rotation().w(q.w());
+}
+
 }  // namespace
 
 void ToDisparityImageMessage(const stereo::DisparityFrame& frame, double stamp_s,
@@ -62,6 +79,15 @@ void ToDisparityImageMessage(const stereo::DisparityFrame& frame, double stamp_s
   out.min_disparity(static_cast<float>(frame.range.min_px));
   out.max_disparity(static_cast<float>(frame.range.max_px));
   out.delta_d(static_cast<float>(frame.range.step_px));
+}
+
+void ToStaticTransformsMessage(const CameraFrames& frames, const geometry::CameraMounting& mounting,
+                               double stamp_s, tf2_msgs::msg::dds_::TFMessage_& out) {
+  out.transforms().resize(2);
+  FillTransform(frames.base, frames.camera, geometry::BaseToCameraLink(mounting), stamp_s,
+                out.transforms()[0]);
+  FillTransform(frames.camera, frames.optical, geometry::CameraLinkToOptical(), stamp_s,
+                out.transforms()[1]);
 }
 
 void ToMonoImageMessage(const cv::Mat& mono8, const std_msgs::msg::dds_::Header_& header,

@@ -1,5 +1,6 @@
 #include "services/camera/camera_conversions.h"
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -37,14 +38,14 @@ float PixelAt(const std::vector<std::uint8_t>& data, std::uint32_t step, int u, 
 
 TEST(CameraConversionsTest, FillsEveryDisparityField) {
   stereo_msgs::msg::dds_::DisparityImage_ m;
-  ToDisparityImageMessage(SmallFrame(), 1700000000.25, "stereo_left", m);
+  ToDisparityImageMessage(SmallFrame(), 1700000000.25, "camera_left_optical_frame", m);
 
   EXPECT_EQ(m.header().stamp().sec(), 1700000000);
   EXPECT_EQ(m.header().stamp().nanosec(), 250000000u);
-  EXPECT_EQ(m.header().frame_id(), "stereo_left");
+  EXPECT_EQ(m.header().frame_id(), "camera_left_optical_frame");
   EXPECT_EQ(m.image().header().stamp().sec(), 1700000000);
   EXPECT_EQ(m.image().header().stamp().nanosec(), 250000000u);
-  EXPECT_EQ(m.image().header().frame_id(), "stereo_left");
+  EXPECT_EQ(m.image().header().frame_id(), "camera_left_optical_frame");
 
   EXPECT_EQ(m.image().height(), 3u);
   EXPECT_EQ(m.image().width(), 4u);
@@ -68,7 +69,7 @@ TEST(CameraConversionsTest, FillsEveryDisparityField) {
 
 TEST(CameraConversionsTest, CopiesPixelBytesLittleEndianRowMajor) {
   stereo_msgs::msg::dds_::DisparityImage_ m;
-  ToDisparityImageMessage(SmallFrame(), 0.0, "stereo_left", m);
+  ToDisparityImageMessage(SmallFrame(), 0.0, "camera_left_optical_frame", m);
   const auto& data = m.image().data();
   ASSERT_EQ(data.size(), 48u);
   // 12.5f = 0x41480000, stored low byte first at (u=2, v=1): offset 16 + 8.
@@ -106,10 +107,10 @@ TEST(CameraConversionsTest, PacksRowsOfAView) {
 TEST(CameraConversionsTest, ReusesThePixelBufferForFramesOfOneSize) {
   stereo_msgs::msg::dds_::DisparityImage_ m;
   stereo::DisparityFrame frame = SmallFrame();
-  ToDisparityImageMessage(frame, 1.0, "stereo_left", m);
+  ToDisparityImageMessage(frame, 1.0, "camera_left_optical_frame", m);
   const std::uint8_t* first = m.image().data().data();
   frame.disparity.at<float>(2, 3) = 99.0f;
-  ToDisparityImageMessage(frame, 2.0, "stereo_left", m);
+  ToDisparityImageMessage(frame, 2.0, "camera_left_optical_frame", m);
   EXPECT_EQ(m.image().data().data(), first);
   EXPECT_EQ(PixelAt(m.image().data(), 16, 3, 2), 99.0f);
   EXPECT_EQ(m.header().stamp().sec(), 2);
@@ -119,7 +120,8 @@ TEST(CameraConversionsTest, RefusesADisparityThatIsNotFloat) {
   stereo::DisparityFrame frame = SmallFrame();
   frame.disparity = cv::Mat(3, 4, CV_16SC1, cv::Scalar(16));
   stereo_msgs::msg::dds_::DisparityImage_ m;
-  EXPECT_THROW(ToDisparityImageMessage(frame, 0.0, "stereo_left", m), std::invalid_argument);
+  EXPECT_THROW(ToDisparityImageMessage(frame, 0.0, "camera_left_optical_frame", m),
+               std::invalid_argument);
 }
 
 TEST(CameraConversionsTest, FillsAMonoImage) {
@@ -130,12 +132,12 @@ TEST(CameraConversionsTest, FillsAMonoImage) {
   std_msgs::msg::dds_::Header_ header;
   header.stamp().sec(5);
   header.stamp().nanosec(6u);
-  header.frame_id("stereo_left");
+  header.frame_id("camera_left_optical_frame");
   sensor_msgs::msg::dds_::Image_ image;
   ToMonoImageMessage(left, header, image);
   EXPECT_EQ(image.header().stamp().sec(), 5);
   EXPECT_EQ(image.header().stamp().nanosec(), 6u);
-  EXPECT_EQ(image.header().frame_id(), "stereo_left");
+  EXPECT_EQ(image.header().frame_id(), "camera_left_optical_frame");
   EXPECT_EQ(image.height(), 2u);
   EXPECT_EQ(image.width(), 3u);
   EXPECT_EQ(image.encoding(), "mono8");
@@ -143,6 +145,41 @@ TEST(CameraConversionsTest, FillsAMonoImage) {
   EXPECT_EQ(image.step(), 3u);
   EXPECT_EQ(image.data(), (std::vector<std::uint8_t>{0, 1, 2, 3, 4, 5}));
   EXPECT_THROW(ToMonoImageMessage(cv::Mat(2, 3, CV_8UC3), header, image), std::invalid_argument);
+}
+
+// The tf tree a late joiner gets: base -> camera at the mounting, camera ->
+// optical with the REP-103 rotation, both stamped alike.
+TEST(CameraConversionsTest, StaticTransformsFollowTheMounting) {
+  CameraFrames frames;
+  frames.base = "robot1/base_link";
+  const double pitch = 0.1;
+  tf2_msgs::msg::dds_::TFMessage_ m;
+  ToStaticTransformsMessage(frames, {0.6, pitch, 0.0}, 1700000000.5, m);
+  ASSERT_EQ(m.transforms().size(), 2u);
+  const auto& mount = m.transforms()[0];
+  EXPECT_EQ(mount.header().frame_id(), "robot1/base_link");
+  EXPECT_EQ(mount.child_frame_id(), "camera_link");
+  EXPECT_EQ(mount.header().stamp().sec(), 1700000000);
+  EXPECT_EQ(mount.header().stamp().nanosec(), 500000000u);
+  EXPECT_EQ(mount.transform().translation().x(), 0.0);
+  EXPECT_EQ(mount.transform().translation().y(), 0.0);
+  EXPECT_DOUBLE_EQ(mount.transform().translation().z(), 0.6);
+  // Nose down is a positive rotation about y.
+  EXPECT_NEAR(mount.transform().rotation().x(), 0.0, 1e-15);
+  EXPECT_NEAR(mount.transform().rotation().y(), std::sin(pitch / 2), 1e-15);
+  EXPECT_NEAR(mount.transform().rotation().z(), 0.0, 1e-15);
+  EXPECT_NEAR(mount.transform().rotation().w(), std::cos(pitch / 2), 1e-15);
+
+  const auto& optical = m.transforms()[1];
+  EXPECT_EQ(optical.header().frame_id(), "camera_link");
+  EXPECT_EQ(optical.child_frame_id(), "camera_left_optical_frame");
+  EXPECT_EQ(optical.header().stamp().sec(), 1700000000);
+  EXPECT_EQ(optical.transform().translation().z(), 0.0);
+  const auto& q = optical.transform().rotation();
+  EXPECT_NEAR(q.x(), -0.5, 1e-15);
+  EXPECT_NEAR(q.y(), 0.5, 1e-15);
+  EXPECT_NEAR(q.z(), -0.5, 1e-15);
+  EXPECT_NEAR(q.w(), 0.5, 1e-15);
 }
 
 }  // namespace

@@ -30,8 +30,9 @@ int main(int argc, char** argv) {
       argc, argv, spec,
       [](const xhmap::config::Dictionary& config, const xhmap::service::CommandLine&) {
         // Relative paths in the camera section are taken from the file's folder.
-        CameraFile file{xhmap::stereo::CreateCameraOptions(config.GetDictionary("camera")),
-                        xhmap::camera::CreateCameraServiceOptions(config)};
+        CameraFile file;
+        file.camera = xhmap::stereo::CreateCameraOptions(config.GetDictionary("camera"));
+        file.service = xhmap::camera::CreateCameraServiceOptions(config, file.camera);
         // A missing or broken module is a configuration the program cannot
         // serve: exit status 2 with the reason.
         if (xhmap::stereo::NeedsMediaSources(file.camera.source_type)) {

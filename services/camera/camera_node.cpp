@@ -83,6 +83,16 @@ CameraNode::CameraNode(const service::DdsOptions& dds, const stereo::CameraOptio
     left_writer_ = std::make_unique<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>>(
         participant_, dds::TopicName(dds.ros_namespace, "stereo/left/image_rect"), "sensor_data");
   }
+  if (options_.mounting) {
+    tf_static_writer_ = std::make_unique<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>>(
+        participant_, dds::TopicName(dds.ros_namespace, "tf_static"), "map");
+    tf2_msgs::msg::dds_::TFMessage_ transforms;
+    ToStaticTransformsMessage(options_.frames, *options_.mounting, service::WallTime(), transforms);
+    // Kept by the writer for readers that join later.
+    tf_static_sent_ = tf_static_writer_->Write(transforms);
+  } else {
+    std::cerr << "xhmap-camera: no mounting configured: no transforms on tf_static\n";
+  }
 }
 
 int CameraNode::Run(dds::StopSignal& stop) {
@@ -132,7 +142,7 @@ int CameraNode::Run(dds::StopSignal& stop) {
 void CameraNode::Publish() {
   // Stamped when the source delivered the frame, before rectification and
   // matching: the time the scene looked like this.
-  ToDisparityImageMessage(frame_, delivered_at_s_, options_.frame_id, disparity_message_);
+  ToDisparityImageMessage(frame_, delivered_at_s_, options_.frames.optical, disparity_message_);
   if (disparity_writer_.Write(disparity_message_)) {
     ++totals_.published;
   } else {
@@ -163,10 +173,17 @@ void CameraNode::ReportDiagnostics(Clock::time_point now) {
   s.Add("dropped_frames", totals_.dropped);
   s.Add("valid_fraction", last_valid_fraction_);
   s.Add("left_image", left_writer_ ? "published" : "off");
+  s.Add("tf_static", !tf_static_writer_ ? "off (no mounting)"
+                     : tf_static_sent_  ? "sent"
+                                        : "not written");
+  s.Add("frame_id", options_.frames.optical);
   s.Add("matched_readers", static_cast<std::uint64_t>(disparity_writer_.matched_readers()));
   s.Add("incompatible_qos", participant_.events().incompatible_qos.load());
   if (failed > 0) s.Raise(service::Level::kWarn, std::to_string(failed) + " frames failed");
   if (dropped > 0) s.Raise(service::Level::kWarn, std::to_string(dropped) + " samples dropped");
+  if (tf_static_writer_ && !tf_static_sent_) {
+    s.Raise(service::Level::kWarn, "static transforms not written");
+  }
   if (published == 0) s.Raise(service::Level::kError, "no frames in the last second");
   diagnostics_.Publish(s, now);
   at_last_report_ = totals_;

@@ -8,6 +8,7 @@
 
 #include "DisparityImagePubSubTypes.h"
 #include "ImagePubSubTypes.h"
+#include "TFMessagePubSubTypes.h"
 #include "services/camera/camera_service_options.h"
 #include "services/camera/stereo/camera_core.h"
 #include "services/common/config/dictionary.h"
@@ -18,13 +19,13 @@
 
 namespace xhmap::camera {
 
-// What the service adds to the camera core, read from the top level of the
-// service file:
-//   frame_id: stereo_left        # header.frame_id of every message (non-empty)
-//   publish_left_image: false    # also publish the rectified left image
 // The DDS side of the camera service: pulls disparity frames from the core at
 // rate_hz and publishes rt/stereo/disparity (sensor_data), optionally
-// rt/stereo/left/image_rect (sensor_data), and rt/diagnostics at 1 Hz.
+// rt/stereo/left/image_rect (sensor_data), and rt/diagnostics at 1 Hz; with
+// a mounting, once at start its static transforms on rt/tf_static (map
+// profile: reliable, transient local, keep last 1, as ROS 2's static
+// broadcaster), which late joiners such as RViz still receive. Messages are
+// in the left optical frame (CameraServiceOptions::frames).
 class CameraNode {
  public:
   // Opens the source (throws stereo::SourceError when it cannot be opened)
@@ -52,6 +53,8 @@ class CameraNode {
   dds::Participant participant_;
   dds::Writer<stereo_msgs::msg::dds_::DisparityImage_PubSubType> disparity_writer_;
   std::unique_ptr<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> left_writer_;
+  std::unique_ptr<dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType>> tf_static_writer_;
+  bool tf_static_sent_ = false;
   service::DiagnosticsPublisher diagnostics_;
   stereo::DisparityFrame frame_;
   stereo_msgs::msg::dds_::DisparityImage_ disparity_message_;

@@ -49,7 +49,10 @@ Loader ServiceFile(const std::string& section, F create, TopLevelKeys top_level 
 Loader CameraServiceFile() {
   return ServiceFile(
       "camera", [](const config::Dictionary& d) { stereo::CreateCameraOptions(d); },
-      [](const config::Dictionary& root) { camera::CreateCameraServiceOptions(root); });
+      [](const config::Dictionary& root) {
+        camera::CreateCameraServiceOptions(
+            root, stereo::CreateCameraOptions(root.GetDictionary("camera")));
+      });
 }
 
 // Which loader reads which shipped file, by path relative to config/.
@@ -167,10 +170,20 @@ INSTANTIATE_TEST_SUITE_P(
                 "camera: {source: {type: scene, scene: {file: none.yaml}}}\n",
                 "camera.source.scene.file"},
         BadFile{"camera_bad_left_image", "camera.yaml",
-                "publish_left_image: maybe\ncamera: {source: {type: scene}}\n",
+                "camera: {source: {type: scene, scene: {scene: {camera: {focal_px: 486, "
+                "baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: 640, height: 480}, "
+                "mounting: {height_m: 0.6}}}}}\npublish_left_image: maybe\n",
                 "publish_left_image: got 'maybe'"},
         BadFile{"camera_empty_frame_id", "camera.yaml",
-                "frame_id: ''\ncamera: {source: {type: scene}}\n", "frame_id: got ''"},
+                "camera: {source: {type: scene, scene: {scene: {camera: {focal_px: 486, "
+                "baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: 640, height: 480}, "
+                "mounting: {height_m: 0.6}}}}}\nframes: {optical: ''}\n",
+                "frames.optical: got '', expected a non-empty frame id"},
+        BadFile{"camera_mounting_with_scene", "camera.yaml",
+                "camera: {source: {type: scene, scene: {scene: {camera: {focal_px: 486, "
+                "baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: 640, height: 480}, "
+                "mounting: {height_m: 0.6}}}}}\nmounting: {height_m: 0.6}\n",
+                "mounting: not with a scene source"},
         BadFile{"camera_unknown_top_key", "camera.yaml",
                 "camera: {source: {type: scene, scene: {scene: {camera: {focal_px: 486, "
                 "baseline_m: 0.12, cx_px: 319.5, cy_px: 239.5, width: 640, height: 480}, "
@@ -178,7 +191,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "publish_left_images: unknown key"},
         BadFile{"obstacle_empty_frame", "obstacle.yaml",
                 "obstacle: {frame_id: '', pipeline_file: pipeline.yaml}\n",
-                "obstacle.frame_id: must not be empty"},
+                "obstacle.frame_id: got '', expected a non-empty frame id"},
         BadFile{"obstacle_missing_pipeline", "obstacle.yaml",
                 "obstacle: {pipeline_file: nowhere.yaml}\n", "nowhere.yaml: cannot be read"},
         BadFile{"obstacle_bad_timeout", "obstacle.yaml",

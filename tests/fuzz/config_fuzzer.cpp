@@ -77,8 +77,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // xhmap-camera (camera_main.cpp).
   if (Mentions(yaml, "camera")) {
     ServiceFile(yaml, [](const Dictionary& root) {
-      xhmap::stereo::CreateCameraOptions(root.GetDictionary("camera"));
-      xhmap::camera::CreateCameraServiceOptions(root);
+      xhmap::camera::CreateCameraServiceOptions(
+          root, xhmap::stereo::CreateCameraOptions(root.GetDictionary("camera")));
     });
   }
   // xhmap-tilt (tilt_main.cpp).

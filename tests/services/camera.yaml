@@ -2,7 +2,7 @@
 # matched with StereoBM at 10 Hz.
 dds:
   transport: localhost
-frame_id: stereo_left
+frames: {base: base_link, camera: camera_link, optical: camera_left_optical_frame}
 publish_left_image: false
 camera:
   rate_hz: 10.0

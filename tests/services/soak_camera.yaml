@@ -3,7 +3,7 @@
 # the three services keep up on two cores for as long as the run lasts.
 dds:
   transport: localhost
-frame_id: stereo_left
+frames: {base: base_link, camera: camera_link, optical: camera_left_optical_frame}
 publish_left_image: false
 camera:
   rate_hz: 30.0

@@ -57,14 +57,6 @@ geometry::StereoCamera CreateCamera(const Dictionary& d) {
   return c;
 }
 
-geometry::CameraMounting CreateMounting(const Dictionary& d) {
-  geometry::CameraMounting m;
-  m.height_m = d.GetDouble("height_m", {0.01, 10.0});
-  m.pitch_rad = GetAngle(d, "pitch", kMaxTiltDeg);
-  m.roll_rad = GetAngle(d, "roll", kMaxRollDeg);
-  return m;
-}
-
 NoiseOptions CreateNoise(const Dictionary& d) {
   NoiseOptions n;
   n.disparity_sigma_px = d.GetDouble("disparity_sigma_px", 0.0, {0.0, 10.0});
@@ -95,10 +87,18 @@ Cylinder CreateCylinder(const Dictionary& d) {
 
 }  // namespace
 
+geometry::CameraMounting CreateMountingOptions(const Dictionary& d) {
+  geometry::CameraMounting m;
+  m.height_m = d.GetDouble("height_m", {0.01, 10.0});
+  m.pitch_rad = GetAngle(d, "pitch", kMaxTiltDeg);
+  m.roll_rad = GetAngle(d, "roll", kMaxRollDeg);
+  return m;
+}
+
 SceneOptions CreateSceneOptions(const Dictionary& d) {
   SceneOptions o;
   o.camera = CreateCamera(d.GetDictionary("camera"));
-  o.mounting = CreateMounting(d.GetDictionary("mounting"));
+  o.mounting = CreateMountingOptions(d.GetDictionary("mounting"));
   if (const auto noise = d.GetOptionalDictionary("noise")) o.noise = CreateNoise(*noise);
   o.max_range_m = d.GetDouble("max_range_m", o.max_range_m, {0.1, 1000.0});
   if (d.Has("boxes")) {

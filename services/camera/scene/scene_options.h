@@ -22,6 +22,11 @@ namespace xhmap::scene {
 // read everything it wants.
 SceneOptions CreateSceneOptions(const config::Dictionary& dictionary);
 
+// A 'mounting' section as above: height_m 0.01..10 m (required), pitch
+// within +-60 deg, roll within +-90 deg (each 0 when absent). Throws
+// config::ConfigError naming the key path.
+geometry::CameraMounting CreateMountingOptions(const config::Dictionary& dictionary);
+
 // Loads a scene file as above and refuses unknown keys (CheckAllKeysUsed).
 // Throws config::ConfigError.
 SceneOptions LoadSceneFile(const std::string& path);
