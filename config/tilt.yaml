@@ -8,6 +8,9 @@ dds:
 
 tilt:
   rate_hz: 50            # [Hz] samples per second
+  # header.frame_id of the Imu; its orientation and acceleration are given in
+  # base_link's axes (the mounting below applied).
+  frame_id: imu_link
   source: simulated      # simulated | csv | iio
 
   # Simulated: angle = offset + amplitude * sin(2 pi f t + phase) plus Gaussian

@@ -30,7 +30,7 @@ int TiltNode::Run(dds::StopSignal& stop) {
         TiltSample filtered;
         const SampleStatus status = estimator_.Update(*raw, &filtered);
         if (status == SampleStatus::kOk) {
-          ToImuMessage(filtered, now_s, "base_link", message_);
+          ToImuMessage(filtered, now_s, options_.frame_id, message_);
           if (imu_writer_.Write(message_)) ++published_;
           last_ = filtered;
         } else {
@@ -60,6 +60,7 @@ void TiltNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) {
   const double dt = std::chrono::duration<double>(now - last_report_).count();
   service::Status s;
   s.Add("source", ToString(options_.source.kind));
+  s.Add("frame_id", options_.frame_id);
   s.Add("rate_hz", dt > 0 ? (published_ - published_at_last_report_) / dt : 0.0);
   s.Add("published", published_);
   s.Add("rejected", rejected_);

@@ -4,6 +4,7 @@ dds:
   transport: localhost
 tilt:
   rate_hz: 50
+  frame_id: test_imu_link   # not the default: the frames scenario checks it
   source: simulated
   simulated:
     roll: {offset_deg: 0, amplitude_deg: 0}

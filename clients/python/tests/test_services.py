@@ -171,7 +171,8 @@ class ServicesTest(unittest.TestCase):
         self.assertGreaterEqual(len(samples), 20, self.context())
         now = time.time()
         for m in samples:
-            self.assertEqual(m.header.frame_id, "base_link")
+            # tests/services/tilt.yaml's frame_id.
+            self.assertEqual(m.header.frame_id, "test_imu_link")
             self.assertLess(abs(m.header.stamp.to_sec() - now), 120.0, "a wall-clock stamp")
             self.assertAlmostEqual(math.sqrt(sum(q * q for q in m.orientation)), 1.0, delta=1e-9)
             roll, pitch = m.roll_pitch()

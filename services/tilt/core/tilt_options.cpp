@@ -6,6 +6,7 @@
 
 #include <Eigen/SVD>
 
+#include "services/common/config/frame_id_option.h"
 #include "services/common/geometry/angles.h"
 #include "services/tilt/core/accel_tilt.h"
 
@@ -133,6 +134,7 @@ void ReadFilter(const Dictionary& d, double rate_hz, TiltEstimatorOptions* o) {
 TiltOptions CreateTiltOptions(const Dictionary& d) {
   TiltOptions o;
   o.rate_hz = d.GetDouble("rate_hz", {0.1, 1000.0});
+  o.frame_id = config::GetFrameId(d, "frame_id", o.frame_id);
   const std::string kind = d.GetChoice("source", {"simulated", "csv", "iio"});
   o.source.kind = kind == "csv"   ? SourceKind::kCsv
                   : kind == "iio" ? SourceKind::kIio

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "services/common/config/dictionary.h"
+#include "services/common/geometry/frames.h"
 #include "services/tilt/core/source_factory.h"
 #include "services/tilt/core/tilt_estimator.h"
 
@@ -12,6 +13,10 @@ namespace xhmap::tilt {
 // Everything the tilt service is configured with.
 struct TiltOptions {
   double rate_hz = 50.0;  // [Hz] how often the service asks the source
+  // header.frame_id of the Imu. Its orientation and acceleration are those
+  // of base_link (the mounting rotation applied), so the frame is one whose
+  // axes are base_link's.
+  std::string frame_id = geometry::kImuFrame;
   SourceOptions source;
   TiltEstimatorOptions estimator;
 };

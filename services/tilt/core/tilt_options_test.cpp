@@ -28,6 +28,7 @@ TEST(TiltOptionsTest, ShippedFileLoads) {
   const TiltOptions o = LoadTiltOptionsFile(std::string(XHMAP_CONFIG_DIR) + "/tilt.yaml");
   EXPECT_NEAR(o.rate_hz, 50.0, kPrecision);
   EXPECT_EQ(o.source.kind, SourceKind::kSimulated);
+  EXPECT_EQ(o.frame_id, "imu_link");
   // The demo camera's mounting: level, pitched 0.1 rad nose down.
   EXPECT_NEAR(o.source.simulated.roll.amplitude_rad, 0.0, kPrecision);
   EXPECT_NEAR(o.source.simulated.roll.frequency_hz, 0.1, kPrecision);
@@ -56,6 +57,18 @@ TEST(TiltOptionsTest, MinimalSimulatedUsesDefaults) {
   EXPECT_NEAR(o.source.simulated.noise_std_rad, 0.0, kPrecision);
   EXPECT_NEAR(o.estimator.filter.cutoff_hz, LowPassOptions{}.cutoff_hz, kPrecision);
   EXPECT_NEAR(o.estimator.max_accel_deviation_mps2, 0.0, kPrecision);
+  EXPECT_EQ(o.frame_id, "imu_link");
+}
+
+TEST(TiltOptionsTest, FrameIdIsConfigurable) {
+  EXPECT_EQ(
+      FromString("rate_hz: 50\nsource: simulated\nsimulated: {}\nframe_id: robot1/imu\n").frame_id,
+      "robot1/imu");
+  EXPECT_EQ(LoadError("rate_hz: 50\nsource: simulated\nsimulated: {}\nframe_id: ''\n"),
+            "tilt.yaml: frame_id: got '', expected a non-empty frame id");
+  EXPECT_NE(LoadError("rate_hz: 50\nsource: simulated\nsimulated: {}\nframe_id: /imu_link\n")
+                .find("tilt.yaml: frame_id: got '/imu_link', expected no leading '/'"),
+            std::string::npos);
 }
 
 TEST(TiltOptionsTest, IioByName) {
