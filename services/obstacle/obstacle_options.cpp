@@ -1,5 +1,6 @@
 #include "services/obstacle/obstacle_options.h"
 
+#include "services/common/config/frame_id_option.h"
 #include "services/obstacle/tracking/tracker_options.h"
 #include "services/obstacle/xh/xh_options.h"
 
@@ -22,8 +23,8 @@ std::string Resolve(const std::string& dir, const std::string& path) {
 ObstacleServiceOptions CreateObstacleServiceOptions(const config::Dictionary& d,
                                                     const std::string& config_dir) {
   ObstacleServiceOptions o;
-  o.frame_id = d.GetString("frame_id", o.frame_id);
-  if (o.frame_id.empty()) throw d.Error("frame_id", "must not be empty (Nav2 requires a frame)");
+  // Nav2 requires a frame; the camera's tf tree hangs below it.
+  o.frame_id = config::GetFrameId(d, "frame_id", o.frame_id);
   o.cx_px = d.GetDouble("cx_px", o.cx_px, {-1.0, 1e5});
   o.cy_px = d.GetDouble("cy_px", o.cy_px, {-1.0, 1e5});
   o.tilt_timeout_s = d.GetDouble("tilt_timeout_s", o.tilt_timeout_s, {0.001, 60.0});

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "services/common/config/dictionary.h"
+#include "services/common/geometry/frames.h"
 #include "services/obstacle/input_limits.h"
 #include "services/obstacle/tracking/tracker.h"
 #include "services/obstacle/xh/floor_calibration.h"
@@ -20,7 +21,8 @@ struct CalibrationRunOptions {
 // The 'obstacle:' section of config/obstacle.yaml, with the pipeline and
 // tracker options it points to.
 struct ObstacleServiceOptions {
-  std::string frame_id = "base_link";
+  // Frame of the grid and the tracks: the base of the camera's tf tree.
+  std::string frame_id = geometry::kBaseFrame;
   // Principal point [px]; DisparityImage does not carry it. Negative: the
   // image centre.
   double cx_px = -1.0;

@@ -14,11 +14,12 @@ namespace {
 using xhmap::testing::ErrorOf;
 
 // The obstacle section with the repository's pipeline file and 'limits'.
-ObstacleServiceOptions Load(const std::string& limits) {
+// 'extra' holds further keys of the section, one per line.
+ObstacleServiceOptions Load(const std::string& limits, const std::string& extra = "") {
   const char* root = std::getenv("XHMAP_SOURCE_DIR");
   const std::string config_dir = std::string(root ? root : ".") + "/config";
   const config::Dictionary d = config::Dictionary::LoadString(
-      "pipeline_file: pipeline.yaml\nlimits: {" + limits + "}\n", "obstacle.yaml");
+      "pipeline_file: pipeline.yaml\nlimits: {" + limits + "}\n" + extra, "obstacle.yaml");
   return CreateObstacleServiceOptions(d, config_dir);
 }
 
@@ -38,6 +39,17 @@ TEST(ObstacleOptionsTest, ImuQueueIsBoundedBothWays) {
             std::string::npos)
       << LoadError("max_queued_imu_samples: 0");
   EXPECT_NE(LoadError("max_queued_imu_samples: 1001").find("limits.max_queued_imu_samples"),
+            std::string::npos);
+}
+
+TEST(ObstacleOptionsTest, GridFrameIsBaseLinkOrAValidFrameId) {
+  EXPECT_EQ(Load("").frame_id, "base_link");
+  EXPECT_EQ(Load("", "frame_id: robot1/base_link\n").frame_id, "robot1/base_link");
+  EXPECT_EQ(ErrorOf<config::ConfigError>([] { Load("", "frame_id: ''\n"); }),
+            "obstacle.yaml: frame_id: got '', expected a non-empty frame id");
+  EXPECT_NE(ErrorOf<config::ConfigError>([] {
+              Load("", "frame_id: base link\n");
+            }).find("frame_id: got 'base link', expected letters, digits"),
             std::string::npos);
 }
 
