@@ -7,7 +7,7 @@ add_subdirectory(tracking)
 add_library(xhmap_obstacle_conversions STATIC obstacle_conversions.cpp tilt_history.cpp)
 target_include_directories(xhmap_obstacle_conversions PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_obstacle_conversions
-  PUBLIC xhmap_xh xhmap_tracking xhmap_geometry xhmap_msgs OpenCV::core)
+  PUBLIC xhmap_xh xhmap_tracking xhmap_geometry xhmap_msgs OpenCV::core PRIVATE OpenCV::imgproc)
 xhmap_target_warnings(xhmap_obstacle_conversions)
 
 if(BUILD_TESTING)

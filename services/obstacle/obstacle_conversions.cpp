@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <opencv2/imgproc.hpp>
+
 #include "services/common/geometry/orientation.h"
 
 namespace xhmap::obstacle {
@@ -73,6 +75,20 @@ BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, doub
   view = cv::Mat(static_cast<int>(h), static_cast<int>(w), type,
                  const_cast<std::uint8_t*>(image.data().data()), image.step());
   return BadSample::kNone;
+}
+
+bool DropBelowMinDisparity(float min_disparity, cv::Mat& view) {
+  if (!(std::isfinite(min_disparity) && min_disparity > 0.0f)) return false;
+  if (view.type() == CV_32FC1) {
+    // THRESH_TOZERO keeps values above the threshold: just below min keeps
+    // min and zeroes everything under it (NaN too, which is no match anyway).
+    const float below = std::nextafter(min_disparity, 0.0f);
+    cv::threshold(view, view, below, 0.0, cv::THRESH_TOZERO);
+  } else {
+    // Integer disparities: d >= min exactly when d > ceil(min) - 1.
+    cv::threshold(view, view, std::ceil(min_disparity) - 1.0, 0.0, cv::THRESH_TOZERO);
+  }
+  return true;
 }
 
 BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, geometry::RollPitch& tilt) {

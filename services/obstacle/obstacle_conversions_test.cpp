@@ -1,8 +1,10 @@
 #include "services/obstacle/obstacle_conversions.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +152,72 @@ TEST(ToObstacleArrayMessageTest, PublishesConfirmedTracksOnly) {
   EXPECT_EQ(o.detection_count(), 9u);
   EXPECT_EQ(o.age(), 1.5);
   EXPECT_EQ(out.header().frame_id(), "base_link");
+}
+
+// Writes float pixels 'values' into row 0 of a 32FC1 message.
+void SetRow0(stereo_msgs::msg::dds_::DisparityImage_& m, const std::vector<float>& values) {
+  std::memcpy(m.image().data().data(), values.data(), 4 * values.size());
+}
+
+TEST(DropBelowMinDisparityTest, MinIsValidJustBelowIsNot) {
+  auto m = GoodDisparity();
+  const float min = 0.0625f;  // what our camera states for min_disparity 0
+  SetRow0(m, {min, std::nextafter(min, 0.0f), 0.0f, 40.0f, -1.0f, 63.0f});
+  m.min_disparity(min);
+  cv::Mat view;
+  geometry::StereoIntrinsics g;
+  ASSERT_EQ(ViewDisparity(m, -1.0, -1.0, view, g), BadSample::kNone);
+  EXPECT_TRUE(DropBelowMinDisparity(m.min_disparity(), view));
+  EXPECT_EQ(view.at<float>(0, 0), min);
+  EXPECT_EQ(view.at<float>(0, 1), 0.0f);
+  EXPECT_EQ(view.at<float>(0, 2), 0.0f);
+  EXPECT_EQ(view.at<float>(0, 3), 40.0f);
+  EXPECT_EQ(view.at<float>(0, 4), 0.0f);
+  EXPECT_EQ(view.at<float>(0, 5), 63.0f);
+  EXPECT_EQ(view.at<float>(1, 1), 12.5f);  // untouched elsewhere
+}
+
+// A stereo_image_proc-style producer: min_disparity 16 and "no match"
+// written as min - 1 = 15, a positive value the pipeline would count.
+TEST(DropBelowMinDisparityTest, ForeignNoMatchAboveZeroIsDropped) {
+  auto m = GoodDisparity();
+  m.min_disparity(16.0f);
+  m.max_disparity(79.0f);
+  SetRow0(m, {15.0f, 15.9375f, 16.0f, 16.0625f, 30.0f});
+  cv::Mat view;
+  geometry::StereoIntrinsics g;
+  ASSERT_EQ(ViewDisparity(m, -1.0, -1.0, view, g), BadSample::kNone);
+  EXPECT_TRUE(DropBelowMinDisparity(m.min_disparity(), view));
+  EXPECT_EQ(view.at<float>(0, 0), 0.0f);
+  EXPECT_EQ(view.at<float>(0, 1), 0.0f);
+  EXPECT_EQ(view.at<float>(0, 2), 16.0f);
+  EXPECT_EQ(view.at<float>(0, 3), 16.0625f);
+  EXPECT_EQ(view.at<float>(0, 4), 30.0f);
+  EXPECT_EQ(view.at<float>(1, 1), 0.0f);  // 12.5 < 16: invalid too
+}
+
+TEST(DropBelowMinDisparityTest, IntegerDisparities) {
+  cv::Mat view = (cv::Mat_<std::uint8_t>(1, 5) << 0, 8, 9, 10, 255);
+  EXPECT_TRUE(DropBelowMinDisparity(9.0f, view));
+  EXPECT_EQ(view.at<std::uint8_t>(0, 1), 0);
+  EXPECT_EQ(view.at<std::uint8_t>(0, 2), 9);
+  EXPECT_EQ(view.at<std::uint8_t>(0, 3), 10);
+  EXPECT_EQ(view.at<std::uint8_t>(0, 4), 255);
+  // A fractional min: 9 < 9.5 is invalid, 10 is valid.
+  view = (cv::Mat_<std::uint8_t>(1, 2) << 9, 10);
+  EXPECT_TRUE(DropBelowMinDisparity(9.5f, view));
+  EXPECT_EQ(view.at<std::uint8_t>(0, 0), 0);
+  EXPECT_EQ(view.at<std::uint8_t>(0, 1), 10);
+}
+
+TEST(DropBelowMinDisparityTest, NoPassWithoutAPositiveFiniteMin) {
+  for (const float min : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
+                          std::numeric_limits<float>::infinity()}) {
+    cv::Mat view = (cv::Mat_<float>(1, 2) << 0.01f, 5.0f);
+    EXPECT_FALSE(DropBelowMinDisparity(min, view)) << min;
+    EXPECT_EQ(view.at<float>(0, 0), 0.01f);
+    EXPECT_EQ(view.at<float>(0, 1), 5.0f);
+  }
 }
 
 }  // namespace

@@ -127,6 +127,7 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, geometry::StereoIntrinsics& geometry
       CountBad(bad, "disparity");
       continue;
     }
+    DropBelowMinDisparity(disparity_[slot].min_disparity(), v);
     if (have) ++dropped_;
     have = true;
     view = v;

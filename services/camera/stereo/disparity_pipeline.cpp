@@ -1,5 +1,8 @@
 #include "services/camera/stereo/disparity_pipeline.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -13,6 +16,20 @@ void CheckSize(const cv::Mat& image, const geometry::StereoCamera& camera, const
                       std::to_string(image.rows) + " but the camera geometry is " +
                       std::to_string(camera.width) + "x" + std::to_string(camera.height));
   }
+}
+
+// Smallest positive finite value of a CV_32FC1 or CV_8UC1 image, +infinity
+// when there is none.
+double SmallestPositive(const cv::Mat& image) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      const double d =
+          image.type() == CV_32FC1 ? image.ptr<float>(v)[u] : image.ptr<std::uint8_t>(v)[u];
+      if (d > 0.0 && d < smallest) smallest = d;
+    }
+  }
+  return smallest;
 }
 
 double ValidFraction(const cv::Mat& disparity, cv::Rect window) {
@@ -59,7 +76,8 @@ bool DisparityPipeline::Next(DisparityFrame* out) {
     }
     double max_value = 0.0;
     cv::minMaxLoc(out->disparity, nullptr, &max_value);
-    out->range = DisparityRange{0.0, max_value, source_->disparity_step_px()};
+    const double step = source_->disparity_step_px();
+    out->range = DisparityRange{std::min(step, SmallestPositive(out->disparity)), max_value, step};
     out->valid_window = cv::Rect(0, 0, out->disparity.cols, out->disparity.rows);
   } else {
     if (!frame_.has_pair()) throw SourceError(source_->Describe() + ": a frame without images");

@@ -67,7 +67,8 @@ TEST(DisparityPipelineTest, MatchesRenderedScenePairs) {
   ASSERT_EQ(out.disparity.size(), cv::Size(640, 480));
   EXPECT_NEAR(out.camera.focal_px, scene.camera.focal_px, kPrecision);
   EXPECT_NEAR(out.camera.baseline_m, scene.camera.baseline_m, kPrecision);
-  EXPECT_NEAR(out.range.min_px, 0.0, kPrecision);
+  // No match is 0; the smallest match is 1/16 (min_disparity 0).
+  EXPECT_NEAR(out.range.min_px, 1.0 / 16.0, kPrecision);
   EXPECT_NEAR(out.range.max_px, 63.0, kPrecision);
   EXPECT_NEAR(out.range.step_px, 1.0 / 16.0, kPrecision);
   EXPECT_EQ(out.valid_window, ValidWindow({640, 480}, o.matcher));
@@ -100,12 +101,28 @@ TEST(DisparityPipelineTest, PassesReadyDisparitiesThrough) {
   EXPECT_NEAR(out.time_s, 0.25, kPrecision);
   EXPECT_EQ(cv::norm(out.disparity, frame.disparity, cv::NORM_INF), 0.0);
   EXPECT_TRUE(out.left_rectified.empty());
-  EXPECT_NEAR(out.range.min_px, 0.0, kPrecision);
+  // The source's step: the smallest value it holds, above the no-match 0.
+  EXPECT_NEAR(out.range.min_px, 1.0 / 16.0, kPrecision);
   EXPECT_NEAR(out.range.max_px, 12.5, kPrecision);
   EXPECT_NEAR(out.range.step_px, 1.0 / 16.0, kPrecision);
   EXPECT_EQ(out.valid_window, cv::Rect(0, 0, 640, 480));
   EXPECT_NEAR(out.valid_fraction, 0.5, kPrecision);
   EXPECT_FALSE(pipeline.Next(&out));
+}
+
+// A ready value between 0 and the step is a valid disparity: min goes down
+// to it, so nothing valid lies below min.
+TEST(DisparityPipelineTest, ReadyMinimumCoversValuesBelowTheStep) {
+  StereoFrame frame;
+  frame.disparity = cv::Mat(480, 640, CV_32FC1, cv::Scalar(0));
+  frame.disparity.at<float>(10, 10) = 0.03f;
+  frame.disparity.at<float>(10, 11) = 7.0f;
+  DisparityPipeline pipeline(std::make_unique<FixedSource>(std::vector<StereoFrame>{frame}),
+                             DisparityPipelineOptions{});
+  DisparityFrame out;
+  ASSERT_TRUE(pipeline.Next(&out));
+  EXPECT_NEAR(out.range.min_px, 0.03, 1e-6);
+  EXPECT_NEAR(out.range.max_px, 7.0, kPrecision);
 }
 
 TEST(DisparityPipelineTest, RefusesFramesOfAnotherSize) {

@@ -101,9 +101,17 @@ int EffectiveP2(const MatcherOptions& o) {
   return o.p2 > 0 ? o.p2 : 32 * o.block_size * o.block_size;
 }
 
+namespace {
+
+// Smallest fixed-point value that is a match: at least min_disparity, and a
+// zero disparity (a point at infinity) is no use either.
+int LowestMatch(int min_disparity) { return std::max(1, min_disparity * kFixedPointScale); }
+
+}  // namespace
+
 DisparityRange MatcherDisparityRange(const MatcherOptions& o) {
   DisparityRange r;
-  r.min_px = o.min_disparity;
+  r.min_px = static_cast<double>(LowestMatch(o.min_disparity)) / kFixedPointScale;
   r.max_px = o.min_disparity + o.num_disparities - 1;
   r.step_px = 1.0 / kFixedPointScale;
   return r;
@@ -124,9 +132,7 @@ void FixedPointToDisparity(const cv::Mat& fixed_point, int min_disparity, cv::Re
                            cv::Mat* disparity) {
   CV_Assert(fixed_point.type() == CV_16SC1);
   disparity->create(fixed_point.size(), CV_32FC1);
-  // Smallest fixed-point value that is a match: at least min_disparity, and a
-  // zero disparity (a point at infinity) is no use either.
-  const int lowest = std::max(1, min_disparity * kFixedPointScale);
+  const int lowest = LowestMatch(min_disparity);
   const cv::Rect all(0, 0, fixed_point.cols, fixed_point.rows);
   const cv::Rect keep = window.empty() ? all : (window & all);
   constexpr float kScale = 1.0f / kFixedPointScale;

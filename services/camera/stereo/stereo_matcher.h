@@ -63,8 +63,9 @@ int EffectiveP1(const MatcherOptions& options);
 int EffectiveP2(const MatcherOptions& options);
 
 // Range of disparities the matcher can report [px], as DisparityImage states
-// it: min = min_disparity, max = min_disparity + num_disparities - 1, and
-// step (delta_d) = 1/16.
+// it: min = the smallest match it reports, min_disparity or 1/16 when that is
+// 0 (so "no match", written as 0, lies below min as stereo_msgs requires),
+// max = min_disparity + num_disparities - 1, and step (delta_d) = 1/16.
 struct DisparityRange {
   double min_px = 0.0;
   double max_px = 0.0;

@@ -127,6 +127,28 @@ TEST(DisparityRangeTest, StatesWhatDisparityImageCarries) {
   EXPECT_NEAR(r.step_px, 1.0 / 16.0, kPrecision);
 }
 
+// stereo_msgs: any disparity below min_disparity is invalid. The smallest
+// match the conversion keeps is min itself, the raw value just below it is
+// written as 0, below min, also when min_disparity is 0.
+TEST(DisparityRangeTest, NoMatchLiesBelowMinAndTheLowestMatchAtIt) {
+  for (const int min_disparity : {0, 2}) {
+    MatcherOptions o;
+    o.min_disparity = min_disparity;
+    const DisparityRange r = MatcherDisparityRange(o);
+    EXPECT_GT(r.min_px, 0.0);
+    const auto lowest = static_cast<std::int16_t>(std::lround(r.min_px * 16.0));
+    const cv::Mat fixed = (cv::Mat_<std::int16_t>(1, 2) << lowest, lowest - 1);
+    cv::Mat d;
+    FixedPointToDisparity(fixed, min_disparity, cv::Rect(), &d);
+    EXPECT_FLOAT_EQ(d.at<float>(0, 0), static_cast<float>(r.min_px)) << min_disparity;
+    EXPECT_LT(d.at<float>(0, 1), r.min_px) << min_disparity;
+    EXPECT_EQ(d.at<float>(0, 1), 0.0f) << min_disparity;
+  }
+  MatcherOptions zero;
+  zero.min_disparity = 0;
+  EXPECT_NEAR(MatcherDisparityRange(zero).min_px, 1.0 / 16.0, kPrecision);
+}
+
 TEST(FixedPointToDisparityTest, ScalesAndMarksNoMatchAsZero) {
   // OpenCV's "no match" for min_disparity 0 is -16.
   const cv::Mat fixed = (cv::Mat_<std::int16_t>(2, 4) << -16, 0, 16, 37, 160, 8, -1, 1008);
