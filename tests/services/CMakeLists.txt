@@ -6,12 +6,17 @@ add_executable(xhmap_service_probe service_probe.cpp)
 target_link_libraries(xhmap_service_probe PRIVATE xhmap_grid xhmap_dds xhmap_msgs xhmap_command_line)
 xhmap_target_warnings(xhmap_service_probe)
 
+# The frames a late joiner sees: rt/tf_static and the Imu's frame id.
+add_executable(xhmap_frames_probe frames_probe.cpp)
+target_link_libraries(xhmap_frames_probe PRIVATE xhmap_dds xhmap_msgs xhmap_command_line)
+xhmap_target_warnings(xhmap_frames_probe)
+
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(sanitized_flag "")
 if(XHMAP_SANITIZE)
   set(sanitized_flag --sanitized)
 endif()
-foreach(scenario grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile hostile_bytes
+foreach(scenario frames grid tilt tilt_kill tilt_kill_rolled restart cyclone hostile hostile_bytes
                  calibrate)
   add_test(NAME services_${scenario}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_services.py

@@ -5,6 +5,9 @@ Starts xhmap-camera, xhmap-tilt and xhmap-obstacles as separate processes on
 a random DDS domain (localhost-only transport), watches them with
 xhmap_service_probe and checks one scenario:
 
+  frames      a reader joining late gets the camera's static transforms on
+              rt/tf_static (configured frame ids, the scene's mounting) and
+              the Imu carries the configured frame id
   grid        the grid marks each obstacle occupied and the floor free; a
               track sits at each obstacle and keeps its id
   tilt        stop the tilt service: grids go on and diagnostics report stale
@@ -44,10 +47,11 @@ import sys
 
 from xhmap_testing.process import exit_on_signals
 
-from scenarios import basic, calibrate, hostile, kill_cycle, tilt_kill
+from scenarios import basic, calibrate, frames, hostile, kill_cycle, tilt_kill
 from service_run import Run
 
 SCENARIOS = {
+    "frames": frames.scenario_frames,
     "grid": basic.scenario_grid,
     "tilt": basic.scenario_tilt,
     "tilt_kill": lambda run: tilt_kill.scenario_tilt_kill(run, rolled=False),
