@@ -1,5 +1,7 @@
 #include "services/obstacle/frame_processor.h"
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 
 #include "services/common/grid_messages/grid_messages.h"
@@ -20,6 +22,19 @@ tracking::Detection ToTrackerDetection(const xh::Detection& d) {
 }
 
 }  // namespace
+
+double LowestCountedDisparityPx(const ObstacleServiceOptions& options) {
+  const xh::PipelineOptions& p = options.pipeline;
+  double lowest = p.xh_map.min_disparity_px - 0.5 * p.xh_map.bin_width_px;
+  if (p.floor_mode == xh::FloorMode::kOnline) {
+    lowest = std::min(lowest, p.online.min_disparity_px - 0.5 * p.online.level_width_px);
+  }
+  const xh::CalibrationOptions& fit = options.calibration.fit;
+  lowest = std::min(lowest, fit.min_disparity_px - 0.5 * fit.level_width_px);
+  // The stages compare in float: one float step down keeps the bound below
+  // every value they count.
+  return std::nextafter(static_cast<float>(lowest), -1.0f);
+}
 
 FrameProcessor::FrameProcessor(const ObstacleServiceOptions& options)
     : publish_xhmap_(options.publish_xhmap),

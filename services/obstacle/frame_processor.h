@@ -23,6 +23,12 @@ enum class FrameOutcome {
   kRefused,    // the pipeline refused the frame; the messages are unchanged
 };
 
+// The lowest disparity [px] a stage of the service can count, rounded down:
+// the XH map's lowest bin edge, the online ground fit's lowest level edge
+// (floor mode online) and the floor calibration's lowest level edge
+// (--calibrate). Lower pixels never change a result, valid or not.
+double LowestCountedDisparityPx(const ObstacleServiceOptions& options);
+
 // The per-frame work of the obstacle service, without DDS: pairs each
 // validated disparity frame with the tilt, runs the XH-map pipeline and the
 // tracker and fills the grid, XH-map and tracks messages, reusing their

@@ -324,5 +324,23 @@ TEST(FrameProcessorTest, TrackerStartsAgainAfterALargeJumpBack) {
   EXPECT_EQ(processor.tracker_refused_frames(), 0u);
 }
 
+// The shipped bounds: XH map bins from 9 px wide 1 px, calibration levels
+// from 9 px wide 1 px: 8.5 px, one float step down; online mode adds its fit.
+TEST(LowestCountedDisparityTest, LowestEdgeOfEveryStageThatCounts) {
+  ObstacleServiceOptions o;
+  o.pipeline.xh_map.min_disparity_px = 9.0;
+  o.pipeline.xh_map.bin_width_px = 1.0;
+  o.calibration.fit.min_disparity_px = 9.0;
+  o.calibration.fit.level_width_px = 1.0;
+  o.pipeline.floor_mode = xh::FloorMode::kCalibrated;
+  o.pipeline.online.min_disparity_px = 4.0;
+  EXPECT_EQ(LowestCountedDisparityPx(o), std::nextafter(8.5f, 0.0f));
+  EXPECT_LT(LowestCountedDisparityPx(o), 8.5);
+  o.pipeline.floor_mode = xh::FloorMode::kOnline;
+  EXPECT_EQ(LowestCountedDisparityPx(o), std::nextafter(3.5f, 0.0f));
+  o.calibration.fit.min_disparity_px = 2.0;
+  EXPECT_EQ(LowestCountedDisparityPx(o), std::nextafter(1.5f, 0.0f));
+}
+
 }  // namespace
 }  // namespace xhmap::obstacle

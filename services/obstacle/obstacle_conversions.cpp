@@ -1,5 +1,6 @@
 #include "services/obstacle/obstacle_conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -77,8 +78,10 @@ BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, doub
   return BadSample::kNone;
 }
 
-bool DropBelowMinDisparity(float min_disparity, cv::Mat& view) {
-  if (!(std::isfinite(min_disparity) && min_disparity > 0.0f)) return false;
+bool DropBelowMinDisparity(float min_disparity, double lowest_counted_px, cv::Mat& view) {
+  if (!(std::isfinite(min_disparity) && min_disparity > std::max(lowest_counted_px, 0.0))) {
+    return false;
+  }
   if (view.type() == CV_32FC1) {
     // THRESH_TOZERO keeps values above the threshold: just below min keeps
     // min and zeroes everything under it (NaN too, which is no match anyway).

@@ -46,11 +46,13 @@ BadSample ViewDisparity(const stereo_msgs::msg::dds_::DisparityImage_& msg, doub
 // stereo_msgs/DisparityImage: a pixel below min_disparity is invalid, whatever
 // its value (stereo_image_proc writes min_disparity - 1, which can be
 // positive). The pipeline takes every positive finite value as a match, so
-// such pixels are set to 0 (no match) in 'view', which must be writable (the
-// node's own copy of the sample). min_disparity itself is valid. Nothing is
-// done when min_disparity is not positive (everything below is then <= 0,
-// no match already) or not finite. Returns true when the pass ran.
-bool DropBelowMinDisparity(float min_disparity, cv::Mat& view);
+// pixels below min_disparity are set to 0 (no match) in 'view', which must
+// be writable (the node's own copy of the sample); min_disparity itself is
+// valid. Skipped when nothing below min could be counted: min_disparity not
+// finite or not above 'lowest_counted_px' (LowestCountedDisparityPx), which
+// is at least 0 (everything <= 0 is no match already). Returns true when the
+// pass ran.
+bool DropBelowMinDisparity(float min_disparity, double lowest_counted_px, cv::Mat& view);
 
 // Roll and pitch of an Imu orientation (yaw ignored).
 BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, geometry::RollPitch& tilt);

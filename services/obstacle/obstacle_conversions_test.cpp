@@ -167,7 +167,7 @@ TEST(DropBelowMinDisparityTest, MinIsValidJustBelowIsNot) {
   cv::Mat view;
   geometry::StereoIntrinsics g;
   ASSERT_EQ(ViewDisparity(m, -1.0, -1.0, view, g), BadSample::kNone);
-  EXPECT_TRUE(DropBelowMinDisparity(m.min_disparity(), view));
+  EXPECT_TRUE(DropBelowMinDisparity(m.min_disparity(), 0.0, view));
   EXPECT_EQ(view.at<float>(0, 0), min);
   EXPECT_EQ(view.at<float>(0, 1), 0.0f);
   EXPECT_EQ(view.at<float>(0, 2), 0.0f);
@@ -187,7 +187,7 @@ TEST(DropBelowMinDisparityTest, ForeignNoMatchAboveZeroIsDropped) {
   cv::Mat view;
   geometry::StereoIntrinsics g;
   ASSERT_EQ(ViewDisparity(m, -1.0, -1.0, view, g), BadSample::kNone);
-  EXPECT_TRUE(DropBelowMinDisparity(m.min_disparity(), view));
+  EXPECT_TRUE(DropBelowMinDisparity(m.min_disparity(), 0.0, view));
   EXPECT_EQ(view.at<float>(0, 0), 0.0f);
   EXPECT_EQ(view.at<float>(0, 1), 0.0f);
   EXPECT_EQ(view.at<float>(0, 2), 16.0f);
@@ -198,14 +198,14 @@ TEST(DropBelowMinDisparityTest, ForeignNoMatchAboveZeroIsDropped) {
 
 TEST(DropBelowMinDisparityTest, IntegerDisparities) {
   cv::Mat view = (cv::Mat_<std::uint8_t>(1, 5) << 0, 8, 9, 10, 255);
-  EXPECT_TRUE(DropBelowMinDisparity(9.0f, view));
+  EXPECT_TRUE(DropBelowMinDisparity(9.0f, 0.0, view));
   EXPECT_EQ(view.at<std::uint8_t>(0, 1), 0);
   EXPECT_EQ(view.at<std::uint8_t>(0, 2), 9);
   EXPECT_EQ(view.at<std::uint8_t>(0, 3), 10);
   EXPECT_EQ(view.at<std::uint8_t>(0, 4), 255);
   // A fractional min: 9 < 9.5 is invalid, 10 is valid.
   view = (cv::Mat_<std::uint8_t>(1, 2) << 9, 10);
-  EXPECT_TRUE(DropBelowMinDisparity(9.5f, view));
+  EXPECT_TRUE(DropBelowMinDisparity(9.5f, 0.0, view));
   EXPECT_EQ(view.at<std::uint8_t>(0, 0), 0);
   EXPECT_EQ(view.at<std::uint8_t>(0, 1), 10);
 }
@@ -214,10 +214,21 @@ TEST(DropBelowMinDisparityTest, NoPassWithoutAPositiveFiniteMin) {
   for (const float min : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
                           std::numeric_limits<float>::infinity()}) {
     cv::Mat view = (cv::Mat_<float>(1, 2) << 0.01f, 5.0f);
-    EXPECT_FALSE(DropBelowMinDisparity(min, view)) << min;
+    EXPECT_FALSE(DropBelowMinDisparity(min, -3.0, view)) << min;
     EXPECT_EQ(view.at<float>(0, 0), 0.01f);
     EXPECT_EQ(view.at<float>(0, 1), 5.0f);
   }
+}
+
+// Below the lowest disparity the pipeline counts nothing below min matters:
+// the pass runs only when min is above it.
+TEST(DropBelowMinDisparityTest, RunsOnlyWhenMinIsAboveWhatIsCounted) {
+  cv::Mat view = (cv::Mat_<float>(1, 2) << 8.0f, 9.0f);
+  EXPECT_FALSE(DropBelowMinDisparity(8.5f, 8.5, view));
+  EXPECT_EQ(view.at<float>(0, 0), 8.0f);
+  EXPECT_TRUE(DropBelowMinDisparity(std::nextafter(8.5f, 9.0f), 8.5, view));
+  EXPECT_EQ(view.at<float>(0, 0), 0.0f);
+  EXPECT_EQ(view.at<float>(0, 1), 9.0f);
 }
 
 }  // namespace

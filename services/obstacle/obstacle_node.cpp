@@ -33,6 +33,7 @@ ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleService
     : options_(options),
       dds_(dds),
       processor_(options),
+      lowest_counted_px_(LowestCountedDisparityPx(options)),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_obstacles")),
       grid_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/grid"), "map"),
       xhmap_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/xhmap"), "default"),
@@ -127,7 +128,7 @@ bool ObstacleNode::TakeFrame(cv::Mat& view, geometry::StereoIntrinsics& geometry
       CountBad(bad, "disparity");
       continue;
     }
-    DropBelowMinDisparity(disparity_[slot].min_disparity(), v);
+    DropBelowMinDisparity(disparity_[slot].min_disparity(), lowest_counted_px_, v);
     if (have) ++dropped_;
     have = true;
     view = v;

@@ -67,6 +67,9 @@ class ObstacleNode {
   ObstacleServiceOptions options_;
   service::DdsOptions dds_;
   FrameProcessor processor_;
+  // [px] pixels below a frame's min_disparity are zeroed only when that is
+  // above this (LowestCountedDisparityPx).
+  double lowest_counted_px_;
   dds::Participant participant_;
   // The two readers, made again when the process holds more memory than
   // limits.max_resident_mb (see KeepMemoryBounded).
