@@ -12,8 +12,11 @@
  *   send-disparity  waits for a reader, then writes K DisparityImage samples
  *                   (default 20) 50 ms apart with the "sensor_data" QoS
  *                   (best effort, volatile, keep last 5);
- *   recv-disparity  reads K disparity images (default 1) with "sensor_data".
- * Every sample is built from, or checked field by field against,
+ *   recv-disparity  reads K disparity images (default 1) with "sensor_data";
+ *   recv-tf         reads K TFMessage samples (default 1) with the "map" QoS,
+ *                   as tf2 listeners read rt/tf_static, and prints each
+ *                   transform (a TF line; no pattern to check against).
+ * Every grid and disparity sample is built from, or checked field by field against,
  * interop_pattern.h. Senders linger 1 s after their last write so the data
  * can drain before the participant is deleted. --corrupt FIELD makes a sender
  * change one field away from the pattern, to prove that a receiver (of any
@@ -21,7 +24,7 @@
  * image.encoding, image.data or delta_d for disparity images.
  *
  * stdout carries one line per event (READY, MATCHED, WROTE, OK, MISMATCH,
- * TIMEOUT); errors go to stderr. Exit status: 0 success, 1 a field differs
+ * TIMEOUT, TF); errors go to stderr. Exit status: 0 success, 1 a field differs
  * from the pattern, 2 bad arguments, 3 timeout (no sample or no matching
  * reader), 4 a DDS call failed.
  *
@@ -44,7 +47,22 @@ const dds_duration_t kLinger = DDS_SECS(1);
 static const dds_duration_t kReliableMaxBlocking = DDS_MSECS(100);
 
 static const char* TypeLabel(PeerMode mode) {
+  if (mode == kModeRecvTf) return "TFMessage";
   return IsGridMode(mode) ? "OccupancyGrid" : "DisparityImage";
+}
+
+static const char kTfTypeName[] = "tf2_msgs::msg::dds_::TFMessage_";
+
+/* One TF line per transform, then OK with the count. */
+static void PrintTransforms(const tf2_msgs_msg_dds__TFMessage_* m, const char* topic) {
+  for (uint32_t i = 0; i < m->transforms._length; ++i) {
+    const geometry_msgs_msg_dds__TransformStamped_* t = &m->transforms._buffer[i];
+    const geometry_msgs_msg_dds__Vector3_* v = &t->transform.translation;
+    const geometry_msgs_msg_dds__Quaternion_* q = &t->transform.rotation;
+    printf("TF parent=%s child=%s t=%.9f,%.9f,%.9f q=%.9f,%.9f,%.9f,%.9f\n", t->header.frame_id,
+           t->child_frame_id, v->x, v->y, v->z, q->x, q->y, q->z, q->w);
+  }
+  printf("OK TFMessage %" PRIu32 " transform(s) on %s\n", m->transforms._length, topic);
 }
 
 /* ---------------------------------------------------------------- DDS setup */
@@ -61,7 +79,7 @@ bool DdsOk(dds_return_t rc, const char* what) {
  * Fast DDS 2.9 use it. */
 static dds_qos_t* CreateQos(PeerMode mode) {
   dds_qos_t* qos = dds_create_qos();
-  if (IsGridMode(mode)) {
+  if (UsesMapQos(mode)) {
     dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, kReliableMaxBlocking);
     dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
@@ -95,11 +113,15 @@ static int CreatePeer(const PeerOptions* options, Peer* peer) {
     return kExitDdsError;
   }
 
-  const dds_topic_descriptor_t* descriptor = IsGridMode(options->mode)
-                                                 ? &nav_msgs_msg_dds__OccupancyGrid__desc
-                                                 : &stereo_msgs_msg_dds__DisparityImage__desc;
-  const char* type_name =
-      IsGridMode(options->mode) ? XHMAP_INTEROP_GRID_TYPE_NAME : XHMAP_INTEROP_DISPARITY_TYPE_NAME;
+  const dds_topic_descriptor_t* descriptor = &stereo_msgs_msg_dds__DisparityImage__desc;
+  const char* type_name = XHMAP_INTEROP_DISPARITY_TYPE_NAME;
+  if (IsGridMode(options->mode)) {
+    descriptor = &nav_msgs_msg_dds__OccupancyGrid__desc;
+    type_name = XHMAP_INTEROP_GRID_TYPE_NAME;
+  } else if (options->mode == kModeRecvTf) {
+    descriptor = &tf2_msgs_msg_dds__TFMessage__desc;
+    type_name = kTfTypeName;
+  }
   /* Matching with other vendors goes by this name; a generator that spelled
    * it differently would silently never match. */
   if (strcmp(descriptor->m_typename, type_name) != 0) {
@@ -258,7 +280,9 @@ static int Receive(const PeerOptions* options, const Peer* peer) {
     if (info.valid_data) {
       ++checked;
       const bool last = checked == options->count;
-      if (IsGridMode(options->mode)) {
+      if (options->mode == kModeRecvTf) {
+        PrintTransforms(samples[0], options->topic);
+      } else if (IsGridMode(options->mode)) {
         const nav_msgs_msg_dds__OccupancyGrid_* grid = samples[0];
         if (options->live) {
           if (!CheckLiveGrid(grid, options->topic)) verdict = kExitMismatch;
@@ -305,6 +329,7 @@ int main(int argc, char** argv) {
         break;
       case kModeRecvGrid:
       case kModeRecvDisparity:
+      case kModeRecvTf:
         result = Receive(&options, &peer);
         break;
     }

@@ -10,6 +10,7 @@
 #include "dds/dds.h"
 #include "nav_msgs/msg/OccupancyGrid.h"
 #include "stereo_msgs/msg/DisparityImage.h"
+#include "tf2_msgs/msg/TFMessage.h"
 
 /* Exit status of the program. */
 enum {
@@ -30,6 +31,7 @@ typedef enum {
   kModeRecvGrid,
   kModeSendDisparity,
   kModeRecvDisparity,
+  kModeRecvTf,
 } PeerMode;
 
 typedef struct {
@@ -52,6 +54,10 @@ typedef struct {
 static inline bool IsGridMode(PeerMode mode) {
   return mode == kModeSendGrid || mode == kModeRecvGrid;
 }
+
+/* The modes on the "map" QoS (reliable, transient local, keep last 1): the
+ * grid, and tf_static as ROS 2's static broadcaster writes it. */
+static inline bool UsesMapQos(PeerMode mode) { return IsGridMode(mode) || mode == kModeRecvTf; }
 
 static inline bool IsSendMode(PeerMode mode) {
   return mode == kModeSendGrid || mode == kModeSendDisparity;

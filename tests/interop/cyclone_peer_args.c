@@ -14,7 +14,7 @@ static const int32_t kDefaultDisparityWrites = 20;
 static void PrintUsage(FILE* out) {
   fprintf(out,
           "usage: %s MODE --domain N --topic T [--timeout S] [--count K] [--config FILE]\n"
-          "  MODE      send-grid | recv-grid | send-disparity | recv-disparity\n"
+          "  MODE      send-grid | recv-grid | send-disparity | recv-disparity | recv-tf\n"
           "  --domain  DDS domain id, 0..232\n"
           "  --topic   full DDS topic name, e.g. rt/obstacles/grid\n"
           "  --timeout seconds to wait for a match or a sample (default %.0f)\n"
@@ -80,6 +80,8 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
     options->mode = kModeSendDisparity;
   } else if (strcmp(mode, "recv-disparity") == 0) {
     options->mode = kModeRecvDisparity;
+  } else if (strcmp(mode, "recv-tf") == 0) {
+    options->mode = kModeRecvTf;
   } else {
     return UsageError("unknown MODE", mode);
   }

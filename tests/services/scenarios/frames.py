@@ -1,7 +1,8 @@
 """The frames the services state: a reader that joins the running camera
-and tilt services late still gets the camera's static transforms on
-rt/tf_static (transient local), with the frame ids and the mounting of the
-configuration, and the Imu carries the configured frame id."""
+and tilt services late (Fast DDS, then Cyclone DDS) still gets the camera's
+static transforms on rt/tf_static (transient local), with the frame ids and
+the mounting of the configuration, and the Imu carries the configured frame
+id."""
 import math
 import os
 import re
@@ -30,6 +31,32 @@ def close(a, b):
     return len(a) == len(b) and all(abs(x - y) <= TOLERANCE for x, y in zip(a, b))
 
 
+def parse_transforms(lines):
+    """(parent, child) -> (translation, quaternion) of the TF lines."""
+    transforms = {}
+    for line in lines:
+        m = TF_LINE.match(line)
+        if m:
+            transforms[(m.group(1), m.group(2))] = (numbers(m.group(3)), numbers(m.group(4)))
+    return transforms
+
+
+def check_cyclone_reader(run):
+    """A Cyclone DDS reader joining late gets the same transforms."""
+    peer = run.spawn("cyclone", [run.bin("tests/interop/xhmap_cyclone_peer"), "recv-tf",
+                                 "--domain", str(run.domain), "--topic", "rt/tf_static",
+                                 "--timeout", "20"])
+    status = peer.wait(30)
+    got = parse_transforms(peer.lines())
+    mount = got.get(("base_link", "camera_link"))
+    optical = got.get(("camera_link", "camera_left_optical_frame"))
+    expected = [0.0, math.sin(PITCH_RAD / 2), 0.0, math.cos(PITCH_RAD / 2)]
+    run.check(status == 0 and len(got) == 2 and mount is not None and optical is not None and
+              close(mount[0], [0.0, 0.0, HEIGHT_M]) and close(mount[1], expected) and
+              close(optical[1], OPTICAL_Q),
+              "a late Cyclone DDS reader gets the same two transforms: %s" % sorted(got))
+
+
 def scenario_frames(run):
     run.start("tilt")
     camera = run.start("camera")
@@ -41,11 +68,7 @@ def scenario_frames(run):
                                        str(run.domain), "--duration", "20"])
     # It ends once it has seen both, or after its 20 s.
     run.check(probe.wait(25) == 0, "the probe ends with status 0")
-    transforms = {}
-    for line in probe.lines():
-        m = TF_LINE.match(line)
-        if m:
-            transforms[(m.group(1), m.group(2))] = (numbers(m.group(3)), numbers(m.group(4)))
+    transforms = parse_transforms(probe.lines())
     run.check(set(transforms) == {("base_link", "camera_link"),
                                   ("camera_link", "camera_left_optical_frame")},
               "a late reader of rt/tf_static gets base_link -> camera_link -> "
@@ -61,6 +84,7 @@ def scenario_frames(run):
         run.check(close(optical[0], [0.0, 0.0, 0.0]) and close(optical[1], OPTICAL_Q),
                   "the optical frame has the REP-103 rotation: t=%s q=%s"
                   % (optical[0], optical[1]))
+    check_cyclone_reader(run)
     wanted = configured_imu_frame(run.config_dir)
     line = next((l for l in probe.lines() if l.startswith("IMU ")), None)
     run.check(wanted is not None and line == "IMU frame=%s" % wanted,
