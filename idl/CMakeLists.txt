@@ -19,6 +19,9 @@ set(XHMAP_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/diagnostic_msgs/msg/KeyValue.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/diagnostic_msgs/msg/DiagnosticStatus.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/diagnostic_msgs/msg/DiagnosticArray.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/rmw_dds_common/msg/Gid.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/rmw_dds_common/msg/NodeEntitiesInfo.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/rmw_dds_common/msg/ParticipantEntitiesInfo.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/xhmap_msgs/msg/XHMap.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/xhmap_msgs/msg/Obstacle.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/xhmap_msgs/msg/ObstacleArray.idl)
