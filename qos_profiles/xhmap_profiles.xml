@@ -208,5 +208,19 @@
       </topic>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+
+    <!-- The ROS 2 graph (ros_discovery_info, rmw_dds_common
+         ParticipantEntitiesInfo): the QoS rmw gives it, so ROS 2 nodes of
+         any vendor receive the last announcement when they join. -->
+    <data_writer profile_name="ros_discovery_info">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
   </profiles>
 </dds>

@@ -1,7 +1,9 @@
 # The RAII layer over Fast DDS shared by every service: participant, typed
 # writer and reader from XML profile names, status-event counting, ROS 2
-# environment variables, and stop on SIGINT/SIGTERM.
+# environment variables, the ROS 2 graph (ros_discovery_info), and stop on
+# SIGINT/SIGTERM.
 add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
+                             ros_graph.cpp
                              sequence_checks.cpp shm_cleanup.cpp)
 target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads)
@@ -12,6 +14,8 @@ xhmap_target_warnings(xhmap_dds)
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_dds_environment_test SOURCES environment_test.cpp
                   LIBRARIES xhmap_dds)
+  xhmap_add_gtest(NAME xhmap_dds_ros_graph_test SOURCES ros_graph_test.cpp
+                  LIBRARIES xhmap_dds xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_dds_test
                   SOURCES events_test.cpp stop_signal_test.cpp
                   LIBRARIES xhmap_dds)

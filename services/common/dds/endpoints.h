@@ -75,11 +75,16 @@ class Writer {
       throw DdsError("cannot create a writer on '" + topic + "' with profile '" + qos_profile +
                      "'");
     }
+    guid_ = writer_->guid();
+    if (auto* observer = participant.endpoint_observer()) {
+      observer->EndpointAdded(guid_, EndpointKind::kWriter);
+    }
   }
 
   ~Writer() {
     publisher_->delete_contained_entities();
     participant_.get()->delete_publisher(publisher_);
+    if (auto* observer = participant_.endpoint_observer()) observer->EndpointRemoved(guid_);
   }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -115,6 +120,7 @@ class Writer {
   WriterEvents events_;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  eprosima::fastrtps::rtps::GUID_t guid_;
 };
 
 // A reader of one topic, created from a data_reader profile. Samples are
@@ -157,11 +163,16 @@ class Reader {
       throw DdsError("cannot create a reader on '" + topic + "' with profile '" + qos_profile +
                      "'");
     }
+    guid_ = reader_->guid();
+    if (auto* observer = participant.endpoint_observer()) {
+      observer->EndpointAdded(guid_, EndpointKind::kReader);
+    }
   }
 
   ~Reader() {
     subscriber_->delete_contained_entities();
     participant_.get()->delete_subscriber(subscriber_);
+    if (auto* observer = participant_.endpoint_observer()) observer->EndpointRemoved(guid_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -224,6 +235,7 @@ class Reader {
   CheckedType<PubSubType>* type_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  eprosima::fastrtps::rtps::GUID_t guid_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::uint64_t arrivals_ = 0;

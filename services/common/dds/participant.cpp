@@ -41,6 +41,8 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
         ")");
   }
   qos.name(options.name);
+  const std::string user_data = "enclave=" + options.enclave + ";";
+  qos.user_data().data_vec({user_data.begin(), user_data.end()});
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options.domain_id) +

@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "services/common/dds/checked_type.h"
+#include "services/common/dds/endpoint_observer.h"
 #include "services/common/dds/events.h"
 
 namespace xhmap::dds {
@@ -31,6 +32,8 @@ struct ParticipantOptions {
   // DDS also loads by itself.
   std::string profiles_file;
   std::string name = "xhmap";
+  // Sent as USER_DATA "enclave=<enclave>;", as rmw does: ROS 2 tools read it.
+  std::string enclave = "/";
 };
 
 // Loads 'path' into Fast DDS' profile manager once per process. Throws
@@ -70,6 +73,9 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   const ParticipantOptions& options() const { return options_; }
   EventCounters& events() { return events_; }
+  // Told of every Writer and Reader made or deleted here (the ROS graph); may be null.
+  void set_endpoint_observer(EndpointObserver* observer) { observer_ = observer; }
+  EndpointObserver* endpoint_observer() const { return observer_; }
 
  private:
   eprosima::fastdds::dds::Topic* CreateTopic(const std::string& name,
@@ -80,6 +86,7 @@ class Participant {
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   EventCounters events_;
+  EndpointObserver* observer_ = nullptr;
 };
 
 }  // namespace xhmap::dds
