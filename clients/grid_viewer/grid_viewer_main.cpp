@@ -25,6 +25,7 @@
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/ros_graph.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
 #include "services/common/grid_messages/grid_messages.h"
@@ -109,6 +110,7 @@ int Main(int argc, char** argv) {
     options.name = "xhmap_grid_viewer";
     xhmap::dds::Participant participant(options);
     namespace dds = xhmap::dds;
+    const dds::RosGraph graph(participant, dds::NodeNamespace(""), "viewer");
     dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(
         participant, args.topic, "map", dds::SampleLimit(dds::kGridMaxSampleBytes));
     const auto interrupt = stop.OnStop([&reader] { reader.Interrupt(); });

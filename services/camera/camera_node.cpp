@@ -74,6 +74,7 @@ CameraNode::CameraNode(const service::DdsOptions& dds, const stereo::CameraOptio
       source_kind_(ToString(camera.source_type)),
       pipeline_(CreateMeteredPipeline(camera, media, &source_busy_s_, &delivered_at_s_)),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_camera")),
+      graph_(participant_, dds::NodeNamespace(dds.ros_namespace), "camera"),
       disparity_writer_(participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"),
                         "sensor_data"),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"), "xhmap_camera",

@@ -12,6 +12,7 @@
 #include "services/camera/stereo/camera_core.h"
 #include "services/common/config/dictionary.h"
 #include "services/common/dds/endpoints.h"
+#include "services/common/dds/ros_graph.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/service/diagnostics.h"
 #include "services/common/service/service_options.h"
@@ -50,6 +51,7 @@ class CameraNode {
   double delivered_at_s_ = 0.0;  // [s since the epoch] when the last frame came out
   std::unique_ptr<stereo::DisparityPipeline> pipeline_;
   dds::Participant participant_;
+  dds::RosGraph graph_;  // the node "camera"; before the endpoints, so it lists them
   dds::Writer<stereo_msgs::msg::dds_::DisparityImage_PubSubType> disparity_writer_;
   std::unique_ptr<dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType>> left_writer_;
   service::DiagnosticsPublisher diagnostics_;

@@ -34,6 +34,7 @@ ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleService
       dds_(dds),
       processor_(options),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_obstacles")),
+      graph_(participant_, dds::NodeNamespace(dds.ros_namespace), "obstacles"),
       grid_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/grid"), "map"),
       xhmap_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/xhmap"), "default"),
       tracks_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/tracks"),

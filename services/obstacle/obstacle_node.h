@@ -13,6 +13,7 @@
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
 #include "services/common/dds/endpoints.h"
+#include "services/common/dds/ros_graph.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/service/diagnostics.h"
 #include "services/common/service/service_options.h"
@@ -68,6 +69,7 @@ class ObstacleNode {
   service::DdsOptions dds_;
   FrameProcessor processor_;
   dds::Participant participant_;
+  dds::RosGraph graph_;  // the node "obstacles"; before the endpoints, so it lists them
   // The two readers, made again when the process holds more memory than
   // limits.max_resident_mb (see KeepMemoryBounded).
   struct Inputs {

@@ -14,6 +14,7 @@ TiltNode::TiltNode(const service::DdsOptions& dds, const TiltOptions& options)
       source_(CreateTiltSource(options.source)),
       estimator_(options.estimator),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_tilt")),
+      graph_(participant_, dds::NodeNamespace(dds.ros_namespace), "tilt"),
       imu_writer_(participant_, dds::TopicName(dds.ros_namespace, "tilt/imu"), "sensor_data"),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"), "xhmap_tilt",
                    std::string("tilt/") + ToString(options.source.kind)),

@@ -5,6 +5,7 @@
 
 #include "ImuPubSubTypes.h"
 #include "services/common/dds/endpoints.h"
+#include "services/common/dds/ros_graph.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/service/diagnostics.h"
 #include "services/common/service/service_options.h"
@@ -30,6 +31,7 @@ class TiltNode {
   std::unique_ptr<TiltSource> source_;
   TiltEstimator estimator_;
   dds::Participant participant_;
+  dds::RosGraph graph_;  // the node "tilt"; before the endpoints, so it lists them
   dds::Writer<sensor_msgs::msg::dds_::Imu_PubSubType> imu_writer_;
   service::DiagnosticsPublisher diagnostics_;
   sensor_msgs::msg::dds_::Imu_ message_;

@@ -19,6 +19,7 @@
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/ros_graph.h"
 #include "services/common/dds/topic_limits.h"
 
 // The opaque handle: a reader of one topic. The typed listeners below
@@ -37,6 +38,14 @@ namespace {
 // The longest single wait of a take without limit [ms]; it then waits again.
 constexpr int kUnlimitedWaitSliceMs = 1000;
 
+// A participant and the ROS 2 node "/xhmap/listener" that lists its readers.
+struct ListenerParticipant {
+  explicit ListenerParticipant(const dds::ParticipantOptions& options)
+      : participant(options), graph(participant, dds::NodeNamespace(""), "listener") {}
+  dds::Participant participant;
+  dds::RosGraph graph;
+};
+
 // Listeners with equal (domain, transport profile, profiles file) share a
 // participant; it is deleted with the last listener that holds it.
 std::shared_ptr<dds::Participant> AcquireParticipant(const dds::ParticipantOptions& options) {
@@ -47,7 +56,9 @@ std::shared_ptr<dds::Participant> AcquireParticipant(const dds::ParticipantOptio
   std::weak_ptr<dds::Participant>& slot =
       pool[Key{options.domain_id, options.transport_profile, options.profiles_file}];
   if (auto shared = slot.lock()) return shared;
-  auto created = std::make_shared<dds::Participant>(options);
+  auto owner = std::make_shared<ListenerParticipant>(options);
+  // Shares ownership of the pair: the graph lives as long as the participant.
+  std::shared_ptr<dds::Participant> created(owner, &owner->participant);
   slot = created;
   return created;
 }
