@@ -19,8 +19,8 @@ set_target_properties(xhmap_cyclone_msgs PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 
 add_executable(xhmap_cyclone_peer
-  cyclone_peer.c cyclone_peer_args.c cyclone_peer_disparity.c cyclone_peer_grid.c
-  cyclone_peer.h interop_pattern.h)
+  cyclone_peer.c cyclone_peer_args.c cyclone_peer_disparity.c cyclone_peer_graph.c
+  cyclone_peer_grid.c cyclone_peer.h interop_pattern.h)
 target_link_libraries(xhmap_cyclone_peer PRIVATE xhmap_cyclone_msgs xhmap_project_includes)
 set_target_properties(xhmap_cyclone_peer PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
@@ -121,3 +121,32 @@ xhmap_interop_test(NAME interop_fastdds_bad_pixel_rejected_by_cyclone ARGS ${fas
   --b "${fastdds_peer} send-disparity --domain {domain} ${disparity_topic} --timeout 30 --corrupt image.data"
   --b-after "^READY " --a-expect 1
   --a-match "^MISMATCH DisparityImage image.data\\(u=")
+
+# The ROS 2 graph of a running service, read by Cyclone as a ROS 2 tool would:
+# the node is announced on ros_discovery_info with exactly the reader and
+# writer GUIDs Cyclone discovers for its participant, and the participant's
+# USER_DATA names the enclave. The service runs until the peer is done.
+set(service_config ${PROJECT_SOURCE_DIR}/tests/services)
+set(obstacles "$<TARGET_FILE:xhmap-obstacles> --config ${service_config}/obstacle.yaml --domain {domain}")
+set(tilt "$<TARGET_FILE:xhmap-tilt> --config ${service_config}/tilt.yaml --domain {domain}")
+xhmap_interop_test(NAME interop_cyclone_graph_obstacles ARGS ${fastdds_env} --a-stop-after-b
+  --a "${obstacles}"
+  --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/obstacles --timeout 30"
+  --b-match "^OK ParticipantEntitiesInfo /xhmap/obstacles: 4 writer and 2 reader gids .* enclave \"/\"$"
+  --b-match "^WRITER [0-9a-f]{32} rt/obstacles/grid$"
+  --b-match "^READER [0-9a-f]{32} rt/stereo/disparity$")
+xhmap_interop_test(NAME interop_cyclone_graph_tilt ARGS ${fastdds_env} --a-stop-after-b
+  --a "${tilt}"
+  --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --timeout 30"
+  --b-match "^OK ParticipantEntitiesInfo /xhmap/tilt: 2 writer and 0 reader gids ")
+# The checks can fail: another enclave is a mismatch, another node is never announced.
+xhmap_interop_test(NAME interop_cyclone_graph_rejects_enclave ARGS ${fastdds_env} --a-stop-after-b
+  --a "${tilt}"
+  --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --enclave /other --timeout 5"
+  --b-expect 1
+  --b-match "^MISMATCH ParticipantEntitiesInfo /xhmap/tilt: enclave: expected \"/other\", got \"/\"")
+xhmap_interop_test(NAME interop_cyclone_graph_unknown_node ARGS ${fastdds_env} --a-stop-after-b
+  --a "${tilt}"
+  --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/camera --timeout 5"
+  --b-expect 3
+  --b-match "^TIMEOUT ParticipantEntitiesInfo /xhmap/camera: no announcement of /xhmap/camera")

@@ -12,7 +12,12 @@
  *   send-disparity  waits for a reader, then writes K DisparityImage samples
  *                   (default 20) 50 ms apart with the "sensor_data" QoS
  *                   (best effort, volatile, keep last 5);
- *   recv-disparity  reads K disparity images (default 1) with "sensor_data".
+ *   recv-disparity  reads K disparity images (default 1) with "sensor_data";
+ *   recv-graph      reads the ROS 2 graph (ros_discovery_info) and checks that
+ *                   --node NS/NAME is announced with exactly the endpoints
+ *                   Cyclone discovers for its participant, one of them on T,
+ *                   and that the participant's USER_DATA names --enclave
+ *                   (default "/"); see cyclone_peer_graph.c.
  * Every sample is built from, or checked field by field against,
  * interop_pattern.h. Senders linger 1 s after their last write so the data
  * can drain before the participant is deleted. --corrupt FIELD makes a sender
@@ -93,6 +98,9 @@ static int CreatePeer(const PeerOptions* options, Peer* peer) {
   peer->participant = dds_create_participant((dds_domainid_t)options->domain, NULL, NULL);
   if (!DdsOk(peer->participant, "dds_create_participant")) {
     return kExitDdsError;
+  }
+  if (options->mode == kModeRecvGraph) {
+    return kExitOk; /* its readers are its own (cyclone_peer_graph.c) */
   }
 
   const dds_topic_descriptor_t* descriptor = IsGridMode(options->mode)
@@ -306,6 +314,9 @@ int main(int argc, char** argv) {
       case kModeRecvGrid:
       case kModeRecvDisparity:
         result = Receive(&options, &peer);
+        break;
+      case kModeRecvGraph:
+        result = ReceiveGraph(&options, &peer);
         break;
     }
   }

@@ -30,17 +30,21 @@ typedef enum {
   kModeRecvGrid,
   kModeSendDisparity,
   kModeRecvDisparity,
+  kModeRecvGraph,
 } PeerMode;
 
 typedef struct {
   PeerMode mode;
   int32_t domain;          /* -1 until given */
-  const char* topic;       /* full DDS topic name, e.g. "rt/obstacles/grid" */
+  const char* topic;       /* full DDS topic name, e.g. "rt/obstacles/grid"; recv-graph:
+                              one the node must write or read */
   double timeout_s;        /* [s] overall budget for matching and receiving */
   int32_t count;           /* samples to write or check; 0 = the mode's default */
   const char* config_path; /* NULL: CYCLONEDDS_URI or Cyclone's defaults */
   const char* corrupt;     /* NULL, or the field a sender writes wrong */
   bool live;               /* recv-grid: a live service's grid, not the pattern */
+  const char* node;        /* recv-graph: the node, "/namespace/name" */
+  const char* enclave;     /* recv-graph: the enclave its participant must announce */
 } PeerOptions;
 
 typedef struct {
@@ -108,5 +112,14 @@ void PrintDisparityOk(const stereo_msgs_msg_dds__DisparityImage_* disparity, con
                       int32_t count);
 /* Waits for a reader, then writes options->count images 50 ms apart. */
 int SendDisparity(const PeerOptions* options, const Peer* peer);
+
+/* cyclone_peer_graph.c */
+
+/* Reads ros_discovery_info until options->node is announced with exactly
+ * the endpoints Cyclone discovers for its participant, one on
+ * options->topic, and options->enclave in the participant's USER_DATA;
+ * prints OK (0), or at the deadline MISMATCH (1, the node was announced)
+ * or TIMEOUT (3). */
+int ReceiveGraph(const PeerOptions* options, const Peer* peer);
 
 #endif /* XHMAP_INTEROP_CYCLONE_PEER_H_ */

@@ -14,7 +14,7 @@ static const int32_t kDefaultDisparityWrites = 20;
 static void PrintUsage(FILE* out) {
   fprintf(out,
           "usage: %s MODE --domain N --topic T [--timeout S] [--count K] [--config FILE]\n"
-          "  MODE      send-grid | recv-grid | send-disparity | recv-disparity\n"
+          "  MODE      send-grid | recv-grid | send-disparity | recv-disparity | recv-graph\n"
           "  --domain  DDS domain id, 0..232\n"
           "  --topic   full DDS topic name, e.g. rt/obstacles/grid\n"
           "  --timeout seconds to wait for a match or a sample (default %.0f)\n"
@@ -23,7 +23,9 @@ static void PrintUsage(FILE* out) {
           "  --live 1  recv-grid: accept any well-formed grid (a running service's): frame_id\n"
           "            set, data = width * height cells in -1..100, unit origin quaternion\n"
           "  --corrupt send one field wrong: header.frame_id | info.resolution | data (grid),\n"
-          "            image.encoding | image.data | delta_d (disparity)\n",
+          "            image.encoding | image.data | delta_d (disparity)\n"
+          "  --node    recv-graph (required): the ROS 2 node to check, /namespace/name\n"
+          "  --enclave recv-graph: the enclave its participant must announce (default /)\n",
           kProgram, kDefaultTimeoutS, (int)kDefaultDisparityWrites);
 }
 
@@ -68,6 +70,8 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
   options->config_path = NULL;
   options->corrupt = NULL;
   options->live = false;
+  options->node = NULL;
+  options->enclave = "/";
   if (argc < 2) {
     return UsageError("missing MODE", NULL);
   }
@@ -80,6 +84,8 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
     options->mode = kModeSendDisparity;
   } else if (strcmp(mode, "recv-disparity") == 0) {
     options->mode = kModeRecvDisparity;
+  } else if (strcmp(mode, "recv-graph") == 0) {
+    options->mode = kModeRecvGraph;
   } else {
     return UsageError("unknown MODE", mode);
   }
@@ -120,6 +126,13 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
         return UsageError("--live takes 1 or 0", value);
       }
       options->live = value[0] == '1';
+    } else if (strcmp(flag, "--node") == 0) {
+      if (value[0] != '/' || value[strlen(value) - 1] == '/') {
+        return UsageError("--node must be /namespace/name", value);
+      }
+      options->node = value;
+    } else if (strcmp(flag, "--enclave") == 0) {
+      options->enclave = value;
     } else {
       return UsageError("unknown option", flag);
     }
@@ -129,6 +142,9 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
   }
   if (options->topic == NULL) {
     return UsageError("--topic is required", NULL);
+  }
+  if ((options->node != NULL) != (options->mode == kModeRecvGraph)) {
+    return UsageError("--node is required by recv-graph and applies to it only", options->node);
   }
   if (options->corrupt != NULL) {
     static const char* const kGridFields[] = {"header.frame_id", "info.resolution", "data"};

@@ -5,7 +5,9 @@ Process A starts first. Process B starts once A has printed a line matching
 --b-after (if given), then after --b-delay seconds. Both must finish with their
 expected exit status (default 0) within --timeout seconds, and their output
 must match the --a-match / --b-match patterns, otherwise this script fails
-and prints everything both processes said. Both run in their own process
+and prints everything both processes said. With --a-stop-after-b, A is a
+service that runs until B has finished: it must still be running then, and
+after SIGTERM it must exit with its expected status. Both run in their own process
 group, which is stopped whenever this script ends, however it ends.
 
 Commands are given whole and split like a shell would (no shell is run);
@@ -53,6 +55,10 @@ def parse_args(argv):
     parser.add_argument(
         "--b-delay", type=float, default=0.0, metavar="S", help="then wait S seconds more"
     )
+    parser.add_argument(
+        "--a-stop-after-b", action="store_true",
+        help="A runs until B has finished, then gets SIGTERM (A is a service)",
+    )
     parser.add_argument("--a-expect", type=int, default=0, metavar="RC", help="A's exit status")
     parser.add_argument("--b-expect", type=int, default=0, metavar="RC", help="B's exit status")
     parser.add_argument(
@@ -75,8 +81,8 @@ def parse_args(argv):
         help="extra environment for both processes (repeatable)",
     )
     args = parser.parse_args(argv)
-    if args.b is None and (args.b_after or args.b_match or args.b_delay):
-        parser.error("--b-after, --b-delay and --b-match need --b")
+    if args.b is None and (args.b_after or args.b_match or args.b_delay or args.a_stop_after_b):
+        parser.error("--b-after, --b-delay, --b-match and --a-stop-after-b need --b")
     if args.domain is not None and not 0 <= args.domain <= 232:
         parser.error("--domain must be in 0..232")
     if args.timeout <= 0 or args.b_delay < 0:
@@ -148,11 +154,18 @@ def run(args):
                 time.sleep(min(args.b_delay, max(0.0, deadline - time.monotonic())))
                 b = start("B", command(args.b), env)
                 peers.append(b)
-        problems += check(a, a.wait(max(0.0, deadline - time.monotonic())), args.a_expect,
-                          args.a_match)
-        if b is not None:
-            problems += check(b, b.wait(max(0.0, deadline - time.monotonic())), args.b_expect,
-                              args.b_match)
+        if args.a_stop_after_b and b is not None:
+            b_status = b.wait(max(0.0, deadline - time.monotonic()))
+            if not a.running():
+                problems.append("A ended (status %s) before B had finished" % a.returncode)
+            problems += check(a, a.stop(), args.a_expect, args.a_match)
+            problems += check(b, b_status, args.b_expect, args.b_match)
+        else:
+            problems += check(a, a.wait(max(0.0, deadline - time.monotonic())), args.a_expect,
+                              args.a_match)
+            if b is not None:
+                problems += check(b, b.wait(max(0.0, deadline - time.monotonic())),
+                                  args.b_expect, args.b_match)
     except OSError as error:
         problems.append("cannot start a process: %s" % error)
     finally:
