@@ -1,7 +1,5 @@
 // What a reader does with bytes that are not a valid sample: the checks of
 // services/common/dds/checked_type.h, alone and behind a live DDS reader.
-#include <cstdlib>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -14,6 +12,7 @@
 #include "services/common/dds/raw_bytes_type.h"
 #include "services/common/testing/allocation_counter.h"
 #include "tests/dds/hostile_samples.h"
+#include "tests/dds/test_participant.h"
 
 namespace xhmap::dds {
 namespace {
@@ -162,14 +161,7 @@ TEST(CheckedTypeTest, DiagnosticValueCountBeyondThePayloadAllocatesNothingLarge)
 class CheckedReaderTest : public ::testing::Test {
  protected:
   static ParticipantOptions Options(const std::string& name) {
-    static const int domain = std::random_device()() % 100 + 100;
-    ParticipantOptions o;
-    o.domain_id = domain;
-    o.transport_profile = "localhost";
-    const char* source = std::getenv("XHMAP_SOURCE_DIR");
-    o.profiles_file = std::string(source ? source : ".") + "/qos_profiles/xhmap_profiles.xml";
-    o.name = name;
-    return o;
+    return testing::TestParticipantOptions(name);
   }
 };
 

@@ -5,9 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -15,6 +13,7 @@
 
 #include "DiagnosticArrayPubSubTypes.h"
 #include "services/common/dds/endpoints.h"
+#include "tests/dds/test_participant.h"
 
 namespace xhmap::dds {
 namespace {
@@ -22,16 +21,7 @@ namespace {
 namespace rdc = rmw_dds_common::msg::dds_;
 using diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType;
 
-ParticipantOptions Options(const std::string& name) {
-  static const int domain = std::random_device()() % 100 + 100;
-  ParticipantOptions o;
-  o.domain_id = domain;
-  o.transport_profile = "localhost";
-  const char* source = std::getenv("XHMAP_SOURCE_DIR");
-  o.profiles_file = std::string(source ? source : ".") + "/qos_profiles/xhmap_profiles.xml";
-  o.name = name;
-  return o;
-}
+using testing::TestParticipantOptions;
 
 std::vector<Gid> Gids(const std::vector<rdc::Gid_>& messages) {
   std::vector<Gid> gids;
@@ -45,7 +35,7 @@ const rdc::NodeEntitiesInfo_& OnlyNode(const rdc::ParticipantEntitiesInfo_& info
 }
 
 TEST(RosGraphTest, ListsTheEndpointsMadeWhileItLives) {
-  Participant participant(Options("graph_lists"));
+  Participant participant(TestParticipantOptions("graph_lists"));
   RosGraph graph(participant, "/xhmap", "obstacles");
   const Gid participant_gid = GidOf(participant.get()->guid());
   EXPECT_EQ(graph.Info().gid().data(), participant_gid);
@@ -70,7 +60,7 @@ TEST(RosGraphTest, ListsTheEndpointsMadeWhileItLives) {
 }
 
 TEST(RosGraphTest, EndpointsOutlivingTheGraphAreNotReported) {
-  Participant participant(Options("graph_outlived"));
+  Participant participant(TestParticipantOptions("graph_outlived"));
   Writer<DiagnosticArray_PubSubType> before(participant, "rt/test/graph_c", "default");
   {
     RosGraph graph(participant, "/xhmap", "camera");
@@ -81,19 +71,19 @@ TEST(RosGraphTest, EndpointsOutlivingTheGraphAreNotReported) {
 }
 
 TEST(RosGraphTest, RefusesABadNodeName) {
-  Participant participant(Options("graph_bad_name"));
+  Participant participant(TestParticipantOptions("graph_bad_name"));
   EXPECT_THROW(RosGraph(participant, "/xhmap", "2d"), DdsError);
   EXPECT_EQ(participant.endpoint_observer(), nullptr);
 }
 
 TEST(RosGraphTest, AnotherParticipantReceivesTheLatestAnnouncement) {
-  Participant announcing(Options("graph_announcing"));
+  Participant announcing(TestParticipantOptions("graph_announcing"));
   RosGraph graph(announcing, "/xhmap", "tilt");
   Writer<DiagnosticArray_PubSubType> writer(announcing, "rt/test/graph_e", "default");
   const Gid writer_gid = GidOf(writer.get()->guid());
 
   // Joins after the announcement: transient local delivers the last one.
-  Participant listening(Options("graph_listening"));
+  Participant listening(TestParticipantOptions("graph_listening"));
   Reader<rdc::ParticipantEntitiesInfo_PubSubType> reader(listening, kRosDiscoveryTopic, "map");
   rdc::ParticipantEntitiesInfo_ info;
   bool got = false;
