@@ -144,6 +144,15 @@ xhmap_interop_test(NAME interop_cyclone_graph_tilt ARGS ${fastdds_env} --a-stop-
   --a "${tilt}"
   --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --timeout 30"
   --b-match "^OK ParticipantEntitiesInfo /xhmap/tilt: 2 writer and 0 reader gids ")
+# A Python listener (its grid reader; it gives up with status 3 once the
+# peer is long done, no grid being published).
+xhmap_interop_test(NAME interop_cyclone_graph_python_listener ARGS ${fastdds_env}
+  --env PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python
+  --a "${Python3_EXECUTABLE} -m xhmap_listener grid --domain {domain} --timeout 10"
+  --a-expect 3
+  --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/listener --timeout 8"
+  --b-match "^OK ParticipantEntitiesInfo /xhmap/listener: 0 writer and 1 reader gids "
+  --b-match "^READER [0-9a-f]{32} rt/obstacles/grid$")
 # The checks can fail: another enclave is a mismatch, another node is never announced.
 xhmap_interop_test(NAME interop_cyclone_graph_rejects_enclave ARGS ${fastdds_env} --a-stop-after-b
   --a "${tilt}"
