@@ -25,6 +25,7 @@
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/ros_graph.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
 #include "services/common/grid_messages/grid_messages.h"
@@ -105,6 +106,7 @@ int Main(int argc, char** argv) {
         xhmap::dds::RosParticipantOptions(xhmap::dds::ReadRosEnvironment(), args.domain,
                                           args.transport, args.profiles, "xhmap_grid_viewer"));
     namespace dds = xhmap::dds;
+    const dds::RosGraph graph(participant, dds::NodeNamespace(""), "viewer");
     dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(
         participant, args.topic, "map", dds::SampleLimit(dds::kGridMaxSampleBytes));
     const auto interrupt = stop.OnStop([&reader] { reader.Interrupt(); });

@@ -35,6 +35,7 @@ ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleService
       processor_(options),
       lowest_counted_px_(LowestCountedDisparityPx(options)),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_obstacles")),
+      graph_(participant_, dds::NodeNamespace(dds.ros_namespace), "obstacles"),
       grid_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/grid"), "map"),
       xhmap_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/xhmap"), "default"),
       tracks_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/tracks"),

@@ -16,7 +16,12 @@
  *   recv-tf         reads K TFMessage samples (default 1) with the "map" QoS,
  *                   as tf2 listeners read rt/tf_static, and prints each
  *                   transform (a TF line; no pattern to check against).
- * Every grid and disparity sample is built from, or checked field by field against,
+ *   recv-graph      reads the ROS 2 graph (ros_discovery_info) and checks that
+ *                   --node NS/NAME is announced with exactly the endpoints
+ *                   Cyclone discovers for its participant, one of them on T,
+ *                   and that the participant's USER_DATA names --enclave
+ *                   (default "/"); see cyclone_peer_graph.c.
+ * Every sample is built from, or checked field by field against,
  * interop_pattern.h. Senders linger 1 s after their last write so the data
  * can drain before the participant is deleted. --corrupt FIELD makes a sender
  * change one field away from the pattern, to prove that a receiver (of any
@@ -111,6 +116,9 @@ static int CreatePeer(const PeerOptions* options, Peer* peer) {
   peer->participant = dds_create_participant((dds_domainid_t)options->domain, NULL, NULL);
   if (!DdsOk(peer->participant, "dds_create_participant")) {
     return kExitDdsError;
+  }
+  if (options->mode == kModeRecvGraph) {
+    return kExitOk; /* its readers are its own (cyclone_peer_graph.c) */
   }
 
   const dds_topic_descriptor_t* descriptor = &stereo_msgs_msg_dds__DisparityImage__desc;
@@ -331,6 +339,9 @@ int main(int argc, char** argv) {
       case kModeRecvDisparity:
       case kModeRecvTf:
         result = Receive(&options, &peer);
+        break;
+      case kModeRecvGraph:
+        result = ReceiveGraph(&options, &peer);
         break;
     }
   }

@@ -16,6 +16,7 @@ static void PrintUsage(FILE* out) {
   fprintf(out,
           "usage: %s MODE --domain N --topic T [--timeout S] [--count K] [--config FILE]\n"
           "  MODE      send-grid | recv-grid | send-disparity | recv-disparity | recv-tf\n"
+          "            | recv-graph\n"
           "  --domain  DDS domain id, 0..232\n"
           "  --topic   full DDS topic name, e.g. rt/obstacles/grid\n"
           "  --timeout seconds to wait for a match or a sample (default %.0f)\n"
@@ -25,7 +26,9 @@ static void PrintUsage(FILE* out) {
           "  --live 1  recv-grid: accept any well-formed grid (a running service's): frame_id\n"
           "            set, data = width * height cells in -1..100, unit origin quaternion\n"
           "  --corrupt send one field wrong: header.frame_id | info.resolution | data (grid),\n"
-          "            image.encoding | image.data | delta_d (disparity)\n",
+          "            image.encoding | image.data | delta_d (disparity)\n"
+          "  --node    recv-graph (required): the ROS 2 node to check, /namespace/name\n"
+          "  --enclave recv-graph: the enclave its participant must announce (default /)\n",
           kProgram, kDefaultTimeoutS, (int)kDefaultDisparityWrites, kDefaultDisparityRateHz);
 }
 
@@ -72,6 +75,8 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
   options->corrupt = NULL;
   options->live = false;
   options->rate_hz = 0.0;
+  options->node = NULL;
+  options->enclave = "/";
   if (argc < 2) {
     return UsageError("missing MODE", NULL);
   }
@@ -86,6 +91,8 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
     options->mode = kModeRecvDisparity;
   } else if (strcmp(mode, "recv-tf") == 0) {
     options->mode = kModeRecvTf;
+  } else if (strcmp(mode, "recv-graph") == 0) {
+    options->mode = kModeRecvGraph;
   } else {
     return UsageError("unknown MODE", mode);
   }
@@ -130,6 +137,13 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
         return UsageError("--live takes 1 or 0", value);
       }
       options->live = value[0] == '1';
+    } else if (strcmp(flag, "--node") == 0) {
+      if (value[0] != '/' || value[strlen(value) - 1] == '/') {
+        return UsageError("--node must be /namespace/name", value);
+      }
+      options->node = value;
+    } else if (strcmp(flag, "--enclave") == 0) {
+      options->enclave = value;
     } else {
       return UsageError("unknown option", flag);
     }
@@ -139,6 +153,9 @@ bool ParseArgs(int argc, char** argv, PeerOptions* options) {
   }
   if (options->topic == NULL) {
     return UsageError("--topic is required", NULL);
+  }
+  if ((options->node != NULL) != (options->mode == kModeRecvGraph)) {
+    return UsageError("--node is required by recv-graph and applies to it only", options->node);
   }
   if (options->corrupt != NULL) {
     static const char* const kGridFields[] = {"header.frame_id", "info.resolution", "data"};

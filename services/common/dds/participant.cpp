@@ -117,6 +117,8 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   }
   ApplyDiscovery(options, qos);
   qos.name(options.name);
+  const std::string user_data = "enclave=" + options.enclave + ";";
+  qos.user_data().data_vec({user_data.begin(), user_data.end()});
   WarnOfSmallReceiveBuffers(qos);
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
