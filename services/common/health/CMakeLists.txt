@@ -1,0 +1,15 @@
+# The status file a service's diagnostics leave for a container health
+# check, and xhmap-health, the check. Std only (and the text helpers).
+add_library(xhmap_health STATIC health_file.cpp)
+target_include_directories(xhmap_health PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_health PRIVATE xhmap_text)
+xhmap_target_warnings(xhmap_health)
+
+add_executable(xhmap-health health_check_main.cpp)
+target_link_libraries(xhmap-health PRIVATE xhmap_health xhmap_program xhmap_command_line)
+xhmap_target_warnings(xhmap-health)
+
+if(BUILD_TESTING)
+  xhmap_add_gtest(NAME xhmap_health_file_test SOURCES health_file_test.cpp
+                  LIBRARIES xhmap_health xhmap_test_support)
+endif()
