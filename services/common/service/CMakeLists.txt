@@ -3,7 +3,7 @@
 add_library(xhmap_service STATIC service_options.cpp diagnostics.cpp)
 target_include_directories(xhmap_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_service PUBLIC xhmap_dds xhmap_config xhmap_msgs xhmap_program
-                                           xhmap_command_line)
+                                           xhmap_command_line PRIVATE xhmap_health)
 xhmap_target_warnings(xhmap_service)
 
 if(BUILD_TESTING)

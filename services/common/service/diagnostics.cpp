@@ -3,8 +3,15 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+
+#include "services/common/health/health_file.h"
 
 namespace xhmap::service {
+
+static_assert(static_cast<int>(Level::kError) == health::kErrorLevel &&
+                  static_cast<int>(Level::kStale) == health::kMaxLevel,
+              "the health file numbers levels as diagnostic_msgs does");
 
 void Status::Add(const std::string& key, double value) {
   char text[64];
@@ -37,13 +44,15 @@ DiagnosticsPublisher::DiagnosticsPublisher(dds::Participant& participant, const 
       name_(std::move(name)),
       hardware_id_(std::move(hardware_id)),
       schedule_(period) {
+  if (const char* path = std::getenv(kHealthFileVariable)) health_file_ = path;
   message_.status().resize(1);
 }
 
 void DiagnosticsPublisher::Publish(const Status& status,
                                    std::chrono::steady_clock::time_point now) {
   schedule_.Reported(now);
-  SetStamp(message_.header().stamp(), WallTime());
+  const double time_s = WallTime();
+  SetStamp(message_.header().stamp(), time_s);
   auto& s = message_.status()[0];
   s.level(static_cast<std::uint8_t>(status.level));
   s.name(name_);
@@ -55,6 +64,14 @@ void DiagnosticsPublisher::Publish(const Status& status,
     s.values()[i].value(status.values[i].second);
   }
   writer_.Write(message_);
+  if (health_file_.empty()) return;
+  std::string error;
+  const bool written = health::WriteRecord(
+      health_file_, {static_cast<int>(status.level), time_s, s.message()}, &error);
+  if (!written && !health_file_failing_) {
+    std::fprintf(stderr, "%s: health file: %s\n", name_.c_str(), error.c_str());
+  }
+  health_file_failing_ = !written;
 }
 
 double WallTime() {

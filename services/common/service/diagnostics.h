@@ -54,8 +54,17 @@ class ReportSchedule {
   Clock::time_point next_;
 };
 
+// The environment variable naming the file where DiagnosticsPublisher
+// leaves each status it publishes (services/common/health: level, time,
+// message), for a health check without DDS such as xhmap-health in a
+// container. Unset or empty: no file.
+inline constexpr char kHealthFileVariable[] = "XHMAP_HEALTH_FILE";
+
 // Publishes one DiagnosticArray per call on rt/diagnostics ("default" QoS),
-// when its ReportSchedule says so (Due()).
+// when its ReportSchedule says so (Due()), and replaces the health file
+// (kHealthFileVariable) with the same status. A health file that cannot be
+// written is reported on standard error once until it can be again; the
+// service runs on.
 class DiagnosticsPublisher {
  public:
   DiagnosticsPublisher(dds::Participant& participant, const std::string& topic, std::string name,
@@ -72,6 +81,8 @@ class DiagnosticsPublisher {
   std::string name_;
   std::string hardware_id_;
   ReportSchedule schedule_;
+  std::string health_file_;
+  bool health_file_failing_ = false;
   diagnostic_msgs::msg::dds_::DiagnosticArray_ message_;
 };
 
