@@ -22,14 +22,15 @@ COPY services services
 COPY clients clients
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DBUILD_TESTING=OFF -DXHMAP_BUILD_BENCHMARKS=OFF \
-    && cmake --build build --target xhmap-camera xhmap-tilt xhmap-obstacles
+    && cmake --build build --target xhmap-camera xhmap-tilt xhmap-obstacles xhmap-health
 # The programs. XHMAP_CAMERA_MEDIA=1 adds any module the camera loads from its
 # own folder for image files, video devices or disparity replay, with the
 # libraries that brings in; the synthetic scene needs none.
 ARG XHMAP_CAMERA_MEDIA=0
 RUN mkdir -p /out/bin \
     && cp build/services/camera/xhmap-camera build/services/tilt/xhmap-tilt \
-          build/services/obstacle/xhmap-obstacles /out/bin/ \
+          build/services/obstacle/xhmap-obstacles build/services/common/health/xhmap-health \
+          /out/bin/ \
     && if [ "$XHMAP_CAMERA_MEDIA" = 1 ]; then \
          find build/services/camera -maxdepth 1 -name '*.so' -exec cp {} /out/bin/ ';'; \
        fi
@@ -47,4 +48,24 @@ COPY --from=build /out/bin bin
 COPY config config
 COPY qos_profiles qos_profiles
 ENV FASTRTPS_DEFAULT_PROFILES_FILE=/opt/xhmap/qos_profiles/xhmap_profiles.xml \
-    ROS_LOCALHOST_ONLY=1
+    ROS_LOCALHOST_ONLY=1 \
+    XHMAP_HEALTH_FILE=/tmp/xhmap.health
+# An unprivileged user of a fixed uid and gid. Fast DDS shared memory
+# segments (in /dev/shm, shared with the host by 'ipc: host') can only be
+# used by processes of the uid that made them, so the services run as the
+# uid of the host user who talks to them: docker/compose.yaml sets it
+# (XHMAP_UID, XHMAP_GID; any uid works, it need not be this user's). Nothing
+# is written below /opt/xhmap; the health file goes to /tmp, which every uid
+# may write.
+ARG XHMAP_UID=1000
+ARG XHMAP_GID=1000
+RUN groupadd --gid "$XHMAP_GID" xhmap \
+    && useradd --uid "$XHMAP_UID" --gid "$XHMAP_GID" --no-create-home \
+         --home-dir /nonexistent --shell /usr/sbin/nologin xhmap
+USER ${XHMAP_UID}:${XHMAP_GID}
+# Healthy while the service's diagnostics (one status a second, also written
+# to XHMAP_HEALTH_FILE) are at most 5 s old and below ERROR. The start period
+# covers start-up and discovery: the obstacle service reports ERROR until the
+# camera's first frames arrive.
+HEALTHCHECK --interval=10s --timeout=5s --start-period=30s --retries=3 \
+  CMD ["/opt/xhmap/bin/xhmap-health"]

@@ -12,11 +12,25 @@
 # XHMAP_BASE_IMAGE names the Debian 12 base image (default debian:bookworm).
 # XHMAP_CAMERA_MEDIA=1 builds the camera's file and video sources into the
 # image too (see docker/Dockerfile; devices and files must then be mapped in).
-version: "3.4"
+#
+# The services run as XHMAP_UID:XHMAP_GID (default 1000:1000, the image's
+# user), never as root: Fast DDS shared memory made by one uid is not
+# usable by another, so a host subscriber gets data over shared memory only
+# when it runs as the same uid (a root container and a non-root host user
+# see each other in discovery and then deliver nothing). Set both to the
+# host user's, e.g. XHMAP_UID=$(id -u) XHMAP_GID=$(id -g).
+# Each container's health is its service's diagnostics (the image's
+# HEALTHCHECK, bin/xhmap-health); a service that exits is restarted unless
+# the deployment was stopped.
+# UDP receive buffers: with host networking net.core.rmem_max is the host's
+# (the engine refuses net.* sysctls here); set it on the host (README, DDS
+# settings).
 x-service: &service
   image: xhmap:latest
   network_mode: host
   ipc: host
+  user: "${XHMAP_UID:-1000}:${XHMAP_GID:-1000}"
+  restart: unless-stopped
   environment:
     ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-42}"
     ROS_LOCALHOST_ONLY: "1"
