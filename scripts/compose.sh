@@ -21,6 +21,10 @@
 #   scripts/compose.sh compose ARGS...
 #                             docker-compose ARGS on docker/compose.yaml for
 #                             this project, e.g. 'compose logs'
+#   scripts/compose.sh docker ARGS...
+#                             the docker command line ARGS against the same
+#                             engine, e.g. 'docker exec xhmap_tilt_1 id -u'
+#                             (podman's own when no docker CLI is installed)
 #
 # Uses a working Docker engine when there is one. Otherwise it installs
 # Debian's podman, runc, docker-compose (1.29) and debootstrap when missing
@@ -34,7 +38,8 @@
 # XHMAP_COMPOSE_PROJECT (compose project name, default xhmap),
 # XHMAP_BUILD_DIR (host build folder for the probe, default build),
 # XHMAP_BUILD_CONTEXT (a source tree to build the image from instead of a
-# copy of this one), XHMAP_CAMERA_MEDIA (see docker/compose.yaml).
+# copy of this one), XHMAP_CAMERA_MEDIA, XHMAP_UID and XHMAP_GID (see
+# docker/compose.yaml).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -48,7 +53,7 @@ command="$1"
 shift
 case "$command" in
   up | down | build | status) [ $# -eq 0 ] || usage ;;
-  compose) [ $# -ge 1 ] || usage ;;
+  compose | docker) [ $# -ge 1 ] || usage ;;
   test)
     # The harness sits with the tests and needs no engine of its own.
     export PYTHONPATH="$root/tests/support${PYTHONPATH:+:$PYTHONPATH}"
@@ -144,6 +149,11 @@ setup_engine() {
 }
 
 compose() { "${compose_cmd[@]}" -f "$root/docker/compose.yaml" -p "$project" "$@"; }
+
+# The docker CLI talks to podman through DOCKER_HOST as to a Docker engine.
+docker_cli() {
+  if command -v docker >/dev/null 2>&1; then docker "$@"; else $engine "$@"; fi
+}
 
 # Containers of this compose project, running or not.
 project_containers() {
@@ -267,4 +277,5 @@ case "$command" in
   build) build_image ;;
   status) do_status ;;
   compose) compose "$@" ;;
+  docker) docker_cli "$@" ;;
 esac

@@ -3,13 +3,23 @@
 
   PYTHONPATH=tests/support compose_test.py [--probe FILE] [--collect S]
 
-Builds the image and starts docker/compose.yaml detached on a random domain
-(each engine step is a scripts/compose.sh subcommand), checks with
+Checks the compose file (no 'version:' key, a restart policy and a non-root
+user for each service), builds the image and checks that it has a
+HEALTHCHECK, starts docker/compose.yaml detached on a random domain (each
+engine step is a scripts/compose.sh subcommand), checks with
 xhmap_service_probe that the grids mark the default scene's obstacles
-(check_grids.py), stops the deployment, checks that every service exited
-with status 0 on SIGTERM, removes it, and checks that no container and no
-shared-memory file of the domain is left. The deployment is removed and
-the probe stopped however the test ends.
+(check_grids.py), and while they flow that every service runs as the
+deployment's non-root uid and passes its health command (run here with
+'docker exec': podman runs HEALTHCHECKs only from systemd timers). Then it
+stops the deployment, checks that every service exited with status 0 on
+SIGTERM, removes it, and checks that no container and no shared-memory file
+of the domain is left. The deployment is removed and the probe stopped
+however the test ends. It prints the host's net.core.rmem_max, with a
+warning when it is below what the DDS settings ask for.
+
+The services run as XHMAP_UID:XHMAP_GID, by default this user's, or
+1000:1000 when this is root; the probe runs as the same uid (Fast DDS
+shared memory of another uid delivers nothing).
 
   --probe FILE  the xhmap_service_probe to use (default: the build folder's,
                 XHMAP_BUILD_DIR or build/, built when missing)
@@ -24,6 +34,7 @@ import sys
 import time
 
 import check_grids
+import deployment_checks
 from xhmap_testing import process, shm
 from xhmap_testing.domains import claim_domain
 from xhmap_testing.process import Process
@@ -31,6 +42,11 @@ from xhmap_testing.process import Process
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 COMPOSE_SH = os.path.join(ROOT, "scripts", "compose.sh")
 PROFILES = os.path.join(ROOT, "qos_profiles", "xhmap_profiles.xml")
+COMPOSE_FILE = os.path.join(ROOT, "docker", "compose.yaml")
+IMAGE = "xhmap:latest"
+HEALTH_COMMAND = "/opt/xhmap/bin/xhmap-health"
+# The image's user, for a deployment started by root.
+DEFAULT_ID = 1000
 # Budgets of the steps [s]: the first image build on a machine compiles the
 # services inside it.
 BUILD_TIMEOUT_S = 3000
@@ -89,21 +105,42 @@ def build_probe():
     return path
 
 
+def deployment_ids():
+    """(uid, gid) the services run as: XHMAP_UID/XHMAP_GID, else this
+    process's, else DEFAULT_ID when this is root."""
+    def pick(variable, own):
+        value = os.environ.get(variable)
+        if value:
+            return int(value)
+        return own if own != 0 else DEFAULT_ID
+    return pick("XHMAP_UID", os.getuid()), pick("XHMAP_GID", os.getgid())
+
+
 class ComposeTest:
     def __init__(self, probe_path, collect_s):
         self.probe_path = probe_path
         self.collect_s = collect_s
         self.passed = True
+        self.uid, self.gid = deployment_ids()
+        self.env = dict(os.environ, XHMAP_UID=str(self.uid), XHMAP_GID=str(self.gid))
 
     def check(self, ok, what):
         log("%s %s" % ("PASS" if ok else "FAIL", what))
         self.passed = self.passed and ok
         return ok
 
+    def check_all(self, results):
+        for ok, what in results:
+            self.check(ok, what)
+
     def run(self):
+        log(deployment_checks.host_rmem_max()[1])
+        self.check_all(deployment_checks.compose_file(COMPOSE_FILE, self.env))
         if not self.check(compose("build", timeout_s=BUILD_TIMEOUT_S).returncode == 0,
                           "the image builds"):
             return
+        inspect = compose("docker", "image", "inspect", IMAGE, quiet=True)
+        self.check_all(deployment_checks.image_healthcheck(inspect.lines()))
         if compose("status", quiet=True).lines():
             self.check(False, "the project has no containers yet (run scripts/compose.sh down)")
             return
@@ -111,9 +148,13 @@ class ComposeTest:
             self.run_on(claim.domain)
 
     def run_on(self, domain):
-        log("test on domain %d" % domain)
+        log("test on domain %d, services as uid %d gid %d" % (domain, self.uid, self.gid))
+        self.env["ROS_DOMAIN_ID"] = str(domain)
         env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=PROFILES, ROS_LOCALHOST_ONLY="1")
         argv = [self.probe_path, "--domain", domain, "--duration", PROBE_DURATION_S]
+        if os.getuid() == 0 and self.uid != 0:
+            # The probe takes the services' uid, so that shared memory delivers.
+            argv = ["setpriv", "--reuid", self.uid, "--regid", self.gid, "--clear-groups"] + argv
         services_log = []
         started = False
         with Process(argv + check_grids.probe_args(), env=env, name="probe") as watch:
@@ -121,7 +162,7 @@ class ComposeTest:
                 watch.wait_for("^READY", 10)
                 t_up = time.monotonic()
                 started = True
-                up = compose("compose", "up", "-d", env=dict(os.environ, ROS_DOMAIN_ID=str(domain)))
+                up = compose("compose", "up", "-d", env=self.env)
                 self.check(up.returncode == 0, "the deployment starts")
                 first = up.returncode == 0 and watch.wait_for("^GRID", FIRST_GRID_TIMEOUT_S)
                 if self.check(bool(first), "a grid arrives within %d s of 'up -d'"
@@ -129,12 +170,14 @@ class ComposeTest:
                     log("first grid %.1f s after 'up -d'; collecting for %g s"
                         % (time.monotonic() - t_up, self.collect_s))
                     time.sleep(self.collect_s)
+                    self.check_running()
                 self.check(watch.stop() == 0, "the probe exits with status 0")
-                services_log = compose("compose", "logs", "--no-color", quiet=True).lines()
+                services_log = compose("compose", "logs", "--no-color", env=self.env,
+                                       quiet=True).lines()
                 self.stop_deployment()
             finally:
                 if started:
-                    self.check(compose("down").returncode == 0,
+                    self.check(compose("down", env=self.env).returncode == 0,
                                "the deployment is removed, no container left")
         if not check_grids.report(watch.lines()):
             self.passed = False
@@ -145,10 +188,35 @@ class ComposeTest:
             print("--- probe (last 40 lines)\n" + "\n".join(watch.lines()[-40:]))
             print("--- services (last 60 lines)\n" + "\n".join(services_log[-60:]), flush=True)
 
+    def check_running(self):
+        """While the grids flow: each service's uid and health command."""
+        names = [line.split()[0] for line in compose("status", quiet=True).lines()]
+        if not self.check(bool(names), "the running containers are there to inspect"):
+            return
+        fields = "{{.Name}} {{.State.Pid}} {{.Config.User}} {{if .State.Health}}" \
+                 "{{.State.Health.Status}}{{else}}-{{end}}"
+        inspect = compose("docker", "inspect", "--format", fields, *names, quiet=True)
+        for line in inspect.lines():
+            name, pid, user, engine_health = (line.split() + ["?"] * 4)[:4]
+            name = name.lstrip("/")
+            uid = deployment_checks.process_uid(int(pid)) if pid.isdigit() else None
+            if uid is not None:
+                self.check(uid == self.uid, "%s: the service process %s runs as uid %d (%s)"
+                           % (name, pid, uid, user))
+            exec_id = compose("docker", "exec", name, "id", "-u", quiet=True)
+            seen = (exec_id.lines() + ["?"])[0]
+            self.check(exec_id.returncode == 0 and seen == str(self.uid) and seen != "0",
+                       "%s: commands in it run as uid %s, not root (engine health: %s)"
+                       % (name, seen, engine_health))
+            health = compose("docker", "exec", name, HEALTH_COMMAND, quiet=True)
+            self.check(health.returncode == 0, "%s: the health command passes: %s"
+                       % (name, " ".join(health.lines()) or "exit %s" % health.returncode))
+
     def stop_deployment(self):
         """Stops the containers and checks how each service ended."""
         t_stop = time.monotonic()
-        self.check(compose("compose", "stop").returncode == 0, "the deployment stops")
+        self.check(compose("compose", "stop", env=self.env).returncode == 0,
+                   "the deployment stops")
         log("stop took %.1f s" % (time.monotonic() - t_stop))
         containers = compose("status", quiet=True).lines()
         self.check(bool(containers), "the stopped containers are there to inspect")
