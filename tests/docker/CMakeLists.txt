@@ -1,10 +1,12 @@
 # The docker-compose deployment end to end (label docker): compose_test.py
-# (also run by scripts/compose.sh test) builds the image (docker/Dockerfile),
-# starts docker/compose.yaml on a random domain, checks with
-# xhmap_service_probe from the host that the grids mark the default scene's
-# obstacles (check_grids.py), stops it, and checks that no container and no
-# shared-memory file is left. Each engine step is a scripts/compose.sh
-# subcommand.
+# (also run by scripts/compose.sh test) checks the compose file's restart
+# policies and non-root users (deployment_checks.py), builds the image
+# (docker/Dockerfile) and checks its HEALTHCHECK, starts docker/compose.yaml
+# on a random domain, checks with xhmap_service_probe from the host that the
+# grids mark the default scene's obstacles (check_grids.py) and that each
+# service runs non-root and passes its health command, stops it, and checks
+# that no container and no shared-memory file is left. Each engine step is a
+# scripts/compose.sh subcommand.
 #
 # XHMAP_TEST_DOCKER defaults to ON where docker or podman is installed or
 # apt can install podman (the script then installs it). OFF still registers
