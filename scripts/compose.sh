@@ -25,6 +25,11 @@
 #                             the docker command line ARGS against the same
 #                             engine, e.g. 'docker exec xhmap_tilt_1 id -u'
 #                             (podman's own when no docker CLI is installed)
+#   scripts/compose.sh engine ARGS...
+#                             the engine's own command line (docker or
+#                             podman) ARGS: podman's Docker API leaves the
+#                             HEALTHCHECK out of 'image inspect', its own
+#                             CLI does not
 #
 # Uses a working Docker engine when there is one. Otherwise it installs
 # Debian's podman, runc, docker-compose (1.29) and debootstrap when missing
@@ -53,7 +58,7 @@ command="$1"
 shift
 case "$command" in
   up | down | build | status) [ $# -eq 0 ] || usage ;;
-  compose | docker) [ $# -ge 1 ] || usage ;;
+  compose | docker | engine) [ $# -ge 1 ] || usage ;;
   test)
     # The harness sits with the tests and needs no engine of its own.
     export PYTHONPATH="$root/tests/support${PYTHONPATH:+:$PYTHONPATH}"
@@ -278,4 +283,5 @@ case "$command" in
   status) do_status ;;
   compose) compose "$@" ;;
   docker) docker_cli "$@" ;;
+  engine) $engine "$@" ;;
 esac

@@ -139,7 +139,8 @@ class ComposeTest:
         if not self.check(compose("build", timeout_s=BUILD_TIMEOUT_S).returncode == 0,
                           "the image builds"):
             return
-        inspect = compose("docker", "image", "inspect", IMAGE, quiet=True)
+        # The engine's own CLI: podman's Docker API leaves the HEALTHCHECK out.
+        inspect = compose("engine", "image", "inspect", IMAGE, quiet=True)
         self.check_all(deployment_checks.image_healthcheck(inspect.lines()))
         if compose("status", quiet=True).lines():
             self.check(False, "the project has no containers yet (run scripts/compose.sh down)")

@@ -55,12 +55,13 @@ def compose_file(path, env):
 
 
 def image_healthcheck(inspect_lines):
-    """The image's HEALTHCHECK, from 'docker image inspect' output."""
+    """The image's HEALTHCHECK, from 'docker image inspect' output (under
+    Config.Healthcheck) or 'podman image inspect' output (Healthcheck)."""
     try:
         image = json.loads("\n".join(inspect_lines))[0]
     except (ValueError, IndexError, KeyError) as e:
         return [(False, "docker image inspect gives the image (%s)" % e)]
-    check = (image.get("Config") or {}).get("Healthcheck") or image.get("HealthCheck") or {}
+    check = (image.get("Config") or {}).get("Healthcheck") or image.get("Healthcheck") or {}
     test = check.get("Test") or []
     return [(any("xhmap-health" in part for part in test),
              "the image has a HEALTHCHECK running xhmap-health (%s)" % json.dumps(check)),
