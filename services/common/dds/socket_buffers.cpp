@@ -27,12 +27,11 @@ std::optional<std::uint64_t> ReadReceiveBufferLimit(const std::string& path) {
 std::string ReceiveBufferWarning(std::uint32_t requested_bytes, std::uint64_t limit_bytes) {
   if (limit_bytes >= requested_bytes) return "";
   const std::string wanted = std::to_string(requested_bytes);
-  return "net.core.rmem_max is " + std::to_string(limit_bytes) +
-         " bytes, below the " + wanted +
+  return "net.core.rmem_max is " + std::to_string(limit_bytes) + " bytes, below the " + wanted +
          " the UDP transport asks for: large samples from peers without shared memory "
          "(another DDS vendor, another container or host) will be lost. Raise it with "
-         "'sysctl -w net.core.rmem_max=" + wanted +
-         "' (docker compose: sysctls net.core.rmem_max: " + wanted + ")";
+         "'sysctl -w net.core.rmem_max=" +
+         wanted + "' (docker compose: sysctls net.core.rmem_max: " + wanted + ")";
 }
 
 }  // namespace xhmap::dds
