@@ -126,8 +126,9 @@ xhmap_interop_test(NAME interop_cyclone_graph_obstacles ARGS ${fastdds_env} --a-
 xhmap_interop_test(NAME interop_cyclone_graph_camera ARGS ${fastdds_env} --a-stop-after-b
   --a "$<TARGET_FILE:xhmap-camera> --config ${service_config}/camera.yaml --domain {domain}"
   --b "${peer} recv-graph --domain {domain} --topic rt/stereo/disparity --node /xhmap/camera --timeout 30"
-  --b-match "^OK ParticipantEntitiesInfo /xhmap/camera: 2 writer and 0 reader gids "
-  --b-match "^WRITER [0-9a-f]{32} rt/stereo/disparity$")
+  --b-match "^OK ParticipantEntitiesInfo /xhmap/camera: 3 writer and 0 reader gids "
+  --b-match "^WRITER [0-9a-f]{32} rt/stereo/disparity$"
+  --b-match "^WRITER [0-9a-f]{32} rt/tf_static$")
 xhmap_interop_test(NAME interop_cyclone_graph_tilt ARGS ${fastdds_env} --a-stop-after-b
   --a "${tilt}"
   --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --timeout 30"
