@@ -25,6 +25,7 @@ import tempfile
 import time
 
 from xhmap_testing import domains
+from xhmap_testing.outcome import Failure, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import clean_dds_env as clean_env
 
@@ -33,10 +34,6 @@ CROWD = 10
 # many times over on a loaded machine; the negative cases wait as long.
 MEET_S = 20.0
 APART_S = 8.0
-
-
-class Failure(Exception):
-    pass
 
 
 class Peers:
@@ -162,7 +159,8 @@ def main():
     parser.add_argument("case", choices=("crowd", "crowd_range_4", "off", "static_peers"))
     args = parser.parse_args()
     exit_on_signals()
-    try:
+
+    def case():
         if args.case == "crowd":
             crowd(args, args.profiles, expect_all=True)
         elif args.case == "crowd_range_4":
@@ -172,12 +170,8 @@ def main():
             off(args)
         else:
             static_peers(args)
-    except Failure as e:
-        print("FAIL: %s" % e)
-        return 1
-    print("PASS %s" % args.case)
-    return 0
 
+    return run_case(args.case, case)
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -34,23 +34,15 @@ import tempfile
 import time
 
 from xhmap_testing import domains, probe, scene
+from xhmap_testing.outcome import Failure, Skip, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import clean_dds_env
 
-SKIP = 77
 GOOD_GRIDS = 3
 FLOW_S = 60.0
 # How long the probe in B must see nothing while A's own probe gets grids.
 APART_S = 15.0
 SERVER_PORT = 11811
-
-
-class Skip(Exception):
-    pass
-
-
-class Failure(Exception):
-    pass
 
 
 def ip(*args, check=True):
@@ -270,28 +262,21 @@ def main():
     parser.add_argument("case", choices=("udp", "discovery_server", "localhost"))
     args = parser.parse_args()
     exit_on_signals()
-    run = None
-    try:
+    runs = []  # the case's Run once made, for its output on failure
+
+    def case():
         if shutil.which("ip") is None:
             raise Skip("no ip command (iproute2)")
         with Hosts() as hosts, tempfile.TemporaryDirectory(prefix="xhmap_netns_") as folder:
             hosts.wait_link()
             with Run(args, hosts, folder, args.case) as run:
+                runs.append(run)
                 if args.case == "localhost":
                     case_apart(run)
                 else:
                     case_flow(run)
-    except Skip as e:
-        print("SKIP: %s" % e)
-        return SKIP
-    except Failure as e:
-        print("FAIL: %s" % e)
-        if run is not None:
-            print(run.output())
-        return 1
-    print("PASS %s" % args.case)
-    return 0
 
+    return run_case(args.case, case, lambda: runs[0].output() if runs else None)
 
 if __name__ == "__main__":
     sys.exit(main())
