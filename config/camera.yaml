@@ -82,7 +82,7 @@
 # the frame's smallest positive value when lower.
 
 dds:
-  transport: localhost   # default | localhost | udp | discovery_client
+  transport: default     # default | localhost | udp | discovery_client
   namespace: ""
 
 frames: {base: base_link, camera: camera_link, optical: camera_left_optical_frame}

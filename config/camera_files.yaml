@@ -12,7 +12,7 @@
 #   right_files: pairs/right_*.png
 
 dds:
-  transport: localhost   # default | localhost | udp | discovery_client
+  transport: default     # default | localhost | udp | discovery_client
   namespace: ""
 
 frames: {base: base_link, camera: camera_link, optical: camera_left_optical_frame}

@@ -3,7 +3,7 @@
 # this file's folder.
 
 dds:
-  transport: localhost   # default | localhost | udp | discovery_client
+  transport: default     # default | localhost | udp | discovery_client
   namespace: ""          # inserted after rt/ in every topic name
 
 obstacle:

@@ -3,7 +3,7 @@
 # as a sensor_msgs/Imu on rt/tilt/imu. Angles here are in degrees.
 
 dds:
-  transport: localhost   # default | localhost | udp | discovery_client
+  transport: default     # default | localhost | udp | discovery_client
   namespace: ""
 
 tilt:
@@ -11,6 +11,10 @@ tilt:
   # header.frame_id of the Imu; its orientation and acceleration are given in
   # base_link's axes (the mounting below applied).
   frame_id: imu_link
+  # Parent of frame_id in the static transform sent once on rt/tf_static
+  # (the IMU at mounting.xyz_m in it, no rotation: the readings already have
+  # its axes), so RViz can place the IMU.
+  base_frame: base_link
   source: simulated      # simulated | csv | iio
 
   # Simulated: angle = offset + amplitude * sin(2 pi f t + phase) plus Gaussian
@@ -38,8 +42,10 @@ tilt:
 
   # How the sensor's axes sit in base_link (URDF rpy: roll about x, then pitch
   # about y, then yaw about z, fixed axes), or a row-major 3x3 rotation
-  # 'matrix' taking sensor vectors to base_link: matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1]
-  mounting: {roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
+  # 'matrix' taking sensor vectors to base_link: matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1].
+  # xyz_m: where the sensor sits in base_frame [m] (default the origin); the
+  # demo's IMU is on the camera, 0.6 m up (config/scenes/demo.yaml).
+  mounting: {xyz_m: [0, 0, 0.6], roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
 
   # First-order low-pass on roll and pitch, and the variance estimate.
   filter:

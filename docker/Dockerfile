@@ -48,7 +48,7 @@ COPY --from=build /out/bin bin
 COPY config config
 COPY qos_profiles qos_profiles
 ENV FASTRTPS_DEFAULT_PROFILES_FILE=/opt/xhmap/qos_profiles/xhmap_profiles.xml \
-    ROS_LOCALHOST_ONLY=1 \
+    ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST \
     XHMAP_HEALTH_FILE=/tmp/xhmap.health
 # An unprivileged user of a fixed uid and gid. Fast DDS shared memory
 # segments (in /dev/shm, shared with the host by 'ipc: host') can only be

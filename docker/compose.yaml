@@ -1,9 +1,11 @@
 # The three services, each in its own container of one image: the camera on
 # the synthetic scene (config/scenes/demo.yaml), the tilt service simulated,
 # and the obstacle service. Host networking and host IPC keep DDS on this
-# machine's loopback and shared memory (ROS_LOCALHOST_ONLY=1: the localhost
-# transport profile), so a subscriber on the host with the same ROS_DOMAIN_ID
-# receives the grid, e.g. build/clients/grid_viewer/xhmap-grid-viewer.
+# machine's loopback and shared memory (ROS_AUTOMATIC_DISCOVERY_RANGE
+# LOCALHOST unless set otherwise: the localhost transport profile), so a
+# subscriber on the host with the same ROS_DOMAIN_ID receives the grid, e.g.
+# build/clients/grid_viewer/xhmap-grid-viewer. SUBNET reaches the network as
+# a stock ROS 2 node does.
 #
 # scripts/compose.sh up|test|down runs this file; by hand, from the
 # repository root:  docker-compose -f docker/compose.yaml up --build
@@ -33,7 +35,7 @@ x-service: &service
   restart: unless-stopped
   environment:
     ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-42}"
-    ROS_LOCALHOST_ONLY: "1"
+    ROS_AUTOMATIC_DISCOVERY_RANGE: "${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
   # The services stop cleanly on SIGTERM (no shared-memory files left).
   stop_signal: SIGTERM
   stop_grace_period: 10s

@@ -13,11 +13,12 @@ bash "$root/scripts/build.sh"
 
 export FASTRTPS_DEFAULT_PROFILES_FILE="$root/qos_profiles/xhmap_profiles.xml"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( (RANDOM % 100) + 100 ))}"
-export ROS_LOCALHOST_ONLY=1
+# The demo stays on this machine unless the caller asks for more.
+export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 snapshots="${XHMAP_SNAPSHOT_DIR:-$root/out}"
 mkdir -p "$snapshots"
 logs="$(mktemp -d)"
-echo "run: domain $ROS_DOMAIN_ID, localhost only; service logs in $logs; Ctrl-C to stop"
+echo "run: domain $ROS_DOMAIN_ID, discovery range $ROS_AUTOMATIC_DISCOVERY_RANGE; service logs in $logs; Ctrl-C to stop"
 
 pids=()
 cleanup() {

@@ -5,7 +5,8 @@
 # unit and dds again and a short run of every fuzz target (label fuzz).
 # XHMAP_TEST_SANITIZED=0 leaves the sanitized tree out.
 # All DDS traffic stays on this machine: the tests use the localhost-only
-# transport profile and a random domain id per run.
+# transport profile and a random domain id per run, and scripts/rtps_guard.py
+# fails the run when an RTPS packet crosses any interface but the loopback.
 #
 # Extra arguments go to ctest in the release tree alone, e.g.
 # scripts/test.sh -L unit.
@@ -16,8 +17,31 @@ sanitized="${XHMAP_SANITIZE_BUILD_DIR:-$root/build-sanitize}"
 
 bash "$root/scripts/build.sh"
 status=0
+
+# scripts/rtps_guard.py watches every interface but the loopback for DDS
+# packets while the tests run; one seen fails the run.
+guard_dir="$(mktemp -d)"
+guard_pid=""
+stop_guard() {
+  [ -n "$guard_pid" ] || return 0
+  kill -TERM "$guard_pid" 2>/dev/null || true
+  local guard_status=0
+  wait "$guard_pid" || guard_status=$?
+  guard_pid=""
+  if [ "$guard_status" = 1 ]; then
+    echo "test.sh: DDS traffic left the loopback (see rtps_guard above)"
+    status=1
+  fi
+}
+trap 'stop_guard; rm -rf "$guard_dir"' EXIT
+python3 "$root/scripts/rtps_guard.py" --ready "$guard_dir/ready" &
+guard_pid=$!
+while [ ! -e "$guard_dir/ready" ] && kill -0 "$guard_pid" 2>/dev/null; do sleep 0.1; done
+[ -e "$guard_dir/ready" ] || { wait "$guard_pid" || true; guard_pid=""; }
+
 (cd "$build" && ctest --output-on-failure --timeout 300 -j 2 "$@") || status=$?
 if [ $# -gt 0 ] || [ "${XHMAP_TEST_SANITIZED:-1}" != "1" ]; then
+  stop_guard
   exit "$status"
 fi
 
@@ -25,4 +49,5 @@ echo "test.sh: sanitized tree $sanitized"
 bash "$root/scripts/build.sh" --sanitize
 (cd "$sanitized" && ctest --output-on-failure --timeout 300 -j 2 -L 'unit|dds') || status=$?
 (cd "$sanitized" && ctest --output-on-failure -j 2 -L fuzz) || status=$?
+stop_guard
 exit "$status"

@@ -2,7 +2,7 @@
 // moving round obstacles on rt/obstacles/grid (map QoS), so a viewer, rclpy
 // or RViz can be checked against a known picture without cameras.
 //
-//   xhmap-grid-demo [--domain N] [--transport localhost] [--profiles FILE]
+//   xhmap-grid-demo [--domain N] [--transport default] [--profiles FILE]
 //                   [--rate HZ] [--frames N]
 // Exits 0 after N grids (or on Ctrl-C), 2 on bad arguments, 4 on a DDS or
 // any other error (the message says which).
@@ -53,7 +53,7 @@ void FillGrid(double t, nav_msgs::msg::dds_::OccupancyGrid_& grid) {
 int Main(int argc, char** argv) {
   int domain = -1, frames = 0;
   double rate_hz = 5.0;
-  std::string transport = "localhost", profiles;
+  std::string transport = xhmap::dds::kDefaultTransport, profiles;
   CLI::App app(
       "Publishes a nav_msgs/OccupancyGrid with two moving round obstacles on\n"
       "rt/obstacles/grid (map QoS).\n"

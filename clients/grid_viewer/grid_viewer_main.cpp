@@ -2,7 +2,7 @@
 // terminal.
 //
 //   xhmap-grid-viewer [--topic rt/obstacles/grid] [--domain N]
-//                     [--transport localhost] [--profiles FILE]
+//                     [--transport default] [--profiles FILE]
 //                     [--frames N] [--timeout S] [--plain]
 //                     [--snapshots DIR] [--snapshot-period S]
 // Exits 0 after N grids (or on Ctrl-C), 3 when no grid arrives within the
@@ -39,7 +39,7 @@ constexpr int kExitError = 4;
 struct Args {
   std::string topic = "rt/obstacles/grid";
   int domain = -1;  // -1: ROS_DOMAIN_ID
-  std::string transport = "localhost";
+  std::string transport = xhmap::dds::kDefaultTransport;
   std::string profiles;
   int frames = 0;          // 0: until stopped
   double timeout_s = 0.0;  // 0: wait forever

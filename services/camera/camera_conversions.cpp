@@ -6,6 +6,7 @@
 
 #include "services/common/geometry/frames.h"
 #include "services/common/service/diagnostics.h"
+#include "services/common/service/transforms.h"
 
 namespace xhmap::camera {
 namespace {
@@ -35,22 +36,6 @@ void CopyImage(const cv::Mat& image, const char* encoding,
   for (int v = 0; v < image.rows; ++v) {
     std::memcpy(data.data() + row_bytes * static_cast<std::size_t>(v), image.ptr(v), row_bytes);
   }
-}
-
-void FillTransform(const std::string& parent, const std::string& child,
-                   const geometry::RigidTransform& t, double stamp_s,
-                   geometry_msgs::msg::dds_::TransformStamped_& out) {
-  service::SetStamp(out.header().stamp(), stamp_s);
-  out.header().frame_id(parent);
-  out.child_frame_id(child);
-  out.transform().translation().x(t.translation_m.x());
-  out.transform().translation().y(t.translation_m.y());
-  out.transform().translation().z(t.translation_m.z());
-  const Eigen::Quaterniond q = t.rotation.normalized();
-  out.transform().rotation().x(q.x());
-  out.transform().rotation().y(q.y());
-  out.transform().rotation().z(q.z());
-  out.transform().rotation().w(q.w());
 }
 
 }  // namespace
@@ -84,10 +69,10 @@ void ToDisparityImageMessage(const stereo::DisparityFrame& frame, double stamp_s
 void ToStaticTransformsMessage(const CameraFrames& frames, const geometry::CameraMounting& mounting,
                                double stamp_s, tf2_msgs::msg::dds_::TFMessage_& out) {
   out.transforms().resize(2);
-  FillTransform(frames.base, frames.camera, geometry::BaseToCameraLink(mounting), stamp_s,
-                out.transforms()[0]);
-  FillTransform(frames.camera, frames.optical, geometry::CameraLinkToOptical(), stamp_s,
-                out.transforms()[1]);
+  service::FillTransform(frames.base, frames.camera, geometry::BaseToCameraLink(mounting), stamp_s,
+                         out.transforms()[0]);
+  service::FillTransform(frames.camera, frames.optical, geometry::CameraLinkToOptical(), stamp_s,
+                         out.transforms()[1]);
 }
 
 void ToMonoImageMessage(const cv::Mat& mono8, const std_msgs::msg::dds_::Header_& header,

@@ -1,6 +1,7 @@
 #include "services/tilt/tilt_conversions.h"
 
 #include "services/common/service/diagnostics.h"
+#include "services/common/service/transforms.h"
 #include "services/tilt/core/accel_tilt.h"
 
 namespace xhmap::tilt {
@@ -37,6 +38,14 @@ void ToImuMessage(const TiltSample& sample, double stamp_s, const std::string& f
     out.linear_acceleration().z(0.0);
     out.linear_acceleration_covariance()[0] = -1.0;
   }
+}
+
+void ToImuTransformMessage(const TiltOptions& options, double stamp_s,
+                           tf2_msgs::msg::dds_::TFMessage_& out) {
+  geometry::RigidTransform t;
+  t.translation_m = options.position_m;
+  out.transforms().resize(1);
+  service::FillTransform(options.base_frame, options.frame_id, t, stamp_s, out.transforms()[0]);
 }
 
 }  // namespace xhmap::tilt

@@ -4,6 +4,8 @@
 #include <string>
 
 #include "ImuPubSubTypes.h"
+#include "TFMessagePubSubTypes.h"
+#include "services/tilt/core/tilt_options.h"
 #include "services/tilt/core/tilt_sample.h"
 
 namespace xhmap::tilt {
@@ -18,6 +20,11 @@ constexpr double kUnknownYawVariance = 1e6;
 // covariance[0] = -1 too).
 void ToImuMessage(const TiltSample& sample, double stamp_s, const std::string& frame_id,
                   sensor_msgs::msg::dds_::Imu_& out);
+
+// The IMU's static transform for rt/tf_static: base_frame -> frame_id at
+// position_m, no rotation, stamped stamp_s [s since the epoch].
+void ToImuTransformMessage(const TiltOptions& options, double stamp_s,
+                           tf2_msgs::msg::dds_::TFMessage_& out);
 
 }  // namespace xhmap::tilt
 

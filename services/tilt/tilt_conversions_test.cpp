@@ -11,6 +11,29 @@ namespace {
 
 constexpr double kPrecision = 1e-12;
 
+TEST(TiltConversionsTest, ImuTransformIsAPositionInTheBaseFrame) {
+  TiltOptions options;
+  options.frame_id = "imu";
+  options.base_frame = "chassis";
+  options.position_m = Eigen::Vector3d(0.1, -0.2, 0.3);
+  tf2_msgs::msg::dds_::TFMessage_ message;
+  ToImuTransformMessage(options, 12.5, message);
+  ASSERT_EQ(message.transforms().size(), 1u);
+  const auto& t = message.transforms()[0];
+  EXPECT_EQ(t.header().frame_id(), "chassis");
+  EXPECT_EQ(t.child_frame_id(), "imu");
+  EXPECT_EQ(t.header().stamp().sec(), 12);
+  EXPECT_EQ(t.header().stamp().nanosec(), 500000000u);
+  EXPECT_NEAR(t.transform().translation().x(), 0.1, kPrecision);
+  EXPECT_NEAR(t.transform().translation().y(), -0.2, kPrecision);
+  EXPECT_NEAR(t.transform().translation().z(), 0.3, kPrecision);
+  // The readings are already in the base frame's axes: no rotation.
+  EXPECT_NEAR(t.transform().rotation().w(), 1.0, kPrecision);
+  EXPECT_NEAR(t.transform().rotation().x(), 0.0, kPrecision);
+  EXPECT_NEAR(t.transform().rotation().y(), 0.0, kPrecision);
+  EXPECT_NEAR(t.transform().rotation().z(), 0.0, kPrecision);
+}
+
 TEST(TiltConversionsTest, RoundTripsRollPitchThroughImu) {
   TiltSample s;
   s.roll_rad = 0.2;

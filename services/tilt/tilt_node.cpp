@@ -16,9 +16,18 @@ TiltNode::TiltNode(const service::DdsOptions& dds, const TiltOptions& options)
       participant_(service::ResolveParticipantOptions(dds, "xhmap_tilt")),
       graph_(participant_, dds::NodeNamespace(dds.ros_namespace), "tilt"),
       imu_writer_(participant_, dds::TopicName(dds.ros_namespace, "tilt/imu"), "sensor_data"),
+      tf_static_writer_(participant_, dds::TopicName(dds.ros_namespace, "tf_static"), "map"),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"), "xhmap_tilt",
                    std::string("tilt/") + ToString(options.source.kind)),
-      last_report_(std::chrono::steady_clock::now()) {}
+      last_report_(std::chrono::steady_clock::now()) {
+  SendStaticTransform();
+}
+
+void TiltNode::SendStaticTransform() {
+  tf2_msgs::msg::dds_::TFMessage_ transforms;
+  ToImuTransformMessage(options_, service::WallTime(), transforms);
+  tf_static_sent_ = tf_static_writer_.Write(transforms);
+}
 
 int TiltNode::Run(dds::StopSignal& stop) {
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -62,6 +71,8 @@ void TiltNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) {
   service::Status s;
   s.Add("source", ToString(options_.source.kind));
   s.Add("frame_id", options_.frame_id);
+  if (!tf_static_sent_) SendStaticTransform();  // a failed first write is tried again
+  s.Add("tf_static", tf_static_sent_ ? "sent" : "not sent");
   s.Add("rate_hz", dt > 0 ? (published_ - published_at_last_report_) / dt : 0.0);
   s.Add("published", published_);
   s.Add("rejected", rejected_);
@@ -69,6 +80,7 @@ void TiltNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) {
   s.Add("roll_deg", geometry::DegreesFromRadians(last_.roll_rad));
   s.Add("pitch_deg", geometry::DegreesFromRadians(last_.pitch_rad));
   s.Add("incompatible_qos", participant_.events().incompatible_qos.load());
+  if (!tf_static_sent_) s.Raise(service::Level::kWarn, "static transform not sent");
   if (read_errors_ > 0) s.Raise(service::Level::kWarn, "source read errors");
   if (rejected_ > 0) {
     s.Raise(service::Level::kWarn,

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "ImuPubSubTypes.h"
+#include "TFMessagePubSubTypes.h"
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/ros_graph.h"
 #include "services/common/dds/stop_signal.h"
@@ -16,7 +17,9 @@
 namespace xhmap::tilt {
 
 // The DDS side of the tilt service: reads the source at rate_hz, filters,
-// publishes rt/tilt/imu (sensor_data) and rt/diagnostics at 1 Hz.
+// publishes rt/tilt/imu (sensor_data) and rt/diagnostics at 1 Hz, and once
+// at start the IMU's static transform on rt/tf_static (map profile:
+// transient local, as ROS 2's static broadcaster).
 class TiltNode {
  public:
   TiltNode(const service::DdsOptions& dds, const TiltOptions& options);
@@ -26,6 +29,7 @@ class TiltNode {
 
  private:
   void ReportDiagnostics(std::chrono::steady_clock::time_point now);
+  void SendStaticTransform();
 
   TiltOptions options_;
   std::unique_ptr<TiltSource> source_;
@@ -33,6 +37,8 @@ class TiltNode {
   dds::Participant participant_;
   dds::RosGraph graph_;  // the node "tilt"; before the endpoints, so it lists them
   dds::Writer<sensor_msgs::msg::dds_::Imu_PubSubType> imu_writer_;
+  dds::Writer<tf2_msgs::msg::dds_::TFMessage_PubSubType> tf_static_writer_;
+  bool tf_static_sent_ = false;
   service::DiagnosticsPublisher diagnostics_;
   sensor_msgs::msg::dds_::Imu_ message_;
 

@@ -27,7 +27,8 @@ xhmap_target_warnings(xhmap_fastdds_peer)
 # Two Fast DDS processes exchange the samples of tests/interop/interop_pattern.h
 # through the localhost-only profile; the runner picks a random domain per run.
 set(fastdds_peer $<TARGET_FILE:xhmap_fastdds_peer>)
-set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE})
+set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE}
+    --env ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)
 function(xhmap_dds_pair_test)
   cmake_parse_arguments(ARG "" "NAME" "ARGS" ${ARGN})
   xhmap_add_peer_pair_test(NAME ${ARG_NAME} LABEL dds ${ARG_UNPARSED_ARGUMENTS}

@@ -15,7 +15,9 @@ on a random domain and the loopback only.
                  time
   static_peers   with a profile that announces to no peer and listens to
                  no multicast, ROS_STATIC_PEERS=127.0.0.1 makes two
-                 processes meet; without it they do not
+                 processes meet; without it, unset or with
+                 ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET (the same), they do
+                 not
 """
 import argparse
 import os
@@ -131,6 +133,9 @@ def static_peers(args):
     plain = clean_env(args.test_profiles)
     peered = clean_env(args.test_profiles, ROS_STATIC_PEERS="127.0.0.1")
     pair(args, plain, plain, meet=False, transport="default")
+    # SUBNET is what unset means: the configured profile, so still apart.
+    subnet_alone = clean_env(args.test_profiles, ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET")
+    pair(args, subnet_alone, subnet_alone, meet=False, transport="default")
     pair(args, peered, peered, meet=True, transport="default")
     # Peers added by a range that keeps the configured profile.
     subnet = clean_env(args.test_profiles, ROS_STATIC_PEERS="127.0.0.1",

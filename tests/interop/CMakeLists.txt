@@ -81,7 +81,8 @@ xhmap_interop_test(NAME interop_cyclone_bad_arguments ARGS
 # Cross-vendor: our Fast DDS side (tests/dds/fastdds_peer.cpp, localhost-only
 # profile) against the Cyclone DDS peer, in both directions for both types.
 set(fastdds_peer $<TARGET_FILE:xhmap_fastdds_peer>)
-set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE})
+set(fastdds_env --env FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE}
+    --env ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)
 
 # Each way, a map-profile grid reaches a reader of the other vendor that
 # joins after the last write, and a sensor_data DisparityImage stream arrives
@@ -132,7 +133,8 @@ xhmap_interop_test(NAME interop_cyclone_graph_camera ARGS ${fastdds_env} --a-sto
 xhmap_interop_test(NAME interop_cyclone_graph_tilt ARGS ${fastdds_env} --a-stop-after-b
   --a "${tilt}"
   --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --timeout 30"
-  --b-match "^OK ParticipantEntitiesInfo /xhmap/tilt: 2 writer and 0 reader gids ")
+  --b-match "^OK ParticipantEntitiesInfo /xhmap/tilt: 3 writer and 0 reader gids "
+  --b-match "^WRITER [0-9a-f]{32} rt/tf_static$")
 # A Python listener (its grid reader; it gives up with status 3 once the
 # peer is long done, no grid being published).
 xhmap_interop_test(NAME interop_cyclone_graph_python_listener ARGS ${fastdds_env}

@@ -1,12 +1,13 @@
 // Joins a running camera and tilt service and prints the frames they state,
 // for the service tests' frames scenario:
 //
-//   xhmap_frames_probe --domain N [--duration S]
+//   xhmap_frames_probe --domain N [--transforms N] [--duration S]
 // Lines:
 //   READY probe
 //   TF parent=P child=C t=X,Y,Z q=QX,QY,QZ,QW   (each transform of rt/tf_static)
 //   IMU frame=F                                 (the first rt/tilt/imu sample)
-// Exit: 0 once both were seen or after the duration, 2 bad arguments, 4 DDS
+// Exit: 0 once the Imu and N transforms (default 3: the camera's two and the
+// IMU's, from two writers) were seen, or after the duration, 2 bad arguments, 4 DDS
 // error.
 
 #include <chrono>
@@ -31,9 +32,12 @@ constexpr std::size_t kMaxSampleBytes = 64 * 1024;
 int main(int argc, char** argv) {
   int domain = -1;
   double duration_s = 20.0;
+  std::size_t wanted_transforms = 3;
   CLI::App app("Prints the transforms on rt/tf_static and the frame id of rt/tilt/imu.",
                "xhmap_frames_probe");
   xhmap::program::AddDomainOption(app, &domain, "");
+  app.add_option("--transforms", wanted_transforms, "transforms to wait for")
+      ->capture_default_str();
   app.add_option("--duration", duration_s, "seconds to wait at most")
       ->check(xhmap::program::Positive())
       ->capture_default_str();
@@ -54,13 +58,15 @@ int main(int argc, char** argv) {
     std::cout << "READY probe" << std::endl;
     tf2_msgs::msg::dds_::TFMessage_ transforms;
     sensor_msgs::msg::dds_::Imu_ sample;
-    bool have_tf = false, have_imu = false;
+    std::size_t transform_count = 0;
+    bool have_imu = false;
     const auto end = std::chrono::steady_clock::now() +
                      std::chrono::milliseconds(static_cast<int>(duration_s * 1000));
-    while (!stop.stopped() && std::chrono::steady_clock::now() < end && !(have_tf && have_imu)) {
+    while (!stop.stopped() && std::chrono::steady_clock::now() < end &&
+           !(transform_count >= wanted_transforms && have_imu)) {
       tf_static.Wait(std::chrono::milliseconds(50));
       while (tf_static.Take(transforms)) {
-        have_tf = true;
+        transform_count += transforms.transforms().size();
         for (const auto& t : transforms.transforms()) {
           const auto& v = t.transform().translation();
           const auto& q = t.transform().rotation();

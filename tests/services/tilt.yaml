@@ -11,3 +11,4 @@ tilt:
     pitch: {offset_deg: 5.7296, amplitude_deg: 0}
     noise_deg: 0.05
     seed: 3
+  mounting: {xyz_m: [0.05, -0.01, 0.62]}   # the frames scenario checks it

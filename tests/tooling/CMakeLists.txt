@@ -9,3 +9,6 @@ set_tests_properties(check_layers_rules PROPERTIES
   LABELS "unit;python" ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 add_test(NAME check_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 set_tests_properties(check_layers check_format PROPERTIES LABELS unit)
+add_test(NAME rtps_guard
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/rtps_guard_test.py)
+set_tests_properties(rtps_guard PROPERTIES LABELS "unit;python")

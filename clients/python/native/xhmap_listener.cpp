@@ -149,7 +149,7 @@ xhmap_listener* Create(int32_t kind, int32_t domain_id, const char* ros_namespac
                                 ": expected 0..232, or -1 for ROS_DOMAIN_ID");
   }
   const dds::ParticipantOptions options = dds::RosParticipantOptions(
-      dds::ReadRosEnvironment(), domain_id, OrDefault(transport_profile, "localhost"),
+      dds::ReadRosEnvironment(), domain_id, OrDefault(transport_profile, dds::kDefaultTransport),
       OrDefault(profiles_file, ""), "xhmap_listener");
   const std::string ns = OrDefault(ros_namespace, "");
   const std::uint32_t max_bytes =

@@ -153,11 +153,12 @@ XHMAP_LISTENER_API size_t xhmap_listener_struct_size(const char* name);
 /* Creates a listener of 'kind' (XHMAP_LISTENER_GRID ...).
  *   domain_id          0..232, or -1 for ROS_DOMAIN_ID (0 when unset)
  *   ros_namespace      inserted after "rt/" in the topic name; NULL or "" for none
- *   transport_profile  participant profile of the XML file ("localhost",
- *                      "default", "udp", "discovery_client"); NULL or "" for
- *                      "localhost". A set ROS_LOCALHOST_ONLY=1,
- *                      ROS_AUTOMATIC_DISCOVERY_RANGE or ROS_STATIC_PEERS
- *                      replaces it (see the README's ROS 2 variables).
+ *   transport_profile  participant profile of the XML file ("default",
+ *                      "localhost", "udp", "discovery_client"); NULL or "" for
+ *                      "default". ROS_LOCALHOST_ONLY=1 and
+ *                      ROS_AUTOMATIC_DISCOVERY_RANGE other than SUBNET
+ *                      replace it, ROS_STATIC_PEERS adds to it (see the
+ *                      README's ROS 2 variables).
  *   profiles_file      Fast DDS XML profiles file; NULL or "" for the one
  *                      FASTRTPS_DEFAULT_PROFILES_FILE names
  * Returns NULL on failure and writes why into 'error' (NUL-terminated, cut

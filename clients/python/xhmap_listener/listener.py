@@ -98,10 +98,10 @@ class Listener:
                  ("rt/robot1/obstacles/grid")
     domain_id    0..232; None reads ROS_DOMAIN_ID (0 when unset)
     namespace    ROS namespace inserted after "rt/" (default none)
-    transport    participant profile of the XML file: "localhost" (default),
-                 "default", "udp", "discovery_client"; a set
-                 ROS_LOCALHOST_ONLY=1, ROS_AUTOMATIC_DISCOVERY_RANGE or
-                 ROS_STATIC_PEERS replaces it
+    transport    participant profile of the XML file: "default" (default),
+                 "localhost", "udp", "discovery_client";
+                 ROS_LOCALHOST_ONLY=1 and ROS_AUTOMATIC_DISCOVERY_RANGE
+                 other than SUBNET replace it, ROS_STATIC_PEERS adds to it
     profiles_file  Fast DDS XML profiles; default: default_profiles_file()
     library      path of libxhmap_listener.so; default: XHMAP_LISTENER_LIB,
                  else beside the package

@@ -83,7 +83,6 @@ RosEnvironment ReadRosEnvironment() {
   const std::string peers = Get("ROS_STATIC_PEERS");
   if (Get("ROS_LOCALHOST_ONLY").rfind('1', 0) == 0) {
     env.range = DiscoveryRange::kLocalhost;
-    env.discovery_set = true;
     if (!range.empty() || !peers.empty()) {
       env.warnings.push_back(
           "ROS_LOCALHOST_ONLY=1 (deprecated) wins: ROS_AUTOMATIC_DISCOVERY_RANGE and "
@@ -92,7 +91,6 @@ RosEnvironment ReadRosEnvironment() {
     return env;
   }
   env.range = ReadRange(range, env.warnings);
-  env.discovery_set = !range.empty();
   if (env.range == DiscoveryRange::kOff) {
     if (!peers.empty()) {
       env.warnings.push_back(
@@ -101,23 +99,16 @@ RosEnvironment ReadRosEnvironment() {
     return env;
   }
   env.static_peers = ReadPeers(peers, env.warnings);
-  if (!env.static_peers.empty()) {
-    env.discovery_set = true;
-    if (env.range == DiscoveryRange::kSystemDefault) {
-      env.warnings.push_back(
-          "ROS_STATIC_PEERS ignored: ROS_AUTOMATIC_DISCOVERY_RANGE is SYSTEM_DEFAULT, as "
-          "rmw_fastrtps does");
-    }
+  if (!env.static_peers.empty() && env.range == DiscoveryRange::kSystemDefault) {
+    env.warnings.push_back(
+        "ROS_STATIC_PEERS ignored: ROS_AUTOMATIC_DISCOVERY_RANGE is SYSTEM_DEFAULT, as "
+        "rmw_fastrtps does");
   }
   return env;
 }
 
 Discovery ResolveDiscovery(const RosEnvironment& env, const std::string& configured) {
   Discovery d;
-  if (!env.discovery_set) {
-    d.transport_profile = configured;
-    return d;
-  }
   switch (env.range) {
     case DiscoveryRange::kOff:
       d.transport_profile = "localhost";
@@ -129,7 +120,7 @@ Discovery ResolveDiscovery(const RosEnvironment& env, const std::string& configu
       d.initial_peers.push_back(kLoopbackPeer);
       break;
     case DiscoveryRange::kSubnet:
-      d.transport_profile = configured == "udp" ? "udp" : "default";
+      d.transport_profile = configured;
       d.initial_peers = env.static_peers;
       if (!d.initial_peers.empty()) d.initial_peers.push_back(kDefaultMulticastGroup);
       break;

@@ -33,10 +33,6 @@ const char* DiscoveryRangeName(DiscoveryRange range);
 struct RosEnvironment {
   int domain_id = 0;
   DiscoveryRange range = DiscoveryRange::kSubnet;
-  // True when a variable chose the discovery: ROS_LOCALHOST_ONLY=1, a
-  // non-empty ROS_AUTOMATIC_DISCOVERY_RANGE or non-empty ROS_STATIC_PEERS.
-  // When false the configured transport profile applies unchanged.
-  bool discovery_set = false;
   std::vector<std::string> static_peers;
   // What rcl would warn about (one line each, naming the variable).
   std::vector<std::string> warnings;
@@ -59,17 +55,26 @@ struct Discovery {
   std::vector<std::string> initial_peers;
 };
 
-// Our profiles per range, when 'env.discovery_set':
+// The participant per range, as rmw_fastrtps makes it from its profile:
 //   OFF             localhost, discovering no other participant and
 //                   announcing itself to no one
 //   LOCALHOST       localhost (127.0.0.1 and shared memory, 32 participants a
 //                   host) plus the static peers, which it reaches on the
 //                   loopback only, then 127.0.0.1 (as rmw_fastrtps adds it)
-//   SUBNET          'configured' when it is default or udp, else default;
-//                   plus the static peers and then the multicast group
+//   SUBNET          'configured' as it is (rmw_fastrtps leaves its profile's
+//                   transports alone), plus the static peers and then the
+//                   multicast group; unset means SUBNET, so with no variable
+//                   set 'configured' applies unchanged
 //   SYSTEM_DEFAULT  no profile: Fast DDS' defaults (static peers not used)
-// Otherwise 'configured' as it is.
 Discovery ResolveDiscovery(const RosEnvironment& env, const std::string& configured);
+
+// The transport profile every program takes when neither its configuration
+// nor its command line names one: Fast DDS' defaults (shared memory, UDPv4 on
+// every interface, multicast discovery), what a stock ROS 2 node on
+// rmw_fastrtps uses. With no ROS 2 variable set (SUBNET) it reaches the
+// subnet, as such a node does; ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST keeps
+// it on this machine.
+inline constexpr const char* kDefaultTransport = "default";
 
 // The peer LOCALHOST always announces to.
 inline constexpr const char* kLoopbackPeer = "127.0.0.1";

@@ -37,7 +37,6 @@ TEST_F(EnvironmentTest, NothingSetLeavesTheConfiguredTransport) {
   const RosEnvironment env = ReadRosEnvironment();
   EXPECT_EQ(env.domain_id, 0);
   EXPECT_EQ(env.range, DiscoveryRange::kSubnet);  // rcl's meaning of unset
-  EXPECT_FALSE(env.discovery_set);
   EXPECT_TRUE(env.static_peers.empty());
   EXPECT_TRUE(env.warnings.empty());
   for (const char* configured : {"default", "localhost", "udp", "discovery_client"}) {
@@ -48,11 +47,26 @@ TEST_F(EnvironmentTest, NothingSetLeavesTheConfiguredTransport) {
   }
 }
 
+// Unset and SUBNET are one: the same participant from every configured profile.
+TEST_F(EnvironmentTest, UnsetRangeIsSubnet) {
+  const RosEnvironment unset = ReadRosEnvironment();
+  Set("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET");
+  const RosEnvironment subnet = ReadRosEnvironment();
+  for (const char* configured : {"default", "localhost", "udp", "discovery_client"}) {
+    const Discovery a = ResolveDiscovery(unset, configured);
+    const Discovery b = ResolveDiscovery(subnet, configured);
+    EXPECT_EQ(a.transport_profile, b.transport_profile) << configured;
+    EXPECT_EQ(a.off, b.off) << configured;
+    EXPECT_EQ(a.initial_peers, b.initial_peers) << configured;
+  }
+}
+
 TEST_F(EnvironmentTest, EmptyVariablesCountAsUnset) {
   for (const char* name : kVariables) Set(name, "");
   const RosEnvironment env = ReadRosEnvironment();
   EXPECT_EQ(env.domain_id, 0);
-  EXPECT_FALSE(env.discovery_set);
+  EXPECT_EQ(env.range, DiscoveryRange::kSubnet);
+  EXPECT_TRUE(env.static_peers.empty());
   EXPECT_TRUE(env.warnings.empty());
 }
 
@@ -97,7 +111,6 @@ TEST_F(EnvironmentTest, EachRange) {
     Set("ROS_AUTOMATIC_DISCOVERY_RANGE", text);
     const RosEnvironment env = ReadRosEnvironment();
     EXPECT_EQ(env.range, range) << text;
-    EXPECT_TRUE(env.discovery_set) << text;
     EXPECT_TRUE(env.warnings.empty()) << text;
     EXPECT_EQ(DiscoveryRangeName(range), text);
   }
@@ -108,7 +121,6 @@ TEST_F(EnvironmentTest, UnknownRangeIsLocalhostWithAWarningAsRclDoes) {
     Set("ROS_AUTOMATIC_DISCOVERY_RANGE", bad);
     const RosEnvironment env = ReadRosEnvironment();
     EXPECT_EQ(env.range, DiscoveryRange::kLocalhost) << bad;
-    EXPECT_TRUE(env.discovery_set);
     const std::string warning = OnlyWarning(env, "ROS_AUTOMATIC_DISCOVERY_RANGE");
     EXPECT_NE(warning.find("OFF, LOCALHOST, SUBNET or SYSTEM_DEFAULT"), std::string::npos);
     EXPECT_NE(warning.find(std::string("'") + bad + "'"), std::string::npos) << warning;
@@ -120,13 +132,11 @@ TEST_F(EnvironmentTest, LocalhostOnlyIsAnyValueStartingWithOne) {
     Set("ROS_LOCALHOST_ONLY", on);
     const RosEnvironment env = ReadRosEnvironment();
     EXPECT_EQ(env.range, DiscoveryRange::kLocalhost) << on;
-    EXPECT_TRUE(env.discovery_set) << on;
   }
   for (const char* off : {"0", "true", " 1", "01"}) {
     Set("ROS_LOCALHOST_ONLY", off);
     const RosEnvironment env = ReadRosEnvironment();
     EXPECT_EQ(env.range, DiscoveryRange::kSubnet) << off;
-    EXPECT_FALSE(env.discovery_set) << off;
   }
 }
 
@@ -150,9 +160,8 @@ TEST_F(EnvironmentTest, StaticPeersAreSplitOnSemicolons) {
   const RosEnvironment env = ReadRosEnvironment();
   EXPECT_EQ(env.static_peers, (Peers{"127.0.0.1", "robot.local"}));
   EXPECT_EQ(env.range, DiscoveryRange::kSubnet);  // unset: SUBNET, as rcl
-  EXPECT_TRUE(env.discovery_set);
   Set("ROS_STATIC_PEERS", ";;");
-  EXPECT_FALSE(ReadRosEnvironment().discovery_set);
+  EXPECT_TRUE(ReadRosEnvironment().static_peers.empty());
 }
 
 TEST_F(EnvironmentTest, StaticPeerLengthLimit) {
@@ -178,7 +187,6 @@ TEST_F(EnvironmentTest, StaticPeersIgnoredWhenOffOrSystemDefault) {
 // The profile each range maps to, from each configured transport.
 TEST_F(EnvironmentTest, RangeToProfile) {
   RosEnvironment env;
-  env.discovery_set = true;
   env.static_peers = {"10.1.2.3"};
   env.range = DiscoveryRange::kOff;
   for (const char* configured : {"default", "localhost", "udp", "discovery_client"}) {
@@ -193,10 +201,9 @@ TEST_F(EnvironmentTest, RangeToProfile) {
     EXPECT_FALSE(d.off);
     EXPECT_EQ(d.initial_peers, (Peers{"10.1.2.3", "127.0.0.1"}));
   }
-  env.range = DiscoveryRange::kSubnet;
-  EXPECT_EQ(ResolveDiscovery(env, "udp").transport_profile, "udp");
-  for (const char* configured : {"default", "localhost", "discovery_client"}) {
-    EXPECT_EQ(ResolveDiscovery(env, configured).transport_profile, "default");
+  env.range = DiscoveryRange::kSubnet;  // the configured profile, as rmw_fastrtps keeps its own
+  for (const char* configured : {"default", "localhost", "udp", "discovery_client"}) {
+    EXPECT_EQ(ResolveDiscovery(env, configured).transport_profile, configured);
   }
   EXPECT_EQ(ResolveDiscovery(env, "udp").initial_peers, (Peers{"10.1.2.3", "239.255.0.1"}));
   env.static_peers.clear();

@@ -24,7 +24,11 @@ rdc::Gid_ ToMessage(const Gid& gid) {
 }
 
 std::string NodeNamespace(const std::string& ros_namespace) {
-  return ros_namespace.empty() ? "/xhmap" : "/" + ros_namespace + "/xhmap";
+  // Slashes around it are dropped, as TopicName drops them.
+  const std::size_t begin = ros_namespace.find_first_not_of('/');
+  if (begin == std::string::npos) return "/xhmap";
+  const std::size_t end = ros_namespace.find_last_not_of('/') + 1;
+  return "/" + ros_namespace.substr(begin, end - begin) + "/xhmap";
 }
 
 namespace {

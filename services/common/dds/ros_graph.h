@@ -31,7 +31,7 @@ Gid GidOf(const eprosima::fastrtps::rtps::GUID_t& guid);
 rmw_dds_common::msg::dds_::Gid_ ToMessage(const Gid& gid);
 
 // The namespace of the xhmap nodes: "/xhmap", under the configured ROS
-// namespace when there is one ("robot1" -> "/robot1/xhmap").
+// namespace when there is one ("robot1" and "/robot1/" -> "/robot1/xhmap").
 std::string NodeNamespace(const std::string& ros_namespace);
 
 // Throws DdsError saying why unless 'node_namespace' is absolute ("/" or

@@ -48,6 +48,8 @@ TEST(NodeNameTest, NamespaceIsXhmapUnderTheRosNamespace) {
   EXPECT_EQ(NodeNamespace(""), "/xhmap");
   EXPECT_EQ(NodeNamespace("robot1"), "/robot1/xhmap");
   EXPECT_EQ(NodeNamespace("fleet/robot1"), "/fleet/robot1/xhmap");
+  EXPECT_EQ(NodeNamespace("/robot1/"), "/robot1/xhmap");
+  EXPECT_EQ(NodeNamespace("//"), "/xhmap");
 }
 
 TEST(NodeNameTest, AcceptsRosNames) {

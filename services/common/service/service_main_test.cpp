@@ -14,9 +14,9 @@ namespace {
 // given 'run'. Each call writes its own folder: ctest runs these tests as
 // concurrent processes, and one shared file was removed under another.
 template <typename Run>
-int RunService(Run run) {
+int RunService(Run run, const std::string& dds = "{transport: localhost}") {
   const xhmap::testing::TempDir folder("service_main_test");
-  const std::string path = folder.Write("service.yaml", "dds: {transport: localhost}\n");
+  const std::string path = folder.Write("service.yaml", "dds: " + dds + "\n");
   const std::string config_flag = "--config";
   std::string program = "xhmap-test", flag = config_flag, value = path;
   char* argv[] = {program.data(), flag.data(), value.data(), nullptr};
@@ -58,6 +58,22 @@ TEST(ServiceMainTest, BadRosDomainIdIsStatus2BeforeRun) {
   EXPECT_NE(error.find("xhmap-test: ROS_DOMAIN_ID: got '233', expected an integer in [0, 232]"),
             std::string::npos)
       << error;
+}
+
+TEST(ServiceMainTest, BadNamespaceIsStatus2BeforeRun) {
+  bool ran = false;
+  const auto run = [&ran] {
+    ran = true;
+    return 0;
+  };
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunService(run, "{transport: localhost, namespace: robot-1}"), 2);
+  const std::string error = ::testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(ran);
+  EXPECT_NE(error.find("dds.namespace: node namespace '/robot-1/xhmap'"), std::string::npos)
+      << error;
+  EXPECT_EQ(RunService(run, "{transport: localhost, namespace: /robot_1}"), 0);
+  EXPECT_TRUE(ran);
 }
 
 TEST(ServiceMainTest, WhatRclWarnsAboutIsSaidOnce) {

@@ -1,6 +1,7 @@
 #include "services/common/service/service_options.h"
 
 #include "services/common/dds/environment.h"
+#include "services/common/dds/ros_graph.h"
 #include "services/common/program/command_line.h"
 
 namespace xhmap::service {
@@ -9,6 +10,12 @@ DdsOptions CreateDdsOptions(const config::Dictionary& dds) {
   DdsOptions o;
   o.transport = dds.GetChoice("transport", o.transport, program::TransportProfiles());
   o.ros_namespace = dds.GetString("namespace", o.ros_namespace);
+  // Refused here, with the key named, rather than when the node is made.
+  try {
+    dds::CheckNodeName(dds::NodeNamespace(o.ros_namespace), "obstacles");
+  } catch (const dds::DdsError& e) {
+    throw dds.Error("namespace", e.what());
+  }
   o.profiles_file = dds.GetString("profiles_file", o.profiles_file);
   o.domain_id = dds.GetInt("domain_id", o.domain_id, {-1, 232});
   return o;

@@ -13,12 +13,12 @@ namespace xhmap::service {
 
 // The 'dds:' section every service configuration has:
 //   dds:
-//     transport: localhost      # participant profile: default | localhost | udp | discovery_client
+//     transport: default        # participant profile: default | localhost | udp | discovery_client
 //     namespace: ""             # inserted after rt/ in every topic name
 //     profiles_file: ""         # empty: FASTRTPS_DEFAULT_PROFILES_FILE
 //     domain_id: -1             # -1: ROS_DOMAIN_ID (0 when unset)
 struct DdsOptions {
-  std::string transport = "localhost";
+  std::string transport = dds::kDefaultTransport;
   std::string ros_namespace;
   std::string profiles_file;
   int domain_id = -1;

@@ -105,6 +105,28 @@ TEST(ServiceOptionsTest, DdsSection) {
   }
 }
 
+// A namespace the ROS graph could not carry is refused when the file is read.
+TEST(ServiceOptionsTest, DdsNamespaceRules) {
+  const auto load = [](const std::string& ns) {
+    return CreateDdsOptions(
+        config::Dictionary::LoadString("dds: {namespace: '" + ns + "'}\n", "s.yaml")
+            .GetDictionary("dds"));
+  };
+  EXPECT_EQ(load("/fleet/robot_1/").ros_namespace, "/fleet/robot_1/");
+  // The node namespace "/<ns>/xhmap" may hold 256 characters: 249 for <ns>.
+  EXPECT_NO_THROW(load(std::string(249, 'a')));
+  for (const std::string& bad : {std::string(250, 'a'), std::string("robot-1"),
+                                 std::string("1robot"), std::string("a//b"), std::string("a b")}) {
+    try {
+      load(bad);
+      FAIL() << "accepted namespace " << bad;
+    } catch (const config::ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("s.yaml: dds.namespace: ", 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find("ROS 2 namespace"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Each test leaves the ROS 2 variables unset.
 class ServiceEnvironmentTest : public ::testing::Test {
  protected:
@@ -143,7 +165,7 @@ TEST_F(ServiceEnvironmentTest, NothingSetKeepsTheYamlTransport) {
   EXPECT_TRUE(p.initial_peers.empty());
 }
 
-TEST_F(ServiceEnvironmentTest, RangeAndPeersReplaceTheYamlTransport) {
+TEST_F(ServiceEnvironmentTest, RangeReplacesAndPeersAddToTheYamlTransport) {
   DdsOptions o;
   o.transport = "udp";
   setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF", 1);
@@ -156,8 +178,21 @@ TEST_F(ServiceEnvironmentTest, RangeAndPeersReplaceTheYamlTransport) {
   setenv("ROS_STATIC_PEERS", "10.0.0.7", 1);
   o.transport = "localhost";
   p = ResolveParticipantOptions(o, "n");
-  EXPECT_EQ(p.transport_profile, "default");
+  EXPECT_EQ(p.transport_profile, "localhost");  // SUBNET keeps the configured profile
   EXPECT_EQ(p.initial_peers, (std::vector<std::string>{"10.0.0.7", "239.255.0.1"}));
+}
+
+// Out of the box a service reaches as far as a stock ROS 2 node: Fast DDS'
+// default transports, unless a variable narrows it.
+TEST_F(ServiceEnvironmentTest, ShippedDefaultIsWhatRos2Uses) {
+  const DdsOptions o;
+  EXPECT_EQ(o.transport, "default");
+  EXPECT_EQ(ResolveParticipantOptions(o, "n").transport_profile, "default");
+  EXPECT_EQ(
+      CreateDdsOptions(config::Dictionary::LoadString("dds: {}\n").GetDictionary("dds")).transport,
+      "default");
+  setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST", 1);
+  EXPECT_EQ(ResolveParticipantOptions(o, "n").transport_profile, "localhost");
 }
 
 TEST_F(ServiceEnvironmentTest, BadDomainIdThrows) {

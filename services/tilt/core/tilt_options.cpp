@@ -137,6 +137,10 @@ TiltOptions CreateTiltOptions(const Dictionary& d) {
   TiltOptions o;
   o.rate_hz = d.GetDouble("rate_hz", {0.1, 1000.0});
   o.frame_id = config::GetFrameId(d, "frame_id", o.frame_id);
+  o.base_frame = config::GetFrameId(d, "base_frame", o.base_frame);
+  if (o.base_frame == o.frame_id) {
+    throw d.Error("base_frame", "is '" + o.base_frame + "', the frame_id itself");
+  }
   const std::string kind = d.GetChoice("source", {"simulated", "csv", "iio"});
   o.source.kind = kind == "csv"   ? SourceKind::kCsv
                   : kind == "iio" ? SourceKind::kIio
@@ -151,7 +155,13 @@ TiltOptions CreateTiltOptions(const Dictionary& d) {
   if (auto s = section("csv")) o.source.csv = ReadCsv(*s);
   if (auto s = section("iio")) o.source.iio = ReadIio(*s);
 
-  if (auto m = d.GetOptionalDictionary("mounting")) o.estimator.sensor_to_body = ReadMounting(*m);
+  if (auto m = d.GetOptionalDictionary("mounting")) {
+    o.estimator.sensor_to_body = ReadMounting(*m);
+    if (m->Has("xyz_m")) {
+      const std::vector<double> xyz = m->GetDoubleList("xyz_m", 3, {-100.0, 100.0});
+      o.position_m = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+    }
+  }
   if (auto f = d.GetOptionalDictionary("filter")) {
     ReadFilter(*f, o.rate_hz, &o.estimator);
   } else if (o.estimator.filter.cutoff_hz >= 0.5 * o.rate_hz) {

@@ -17,6 +17,11 @@ struct TiltOptions {
   // of base_link (the mounting rotation applied), so the frame is one whose
   // axes are base_link's.
   std::string frame_id = geometry::kImuFrame;
+  // Parent of 'frame_id' in the transform published on rt/tf_static: the
+  // IMU sits at 'position_m' in it [m], with base_link's axes (the readings
+  // are already turned into them), so the rotation is the identity.
+  std::string base_frame = geometry::kBaseFrame;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   SourceOptions source;
   TiltEstimatorOptions estimator;
 };

@@ -29,6 +29,8 @@ TEST(TiltOptionsTest, ShippedFileLoads) {
   EXPECT_NEAR(o.rate_hz, 50.0, kPrecision);
   EXPECT_EQ(o.source.kind, SourceKind::kSimulated);
   EXPECT_EQ(o.frame_id, "imu_link");
+  EXPECT_EQ(o.base_frame, "base_link");
+  EXPECT_TRUE(o.position_m.isApprox(Eigen::Vector3d(0.0, 0.0, 0.6), kPrecision));
   // The demo camera's mounting: level, pitched 0.1 rad nose down.
   EXPECT_NEAR(o.source.simulated.roll.amplitude_rad, 0.0, kPrecision);
   EXPECT_NEAR(o.source.simulated.roll.frequency_hz, 0.1, kPrecision);
@@ -68,6 +70,25 @@ TEST(TiltOptionsTest, FrameIdIsConfigurable) {
             "tilt.yaml: frame_id: got '', expected a non-empty frame id");
   EXPECT_NE(LoadError("rate_hz: 50\nsource: simulated\nsimulated: {}\nframe_id: /imu_link\n")
                 .find("tilt.yaml: frame_id: got '/imu_link', expected no leading '/'"),
+            std::string::npos);
+}
+
+TEST(TiltOptionsTest, ImuPositionAndBaseFrame) {
+  const std::string head = "rate_hz: 50\nsource: simulated\nsimulated: {}\n";
+  TiltOptions o = FromString(head);
+  EXPECT_EQ(o.base_frame, "base_link");
+  EXPECT_TRUE(o.position_m.isZero());
+  o = FromString(head + "base_frame: chassis\nmounting: {xyz_m: [0.1, -0.2, 100], yaw_deg: 90}\n");
+  EXPECT_EQ(o.base_frame, "chassis");
+  EXPECT_TRUE(o.position_m.isApprox(Eigen::Vector3d(0.1, -0.2, 100.0), kPrecision));
+  EXPECT_FALSE(o.estimator.sensor_to_body.isIdentity(kPrecision));  // both keys read
+  EXPECT_NE(LoadError(head + "mounting: {xyz_m: [0, 0]}\n").find("tilt.yaml: mounting.xyz_m: "),
+            std::string::npos);
+  EXPECT_EQ(LoadError(head + "mounting: {xyz_m: [0, 0, 100.001]}\n"),
+            "tilt.yaml: mounting.xyz_m[2]: got 100.001, expected a number in [-100, 100]");
+  EXPECT_EQ(LoadError(head + "base_frame: imu_link\n"),
+            "tilt.yaml: base_frame: is 'imu_link', the frame_id itself");
+  EXPECT_NE(LoadError(head + "base_frame: /base_link\n").find("tilt.yaml: base_frame: "),
             std::string::npos);
 }
 

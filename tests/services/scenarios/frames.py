@@ -1,8 +1,8 @@
 """The frames the services state: a reader that joins the running camera
 and tilt services late (Fast DDS, then Cyclone DDS) still gets the camera's
-static transforms on rt/tf_static (transient local), with the frame ids and
-the mounting of the configuration, and the Imu carries the configured frame
-id."""
+and the IMU's static transforms on rt/tf_static (transient local), with the
+frame ids and the mountings of the configuration, and the Imu carries the
+configured frame id."""
 import math
 import os
 import re
@@ -14,6 +14,9 @@ HEIGHT_M = 0.6
 PITCH_RAD = 0.1
 # The optical rotation as tf2 writes rpy (-pi/2, 0, -pi/2), w positive.
 OPTICAL_Q = (-0.5, 0.5, -0.5, 0.5)
+# mounting.xyz_m of tests/services/tilt.yaml; the IMU has base_link's axes.
+IMU_XYZ_M = [0.05, -0.01, 0.62]
+IDENTITY_Q = [0.0, 0.0, 0.0, 1.0]
 TOLERANCE = 1e-6
 
 
@@ -45,16 +48,17 @@ def check_cyclone_reader(run):
     """A Cyclone DDS reader joining late gets the same transforms."""
     peer = run.spawn("cyclone", [run.bin("tests/interop/xhmap_cyclone_peer"), "recv-tf",
                                  "--domain", str(run.domain), "--topic", "rt/tf_static",
-                                 "--timeout", "20"])
+                                 "--count", "2", "--timeout", "20"])
     status = peer.wait(30)
     got = parse_transforms(peer.lines())
     mount = got.get(("base_link", "camera_link"))
     optical = got.get(("camera_link", "camera_left_optical_frame"))
     expected = [0.0, math.sin(PITCH_RAD / 2), 0.0, math.cos(PITCH_RAD / 2)]
-    run.check(status == 0 and len(got) == 2 and mount is not None and optical is not None and
+    imu = got.get(("base_link", configured_imu_frame(run.config_dir)))
+    run.check(status == 0 and len(got) == 3 and mount is not None and optical is not None and
               close(mount[0], [0.0, 0.0, HEIGHT_M]) and close(mount[1], expected) and
-              close(optical[1], OPTICAL_Q),
-              "a late Cyclone DDS reader gets the same two transforms: %s" % sorted(got))
+              close(optical[1], OPTICAL_Q) and imu is not None and close(imu[0], IMU_XYZ_M),
+              "a late Cyclone DDS reader gets the same three transforms: %s" % sorted(got))
 
 
 def scenario_frames(run):
@@ -69,10 +73,17 @@ def scenario_frames(run):
     # It ends once it has seen both, or after its 20 s.
     run.check(probe.wait(25) == 0, "the probe ends with status 0")
     transforms = parse_transforms(probe.lines())
+    imu_frame = configured_imu_frame(run.config_dir)
     run.check(set(transforms) == {("base_link", "camera_link"),
-                                  ("camera_link", "camera_left_optical_frame")},
+                                  ("camera_link", "camera_left_optical_frame"),
+                                  ("base_link", imu_frame)},
               "a late reader of rt/tf_static gets base_link -> camera_link -> "
-              "camera_left_optical_frame: %s" % sorted(transforms))
+              "camera_left_optical_frame and base_link -> %s: %s" % (imu_frame, sorted(transforms)))
+    imu = transforms.get(("base_link", imu_frame))
+    if imu:
+        run.check(close(imu[0], IMU_XYZ_M) and close(imu[1], IDENTITY_Q),
+                  "the IMU sits at %s with base_link's axes: t=%s q=%s"
+                  % (IMU_XYZ_M, imu[0], imu[1]))
     mount = transforms.get(("base_link", "camera_link"))
     if mount:
         expected = [0.0, math.sin(PITCH_RAD / 2), 0.0, math.cos(PITCH_RAD / 2)]
