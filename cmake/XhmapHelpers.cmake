@@ -37,8 +37,10 @@ function(xhmap_add_gtest)
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
   xhmap_target_warnings(${ARG_NAME})
+  # NO_PRETTY_VALUES: a parameterised test's name ends in its index, not in
+  # its parameter's bytes (which carry padding and change from run to run).
   gtest_discover_tests(${ARG_NAME}
-    DISCOVERY_TIMEOUT 60
+    DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
     PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
                ENVIRONMENT "XHMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()

@@ -1,9 +1,9 @@
 # Two "hosts" in network namespaces the test makes (label netns, as root):
-# grids cross a veth pair over the udp profile and through a Fast DDS
-# discovery server, and do not over the localhost profile. Skipped (77)
+# grids cross a veth pair over the shipped default and the udp profile and
+# through a Fast DDS discovery server, and do not over the localhost profile. Skipped (77)
 # where namespaces cannot be made.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(case udp discovery_server localhost)
+foreach(case default udp discovery_server localhost)
   add_test(NAME netns_${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.py
             --bin ${PROJECT_BINARY_DIR} --config ${PROJECT_SOURCE_DIR}/tests/services

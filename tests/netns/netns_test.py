@@ -6,6 +6,9 @@ makes, joined by a veth pair with addresses it assigns (a random 10.x.y.0/24).
 
     netns_test.py --bin BUILD_DIR --config DIR --profiles XML CASE
 
+  default           every process on the profile every program ships,
+                    Fast DDS' default transports, with no ROS 2 variable
+                    set (rcl's SUBNET): grids cross as over udp
   udp               every process on the udp profile: the probe in B gets
                     grids made from A's disparity, marking the scene's
                     obstacles occupied and its floor free
@@ -16,6 +19,10 @@ makes, joined by a veth pair with addresses it assigns (a random 10.x.y.0/24).
   localhost         every process on the localhost profile: in the same
                     time the probe in B gets no grid, while an obstacle
                     service and a probe in A, next to the camera, do
+
+In every case scripts/rtps_guard.py watches B's end of the veth: the flow
+cases must see RTPS packets cross it (so the grids did not come through the
+shared memory the namespaces share), the localhost case none.
 
 Nothing here touches the machine's own interfaces: the veth pair is made
 inside the two namespaces, and the namespaces (with the veth) and every
@@ -43,6 +50,9 @@ FLOW_S = 60.0
 # How long the probe in B must see nothing while A's own probe gets grids.
 APART_S = 15.0
 SERVER_PORT = 11811
+GUARD = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                     "scripts", "rtps_guard.py")
+GUARD_SEEN = 1  # its exit status when a packet crossed
 
 
 def ip(*args, check=True):
@@ -110,8 +120,9 @@ class Run:
         self.domain = domains.random_domain()
         self.procs = []
         self.profiles = test_profiles(args.profiles, folder, hosts.addr["A"])
-        self.transport = {"udp": "udp", "discovery_server": "discovery_client",
-                          "localhost": "localhost"}[case]
+        self.folder = folder
+        self.transport = {"default": "default", "udp": "udp",
+                          "discovery_server": "discovery_client", "localhost": "localhost"}[case]
         self.configs = {name: config_copy(os.path.join(args.config, name), folder,
                                           self.transport)
                         for name in ("camera.yaml", "obstacle.yaml")}
@@ -143,6 +154,18 @@ class Run:
                 "--transport", self.transport]
         argv += probe.expectation_args(scene.discs(), scene.FREE_POINTS)
         return self.spawn(host, "probe", argv)
+
+    def watch_veth(self):
+        """Starts rtps_guard on B's end of the veth; returns it once it watches."""
+        ready = os.path.join(self.folder, "guard.ready")
+        guard = self.spawn("B", "rtps_guard", [sys.executable, GUARD, "--ready", ready,
+                                               "--interface", self.hosts.dev["B"]])
+        deadline = time.monotonic() + 10
+        while not os.path.exists(ready):
+            if not guard.running() or time.monotonic() > deadline:
+                raise Failure("rtps_guard did not start: %s" % guard.lines()[-3:])
+            time.sleep(0.05)
+        return guard
 
     def output(self):
         return "\n".join("--- %s (exit %s)\n%s" % (p.name, p.returncode, "\n".join(p.lines()[-15:]))
@@ -259,7 +282,7 @@ def main():
     parser.add_argument("--bin", required=True, help="the build folder")
     parser.add_argument("--config", required=True, help="tests/services")
     parser.add_argument("--profiles", required=True, help="the shipped profiles file")
-    parser.add_argument("case", choices=("udp", "discovery_server", "localhost"))
+    parser.add_argument("case", choices=("default", "udp", "discovery_server", "localhost"))
     args = parser.parse_args()
     exit_on_signals()
     runs = []  # the case's Run once made, for its output on failure
@@ -271,10 +294,17 @@ def main():
             hosts.wait_link()
             with Run(args, hosts, folder, args.case) as run:
                 runs.append(run)
+                guard = run.watch_veth()
                 if args.case == "localhost":
                     case_apart(run)
                 else:
                     case_flow(run)
+                crossed = guard.stop() == GUARD_SEEN
+                if crossed != (args.case != "localhost"):
+                    raise Failure("RTPS on the veth: expected %s, rtps_guard said %s"
+                                  % ("some" if args.case != "localhost" else "none",
+                                     guard.lines()[-3:]))
+                print("veth: %s" % "; ".join(guard.lines()[-3:]))
 
     return run_case(args.case, case, lambda: runs[0].output() if runs else None)
 
