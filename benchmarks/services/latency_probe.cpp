@@ -46,6 +46,7 @@ xhmap::dds::ParticipantOptions ProbeParticipant(int domain, const char* name) {
   xhmap::dds::ParticipantOptions po;
   po.domain_id = domain;
   po.name = name;
+  po.security = xhmap::dds::ResolveSecurity(xhmap::dds::ReadSecurityVariables(), {});
   return po;
 }
 

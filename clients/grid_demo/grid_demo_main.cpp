@@ -73,7 +73,8 @@ int Main(int argc, char** argv) {
   xhmap::dds::StopSignal stop;
   try {
     xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
-        xhmap::dds::ReadRosEnvironment(), domain, transport, profiles, "xhmap_grid_demo"));
+        xhmap::dds::ReadRosEnvironment(), domain, transport, profiles, "xhmap_grid_demo",
+        xhmap::dds::SecurityConfig{}));
     xhmap::dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> writer(
         participant, "rt/obstacles/grid", "map");
     nav_msgs::msg::dds_::OccupancyGrid_ grid;

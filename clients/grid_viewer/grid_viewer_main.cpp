@@ -102,9 +102,9 @@ int Main(int argc, char** argv) {
 
   xhmap::dds::StopSignal stop;
   try {
-    xhmap::dds::Participant participant(
-        xhmap::dds::RosParticipantOptions(xhmap::dds::ReadRosEnvironment(), args.domain,
-                                          args.transport, args.profiles, "xhmap_grid_viewer"));
+    xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
+        xhmap::dds::ReadRosEnvironment(), args.domain, args.transport, args.profiles,
+        "xhmap_grid_viewer", xhmap::dds::SecurityConfig{"/xhmap/viewer", ""}));
     namespace dds = xhmap::dds;
     const dds::RosGraph graph(participant, dds::NodeNamespace(""), "viewer");
     dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
       "config/camera.yaml).\n"
       "Exit: 0 stopped or source finished, 1 runtime error, 2 bad arguments or configuration.",
       "config/camera.yaml",
-      {}};
+      {},
+      "/xhmap/camera"};
   return xhmap::service::ServiceMain(
       argc, argv, spec,
       [](const xhmap::config::Dictionary& config, const xhmap::service::CommandLine&) {

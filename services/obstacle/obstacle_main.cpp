@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
       "config/obstacle.yaml",
       {{"--calibrate",
         "collect N frames of an empty floor (default: obstacle.calibration.frames), fit "
-        "the floor band, write obstacle.calibration.output and exit"}}};
+        "the floor band, write obstacle.calibration.output and exit"}},
+      "/xhmap/obstacles"};
   return xhmap::service::ServiceMain(
       argc, argv, spec,
       [](const xhmap::config::Dictionary& config, const xhmap::service::CommandLine& cli) {

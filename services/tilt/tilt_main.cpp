@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
       "(see config/tilt.yaml).\n"
       "Exit: 0 stopped, 1 runtime error, 2 bad arguments or configuration.",
       "config/tilt.yaml",
-      {}};
+      {},
+      "/xhmap/tilt"};
   return xhmap::service::ServiceMain(
       argc, argv, spec,
       [](const xhmap::config::Dictionary& config, const xhmap::service::CommandLine&) {

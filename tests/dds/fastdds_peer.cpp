@@ -355,6 +355,7 @@ int main(int argc, char** argv) {
     options.transport_profile = args.transport;
     options.profiles_file = args.profiles;
     options.name = "xhmap_fastdds_peer";
+    options.security = xhmap::dds::ResolveSecurity(xhmap::dds::ReadSecurityVariables(), {});
     xhmap::dds::Participant participant(options);
     if (args.mode == "send-grid") {
       OccupancyGrid_ grid = MakeGrid();

@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
     options.domain_id = a.domain;
     options.transport_profile = "localhost";  // never off this machine
     options.name = "xhmap_raw_publisher";
+    options.security = xhmap::dds::ResolveSecurity(xhmap::dds::ReadSecurityVariables(), {});
     xhmap::dds::Participant participant(options);
     xhmap::dds::RawWriter writer(
         participant, a.topic,

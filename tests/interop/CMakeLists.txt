@@ -120,7 +120,7 @@ set(tilt "$<TARGET_FILE:xhmap-tilt> --config ${service_config}/tilt.yaml --domai
 xhmap_interop_test(NAME interop_cyclone_graph_obstacles ARGS ${fastdds_env} --a-stop-after-b
   --a "${obstacles}"
   --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/obstacles --timeout 30"
-  --b-match "^OK ParticipantEntitiesInfo /xhmap/obstacles: 4 writer and 2 reader gids .* enclave \"/\"$"
+  --b-match "^OK ParticipantEntitiesInfo /xhmap/obstacles: 4 writer and 2 reader gids .* enclave \"/xhmap/obstacles\"$"
   --b-match "^WRITER [0-9a-f]{32} rt/obstacles/grid$"
   --b-match "^READER [0-9a-f]{32} rt/stereo/disparity$")
 xhmap_interop_test(NAME interop_cyclone_graph_camera ARGS ${fastdds_env} --a-stop-after-b
@@ -147,7 +147,7 @@ xhmap_interop_test(NAME interop_cyclone_graph_rejects_enclave ARGS ${fastdds_env
   --a "${tilt}"
   --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --enclave /other --timeout 5"
   --b-expect 1
-  --b-match "^MISMATCH ParticipantEntitiesInfo /xhmap/tilt: enclave: expected \"/other\", got \"/\"")
+  --b-match "^MISMATCH ParticipantEntitiesInfo /xhmap/tilt: enclave: expected \"/other\", got \"/xhmap/tilt\"")
 xhmap_interop_test(NAME interop_cyclone_graph_unknown_node ARGS ${fastdds_env} --a-stop-after-b
   --a "${tilt}"
   --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/camera --timeout 5"

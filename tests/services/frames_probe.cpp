@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     dds::ParticipantOptions options;
     options.domain_id = domain;
     options.name = "xhmap_frames_probe";
+    options.security = dds::ResolveSecurity(dds::ReadSecurityVariables(), {});
     dds::Participant participant(options);
     // The map profile is what ROS 2's static broadcaster and tf2 listeners
     // use: reliable, transient local, keep last 1.

@@ -160,7 +160,8 @@ int main(int argc, char** argv) {
   xhmap::dds::StopSignal stop;
   try {
     xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
-        xhmap::dds::ReadRosEnvironment(), domain, transport, profiles, "xhmap_service_probe"));
+        xhmap::dds::ReadRosEnvironment(), domain, transport, profiles, "xhmap_service_probe",
+        xhmap::dds::SecurityConfig{}));
     namespace dds = xhmap::dds;
     dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grids(
         participant, "rt/obstacles/grid", "map", dds::SampleLimit(dds::kGridMaxSampleBytes));

@@ -150,7 +150,7 @@ xhmap_listener* Create(int32_t kind, int32_t domain_id, const char* ros_namespac
   }
   const dds::ParticipantOptions options = dds::RosParticipantOptions(
       dds::ReadRosEnvironment(), domain_id, OrDefault(transport_profile, "localhost"),
-      OrDefault(profiles_file, ""), "xhmap_listener");
+      OrDefault(profiles_file, ""), "xhmap_listener", dds::SecurityConfig{"/xhmap/listener", ""});
   const std::string ns = OrDefault(ros_namespace, "");
   const std::uint32_t max_bytes =
       max_sample_bytes > 0 ? max_sample_bytes : DefaultMaxSampleBytes(kind);

@@ -2,7 +2,7 @@
 # writer and reader from XML profile names, status-event counting, ROS 2
 # environment variables, the ROS 2 graph (ros_discovery_info), and stop on
 # SIGINT/SIGTERM.
-add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
+add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp security.cpp stop_signal.cpp
                              ros_graph.cpp
                              sequence_checks.cpp shm_cleanup.cpp socket_buffers.cpp)
 target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
@@ -15,6 +15,7 @@ xhmap_target_warnings(xhmap_dds)
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_dds_environment_test SOURCES environment_test.cpp
                   LIBRARIES xhmap_dds)
+  xhmap_add_gtest(NAME xhmap_dds_security_test SOURCES security_test.cpp LIBRARIES xhmap_dds)
   xhmap_add_gtest(NAME xhmap_dds_ros_graph_test SOURCES ros_graph_test.cpp
                   LIBRARIES xhmap_dds xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_dds_test

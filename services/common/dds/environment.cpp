@@ -78,6 +78,7 @@ const char* DiscoveryRangeName(DiscoveryRange range) {
 
 RosEnvironment ReadRosEnvironment() {
   RosEnvironment env;
+  env.security = ReadSecurityVariables();
   env.domain_id = ReadDomainId(Get("ROS_DOMAIN_ID"), env.warnings);
   const std::string range = Get("ROS_AUTOMATIC_DISCOVERY_RANGE");
   const std::string peers = Get("ROS_STATIC_PEERS");

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "services/common/dds/security.h"
+
 namespace xhmap::dds {
 
 // ROS_AUTOMATIC_DISCOVERY_RANGE (ROS 2 Jazzy and later).
@@ -38,6 +40,8 @@ struct RosEnvironment {
   // When false the configured transport profile applies unchanged.
   bool discovery_set = false;
   std::vector<std::string> static_peers;
+  // ROS_SECURITY_*, for ResolveSecurity.
+  SecurityVariables security;
   // What rcl would warn about (one line each, naming the variable).
   std::vector<std::string> warnings;
 };

@@ -1,5 +1,7 @@
 #include "services/common/dds/participant.h"
 
+#include <iostream>
+
 #include <fastrtps/types/TypesBase.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -47,12 +49,24 @@ void ApplyDiscovery(const ParticipantOptions& options, edds::DomainParticipantQo
   }
 }
 
+// The security plugins' properties, and once per participant the reasons a
+// Permissive participant runs without them.
+void ApplySecurity(const Security& security, edds::DomainParticipantQos& qos) {
+  for (const std::string& warning : security.warnings) {
+    std::cerr << "xhmap: warning: security: " << warning << std::endl;
+  }
+  if (!security.enabled) return;
+  for (const auto& [name, value] : security.properties) {
+    qos.properties().properties().emplace_back(name, value);
+  }
+}
+
 }  // namespace
 
 ParticipantOptions RosParticipantOptions(const RosEnvironment& env, int domain_id,
                                          const std::string& configured_transport,
-                                         const std::string& profiles_file,
-                                         const std::string& name) {
+                                         const std::string& profiles_file, const std::string& name,
+                                         const SecurityConfig& security) {
   const Discovery discovery = ResolveDiscovery(env, configured_transport);
   ParticipantOptions p;
   p.domain_id = domain_id >= 0 ? domain_id : env.domain_id;
@@ -61,6 +75,7 @@ ParticipantOptions RosParticipantOptions(const RosEnvironment& env, int domain_i
   p.initial_peers = discovery.initial_peers;
   p.profiles_file = profiles_file;
   p.name = name;
+  p.security = ResolveSecurity(env.security, security);
   return p;
 }
 
@@ -117,14 +132,20 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   }
   ApplyDiscovery(options, qos);
   qos.name(options.name);
-  const std::string user_data = "enclave=" + options.enclave + ";";
+  const std::string user_data = "enclave=" + options.security.enclave + ";";
   qos.user_data().data_vec({user_data.begin(), user_data.end()});
+  ApplySecurity(options.security, qos);
   WarnOfSmallReceiveBuffers(qos);
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options.domain_id) +
                    " with profile '" + options.transport_profile + "'" +
-                   (options.discovery_off ? " and discovery off" : ""));
+                   (options.discovery_off ? " and discovery off" : "") +
+                   (options.security.enabled
+                        ? " and " + DescribeSecurity(options.security) +
+                              " (Fast DDS refused its certificates, governance or permissions; "
+                              "its log says which)"
+                        : ""));
   }
 }
 

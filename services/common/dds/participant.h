@@ -16,6 +16,7 @@
 #include "services/common/dds/endpoint_observer.h"
 #include "services/common/dds/environment.h"
 #include "services/common/dds/events.h"
+#include "services/common/dds/security.h"
 
 namespace xhmap::dds {
 
@@ -40,15 +41,18 @@ struct ParticipantOptions {
   // DDS also loads by itself.
   std::string profiles_file;
   std::string name = "xhmap";
-  // Sent as USER_DATA "enclave=<enclave>;", as rmw does: ROS 2 tools read it.
-  std::string enclave = "/";
+  // DDS Security (ResolveSecurity); security.enclave is sent as USER_DATA
+  // "enclave=<enclave>;", as rmw does: ROS 2 tools read it.
+  Security security;
 };
 
-// The options for 'configured_transport' once the ROS 2 environment has had
-// its say (ResolveDiscovery); 'domain_id' -1 takes env.domain_id.
+// The options for 'configured_transport' and 'security' once the ROS 2
+// environment has had its say (ResolveDiscovery, ResolveSecurity); 'domain_id'
+// -1 takes env.domain_id. Throws SecurityError as ResolveSecurity does.
 ParticipantOptions RosParticipantOptions(const RosEnvironment& env, int domain_id,
                                          const std::string& configured_transport,
-                                         const std::string& profiles_file, const std::string& name);
+                                         const std::string& profiles_file, const std::string& name,
+                                         const SecurityConfig& security);
 
 // Loads 'path' into Fast DDS' profile manager once per process. Throws
 // DdsError when the file cannot be parsed.

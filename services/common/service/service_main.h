@@ -22,6 +22,7 @@ struct ServiceMainSpec {
   const char* description;             // what --help says before the options
   const char* default_config;          // --config default
   std::vector<ExtraFlag> extra_flags;  // e.g. {"--calibrate", "..."}
+  const char* enclave = "/";           // dds.security.enclave default
 };
 
 // The main() every service shares: SIGINT/SIGTERM become a stop request,
@@ -30,7 +31,8 @@ struct ServiceMainSpec {
 // options; the dds: section and unknown keys are handled here), --profiles
 // and --domain override the dds: section, then 'run' serves.
 // Exit status: 0 after --help or a clean stop, 2 on bad arguments,
-// configuration (the message names the key) or ROS_DOMAIN_ID, otherwise what 'run' returns,
+// configuration (the message names the key), ROS_DOMAIN_ID or a keystore
+// that cannot be used under ROS_SECURITY_STRATEGY=Enforce, otherwise what 'run' returns,
 // or 1 when it throws.
 // The body of ServiceMain.
 template <typename ReadOptions, typename Run>
@@ -39,18 +41,22 @@ int ServeWithStop(int argc, char** argv, const ServiceMainSpec& spec, ReadOption
   dds::StopSignal stop;
   CommandLine cli;
   DdsOptions dds;
+  dds.security.enclave = spec.enclave;
   decltype(read_options(std::declval<const config::Dictionary&>(), cli)) options{};
   CLI::App app(spec.description, spec.name);
   AddServiceOptions(app, spec.default_config, spec.extra_flags, &cli);
   if (const auto status = program::ParseCommandLine(app, argc, argv)) return *status;
   try {
     const auto config = config::Dictionary::LoadFile(cli.config_path);
-    if (const auto d = config.GetOptionalDictionary("dds")) dds = CreateDdsOptions(*d);
+    if (const auto d = config.GetOptionalDictionary("dds")) dds = CreateDdsOptions(*d, dds);
     options = read_options(config, cli);
     config.CheckAllKeysUsed();
-    // A bad ROS_DOMAIN_ID is bad configuration too; what rcl only warns
-    // about is said once here.
-    for (const std::string& warning : dds::ReadRosEnvironment().warnings) {
+    // A bad ROS_DOMAIN_ID or an unusable keystore is bad configuration too;
+    // what rcl only warns about is said once here (the participant tells
+    // why a Permissive one runs without security).
+    const dds::RosEnvironment env = dds::ReadRosEnvironment();
+    dds::ResolveSecurity(env.security, dds.security);
+    for (const std::string& warning : env.warnings) {
       std::cerr << spec.name << ": warning: " << warning << "\n";
     }
   } catch (const std::exception& e) {

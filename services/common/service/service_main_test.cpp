@@ -60,6 +60,28 @@ TEST(ServiceMainTest, BadRosDomainIdIsStatus2BeforeRun) {
       << error;
 }
 
+TEST(ServiceMainTest, UnusableKeystoreUnderEnforceIsStatus2BeforeRun) {
+  setenv("ROS_SECURITY_ENABLE", "true", 1);
+  setenv("ROS_SECURITY_STRATEGY", "Enforce", 1);
+  setenv("ROS_SECURITY_KEYSTORE", "/nonexistent-keystore", 1);
+  bool ran = false;
+  ::testing::internal::CaptureStderr();
+  const int status = RunService([&ran] {
+    ran = true;
+    return 0;
+  });
+  const std::string error = ::testing::internal::GetCapturedStderr();
+  // Permissive: the service runs.
+  setenv("ROS_SECURITY_STRATEGY", "Permissive", 1);
+  EXPECT_EQ(RunService([] { return 0; }), 0);
+  for (const char* name : {"ROS_SECURITY_ENABLE", "ROS_SECURITY_STRATEGY", "ROS_SECURITY_KEYSTORE"})
+    unsetenv(name);
+  EXPECT_EQ(status, 2);
+  EXPECT_FALSE(ran);
+  EXPECT_NE(error.find("'/nonexistent-keystore/enclaves' does not exist"), std::string::npos)
+      << error;
+}
+
 TEST(ServiceMainTest, WhatRclWarnsAboutIsSaidOnce) {
   setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "nearby", 1);
   ::testing::internal::CaptureStderr();

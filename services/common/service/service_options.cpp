@@ -1,23 +1,29 @@
 #include "services/common/service/service_options.h"
 
+#include <utility>
+
 #include "services/common/dds/environment.h"
 #include "services/common/program/command_line.h"
 
 namespace xhmap::service {
 
-DdsOptions CreateDdsOptions(const config::Dictionary& dds) {
-  DdsOptions o;
+DdsOptions CreateDdsOptions(const config::Dictionary& dds, DdsOptions defaults) {
+  DdsOptions o = std::move(defaults);
   o.transport = dds.GetChoice("transport", o.transport, program::TransportProfiles());
   o.ros_namespace = dds.GetString("namespace", o.ros_namespace);
   o.profiles_file = dds.GetString("profiles_file", o.profiles_file);
   o.domain_id = dds.GetInt("domain_id", o.domain_id, {-1, 232});
+  if (const auto security = dds.GetOptionalDictionary("security")) {
+    o.security.enclave = security->GetString("enclave", o.security.enclave);
+    o.security.keystore = security->GetString("keystore", o.security.keystore);
+  }
   return o;
 }
 
 dds::ParticipantOptions ResolveParticipantOptions(const DdsOptions& options,
                                                   const std::string& name) {
   return dds::RosParticipantOptions(dds::ReadRosEnvironment(), options.domain_id, options.transport,
-                                    options.profiles_file, name);
+                                    options.profiles_file, name, options.security);
 }
 
 void AddServiceOptions(CLI::App& app, const std::string& default_config,

@@ -17,20 +17,27 @@ namespace xhmap::service {
 //     namespace: ""             # inserted after rt/ in every topic name
 //     profiles_file: ""         # empty: FASTRTPS_DEFAULT_PROFILES_FILE
 //     domain_id: -1             # -1: ROS_DOMAIN_ID (0 when unset)
+//     security:                 # DDS Security, on with ROS_SECURITY_ENABLE=true
+//       enclave: /xhmap/camera  # default: the service's own
+//       keystore: ""            # used when ROS_SECURITY_KEYSTORE is empty
 struct DdsOptions {
   std::string transport = "localhost";
   std::string ros_namespace;
   std::string profiles_file;
   int domain_id = -1;
+  dds::SecurityConfig security;
 };
 
-DdsOptions CreateDdsOptions(const config::Dictionary& dds);
+// The section over 'defaults' (keys it does not have keep their value).
+DdsOptions CreateDdsOptions(const config::Dictionary& dds, DdsOptions defaults = DdsOptions());
 
 // Participant options after the ROS 2 environment has had its say
 // (dds::ReadRosEnvironment, dds::ResolveDiscovery): ROS_DOMAIN_ID when
 // domain_id is -1; ROS_LOCALHOST_ONLY=1, ROS_AUTOMATIC_DISCOVERY_RANGE or
-// ROS_STATIC_PEERS, when set, replace 'transport'. Throws
-// std::invalid_argument for a bad ROS_DOMAIN_ID.
+// ROS_STATIC_PEERS, when set, replace 'transport'; ROS_SECURITY_* with
+// 'security' make its DDS Security (dds::ResolveSecurity). Throws
+// std::invalid_argument for a bad ROS_DOMAIN_ID or an unusable keystore
+// under Enforce (dds::SecurityError).
 dds::ParticipantOptions ResolveParticipantOptions(const DdsOptions& options,
                                                   const std::string& name);
 

@@ -105,6 +105,27 @@ TEST(ServiceOptionsTest, DdsSection) {
   }
 }
 
+TEST(ServiceOptionsTest, DdsSecuritySectionOverTheServiceDefault) {
+  DdsOptions defaults;
+  defaults.security.enclave = "/xhmap/camera";
+  const auto none = config::Dictionary::LoadString("dds: {transport: udp}\n");
+  EXPECT_EQ(CreateDdsOptions(none.GetDictionary("dds"), defaults).security.enclave,
+            "/xhmap/camera");
+  const auto d = config::Dictionary::LoadString(
+      "dds: {security: {enclave: /robot1/camera, keystore: /etc/keys}}\n");
+  const DdsOptions o = CreateDdsOptions(d.GetDictionary("dds"), defaults);
+  EXPECT_EQ(o.security.enclave, "/robot1/camera");
+  EXPECT_EQ(o.security.keystore, "/etc/keys");
+  const auto unknown = config::Dictionary::LoadString("dds: {security: {enclave: /a, key: x}}\n");
+  EXPECT_THROW(
+      {
+        const auto dds = unknown.GetDictionary("dds");
+        CreateDdsOptions(dds, defaults);
+        unknown.CheckAllKeysUsed();
+      },
+      config::ConfigError);
+}
+
 // Each test leaves the ROS 2 variables unset.
 class ServiceEnvironmentTest : public ::testing::Test {
  protected:
@@ -112,7 +133,8 @@ class ServiceEnvironmentTest : public ::testing::Test {
   void TearDown() override { UnsetAll(); }
   static void UnsetAll() {
     for (const char* name : {"ROS_DOMAIN_ID", "ROS_LOCALHOST_ONLY", "ROS_AUTOMATIC_DISCOVERY_RANGE",
-                             "ROS_STATIC_PEERS"}) {
+                             "ROS_STATIC_PEERS", "ROS_SECURITY_ENABLE", "ROS_SECURITY_STRATEGY",
+                             "ROS_SECURITY_KEYSTORE"}) {
       unsetenv(name);
     }
   }
@@ -158,6 +180,17 @@ TEST_F(ServiceEnvironmentTest, RangeAndPeersReplaceTheYamlTransport) {
   p = ResolveParticipantOptions(o, "n");
   EXPECT_EQ(p.transport_profile, "default");
   EXPECT_EQ(p.initial_peers, (std::vector<std::string>{"10.0.0.7", "239.255.0.1"}));
+}
+
+TEST_F(ServiceEnvironmentTest, UnusableKeystoreUnderEnforceThrows) {
+  DdsOptions o;
+  o.security.enclave = "/xhmap/camera";
+  EXPECT_EQ(ResolveParticipantOptions(o, "n").security.enclave, "/xhmap/camera");
+  setenv("ROS_SECURITY_ENABLE", "true", 1);
+  setenv("ROS_SECURITY_KEYSTORE", "/nonexistent-keystore", 1);
+  EXPECT_FALSE(ResolveParticipantOptions(o, "n").security.enabled);  // Permissive
+  setenv("ROS_SECURITY_STRATEGY", "Enforce", 1);
+  EXPECT_THROW(ResolveParticipantOptions(o, "n"), dds::SecurityError);
 }
 
 TEST_F(ServiceEnvironmentTest, BadDomainIdThrows) {
