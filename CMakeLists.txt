@@ -18,6 +18,8 @@ option(XHMAP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
+# Fast DDS links it for DDS Security; xhmap_dds reads the keystore files with it.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(OpenCVModules REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

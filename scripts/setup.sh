@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools fastdds-tools iproute2
+  libssl-dev openssl
   python3
 )
 if [ $# -gt 0 ]; then PACKAGES=("$@"); fi

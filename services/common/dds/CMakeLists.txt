@@ -1,13 +1,14 @@
 # The RAII layer over Fast DDS shared by every service: participant, typed
 # writer and reader from XML profile names, status-event counting, ROS 2
-# environment variables, the ROS 2 graph (ros_discovery_info), and stop on
-# SIGINT/SIGTERM.
-add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp security.cpp stop_signal.cpp
-                             ros_graph.cpp
+# environment variables, DDS Security (ROS_SECURITY_*, and what is wrong with
+# a refused keystore: OpenSSL), the ROS 2 graph (ros_discovery_info), and stop
+# on SIGINT/SIGTERM.
+add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
+                             security.cpp keystore_check.cpp ros_graph.cpp
                              sequence_checks.cpp shm_cleanup.cpp socket_buffers.cpp)
 target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads
-                                PRIVATE xhmap_text)
+                                PRIVATE xhmap_text OpenSSL::Crypto)
 # Position independent: the Python listeners' shared library links it.
 set_target_properties(xhmap_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 xhmap_target_warnings(xhmap_dds)

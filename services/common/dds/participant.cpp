@@ -1,11 +1,13 @@
 #include "services/common/dds/participant.h"
 
+#include <ctime>
 #include <iostream>
 
 #include <fastrtps/types/TypesBase.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "services/common/dds/keystore_check.h"
 #include "services/common/dds/socket_buffers.h"
 
 namespace xhmap::dds {
@@ -138,14 +140,17 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   WarnOfSmallReceiveBuffers(qos);
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
+    std::string why;
+    if (options.security.enabled) {
+      why = " and " + DescribeSecurity(options.security) +
+            " (Fast DDS refused its certificates, governance or permissions";
+      const auto problems = CheckEnclaveFiles(options.security.enclave_dir, std::time(nullptr));
+      for (const std::string& problem : problems) why += ": " + problem;
+      why += problems.empty() ? "; its log may say why)" : ")";
+    }
     throw DdsError("cannot create a participant on domain " + std::to_string(options.domain_id) +
                    " with profile '" + options.transport_profile + "'" +
-                   (options.discovery_off ? " and discovery off" : "") +
-                   (options.security.enabled
-                        ? " and " + DescribeSecurity(options.security) +
-                              " (Fast DDS refused its certificates, governance or permissions; "
-                              "its log says which)"
-                        : ""));
+                   (options.discovery_off ? " and discovery off" : "") + why);
   }
 }
 
