@@ -73,3 +73,14 @@ foreach(case crowd crowd_range_4 off static_peers)
   set_tests_properties(dds_discovery_${case} PROPERTIES LABELS dds TIMEOUT 150 RUN_SERIAL TRUE
     ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 endforeach()
+
+# DDS Security between processes (security_test.py says what each case
+# asserts): keys made by scripts/security.sh at test time, the loopback only.
+foreach(case flow refusals)
+  add_test(NAME dds_security_${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py
+            --bin ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR}
+            --profiles ${XHMAP_QOS_PROFILES_FILE} ${case})
+  set_tests_properties(dds_security_${case} PROPERTIES LABELS dds TIMEOUT 120 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77 ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
+endforeach()

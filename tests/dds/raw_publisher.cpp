@@ -2,12 +2,14 @@
 //
 //   xhmap_raw_publisher --domain N --case NAME [--topic T] [--type disparity|imu]
 //                       [--count K] [--rate HZ] [--width W] [--height H]
-//                       [--profile P] [--wait S] [--linger S]
+//                       [--profile P] [--wait S] [--linger S] [--unmatched]
 //
 // Disparity cases: see ParseHostileCase (tests/dds/hostile_samples.h).
 // IMU cases: good, future, truncated, nan. Waits up to --wait seconds for a
-// reader, sends --count samples at --rate, prints "SENT <n>", lingers so
-// the last ones are delivered. Exit 0 sent, 1 no reader, 2 bad arguments.
+// reader (with --unmatched it prints "NO READER" and sends all the same, as
+// an intruder would), sends --count samples at --rate, prints "SENT <n>",
+// lingers so the last ones are delivered. Exit 0 sent, 1 no reader, 2 bad
+// arguments.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -86,6 +88,8 @@ int main(int argc, char** argv) {
   app.add_option("--linger", a.linger_s, "seconds to stay after the last sample")
       ->check(xhmap::program::NonNegative())
       ->capture_default_str();
+  bool unmatched = false;
+  app.add_flag("--unmatched", unmatched, "send even when no reader matched within --wait");
   if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   xhmap::testing::HostileCase c = xhmap::testing::HostileCase::kGood;
   const bool imu = a.type == "imu";
@@ -108,7 +112,8 @@ int main(int argc, char** argv) {
         a.profile);
     if (!writer.WaitForReaders(1, std::chrono::milliseconds(static_cast<int>(a.wait_s * 1e3)))) {
       std::cerr << "xhmap_raw_publisher: no reader on " << a.topic << "\n";
-      return 1;
+      if (!unmatched) return 1;
+      std::printf("NO READER\n");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reader's side of discovery
     int sent = 0;
