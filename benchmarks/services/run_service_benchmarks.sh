@@ -4,10 +4,19 @@
 #     against the raw DDS latency of the same payload (same run);
 #  2. the obstacle service's sustained rate: frames published at rising
 #     rates, grids received per second;
-#  3. resident memory of each service while the demo runs.
+#  3. resident memory of each service while the demo runs;
+#  4. the cost of DDS Security: the latency of (1) with every participant
+#     secured (a keystore of scripts/security.sh in a temporary folder),
+#     against a plain run right before it, as the ratio secured / plain.
 # usage: benchmarks/services/run_service_benchmarks.sh [BUILD_DIR]
+#        benchmarks/services/run_service_benchmarks.sh --security-only [BUILD_DIR]
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+security_only=0
+if [ "${1:-}" = "--security-only" ]; then
+  security_only=1
+  shift
+fi
 build="${1:-$root/build}"
 export FASTRTPS_DEFAULT_PROFILES_FILE="$root/qos_profiles/xhmap_profiles.xml"
 export ROS_LOCALHOST_ONLY=1
@@ -15,19 +24,32 @@ cd "$root"
 probe="$build/benchmarks/services/xhmap_latency_probe"
 # Stops and reaps the processes in 'pids', on any exit.
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
+keys=""  # the keystore folder of part 4, removed at the end
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  wait 2>/dev/null
+  if [ -n "$keys" ]; then rm -rf "$keys"; fi
+}
 trap cleanup EXIT
 trap 'exit 1' INT TERM
 
 # A random free domain, from the range every test uses (tests/support).
 pick_domain() { PYTHONPATH="$root/tests/support" python3 -m xhmap_testing.domains; }
 
-# run_latency RATE SECONDS: prints the probe's summary. A subshell (its
-# callers take its output) with its own 'pids' and traps, so that its
-# processes are stopped when it ends, however it ends.
+# run_latency RATE SECONDS [KEYSTORE]: prints the probe's summary; with a
+# KEYSTORE every participant is secured (the publisher in the camera's
+# enclave, the measuring probe in one that reads disparity and grids). A
+# subshell (its callers take its output) with its own 'pids' and traps, so
+# that its processes are stopped when it ends, however it ends.
 run_latency() (
   pids=()
-  local domain result obstacles measure
+  keys=""  # the caller's to remove
+  local domain result obstacles measure publisher_enclave="" measure_enclave=""
+  if [ -n "${3:-}" ]; then
+    export ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce ROS_SECURITY_KEYSTORE="$3"
+    publisher_enclave=/xhmap/camera
+    measure_enclave=/benchmark/latency
+  fi
   domain="$(pick_domain)"
   result="$(mktemp /tmp/xhmap_latency_XXXXXX)"
   trap 'cleanup; rm -f "$result"' EXIT
@@ -36,17 +58,49 @@ run_latency() (
     > /dev/null 2>&1 &
   obstacles=$!
   pids+=("$obstacles")
-  "$probe" measure --domain "$domain" --seconds "$(( $2 + 4 ))" > "$result" &
+  ROS_SECURITY_ENCLAVE_OVERRIDE="$measure_enclave" \
+    "$probe" measure --domain "$domain" --seconds "$(( $2 + 4 ))" > "$result" &
   measure=$!
   pids+=("$measure")
   sleep 1
-  "$probe" publish --domain "$domain" --rate "$1" --seconds "$2" > /dev/null
+  ROS_SECURITY_ENCLAVE_OVERRIDE="$publisher_enclave" \
+    "$probe" publish --domain "$domain" --rate "$1" --seconds "$2" > /dev/null
   wait "$measure"
   kill -TERM "$obstacles" 2>/dev/null
   wait "$obstacles" 2>/dev/null
   pids=()
   cat "$result"
 )
+
+# The median [ms] of a run_latency summary line starting with $1.
+median_of() { sed -n "s/^$1.*median \([0-9.]*\) ms.*/\1/p"; }
+
+security_cost() {
+  echo "== 4. DDS Security: latency at 30 Hz, plain then secured"
+  keys="$(mktemp -d /tmp/xhmap_bench_keys_XXXXXX)"
+  bash "$root/scripts/security.sh" demo "$keys/ks" &&
+    bash "$root/scripts/security.sh" create-enclave "$keys/ks" /benchmark/latency \
+      --subscribe rt/stereo/disparity --subscribe rt/obstacles/grid || return 1
+  local plain secured
+  plain="$(run_latency 30 10)"
+  secured="$(run_latency 30 10 "$keys/ks")"
+  echo "-- plain"
+  echo "$plain"
+  echo "-- secured (PKI-DH, signed RTPS, encrypted discovery, data and metadata)"
+  echo "$secured"
+  local what
+  for what in "raw disparity" "disparity -> grid"; do
+    awk -v what="$what" -v p="$(echo "$plain" | median_of "$what")" \
+        -v s="$(echo "$secured" | median_of "$what")" 'BEGIN {
+      if (p > 0 && s > 0) printf "%-18s median secured / plain = %.2f (%.3f / %.3f ms)\n", what, s / p, s, p
+      else printf "%-18s: no figure (plain %s, secured %s)\n", what, p, s }'
+  done
+}
+
+if [ "$security_only" = 1 ]; then
+  security_cost
+  exit $?
+fi
 
 echo "== 1. latency at 30 Hz"
 run_latency 30 10
@@ -72,3 +126,5 @@ for p in "${pids[@]}"; do
     END { printf "%-16s %6.1f MB resident (target <= 64 MB): anon %.1f, file %.1f, shmem %.1f MB\n",
                  name, rss / 1024, anon / 1024, file / 1024, shm / 1024 }' "/proc/$p/status"
 done
+
+security_cost
