@@ -153,7 +153,14 @@ setup_engine() {
   log "using podman's Docker API on $DOCKER_HOST" >&2
 }
 
-compose() { "${compose_cmd[@]}" -f "$root/docker/compose.yaml" -p "$project" "$@"; }
+# With XHMAP_KEYSTORE the services run secured (docker/compose.secure.yaml).
+compose_files=(-f "$root/docker/compose.yaml")
+if [ -n "${XHMAP_KEYSTORE:-}" ]; then
+  XHMAP_KEYSTORE="$(realpath "$XHMAP_KEYSTORE")"
+  export XHMAP_KEYSTORE
+  compose_files+=(-f "$root/docker/compose.secure.yaml")
+fi
+compose() { "${compose_cmd[@]}" "${compose_files[@]}" -p "$project" "$@"; }
 
 # The docker CLI talks to podman through DOCKER_HOST as to a Docker engine.
 docker_cli() {
