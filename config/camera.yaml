@@ -84,6 +84,12 @@
 dds:
   transport: localhost   # default | localhost | udp | discovery_client
   namespace: ""
+  # DDS Security, on with ROS_SECURITY_ENABLE=true (README, Secure deployment):
+  # this service's enclave, and the keystore used when ROS_SECURITY_KEYSTORE
+  # is empty.
+  security:
+    enclave: /xhmap/camera
+    keystore: ""
 
 frames: {base: base_link, camera: camera_link, optical: camera_left_optical_frame}
 publish_left_image: false

@@ -5,6 +5,12 @@
 dds:
   transport: localhost   # default | localhost | udp | discovery_client
   namespace: ""          # inserted after rt/ in every topic name
+  # DDS Security, on with ROS_SECURITY_ENABLE=true (README, Secure deployment):
+  # this service's enclave, and the keystore used when ROS_SECURITY_KEYSTORE
+  # is empty.
+  security:
+    enclave: /xhmap/obstacles
+    keystore: ""
 
 obstacle:
   frame_id: base_link      # frame of the grid and the tracks (REP-103)

@@ -5,6 +5,12 @@
 dds:
   transport: localhost   # default | localhost | udp | discovery_client
   namespace: ""
+  # DDS Security, on with ROS_SECURITY_ENABLE=true (README, Secure deployment):
+  # this service's enclave, and the keystore used when ROS_SECURITY_KEYSTORE
+  # is empty.
+  security:
+    enclave: /xhmap/tilt
+    keystore: ""
 
 tilt:
   rate_hz: 50            # [Hz] samples per second

@@ -119,7 +119,7 @@ Security ResolveSecurity(const SecurityVariables& variables, const SecurityConfi
 
 std::string DescribeSecurity(const Security& security) {
   if (!security.enabled) return "security off";
-  return "enclave " + security.enclave + " from " + security.enclave_dir;
+  return "the security files of " + security.enclave_dir;
 }
 
 }  // namespace xhmap::dds

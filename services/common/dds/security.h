@@ -82,7 +82,7 @@ SecurityVariables ReadSecurityVariables();
 Security ResolveSecurity(const SecurityVariables& variables, const SecurityConfig& config,
                          const PathProbe& probe = ProbePath);
 
-// One line for a log: "enclave /xhmap/camera from DIR" or "off".
+// For messages: "the security files of DIR" or "security off".
 std::string DescribeSecurity(const Security& security);
 
 }  // namespace xhmap::dds
