@@ -182,15 +182,16 @@ def case_flow(run):
         check(plain_reader.wait(20) == 0 and plain_writer.wait(20) == 0,
               "the pair without security exchanged disparity frames")
         run.service("camera")
-        good = [g for g in probe.grids(watch.lines(mark)) if g.good]
         deadline = time.monotonic() + 30
-        while len(good) < 5 and time.monotonic() < deadline:
-            time.sleep(0.5)
+        while True:
             good = [g for g in probe.grids(watch.lines(mark)) if g.good]
+            counted = max(frames_counted(watch.lines(mark)) or [0])
+            if (len(good) >= 5 and counted > 0) or time.monotonic() > deadline:
+                break
+            time.sleep(0.5)
         check(len(good) >= 5, "with the secured camera, grids of the scene flow: %d good grids"
               % len(good))
-        check(max(frames_counted(watch.lines(mark)) or [0]) > 0,
-              "and the obstacle service counts its frames")
+        check(counted > 0, "and the obstacle service counts its frames: %d" % counted)
         for p in reversed(run.procs):
             p.stop()
     print("capture: %d datagrams, %d bytes to the domain's ports; %s" % (

@@ -119,19 +119,19 @@ set(obstacles "$<TARGET_FILE:xhmap-obstacles> --config ${service_config}/obstacl
 set(tilt "$<TARGET_FILE:xhmap-tilt> --config ${service_config}/tilt.yaml --domain {domain}")
 xhmap_interop_test(NAME interop_cyclone_graph_obstacles ARGS ${fastdds_env} --a-stop-after-b
   --a "${obstacles}"
-  --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/obstacles --timeout 30"
+  --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/obstacles --enclave /xhmap/obstacles --timeout 30"
   --b-match "^OK ParticipantEntitiesInfo /xhmap/obstacles: 4 writer and 2 reader gids .* enclave \"/xhmap/obstacles\"$"
   --b-match "^WRITER [0-9a-f]{32} rt/obstacles/grid$"
   --b-match "^READER [0-9a-f]{32} rt/stereo/disparity$")
 xhmap_interop_test(NAME interop_cyclone_graph_camera ARGS ${fastdds_env} --a-stop-after-b
   --a "$<TARGET_FILE:xhmap-camera> --config ${service_config}/camera.yaml --domain {domain}"
-  --b "${peer} recv-graph --domain {domain} --topic rt/stereo/disparity --node /xhmap/camera --timeout 30"
+  --b "${peer} recv-graph --domain {domain} --topic rt/stereo/disparity --node /xhmap/camera --enclave /xhmap/camera --timeout 30"
   --b-match "^OK ParticipantEntitiesInfo /xhmap/camera: 3 writer and 0 reader gids "
   --b-match "^WRITER [0-9a-f]{32} rt/stereo/disparity$"
   --b-match "^WRITER [0-9a-f]{32} rt/tf_static$")
 xhmap_interop_test(NAME interop_cyclone_graph_tilt ARGS ${fastdds_env} --a-stop-after-b
   --a "${tilt}"
-  --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --timeout 30"
+  --b "${peer} recv-graph --domain {domain} --topic rt/tilt/imu --node /xhmap/tilt --enclave /xhmap/tilt --timeout 30"
   --b-match "^OK ParticipantEntitiesInfo /xhmap/tilt: 2 writer and 0 reader gids ")
 # A Python listener (its grid reader; it gives up with status 3 once the
 # peer is long done, no grid being published).
@@ -139,7 +139,7 @@ xhmap_interop_test(NAME interop_cyclone_graph_python_listener ARGS ${fastdds_env
   --env PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python
   --a "${Python3_EXECUTABLE} -m xhmap_listener grid --domain {domain} --timeout 10"
   --a-expect 3
-  --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/listener --timeout 8"
+  --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/listener --enclave /xhmap/listener --timeout 8"
   --b-match "^OK ParticipantEntitiesInfo /xhmap/listener: 0 writer and 1 reader gids "
   --b-match "^READER [0-9a-f]{32} rt/obstacles/grid$")
 # The checks can fail: another enclave is a mismatch, another node is never announced.
