@@ -17,6 +17,11 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_dds_environment_test SOURCES environment_test.cpp
                   LIBRARIES xhmap_dds)
   xhmap_add_gtest(NAME xhmap_dds_security_test SOURCES security_test.cpp LIBRARIES xhmap_dds)
+  # Keys of scripts/security.sh made at test time (openssl), then spoiled.
+  xhmap_add_gtest(NAME xhmap_dds_keystore_check_test SOURCES keystore_check_test.cpp
+                  LIBRARIES xhmap_dds xhmap_test_support)
+  target_compile_definitions(xhmap_dds_keystore_check_test PRIVATE
+    XHMAP_SECURITY_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/security.sh")
   xhmap_add_gtest(NAME xhmap_dds_ros_graph_test SOURCES ros_graph_test.cpp
                   LIBRARIES xhmap_dds xhmap_test_support)
   xhmap_add_gtest(NAME xhmap_dds_test
