@@ -17,7 +17,6 @@ on a random domain and the loopback only.
                  no multicast, ROS_STATIC_PEERS=127.0.0.1 makes two
                  processes meet; without it they do not
 """
-import argparse
 import os
 import re
 import sys
@@ -25,6 +24,7 @@ import tempfile
 import time
 
 from xhmap_testing import domains
+from xhmap_testing.arguments import program_parser
 from xhmap_testing.outcome import Failure, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import clean_dds_env as clean_env
@@ -151,8 +151,7 @@ def range_4_profiles(shipped, folder):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = program_parser(__doc__)
     parser.add_argument("--peer", required=True)
     parser.add_argument("--profiles", required=True, help="the shipped profiles file")
     parser.add_argument("--test-profiles", required=True)

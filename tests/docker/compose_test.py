@@ -28,7 +28,6 @@ shared memory of another uid delivers nothing).
 Environment: as for scripts/compose.sh (XHMAP_COMPOSE_PROJECT, ...).
 Exit 0 pass, 1 fail, 2 bad arguments.
 """
-import argparse
 import os
 import sys
 import time
@@ -36,6 +35,7 @@ import time
 import check_grids
 import deployment_checks
 from xhmap_testing import process, shm
+from xhmap_testing.arguments import program_parser
 from xhmap_testing.domains import claim_domain
 from xhmap_testing.process import Process
 
@@ -228,8 +228,7 @@ class ComposeTest:
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = program_parser(__doc__)
     parser.add_argument("--probe", help="the xhmap_service_probe to use")
     parser.add_argument("--collect", type=float, default=10.0, metavar="S",
                         help="seconds of grids after the first")

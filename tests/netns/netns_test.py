@@ -23,7 +23,6 @@ process are removed on exit, also on failure, SIGTERM or Ctrl-C. Exits 77
 (skipped) with a message when namespaces cannot be made or a tool is
 missing; 0 pass, 1 fail.
 """
-import argparse
 import os
 import random
 import re
@@ -34,6 +33,7 @@ import tempfile
 import time
 
 from xhmap_testing import domains, probe, scene
+from xhmap_testing.arguments import services_parser
 from xhmap_testing.outcome import Failure, Skip, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import clean_dds_env
@@ -254,11 +254,7 @@ def case_apart(run):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True, help="the build folder")
-    parser.add_argument("--config", required=True, help="tests/services")
-    parser.add_argument("--profiles", required=True, help="the shipped profiles file")
+    parser = services_parser(__doc__)
     parser.add_argument("case", choices=("udp", "discovery_server", "localhost"))
     args = parser.parse_args()
     exit_on_signals()

@@ -45,9 +45,9 @@ The scenarios are in scenarios/, what they run on in service_run.py. Every
 process started is stopped at the end, also on failure, SIGTERM or Ctrl-C.
 Prints the processes' output on failure. Exit 0 pass, 1 fail.
 """
-import argparse
 import sys
 
+from xhmap_testing.arguments import services_parser
 from xhmap_testing.process import exit_on_signals
 
 from scenarios import basic, calibrate, frames, hostile, kill_cycle, tilt_kill
@@ -70,11 +70,7 @@ SCENARIOS = {
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True, help="build folder")
-    parser.add_argument("--config", required=True, help="folder of the test configurations")
-    parser.add_argument("--profiles", required=True, help="Fast DDS XML profiles")
+    parser = services_parser(__doc__)
     parser.add_argument("--cyclone-config", help="Cyclone DDS XML for the cyclone scenario")
     parser.add_argument("--scenario", required=True, choices=sorted(SCENARIOS))
     parser.add_argument("--domain", type=int)
