@@ -1,5 +1,7 @@
 #include "clients/python/native/listener_conversions.h"
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -17,6 +19,37 @@ void SetHeader(Header& h, int32_t sec, uint32_t nanosec, const std::string& fram
   h.frame_id(frame_id);
 }
 
+// Sets a geometry_msgs Point or Vector3, or the first three of a Quaternion.
+template <typename Xyz>
+void SetXyz(Xyz& p, double x, double y, double z) {
+  p.x(x);
+  p.y(y);
+  p.z(z);
+}
+
+template <typename Quaternion>
+void SetXyzw(Quaternion& q, double x, double y, double z, double w) {
+  SetXyz(q, x, y, z);
+  q.w(w);
+}
+
+template <typename FlatHeader>
+void ExpectHeader(const FlatHeader& h, int32_t sec, uint32_t nanosec, const char* frame_id) {
+  EXPECT_EQ(h.stamp.sec, sec);
+  EXPECT_EQ(h.stamp.nanosec, nanosec);
+  EXPECT_STREQ(h.frame_id, frame_id);
+}
+
+// Each element of a flattened vector near its expected value; 'what' names
+// the field in a failure.
+template <std::size_t N>
+void ExpectNear(const double (&actual)[N], const std::array<double, N>& expected,
+                const char* what) {
+  for (std::size_t i = 0; i < N; ++i) {
+    EXPECT_NEAR(actual[i], expected[i], kPrecision) << what << "[" << i << "]";
+  }
+}
+
 TEST(ListenerConversionsTest, GridCopiesEveryFieldAndBorrowsTheCells) {
   GridSample s;
   auto& m = s.message;
@@ -26,31 +59,19 @@ TEST(ListenerConversionsTest, GridCopiesEveryFieldAndBorrowsTheCells) {
   m.info().resolution(0.05f);
   m.info().width(3);
   m.info().height(2);
-  m.info().origin().position().x(-0.5);
-  m.info().origin().position().y(-0.6);
-  m.info().origin().position().z(0.25);
-  m.info().origin().orientation().x(0.1);
-  m.info().origin().orientation().y(0.2);
-  m.info().origin().orientation().z(0.3);
-  m.info().origin().orientation().w(0.9);
+  SetXyz(m.info().origin().position(), -0.5, -0.6, 0.25);
+  SetXyzw(m.info().origin().orientation(), 0.1, 0.2, 0.3, 0.9);
   m.data() = {static_cast<uint8_t>(-1), 0, 1, 50, 100, static_cast<uint8_t>(-1)};
   Flatten(s);
   const xhmap_listener_grid& v = s.view;
-  EXPECT_EQ(v.header.stamp.sec, 1234);
-  EXPECT_EQ(v.header.stamp.nanosec, 567890u);
-  EXPECT_STREQ(v.header.frame_id, "base_link");
+  ExpectHeader(v.header, 1234, 567890u, "base_link");
   EXPECT_EQ(v.map_load_time.sec, 1200);
   EXPECT_EQ(v.map_load_time.nanosec, 7u);
   EXPECT_EQ(v.resolution_m, 0.05f);
   EXPECT_EQ(v.width, 3u);
   EXPECT_EQ(v.height, 2u);
-  EXPECT_NEAR(v.origin_position_m[0], -0.5, kPrecision);
-  EXPECT_NEAR(v.origin_position_m[1], -0.6, kPrecision);
-  EXPECT_NEAR(v.origin_position_m[2], 0.25, kPrecision);
-  EXPECT_NEAR(v.origin_orientation[0], 0.1, kPrecision);
-  EXPECT_NEAR(v.origin_orientation[1], 0.2, kPrecision);
-  EXPECT_NEAR(v.origin_orientation[2], 0.3, kPrecision);
-  EXPECT_NEAR(v.origin_orientation[3], 0.9, kPrecision);
+  ExpectNear(v.origin_position_m, {-0.5, -0.6, 0.25}, "origin_position_m");
+  ExpectNear(v.origin_orientation, {0.1, 0.2, 0.3, 0.9}, "origin_orientation");
   ASSERT_EQ(v.data_size, 6u);
   EXPECT_EQ(v.data[0], -1);
   EXPECT_EQ(v.data[1], 0);
@@ -67,41 +88,27 @@ TEST(ListenerConversionsTest, TracksCopyEachObstacle) {
   auto& o = s.message.obstacles()[1];
   o.id(42);
   o.detection_count(7);
-  o.position().x(2.0);
-  o.position().y(-0.5);
-  o.position().z(0.1);
+  SetXyz(o.position(), 2.0, -0.5, 0.1);
   for (int i = 0; i < 9; ++i) {
     o.position_covariance()[i] = 0.01 * (i + 1);
     o.velocity_covariance()[i] = -0.02 * (i + 1);
   }
-  o.velocity().x(0.3);
-  o.velocity().y(-0.4);
-  o.velocity().z(0.5);
-  o.size().x(0.6);
-  o.size().y(0.7);
-  o.size().z(0.8);
+  SetXyz(o.velocity(), 0.3, -0.4, 0.5);
+  SetXyz(o.size(), 0.6, 0.7, 0.8);
   o.age(3.5);
   Flatten(s);
-  EXPECT_EQ(s.view.header.stamp.sec, 10);
-  EXPECT_EQ(s.view.header.stamp.nanosec, 20u);
-  EXPECT_STREQ(s.view.header.frame_id, "base_link");
+  ExpectHeader(s.view.header, 10, 20u, "base_link");
   ASSERT_EQ(s.view.obstacle_count, 2u);
   const xhmap_listener_obstacle& f = s.view.obstacles[1];
   EXPECT_EQ(f.id, 42u);
   EXPECT_EQ(f.detection_count, 7u);
-  EXPECT_NEAR(f.position_m[0], 2.0, kPrecision);
-  EXPECT_NEAR(f.position_m[1], -0.5, kPrecision);
-  EXPECT_NEAR(f.position_m[2], 0.1, kPrecision);
+  ExpectNear(f.position_m, {2.0, -0.5, 0.1}, "position_m");
   for (int i = 0; i < 9; ++i) {
     EXPECT_NEAR(f.position_covariance[i], 0.01 * (i + 1), kPrecision) << i;
     EXPECT_NEAR(f.velocity_covariance[i], -0.02 * (i + 1), kPrecision) << i;
   }
-  EXPECT_NEAR(f.velocity_mps[0], 0.3, kPrecision);
-  EXPECT_NEAR(f.velocity_mps[1], -0.4, kPrecision);
-  EXPECT_NEAR(f.velocity_mps[2], 0.5, kPrecision);
-  EXPECT_NEAR(f.size_m[0], 0.6, kPrecision);
-  EXPECT_NEAR(f.size_m[1], 0.7, kPrecision);
-  EXPECT_NEAR(f.size_m[2], 0.8, kPrecision);
+  ExpectNear(f.velocity_mps, {0.3, -0.4, 0.5}, "velocity_mps");
+  ExpectNear(f.size_m, {0.6, 0.7, 0.8}, "size_m");
   EXPECT_NEAR(f.age_s, 3.5, kPrecision);
   EXPECT_EQ(s.view.obstacles[0].id, 0u);
 }
@@ -137,8 +144,7 @@ TEST(ListenerConversionsTest, DiagnosticsKeepEachStatusWithItsOwnValues) {
   b.values()[0].key("frames");
   b.values()[0].value("12");
   Flatten(s);
-  EXPECT_EQ(s.view.header.stamp.sec, 5);
-  EXPECT_STREQ(s.view.header.frame_id, "");
+  ExpectHeader(s.view.header, 5, 6u, "");
   ASSERT_EQ(s.view.status_count, 2u);
   const auto& fa = s.view.status[0];
   EXPECT_EQ(fa.level, 1);
@@ -163,41 +169,25 @@ TEST(ListenerConversionsTest, ImuCopiesQuaternionVectorsAndCovariances) {
   ImuSample s;
   auto& m = s.message;
   SetHeader(m.header(), 7, 8u, "base_link");
-  m.orientation().x(0.01);
-  m.orientation().y(0.05);
-  m.orientation().z(-0.02);
-  m.orientation().w(0.998);
+  SetXyzw(m.orientation(), 0.01, 0.05, -0.02, 0.998);
   for (int i = 0; i < 9; ++i) {
     m.orientation_covariance()[i] = i + 0.5;
     m.angular_velocity_covariance()[i] = -(i + 0.25);
     m.linear_acceleration_covariance()[i] = 10.0 * i;
   }
-  m.angular_velocity().x(0.1);
-  m.angular_velocity().y(0.2);
-  m.angular_velocity().z(0.3);
-  m.linear_acceleration().x(-0.98);
-  m.linear_acceleration().y(0.0);
-  m.linear_acceleration().z(9.76);
+  SetXyz(m.angular_velocity(), 0.1, 0.2, 0.3);
+  SetXyz(m.linear_acceleration(), -0.98, 0.0, 9.76);
   Flatten(s);
   const xhmap_listener_imu& v = s.view;
-  EXPECT_EQ(v.header.stamp.sec, 7);
-  EXPECT_EQ(v.header.stamp.nanosec, 8u);
-  EXPECT_STREQ(v.header.frame_id, "base_link");
-  EXPECT_NEAR(v.orientation[0], 0.01, kPrecision);
-  EXPECT_NEAR(v.orientation[1], 0.05, kPrecision);
-  EXPECT_NEAR(v.orientation[2], -0.02, kPrecision);
-  EXPECT_NEAR(v.orientation[3], 0.998, kPrecision);
+  ExpectHeader(v.header, 7, 8u, "base_link");
+  ExpectNear(v.orientation, {0.01, 0.05, -0.02, 0.998}, "orientation");
   for (int i = 0; i < 9; ++i) {
     EXPECT_NEAR(v.orientation_covariance[i], i + 0.5, kPrecision) << i;
     EXPECT_NEAR(v.angular_velocity_covariance[i], -(i + 0.25), kPrecision) << i;
     EXPECT_NEAR(v.linear_acceleration_covariance[i], 10.0 * i, kPrecision) << i;
   }
-  EXPECT_NEAR(v.angular_velocity_radps[0], 0.1, kPrecision);
-  EXPECT_NEAR(v.angular_velocity_radps[1], 0.2, kPrecision);
-  EXPECT_NEAR(v.angular_velocity_radps[2], 0.3, kPrecision);
-  EXPECT_NEAR(v.linear_acceleration_mps2[0], -0.98, kPrecision);
-  EXPECT_NEAR(v.linear_acceleration_mps2[1], 0.0, kPrecision);
-  EXPECT_NEAR(v.linear_acceleration_mps2[2], 9.76, kPrecision);
+  ExpectNear(v.angular_velocity_radps, {0.1, 0.2, 0.3}, "angular_velocity_radps");
+  ExpectNear(v.linear_acceleration_mps2, {-0.98, 0.0, 9.76}, "linear_acceleration_mps2");
 }
 
 }  // namespace
