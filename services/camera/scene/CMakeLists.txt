@@ -16,13 +16,15 @@ target_link_libraries(xhmap-scene PRIVATE xhmap_scene_options xhmap_disparity_io
                                           OpenCV::imgcodecs)
 xhmap_target_warnings(xhmap-scene)
 
-if(BUILD_TESTING)
+if(BUILD_TESTING OR XHMAP_BUILD_BENCHMARKS)
   # Scenes and frame accessors the scene tests share (also those of other
-  # services, in tests/).
+  # services, in tests/, and the stereo benchmark's scene).
   add_library(xhmap_scene_testing STATIC scene_testing.cpp)
   target_link_libraries(xhmap_scene_testing PUBLIC xhmap_scene)
   xhmap_target_warnings(xhmap_scene_testing)
+endif()
 
+if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_scene_test
     SOURCES random_test.cpp ray_cast_test.cpp scene_test.cpp texture_test.cpp
     LIBRARIES xhmap_scene xhmap_scene_testing OpenCV::calib3d OpenCV::imgproc)

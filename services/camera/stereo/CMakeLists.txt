@@ -70,7 +70,7 @@ if(BUILD_TESTING)
       stereo_matcher_test.cpp
       video_source_test.cpp
     LIBRARIES xhmap_stereo xhmap_stereo_media xhmap_disparity_io OpenCV::imgproc
-              OpenCV::imgcodecs xhmap_test_support)
+              OpenCV::imgcodecs xhmap_test_support xhmap_scene_testing)
   xhmap_add_gtest(NAME xhmap_camera_options_test
     SOURCES camera_info_options_test.cpp camera_options_test.cpp
     LIBRARIES xhmap_camera_options xhmap_stereo_media xhmap_test_support)

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "services/camera/scene/scene.h"
+#include "services/camera/scene/scene_testing.h"
 
 namespace xhmap::stereo::testing {
 
@@ -31,25 +32,10 @@ inline cv::Mat RandomImage(cv::Size size, unsigned seed) {
 // 0.6 m high, pitched 0.1 rad down) with two boxes and a cylinder between
 // 2 and 4 m, no noise.
 inline scene::SceneOptions TestScene() {
-  scene::SceneOptions o;
-  o.camera = geometry::StereoCamera{};
-  o.mounting.height_m = 0.6;
-  o.mounting.pitch_rad = 0.1;
-  o.mounting.roll_rad = 0.0;
-  scene::Box near_box;
-  near_box.center_m = {2.2, 0.5};
-  near_box.size_m = {0.4, 0.5, 0.8};
-  scene::Box far_box;
-  far_box.center_m = {4.0, -0.6};
-  far_box.size_m = {0.5, 0.6, 1.0};
-  far_box.yaw_rad = 0.3;
-  scene::Cylinder cylinder;
-  cylinder.center_m = {3.0, -0.1};
-  cylinder.radius_m = 0.2;
-  cylinder.height_m = 0.9;
-  o.boxes = {near_box, far_box};
-  o.cylinders = {cylinder};
-  o.max_range_m = 20.0;
+  scene::SceneOptions o = scene::testing::DemoCameraScene(0.1);
+  o.boxes = {scene::testing::MakeBox(2.2, 0.5, 0.4, 0.5, 0.8),         // near
+             scene::testing::MakeBox(4.0, -0.6, 0.5, 0.6, 1.0, 0.3)};  // far, turned
+  o.cylinders = {scene::testing::MakeCylinder(3.0, -0.1, 0.2, 0.9)};
   return o;
 }
 

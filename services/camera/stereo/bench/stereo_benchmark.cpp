@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "services/camera/scene/scene.h"
+#include "services/camera/scene/scene_testing.h"
 #include "services/camera/stereo/rectifier.h"
 #include "services/camera/stereo/stereo_matcher.h"
 
@@ -21,19 +22,10 @@ namespace {
 // The demo's geometry with three obstacles between 2 and 4 m.
 const scene::Frame& Pair() {
   static const scene::Frame frame = [] {
-    scene::SceneOptions o;
-    o.mounting.height_m = 0.6;
-    o.mounting.pitch_rad = 0.1;
-    scene::Box a;
-    a.center_m = {2.2, 0.5};
-    a.size_m = {0.4, 0.5, 0.8};
-    scene::Box b;
-    b.center_m = {4.0, -0.6};
-    b.size_m = {0.5, 0.6, 1.0};
-    scene::Cylinder c;
-    c.center_m = {3.0, -0.1};
-    o.boxes = {a, b};
-    o.cylinders = {c};
+    scene::SceneOptions o = scene::testing::DemoCameraScene(0.1);
+    o.boxes = {scene::testing::MakeBox(2.2, 0.5, 0.4, 0.5, 0.8),
+               scene::testing::MakeBox(4.0, -0.6, 0.5, 0.6, 1.0)};
+    o.cylinders = {scene::testing::MakeCylinder(3.0, -0.1, 0.2, 0.6)};
     return scene::Scene(o).Render(0.0, true);
   }();
   return frame;
