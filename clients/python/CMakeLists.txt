@@ -5,11 +5,10 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # Received DDS messages to the flat structs of the C API.
-add_library(xhmap_listener_conversions STATIC native/listener_conversions.cpp)
-target_include_directories(xhmap_listener_conversions PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_listener_conversions PUBLIC xhmap_msgs)
+xhmap_add_library(NAME xhmap_listener_conversions
+  SOURCES native/listener_conversions.cpp
+  PUBLIC xhmap_msgs)
 set_target_properties(xhmap_listener_conversions PROPERTIES POSITION_INDEPENDENT_CODE ON)
-xhmap_target_warnings(xhmap_listener_conversions)
 
 add_library(xhmap_listener SHARED native/xhmap_listener.cpp)
 target_include_directories(xhmap_listener PRIVATE ${PROJECT_SOURCE_DIR})

@@ -37,14 +37,13 @@ xhmap_target_warnings(xhmap_camera_media)
 set(XHMAP_CAMERA_MEDIA_MODULE_DESTINATION ${CMAKE_INSTALL_LIBDIR}/xhmap)
 file(RELATIVE_PATH XHMAP_CAMERA_MEDIA_MODULE_INSTALL_DIR
      ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/xhmap)
-add_library(xhmap_camera_media_loader STATIC media_module.cpp)
-target_include_directories(xhmap_camera_media_loader PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_camera_media_loader
-  PUBLIC xhmap_stereo_media_options PRIVATE ${CMAKE_DL_LIBS})
+xhmap_add_library(NAME xhmap_camera_media_loader
+  SOURCES media_module.cpp
+  PUBLIC xhmap_stereo_media_options
+  PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(xhmap_camera_media_loader PRIVATE
   XHMAP_CAMERA_MEDIA_MODULE_NAME="$<TARGET_FILE_NAME:xhmap_camera_media>"
   XHMAP_CAMERA_MEDIA_MODULE_INSTALL_DIR="${XHMAP_CAMERA_MEDIA_MODULE_INSTALL_DIR}")
-xhmap_target_warnings(xhmap_camera_media_loader)
 
 add_executable(xhmap-camera camera_main.cpp camera_node.cpp)
 target_link_libraries(xhmap-camera PRIVATE xhmap_camera_conversions xhmap_camera_options

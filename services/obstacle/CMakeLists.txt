@@ -4,11 +4,10 @@ add_subdirectory(tracking)
 
 # Edges of the obstacle service: validation of incoming DDS samples and
 # conversion of pipeline results to messages.
-add_library(xhmap_obstacle_conversions STATIC obstacle_conversions.cpp tilt_history.cpp)
-target_include_directories(xhmap_obstacle_conversions PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_obstacle_conversions
-  PUBLIC xhmap_xh xhmap_tracking xhmap_geometry xhmap_msgs OpenCV::core PRIVATE OpenCV::imgproc)
-xhmap_target_warnings(xhmap_obstacle_conversions)
+xhmap_add_library(NAME xhmap_obstacle_conversions
+  SOURCES obstacle_conversions.cpp tilt_history.cpp
+  PUBLIC xhmap_xh xhmap_tracking xhmap_geometry xhmap_msgs OpenCV::core
+  PRIVATE OpenCV::imgproc)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_obstacle_conversions_test
@@ -18,22 +17,20 @@ endif()
 
 # The service: options, the per-frame work (no DDS entities), the DDS node
 # and main.
-add_library(xhmap_obstacle_options STATIC obstacle_options.cpp)
-target_include_directories(xhmap_obstacle_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_obstacle_options
-  PUBLIC xhmap_xh xhmap_tracking PRIVATE xhmap_xh_options xhmap_tracking_options xhmap_config)
-xhmap_target_warnings(xhmap_obstacle_options)
+xhmap_add_library(NAME xhmap_obstacle_options
+  SOURCES obstacle_options.cpp
+  PUBLIC xhmap_xh xhmap_tracking
+  PRIVATE xhmap_xh_options xhmap_tracking_options xhmap_config)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_obstacle_options_test SOURCES obstacle_options_test.cpp
                   LIBRARIES xhmap_obstacle_options xhmap_config xhmap_test_support)
 endif()
 
-add_library(xhmap_obstacle_frame STATIC frame_processor.cpp)
-target_include_directories(xhmap_obstacle_frame PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_obstacle_frame
-  PUBLIC xhmap_obstacle_conversions PRIVATE xhmap_grid_messages xhmap_service)
-xhmap_target_warnings(xhmap_obstacle_frame)
+xhmap_add_library(NAME xhmap_obstacle_frame
+  SOURCES frame_processor.cpp
+  PUBLIC xhmap_obstacle_conversions
+  PRIVATE xhmap_grid_messages xhmap_service)
 
 if(BUILD_TESTING)
   # Replaces the global allocation functions to count them; test only.

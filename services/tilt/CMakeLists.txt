@@ -1,10 +1,9 @@
 add_subdirectory(core)
 
 # The tilt service: the core's source and estimator behind a DDS node.
-add_library(xhmap_tilt_conversions STATIC tilt_conversions.cpp)
-target_include_directories(xhmap_tilt_conversions PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_tilt_conversions PUBLIC xhmap_tilt xhmap_service xhmap_msgs)
-xhmap_target_warnings(xhmap_tilt_conversions)
+xhmap_add_library(NAME xhmap_tilt_conversions
+  SOURCES tilt_conversions.cpp
+  PUBLIC xhmap_tilt xhmap_service xhmap_msgs)
 
 add_executable(xhmap-tilt tilt_main.cpp tilt_node.cpp)
 target_link_libraries(xhmap-tilt PRIVATE xhmap_tilt_conversions xhmap_tilt_options xhmap_service)

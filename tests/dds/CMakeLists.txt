@@ -4,10 +4,9 @@ xhmap_add_gtest(NAME xhmap_type_names_test SOURCES type_names_test.cpp LIBRARIES
 
 # Samples a hostile or broken peer sends, as bytes (tests and the hostile
 # publisher).
-add_library(xhmap_hostile_samples STATIC hostile_samples.cpp)
-target_link_libraries(xhmap_hostile_samples PUBLIC xhmap_dds xhmap_msgs)
-target_include_directories(xhmap_hostile_samples PUBLIC ${PROJECT_SOURCE_DIR})
-xhmap_target_warnings(xhmap_hostile_samples)
+xhmap_add_library(NAME xhmap_hostile_samples
+  SOURCES hostile_samples.cpp
+  PUBLIC xhmap_dds xhmap_msgs)
 
 xhmap_add_gtest(NAME xhmap_checked_reader_test SOURCES checked_reader_test.cpp
                 LIBRARIES xhmap_hostile_samples xhmap_allocation_counter LABELS dds)

@@ -2,59 +2,38 @@
 # No image codec and no video I/O here: the core and the configuration reader
 # check these options without loading either. Position-independent because
 # the camera's media module links it.
-add_library(xhmap_stereo_media_options STATIC
-  file_sequence.cpp
-  media_source_options.cpp)
-target_include_directories(xhmap_stereo_media_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_stereo_media_options
+xhmap_add_library(NAME xhmap_stereo_media_options
+  SOURCES file_sequence.cpp media_source_options.cpp
   PUBLIC xhmap_geometry xhmap_disparity_format xhmap_image_header OpenCV::core)
 set_target_properties(xhmap_stereo_media_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
-xhmap_target_warnings(xhmap_stereo_media_options)
 
 # Camera core: the synthetic-scene source, rectification and StereoBM/SGBM
 # matching into CV_32FC1 disparities. File and device sources are reached
 # through MediaSources (media_sources.h), so the core does not link OpenCV's
 # imgcodecs or videoio. No YAML and no DDS here; xhmap_camera_options reads
 # the configuration.
-add_library(xhmap_stereo STATIC
-  camera_core.cpp
-  camera_info.cpp
-  disparity_pipeline.cpp
-  rectifier.cpp
-  scene_source.cpp
-  stereo_matcher.cpp)
-target_include_directories(xhmap_stereo PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_stereo
-  PUBLIC xhmap_geometry xhmap_scene xhmap_stereo_media_options
-         OpenCV::core OpenCV::calib3d
+xhmap_add_library(NAME xhmap_stereo
+  SOURCES camera_core.cpp camera_info.cpp disparity_pipeline.cpp rectifier.cpp scene_source.cpp
+      stereo_matcher.cpp
+  PUBLIC xhmap_geometry xhmap_scene xhmap_stereo_media_options OpenCV::core OpenCV::calib3d
   PRIVATE OpenCV::imgproc)
-xhmap_target_warnings(xhmap_stereo)
 
 # The file and device sources: image pairs (imgcodecs), video devices
 # (videoio) and disparity replay (disparity_io), with LinkedMediaSources().
 # Position-independent because the camera's media module links it.
-add_library(xhmap_stereo_media STATIC
-  disparity_replay_source.cpp
-  image_pair_source.cpp
-  linked_media_sources.cpp
-  video_source.cpp)
-target_include_directories(xhmap_stereo_media PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_stereo_media
+xhmap_add_library(NAME xhmap_stereo_media
+  SOURCES disparity_replay_source.cpp image_pair_source.cpp linked_media_sources.cpp
+      video_source.cpp
   PUBLIC xhmap_stereo_media_options OpenCV::core OpenCV::videoio
   PRIVATE xhmap_disparity_io OpenCV::imgproc OpenCV::imgcodecs)
 set_target_properties(xhmap_stereo_media PROPERTIES POSITION_INDEPENDENT_CODE ON)
-xhmap_target_warnings(xhmap_stereo_media)
 
 # Typed camera options from YAML (through config::Dictionary), including ROS
 # camera_info calibration files.
-add_library(xhmap_camera_options STATIC
-  camera_info_options.cpp
-  camera_options.cpp)
-target_include_directories(xhmap_camera_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_camera_options
+xhmap_add_library(NAME xhmap_camera_options
+  SOURCES camera_info_options.cpp camera_options.cpp
   PUBLIC xhmap_stereo xhmap_config
   PRIVATE xhmap_scene_options)
-xhmap_target_warnings(xhmap_camera_options)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_stereo_test

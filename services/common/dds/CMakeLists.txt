@@ -2,15 +2,13 @@
 # writer and reader from XML profile names, status-event counting, ROS 2
 # environment variables, the ROS 2 graph (ros_discovery_info), and stop on
 # SIGINT/SIGTERM.
-add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
-                             ros_graph.cpp
-                             sequence_checks.cpp shm_cleanup.cpp socket_buffers.cpp)
-target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads
-                                PRIVATE xhmap_text)
+xhmap_add_library(NAME xhmap_dds
+  SOURCES participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp ros_graph.cpp
+      sequence_checks.cpp shm_cleanup.cpp socket_buffers.cpp
+  PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads
+  PRIVATE xhmap_text)
 # Position independent: the Python listeners' shared library links it.
 set_target_properties(xhmap_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
-xhmap_target_warnings(xhmap_dds)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_dds_environment_test SOURCES environment_test.cpp

@@ -1,9 +1,8 @@
 # The grid and the XH-map <-> their messages (nav_msgs/OccupancyGrid,
 # xhmap_msgs/XHMap), both ways: linked by nodes and clients, never by cores.
-add_library(xhmap_grid_messages STATIC grid_messages.cpp)
-target_include_directories(xhmap_grid_messages PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_grid_messages PUBLIC xhmap_grid xhmap_geometry xhmap_msgs)
-xhmap_target_warnings(xhmap_grid_messages)
+xhmap_add_library(NAME xhmap_grid_messages
+  SOURCES grid_messages.cpp
+  PUBLIC xhmap_grid xhmap_geometry xhmap_msgs)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_grid_messages_test

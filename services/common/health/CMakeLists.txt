@@ -1,9 +1,8 @@
 # The status file a service's diagnostics leave for a container health
 # check, and xhmap-health, the check. Std only (and the text helpers).
-add_library(xhmap_health STATIC health_file.cpp)
-target_include_directories(xhmap_health PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_health PRIVATE xhmap_text)
-xhmap_target_warnings(xhmap_health)
+xhmap_add_library(NAME xhmap_health
+  SOURCES health_file.cpp
+  PRIVATE xhmap_text)
 
 add_executable(xhmap-health health_check_main.cpp)
 target_link_libraries(xhmap-health PRIVATE xhmap_health xhmap_program xhmap_command_line)

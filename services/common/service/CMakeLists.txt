@@ -1,10 +1,9 @@
 # What every service executable shares: the 'dds:' options section, the
 # command line, and the 1 Hz diagnostics publisher.
-add_library(xhmap_service STATIC service_options.cpp diagnostics.cpp)
-target_include_directories(xhmap_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_service PUBLIC xhmap_dds xhmap_config xhmap_msgs xhmap_program
-                                           xhmap_command_line PRIVATE xhmap_health)
-xhmap_target_warnings(xhmap_service)
+xhmap_add_library(NAME xhmap_service
+  SOURCES service_options.cpp diagnostics.cpp
+  PUBLIC xhmap_dds xhmap_config xhmap_msgs xhmap_program xhmap_command_line
+  PRIVATE xhmap_health)
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_service_options_test SOURCES service_options_test.cpp

@@ -7,8 +7,6 @@ xhmap_target_warnings(xhmap_allocation_counter)
 # Helpers that test programs share: running a built program and checking its
 # command line, text assertions, temporary folders and exception messages
 # (error_of.h).
-add_library(xhmap_test_support STATIC
-  command_line_checks.cpp run_program.cpp temp_dir.cpp text_assertions.cpp)
-target_include_directories(xhmap_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_test_support PUBLIC GTest::gtest)
-xhmap_target_warnings(xhmap_test_support)
+xhmap_add_library(NAME xhmap_test_support
+  SOURCES command_line_checks.cpp run_program.cpp temp_dir.cpp text_assertions.cpp
+  PUBLIC GTest::gtest)

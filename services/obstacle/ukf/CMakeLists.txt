@@ -1,30 +1,24 @@
 # Unscented Kalman filter (Eigen only), the paper's UKF experiment and the
 # filter's command-line tools.
-add_library(xhmap_ukf STATIC
-  sigma_points.cpp
-  stereo_models.cpp
-  unscented_kalman_filter.cpp)
-target_include_directories(xhmap_ukf PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_ukf PUBLIC xhmap_geometry Eigen3::Eigen)
-xhmap_target_warnings(xhmap_ukf)
+xhmap_add_library(NAME xhmap_ukf
+  SOURCES sigma_points.cpp stereo_models.cpp unscented_kalman_filter.cpp
+  PUBLIC xhmap_geometry Eigen3::Eigen)
 
 # The cores of xhmap-ukf-filter and xhmap-ukf-sim, testable in-process.
-add_library(xhmap_ukf_tools STATIC
-  filter_csv.cpp
-  paper_experiment.cpp)
-target_include_directories(xhmap_ukf_tools PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_ukf_tools PUBLIC xhmap_ukf PRIVATE xhmap_text)
-xhmap_target_warnings(xhmap_ukf_tools)
+xhmap_add_library(NAME xhmap_ukf_tools
+  SOURCES filter_csv.cpp paper_experiment.cpp
+  PUBLIC xhmap_ukf
+  PRIVATE xhmap_text)
 
 # Their command lines (CLI11).
 add_library(xhmap_ukf_command_line STATIC filter_csv_command_line.cpp)
 target_link_libraries(xhmap_ukf_command_line PUBLIC xhmap_ukf_tools xhmap_command_line)
 xhmap_target_warnings(xhmap_ukf_command_line)
 
-add_library(xhmap_ukf_plot STATIC plot.cpp)
-target_include_directories(xhmap_ukf_plot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_ukf_plot PUBLIC OpenCV::core PRIVATE OpenCV::imgproc)
-xhmap_target_warnings(xhmap_ukf_plot)
+xhmap_add_library(NAME xhmap_ukf_plot
+  SOURCES plot.cpp
+  PUBLIC OpenCV::core
+  PRIVATE OpenCV::imgproc)
 
 add_executable(xhmap-ukf-filter ukf_filter_main.cpp)
 target_link_libraries(xhmap-ukf-filter PRIVATE xhmap_ukf_command_line xhmap_program)
