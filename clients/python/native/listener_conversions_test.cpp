@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -38,6 +40,24 @@ void ExpectHeader(const FlatHeader& h, int32_t sec, uint32_t nanosec, const char
   EXPECT_EQ(h.stamp.sec, sec);
   EXPECT_EQ(h.stamp.nanosec, nanosec);
   EXPECT_STREQ(h.frame_id, frame_id);
+}
+
+diagnostic_msgs::msg::dds_::DiagnosticStatus_ Status(
+    uint8_t level, const std::string& name, const std::string& message,
+    const std::string& hardware_id,
+    const std::vector<std::pair<std::string, std::string>>& values) {
+  diagnostic_msgs::msg::dds_::DiagnosticStatus_ status;
+  status.level(level);
+  status.name(name);
+  status.message(message);
+  status.hardware_id(hardware_id);
+  for (const auto& [key, value] : values) {
+    diagnostic_msgs::msg::dds_::KeyValue_ kv;
+    kv.key(key);
+    kv.value(value);
+    status.values().push_back(kv);
+  }
+  return status;
 }
 
 // Each element of a flattened vector near its expected value; 'what' names
@@ -126,23 +146,9 @@ TEST(ListenerConversionsTest, TracksShrinkWhenFewerObstaclesArrive) {
 TEST(ListenerConversionsTest, DiagnosticsKeepEachStatusWithItsOwnValues) {
   DiagnosticsSample s;
   SetHeader(s.message.header(), 5, 6u, "");
-  s.message.status().resize(2);
-  auto& a = s.message.status()[0];
-  a.level(1);
-  a.name("xhmap_tilt");
-  a.message("samples refused");
-  a.hardware_id("tilt/simulated");
-  a.values().resize(2);
-  a.values()[0].key("rate_hz");
-  a.values()[0].value("50");
-  a.values()[1].key("published");
-  a.values()[1].value("1000");
-  auto& b = s.message.status()[1];
-  b.level(3);
-  b.name("xhmap_camera");
-  b.values().resize(1);
-  b.values()[0].key("frames");
-  b.values()[0].value("12");
+  s.message.status() = {Status(1, "xhmap_tilt", "samples refused", "tilt/simulated",
+                               {{"rate_hz", "50"}, {"published", "1000"}}),
+                        Status(3, "xhmap_camera", "", "", {{"frames", "12"}})};
   Flatten(s);
   ExpectHeader(s.view.header, 5, 6u, "");
   ASSERT_EQ(s.view.status_count, 2u);
