@@ -1,4 +1,4 @@
-xhmap_add_library(NAME xhmap_grid_text SOURCES grid_text.cpp PRIVATE xhmap_grid)
+xhmap_add_library(NAME xhmap_grid_text SOURCES grid_text.cpp PUBLIC xhmap_grid)
 
 # PNG snapshots of received grids, XH-maps and tracks.
 xhmap_add_library(NAME xhmap_grid_snapshots

@@ -25,7 +25,7 @@ std::vector<std::string> DrawGrid(const GridView& grid, int max_columns, int max
         for (int dy = 0; dy < pool; ++dy) {
           const int cy = grid.height - 1 - (k * pool + dy);
           if (cy < 0) continue;
-          best = std::max<int>(best, grid.cells[cy * grid.width + cx]);
+          best = std::max<int>(best, grid.cells[grid.Index(cx, cy)]);
         }
       }
       lines[s][k] = best < grid::kOccupancyFree    ? ' '

@@ -6,17 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "services/common/grid/occupancy_grid.h"
+
 namespace xhmap::clients {
 
-// A nav_msgs/OccupancyGrid reduced to what drawing needs. Cells are row-major
-// from the origin cell: column index along base_link x (forward), row index
-// along y (left). Values: -1 unknown, 0 free, 1..100 occupied probability.
-struct GridView {
-  int width = 0;
-  int height = 0;
-  double resolution_m = 0.0;
-  double origin_x_m = 0.0;
-  double origin_y_m = 0.0;
+// A nav_msgs/OccupancyGrid reduced to what drawing needs: its layout and its
+// cells, borrowed from the message. Cells are row-major from the origin
+// cell: column index along base_link x (forward), row index along y (left).
+// Values: -1 unknown, 0 free, 1..100 occupied probability.
+struct GridView : grid::GridLayout {
   const std::int8_t* cells = nullptr;
 };
 

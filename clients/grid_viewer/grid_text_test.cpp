@@ -71,7 +71,7 @@ TEST(GridTextTest, ForwardIsUpAndLeftIsLeft) {
       0,  -1, 100,  // y row 0 (rightmost): x = 0, 1, 2
       30, 0,  0,    // y row 1 (leftmost)
   };
-  GridView g{3, 2, 0.1, 1.0, 1.0, cells};
+  GridView g{{0.1, 3, 2, 1.0, 1.0}, cells};  // resolution, width, height, origin
   const auto lines = DrawGrid(g, 80, 40);
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], ".#");  // x = 2: left cell free, right cell occupied
@@ -82,7 +82,7 @@ TEST(GridTextTest, ForwardIsUpAndLeftIsLeft) {
 TEST(GridTextTest, MarksRobotAndPoolsLargeGrids) {
   std::vector<std::int8_t> cells(100 * 60, 0);
   cells[10 * 100 + 90] = 80;  // y = 10, x = 90
-  GridView g{100, 60, 0.05, 0.0, -1.5, cells.data()};
+  GridView g{{0.05, 100, 60, 0.0, -1.5}, cells.data()};
   const auto lines = DrawGrid(g, 30, 50);  // pool 2 along each axis
   ASSERT_EQ(lines.size(), 50u);
   ASSERT_EQ(lines[0].size(), 30u);
