@@ -1,7 +1,5 @@
 #include "services/tilt/tilt_conversions.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
 
 #include "services/tilt/core/accel_tilt.h"

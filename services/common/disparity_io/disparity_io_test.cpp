@@ -1,6 +1,5 @@
 #include "services/common/disparity_io/disparity_io.h"
 
-#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>

@@ -1,6 +1,5 @@
 #include "services/common/grid/xh_map.h"
 
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 

@@ -1,7 +1,5 @@
 #include "services/obstacle/xh/xh_map.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
 
 namespace xhmap::xh {
