@@ -46,7 +46,7 @@ enclave_topics() {
   case "$1" in
     /xhmap/camera)
       echo "rt/stereo/disparity rt/stereo/left/image_rect rt/tf_static rt/diagnostics;" ;;
-    /xhmap/tilt) echo "rt/tilt/imu rt/diagnostics;" ;;
+    /xhmap/tilt) echo "rt/tilt/imu rt/tf_static rt/diagnostics;" ;;
     /xhmap/obstacles)
       echo "rt/obstacles/grid rt/obstacles/xhmap rt/obstacles/tracks rt/diagnostics;" \
         "rt/stereo/disparity rt/tilt/imu" ;;

@@ -182,6 +182,7 @@ def case_flow(run):
         check(plain_reader.wait(20) == 0 and plain_writer.wait(20) == 0,
               "the pair without security exchanged disparity frames")
         run.service("camera")
+        tilt = run.service("tilt")
         deadline = time.monotonic() + 30
         while True:
             good = [g for g in probe.grids(watch.lines(mark)) if g.good]
@@ -192,6 +193,10 @@ def case_flow(run):
         check(len(good) >= 5, "with the secured camera, grids of the scene flow: %d good grids"
               % len(good))
         check(counted > 0, "and the obstacle service counts its frames: %d" % counted)
+        diag = watch.wait_for(r"^DIAG name=xhmap_tilt .* tf_static=sent", 10, mark)
+        check(diag is not None and tilt.running(),
+              "the secured tilt service publishes, its static transform included: %s"
+              % (diag or tilt.lines()[-3:]))
         for p in reversed(run.procs):
             p.stop()
     print("capture: %d datagrams, %d bytes to the domain's ports; %s" % (
