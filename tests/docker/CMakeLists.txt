@@ -39,8 +39,14 @@ add_test(NAME docker_compose
           --probe $<TARGET_FILE:xhmap_service_probe>)
 # The first run on a machine also makes the base image and compiles the
 # services inside the image; later runs reuse the engine's layer cache.
-set_tests_properties(docker_compose PROPERTIES LABELS docker TIMEOUT 3600 RUN_SERIAL TRUE
-  ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
+# The same deployment secured (docker/compose.secure.yaml), after the first
+# has built the image.
+add_test(NAME docker_compose_secure
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.py
+          --probe $<TARGET_FILE:xhmap_service_probe> --secure)
+set_tests_properties(docker_compose docker_compose_secure PROPERTIES LABELS docker TIMEOUT 3600
+  RUN_SERIAL TRUE ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
+set_tests_properties(docker_compose_secure PROPERTIES DEPENDS docker_compose)
 if(NOT XHMAP_TEST_DOCKER)
-  set_tests_properties(docker_compose PROPERTIES DISABLED TRUE)
+  set_tests_properties(docker_compose docker_compose_secure PROPERTIES DISABLED TRUE)
 endif()

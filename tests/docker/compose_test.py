@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The docker-compose deployment end to end, checked from this host.
 
-  PYTHONPATH=tests/support compose_test.py [--probe FILE] [--collect S]
+  PYTHONPATH=tests/support compose_test.py [--probe FILE] [--collect S] [--secure]
 
 Checks the compose file (no 'version:' key, a restart policy and a non-root
 user for each service), builds the image and checks that it has a
@@ -24,12 +24,19 @@ shared memory of another uid delivers nothing).
   --probe FILE  the xhmap_service_probe to use (default: the build folder's,
                 XHMAP_BUILD_DIR or build/, built when missing)
   --collect S   seconds of grids to collect after the first (default 10)
+  --secure      the same with DDS Security: a keystore made now with
+                scripts/security.sh demo (owned by the services' uid), the
+                services in their enclaves (docker/compose.secure.yaml,
+                Enforce) and the probe in /xhmap/listener
 
 Environment: as for scripts/compose.sh (XHMAP_COMPOSE_PROJECT, ...).
 Exit 0 pass, 1 fail, 2 bad arguments.
 """
 import os
+import shutil
+import subprocess
 import sys
+import tempfile
 import time
 
 import check_grids
@@ -41,6 +48,8 @@ from xhmap_testing.process import Process
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 COMPOSE_SH = os.path.join(ROOT, "scripts", "compose.sh")
+SECURITY_SH = os.path.join(ROOT, "scripts", "security.sh")
+PROBE_ENCLAVE = "/xhmap/listener"
 PROFILES = os.path.join(ROOT, "qos_profiles", "xhmap_profiles.xml")
 COMPOSE_FILE = os.path.join(ROOT, "docker", "compose.yaml")
 IMAGE = "xhmap:latest"
@@ -117,12 +126,20 @@ def deployment_ids():
 
 
 class ComposeTest:
-    def __init__(self, probe_path, collect_s):
+    def __init__(self, probe_path, collect_s, keystore=None):
         self.probe_path = probe_path
         self.collect_s = collect_s
         self.passed = True
         self.uid, self.gid = deployment_ids()
         self.env = dict(os.environ, XHMAP_UID=str(self.uid), XHMAP_GID=str(self.gid))
+        self.probe_env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=PROFILES,
+                              ROS_LOCALHOST_ONLY="1")
+        self.secure = bool(keystore)
+        if keystore:
+            self.env.update(XHMAP_KEYSTORE=keystore, ROS_SECURITY_STRATEGY="Enforce")
+            self.probe_env.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce",
+                                  ROS_SECURITY_KEYSTORE=keystore,
+                                  ROS_SECURITY_ENCLAVE_OVERRIDE=PROBE_ENCLAVE)
 
     def check(self, ok, what):
         log("%s %s" % ("PASS" if ok else "FAIL", what))
@@ -151,7 +168,7 @@ class ComposeTest:
     def run_on(self, domain):
         log("test on domain %d, services as uid %d gid %d" % (domain, self.uid, self.gid))
         self.env["ROS_DOMAIN_ID"] = str(domain)
-        env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=PROFILES, ROS_LOCALHOST_ONLY="1")
+        env = self.probe_env
         argv = [self.probe_path, "--domain", domain, "--duration", PROBE_DURATION_S]
         if os.getuid() == 0 and self.uid != 0:
             # The probe takes the services' uid, so that shared memory delivers.
@@ -170,7 +187,10 @@ class ComposeTest:
                               % FIRST_GRID_TIMEOUT_S):
                     log("first grid %.1f s after 'up -d'; collecting for %g s"
                         % (time.monotonic() - t_up, self.collect_s))
-                    time.sleep(self.collect_s)
+                    if self.secure:
+                        self.check_outsider(argv)
+                    else:
+                        time.sleep(self.collect_s)
                     self.check_running()
                 self.check(watch.stop() == 0, "the probe exits with status 0")
                 services_log = compose("compose", "logs", "--no-color", env=self.env,
@@ -188,6 +208,16 @@ class ComposeTest:
         if not self.passed:
             print("--- probe (last 40 lines)\n" + "\n".join(watch.lines()[-40:]))
             print("--- services (last 60 lines)\n" + "\n".join(services_log[-60:]), flush=True)
+
+    def check_outsider(self, argv):
+        """While the secured grids flow: a probe without security gets none."""
+        plain = {k: v for k, v in self.probe_env.items() if not k.startswith("ROS_SECURITY_")}
+        with Process(argv[:argv.index("--duration") + 1] + [self.collect_s], env=plain,
+                     name="outsider") as outsider:
+            outsider.wait(self.collect_s + 10)
+            grids = sum(1 for line in outsider.lines() if line.startswith("GRID"))
+        self.check(grids == 0, "a probe without security gets no grid in %g s (%d)"
+                   % (self.collect_s, grids))
 
     def check_running(self):
         """While the grids flow: each service's uid and health command."""
@@ -232,16 +262,35 @@ def main():
     parser.add_argument("--probe", help="the xhmap_service_probe to use")
     parser.add_argument("--collect", type=float, default=10.0, metavar="S",
                         help="seconds of grids after the first")
+    parser.add_argument("--secure", action="store_true", help="with DDS Security")
     args = parser.parse_args()
     process.exit_on_signals()
     probe_path = os.path.abspath(args.probe) if args.probe else build_probe()
     if not os.access(probe_path, os.X_OK):
         log("FAIL no probe at %s" % probe_path)
         return 1
-    test = ComposeTest(probe_path, args.collect)
-    test.run()
+    folder = tempfile.mkdtemp(prefix="xhmap_compose_")
+    try:
+        keystore = make_keystore(os.path.join(folder, "keystore")) if args.secure else None
+        test = ComposeTest(probe_path, args.collect, keystore)
+        test.run()
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
     log("PASS" if test.passed else "FAIL")
     return 0 if test.passed else 1
+
+
+def make_keystore(path):
+    """A demo keystore at 'path', readable by the services' uid (and the
+    probe's, the same): key.pem is mode 600."""
+    subprocess.run(["bash", SECURITY_SH, "demo", path], check=True, stdout=subprocess.DEVNULL)
+    uid, gid = deployment_ids()
+    os.chmod(os.path.dirname(path), 0o755)
+    for top, dirs, files in os.walk(path):
+        for name in [top] + [os.path.join(top, n) for n in dirs + files]:
+            os.chown(name, uid, gid, follow_symlinks=False)
+    log("keystore %s for uid %d" % (path, uid))
+    return path
 
 
 if __name__ == "__main__":
