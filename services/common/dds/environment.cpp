@@ -76,6 +76,15 @@ const char* DiscoveryRangeName(DiscoveryRange range) {
   return "?";
 }
 
+SecurityVariables ReadSecurityVariables() {
+  SecurityVariables v;
+  v.enable = Get("ROS_SECURITY_ENABLE");
+  v.strategy = Get("ROS_SECURITY_STRATEGY");
+  v.keystore = Get("ROS_SECURITY_KEYSTORE");
+  v.enclave_override = Get("ROS_SECURITY_ENCLAVE_OVERRIDE");
+  return v;
+}
+
 RosEnvironment ReadRosEnvironment() {
   RosEnvironment env;
   env.security = ReadSecurityVariables();

@@ -42,6 +42,10 @@ struct RosEnvironment {
   std::vector<std::string> warnings;
 };
 
+// The ROS_SECURITY_* variables of this process (what they mean:
+// ResolveSecurity in security.h). Part of ReadRosEnvironment.
+SecurityVariables ReadSecurityVariables();
+
 // Reads the variables. Throws std::invalid_argument naming ROS_DOMAIN_ID and
 // the accepted values when it holds no number or one outside 0..232.
 RosEnvironment ReadRosEnvironment();

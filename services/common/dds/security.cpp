@@ -2,7 +2,6 @@
 
 #include <sys/stat.h>
 
-#include <cstdlib>
 #include <fstream>
 
 namespace xhmap::dds {
@@ -20,11 +19,6 @@ constexpr std::pair<const char*, const char*> kEnclaveFiles[] = {
     {kGovernanceFile, "dds.sec.access.builtin.Access-Permissions.governance"},
     {kPermissionsFile, "dds.sec.access.builtin.Access-Permissions.permissions"},
 };
-
-std::string Get(const char* name) {
-  const char* value = std::getenv(name);
-  return value == nullptr ? std::string() : std::string(value);
-}
 
 // rcl's lookup: "/" is the enclaves folder itself, "/a/b" is enclaves/a/b.
 std::string EnclaveDir(std::string keystore, const std::string& enclave) {
@@ -61,15 +55,6 @@ PathState ProbePath(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in || !S_ISREG(st.st_mode)) return PathState::kUnreadable;
   return PathState::kReadableFile;
-}
-
-SecurityVariables ReadSecurityVariables() {
-  SecurityVariables v;
-  v.enable = Get("ROS_SECURITY_ENABLE");
-  v.strategy = Get("ROS_SECURITY_STRATEGY");
-  v.keystore = Get("ROS_SECURITY_KEYSTORE");
-  v.enclave_override = Get("ROS_SECURITY_ENCLAVE_OVERRIDE");
-  return v;
 }
 
 Security ResolveSecurity(const SecurityVariables& variables, const SecurityConfig& config,

@@ -60,9 +60,6 @@ using PathProbe = std::function<PathState(const std::string& path)>;
 // stat(2), then opening a file for reading.
 PathState ProbePath(const std::string& path);
 
-// The variables of this process.
-SecurityVariables ReadSecurityVariables();
-
 // rcl's and rmw's rules:
 //   ROS_SECURITY_ENABLE          security only when exactly "true"
 //   ROS_SECURITY_STRATEGY        exactly "Enforce": a keystore that cannot

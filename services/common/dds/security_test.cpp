@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/dds/environment.h"
+
 namespace xhmap::dds {
 namespace {
 
