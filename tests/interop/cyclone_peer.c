@@ -87,7 +87,10 @@ static dds_qos_t* CreateQos(PeerMode mode) {
   if (UsesMapQos(mode)) {
     dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, kReliableMaxBlocking);
     dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+    /* tf_static has no key and one sample per writer: keep last 1 would let
+     * the second writer's transforms replace the first's before they are
+     * taken. tf2's static listener keeps 100. */
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, mode == kModeRecvTf ? 100 : 1);
   } else {
     dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
     dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
