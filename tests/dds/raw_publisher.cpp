@@ -2,20 +2,20 @@
 //
 //   xhmap_raw_publisher --domain N --case NAME [--topic T] [--type disparity|imu]
 //                       [--count K] [--rate HZ] [--width W] [--height H]
-//                       [--profile P] [--wait S] [--linger S] [--unmatched]
+//                       [--profile P] [--wait S] [--settle S] [--linger S]
+//                       [--unmatched]
 //
 // Disparity cases: see ParseHostileCase (tests/dds/hostile_samples.h).
 // IMU cases: good, future, truncated, nan. Waits up to --wait seconds for a
 // reader (with --unmatched it prints "NO READER" and sends all the same, as
-// an intruder would), sends --count samples at --rate, prints "SENT <n>",
-// lingers so the last ones are delivered. Exit 0 sent, 1 no reader, 2 bad
-// arguments.
+// an intruder would), waits --settle seconds more, sends --count samples at
+// --rate, prints "SENT <n>", lingers so the last ones are delivered. Exit 0
+// sent, 1 no reader, 2 bad arguments.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
 #include <string>
-#include <thread>
 
 #include "services/common/dds/environment.h"
 #include "services/common/dds/raw_bytes_type.h"
@@ -36,6 +36,11 @@ struct Args {
   unsigned height = 48;
   std::string profile = "sensor_data";
   double wait_s = 20.0;
+  // Our writer matching the reader says nothing of the reader matching our
+  // writer, and a best-effort reader drops samples of writers it has not
+  // matched yet. 0.3 s was once too short on a loaded machine: all three
+  // future-stamped IMU samples of a hostile-bytes case were lost.
+  double settle_s = 1.0;
   double linger_s = 1.0;
 };
 
@@ -85,6 +90,11 @@ int main(int argc, char** argv) {
   app.add_option("--wait", a.wait_s, "seconds to wait for a reader")
       ->check(xhmap::program::NonNegative())
       ->capture_default_str();
+  app.add_option("--settle", a.settle_s,
+                 "seconds between the reader's match and the first sample, for the reader's "
+                 "side of discovery")
+      ->check(xhmap::program::NonNegative())
+      ->capture_default_str();
   app.add_option("--linger", a.linger_s, "seconds to stay after the last sample")
       ->check(xhmap::program::NonNegative())
       ->capture_default_str();
@@ -115,7 +125,7 @@ int main(int argc, char** argv) {
       if (!unmatched) return 1;
       std::printf("NO READER\n");
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // reader's side of discovery
+    stop.WaitFor(std::chrono::milliseconds(static_cast<int>(a.settle_s * 1e3)));
     int sent = 0;
     const auto period = std::chrono::duration<double>(1.0 / a.rate_hz);
     for (; sent < a.count && !stop.stopped(); ++sent) {

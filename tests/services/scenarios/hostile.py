@@ -124,9 +124,9 @@ def scenario_hostile_bytes(run):
         # IMU samples share the reader's history with the tilt service's
         # 50 Hz stream (it holds limits.max_queued_imu_samples, 50; with the
         # profile's 5 all three were once pushed out before the 10 Hz loop
-        # took them), and on a loaded machine the first one can go out
-        # before the service's reader has matched the new writer: at least
-        # one must arrive. A 256 MiB sample goes in 4000 fragments, and best
+        # took them), and on a loaded machine the service's reader may match
+        # the new writer late (the publisher waits --settle, 1 s, for it):
+        # at least one must arrive. A 256 MiB sample goes in 4000 fragments, and best
         # effort often loses one: then Fast DDS drops it as lost, or keeps
         # the incomplete buffer until the service makes its readers again.
         lost = int(last_diag().get("samples_lost", "0")) - lost_before
