@@ -9,7 +9,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
   libopencv-imgcodecs-dev libopencv-videoio-dev
-  libeigen3-dev libyaml-cpp-dev libcli11-dev
+  libeigen3-dev libyaml-cpp-dev libcli11-dev libzstd-dev liblz4-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools fastdds-tools iproute2
   python3
