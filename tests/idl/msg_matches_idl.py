@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
-"""Checks that the ROS 2 .msg files of clients/ros2/xhmap_msgs declare the
-same fields, in the same order and with the same types, as idl/xhmap_msgs.
+"""Checks that the ROS 2 .msg files of the project declare the same fields,
+in the same order and with the same types, as the IDL of the same type:
+clients/ros2/xhmap_msgs/msg/T.msg against idl/xhmap_msgs/msg/T.idl (one .msg
+for every .idl), and the standard definitions xhmap-record stores,
+clients/record/msg/PKG/T.msg, against idl/PKG/msg/T.idl.
 
 usage: msg_matches_idl.py PROJECT_ROOT
 """
@@ -16,11 +19,13 @@ PRIMITIVES = {
 }
 
 
-def msg_fields(path):
+def msg_fields(path, package):
+    """(name, IDL type) of each field; constants are not fields, and a type
+    without a package is of 'package', as rosidl reads it."""
     fields = []
     for line in path.read_text().splitlines():
         line = line.split("#", 1)[0].strip()
-        if not line:
+        if not line or "=" in line:
             continue
         type_, name = line.split()[:2]
         array = re.fullmatch(r"(.+)\[(\d*)\]", type_)
@@ -28,7 +33,7 @@ def msg_fields(path):
         if base in PRIMITIVES:
             idl = PRIMITIVES[base]
         else:
-            pkg, msg = base.split("/")
+            pkg, msg = base.split("/") if "/" in base else (package, base)
             idl = "%s::msg::dds_::%s_" % (pkg, msg)
         if array and array.group(2):
             idl = "%s[%s]" % (idl, array.group(2))
@@ -54,28 +59,31 @@ def idl_fields(path):
     return fields
 
 
+def check(root, package, msg):
+    """True when 'msg' of 'package' matches its IDL; prints the outcome."""
+    idl = root / "idl" / package / "msg" / (msg.stem + ".idl")
+    if not idl.exists():
+        print("FAIL %s/%s: no %s" % (package, msg.name, idl))
+        return False
+    a, b = msg_fields(msg, package), idl_fields(idl)
+    if a != b:
+        print("FAIL %s/%s:\n  msg: %s\n  idl: %s" % (package, msg.stem, a, b))
+        return False
+    print("ok %s/%s: %d fields" % (package, msg.stem, len(a)))
+    return True
+
+
 def main(root):
     root = pathlib.Path(root)
-    msg_dir = root / "clients/ros2/xhmap_msgs/msg"
-    failures = 0
-    msgs = sorted(msg_dir.glob("*.msg"))
-    for msg in msgs:
-        idl = root / "idl/xhmap_msgs/msg" / (msg.stem + ".idl")
-        if not idl.exists():
-            print("FAIL %s: no %s" % (msg.name, idl))
-            failures += 1
-            continue
-        a, b = msg_fields(msg), idl_fields(idl)
-        if a != b:
-            print("FAIL %s:\n  msg: %s\n  idl: %s" % (msg.stem, a, b))
-            failures += 1
-        else:
-            print("ok %s: %d fields" % (msg.stem, len(a)))
+    pairs = [("xhmap_msgs", m) for m in sorted((root / "clients/ros2/xhmap_msgs/msg").glob("*.msg"))]
     idls = sorted((root / "idl/xhmap_msgs/msg").glob("*.idl"))
-    if len(idls) != len(msgs):
-        print("FAIL: %d idl files but %d msg files" % (len(idls), len(msgs)))
+    pairs += [(m.parent.name, m) for m in sorted((root / "clients/record/msg").glob("*/*.msg"))]
+    failures = sum(0 if check(root, package, msg) else 1 for package, msg in pairs)
+    xhmap_msgs = [m for p, m in pairs if p == "xhmap_msgs"]
+    if len(idls) != len(xhmap_msgs):
+        print("FAIL: %d idl files but %d msg files in xhmap_msgs" % (len(idls), len(xhmap_msgs)))
         failures += 1
-    print("%d passed, %d failed" % (len(msgs) - failures, failures))
+    print("%d passed, %d failed" % (len(pairs) - failures, failures))
     return 1 if failures else 0
 
 
