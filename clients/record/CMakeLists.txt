@@ -40,6 +40,15 @@ add_custom_command(OUTPUT ${message_texts_cpp}
 xhmap_add_library(NAME xhmap_message_definitions
   SOURCES message_definition.cpp ${message_texts_cpp})
 
+# Which topics can be recorded, with their types and QoS.
+xhmap_add_library(NAME xhmap_recorded_topics SOURCES recorded_topics.cpp PRIVATE xhmap_dds)
+
+add_executable(xhmap-record record_main.cpp recorder.cpp)
+target_link_libraries(xhmap-record
+  PRIVATE xhmap_mcap xhmap_message_definitions xhmap_recorded_topics xhmap_dds xhmap_program
+          xhmap_command_line)
+xhmap_target_warnings(xhmap-record)
+
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_mcap_test SOURCES mcap_writer_test.cpp LIBRARIES xhmap_mcap)
   xhmap_add_gtest(NAME xhmap_message_definition_test SOURCES message_definition_test.cpp

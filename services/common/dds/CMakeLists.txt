@@ -3,7 +3,7 @@
 # environment variables, the ROS 2 graph (ros_discovery_info), and stop on
 # SIGINT/SIGTERM.
 add_library(xhmap_dds STATIC participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp
-                             ros_graph.cpp
+                             ros_graph.cpp raw_reader.cpp
                              sequence_checks.cpp shm_cleanup.cpp socket_buffers.cpp)
 target_include_directories(xhmap_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(xhmap_dds PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads

@@ -1,9 +1,11 @@
 #ifndef XHMAP_DDS_RAW_BYTES_TYPE_H_
 #define XHMAP_DDS_RAW_BYTES_TYPE_H_
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,9 +32,14 @@ struct RawSample {
 // any type name: what test tools need to send what no conforming writer
 // would (bad bool bytes, truncated sequences, ...). Matches readers of the
 // real type by name.
+//
+// Readers of raw bytes (RawReader) give a size limit: a larger sample is
+// dropped before it is copied, and counted.
 class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
  public:
-  explicit RawBytesType(const std::string& type_name) {
+  explicit RawBytesType(const std::string& type_name,
+                        std::uint32_t max_bytes = std::numeric_limits<std::uint32_t>::max())
+      : max_bytes_(max_bytes) {
     setName(type_name.c_str());
     m_typeSize = 4096;  // a first reservation; larger samples reallocate
     m_isGetKeyDefined = false;
@@ -47,6 +54,11 @@ class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
   }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     auto& bytes = static_cast<RawSample*>(data)->bytes;
+    if (payload->length > max_bytes_) {
+      oversized_.fetch_add(1, std::memory_order_relaxed);
+      bytes.clear();
+      return false;  // Fast DDS drops the sample
+    }
     bytes.assign(payload->data, payload->data + payload->length);
     return true;
   }
@@ -57,6 +69,13 @@ class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
   void* createData() override { return new RawSample(); }
   void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+
+  // Samples dropped for being larger than the limit.
+  std::uint64_t oversized() const { return oversized_.load(); }
+
+ private:
+  const std::uint32_t max_bytes_;
+  std::atomic<std::uint64_t> oversized_{0};
 };
 
 // The bytes the generated type support puts on the wire for 'message'.

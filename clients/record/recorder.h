@@ -1,0 +1,62 @@
+#ifndef XHMAP_RECORD_RECORDER_H_
+#define XHMAP_RECORD_RECORDER_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "clients/record/mcap_writer.h"
+#include "clients/record/recorded_topics.h"
+#include "services/common/dds/participant.h"
+#include "services/common/dds/raw_reader.h"
+
+namespace xhmap::record {
+
+// The DDS side of xhmap-record: one raw reader per topic, each sample
+// written to the MCAP file as the bytes that arrived (CDR with its
+// encapsulation header) on the topic's channel, as rosbag2 records: log
+// time the reception time, publish time the writer's source timestamp.
+// The schemas (ros2msg definitions) and channels (ROS names, "cdr") are
+// added when the recorder is made. Samples are taken and written on the
+// owner's thread (Poll), never on a DDS thread.
+class Recorder {
+ public:
+  // Throws dds::DdsError, UnknownMessageType.
+  Recorder(dds::Participant& participant, McapWriter& writer,
+           const std::vector<RecordedTopic>& topics);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  // Waits up to 'timeout' for data, then writes every sample waiting;
+  // returns how many. Throws what McapWriter::Write throws.
+  std::size_t Poll(std::chrono::milliseconds timeout);
+  // Wakes a Poll that waits (to stop).
+  void Interrupt();
+
+  // Samples dropped for being over their topic's size limit.
+  std::uint64_t oversized() const;
+
+ private:
+  struct Stream {
+    RecordedTopic topic;
+    std::uint16_t channel_id = 0;
+    std::unique_ptr<dds::RawReader> reader;
+  };
+  void Notify();
+
+  McapWriter& writer_;
+  std::vector<Stream> streams_;
+  dds::RawSample sample_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::uint64_t arrivals_ = 0;
+  std::uint64_t handled_ = 0;  // arrivals_ when Poll last took samples
+};
+
+}  // namespace xhmap::record
+
+#endif  // XHMAP_RECORD_RECORDER_H_
