@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages xhmap needs to build, test and run, or
-# the packages named as arguments instead (scripts/compose.sh does that).
-# Idempotent; run as root (or with sudo available).
+# Installs the Debian 12 packages xhmap needs to build, test and run, and
+# the pinned npm packages of the recording tests (tests/record, from its
+# package-lock.json); or only the Debian packages named as arguments
+# (scripts/compose.sh does that). Idempotent; run as root (or with sudo
+# available).
 set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format-14
@@ -14,7 +17,28 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools fastdds-tools iproute2
   python3
 )
-if [ $# -gt 0 ]; then PACKAGES=("$@"); fi
+# Node and npm for the MCAP reader of tests/record: Debian's, unless a
+# node with npm is already there.
+if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(nodejs npm); fi
+npm_tools=1
+if [ $# -gt 0 ]; then
+  PACKAGES=("$@")
+  npm_tools=0
+fi
+
+# The exact versions of tests/record/package-lock.json, again only when the
+# lock file changed since the last install.
+install_npm_tools() {
+  local dir="$root/tests/record"
+  if [ "$npm_tools" -eq 0 ]; then return 0; fi
+  if [ -f "$dir/node_modules/.package-lock.json" ] &&
+     [ "$dir/node_modules/.package-lock.json" -nt "$dir/package-lock.json" ]; then
+    echo "setup: npm packages of tests/record present"
+    return 0
+  fi
+  echo "setup: installing the npm packages of tests/record"
+  (cd "$dir" && npm ci --no-audit --no-fund --ignore-scripts)
+}
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -23,6 +47,7 @@ done
 
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
+  install_npm_tools
   exit 0
 fi
 
@@ -32,3 +57,4 @@ echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_npm_tools

@@ -4,7 +4,7 @@
 //
 //   xhmap_service_probe --domain N [--duration S] [--max-grids K]
 //       [--occupied X,Y,R]... [--free X,Y]... [--margin M]
-//       [--transport NAME] [--profiles FILE]
+//       [--transport NAME] [--profiles FILE] [--cells] [--disparity]
 // The participant is the services' one: the transport profile (default
 // localhost) after the ROS 2 environment variables.
 // Lines:
@@ -13,6 +13,10 @@
 //     expected disc: false obstacles, e.g. floor left in the grid)
 //   TRACKS n=K id:x:y ...
 //   DIAG name=NAME level=L tilt=... bad=N rate=R
+//   CELLS stamp=T resolution=R unknown=A free=B occupied=C   (--cells, after
+//     each GRID: cells < 0, == 0, >= 50)
+//   DISPARITY stamp=T bytes=N size=WxH f=F t=T   (--disparity: each
+//     rt/stereo/disparity sample; N its serialized size)
 // Exit: 0 after the duration or K grids, 2 bad arguments, 4 DDS error.
 
 #include <algorithm>
@@ -21,14 +25,17 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "DiagnosticArrayPubSubTypes.h"
+#include "DisparityImagePubSubTypes.h"
 #include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/raw_bytes_type.h"
 #include "services/common/dds/stop_signal.h"
 #include "services/common/dds/topic_limits.h"
 #include "services/common/grid/cell_values.h"
@@ -113,6 +120,20 @@ bool DiscOccupied(const nav_msgs::msg::dds_::OccupancyGrid_& g, const Disc& d) {
   return false;
 }
 
+// Cells < 0, == 0 and shown occupied.
+void PrintCells(const nav_msgs::msg::dds_::OccupancyGrid_& g) {
+  int unknown = 0, free_cells = 0, occupied = 0;
+  for (const auto v : g.data()) {
+    const int value = static_cast<int8_t>(v);
+    unknown += value < 0;
+    free_cells += value == 0;
+    occupied += xhmap::grid::IsShownOccupied(value);
+  }
+  std::printf("CELLS stamp=%d.%09u resolution=%.4f unknown=%d free=%d occupied=%d\n",
+              g.header().stamp().sec(), g.header().stamp().nanosec(), g.info().resolution(),
+              unknown, free_cells, occupied);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -142,6 +163,9 @@ int main(int argc, char** argv) {
       ->type_name("X,Y")
       ->allow_extra_args(false)
       ->check(xhmap::program::FiniteList(2));
+  bool cells = false, disparity = false;
+  app.add_flag("--cells", cells, "print a CELLS line after each GRID");
+  app.add_flag("--disparity", disparity, "print a DISPARITY line per rt/stereo/disparity sample");
   std::string transport = "localhost";
   std::string profiles;
   xhmap::program::AddTransportOption(app, &transport);
@@ -170,6 +194,14 @@ int main(int argc, char** argv) {
     dds::Reader<diagnostic_msgs::msg::dds_::DiagnosticArray_PubSubType> diagnostics(
         participant, "rt/diagnostics", "default",
         dds::SampleLimit(dds::kDiagnosticsMaxSampleBytes));
+    using DisparityType = stereo_msgs::msg::dds_::DisparityImage_PubSubType;
+    std::unique_ptr<dds::Reader<DisparityType>> disparities;
+    if (disparity) {
+      disparities = std::make_unique<dds::Reader<DisparityType>>(
+          participant, "rt/stereo/disparity", "sensor_data",
+          dds::SampleLimit(dds::SampleBytes(4096ull * 4096 * 4)));
+    }
+    stereo_msgs::msg::dds_::DisparityImage_ frame;
     std::cout << "READY probe" << std::endl;
     nav_msgs::msg::dds_::OccupancyGrid_ grid;
     xhmap_msgs::msg::dds_::ObstacleArray_ array;
@@ -187,8 +219,16 @@ int main(int argc, char** argv) {
                     ++grid_count, grid.header().stamp().sec(), grid.header().stamp().nanosec(),
                     occ_ok, occupied.size(), free_ok, free_points.size(), grid.info().width(),
                     grid.info().height(), OccupiedOutside(grid, occupied, margin_m));
+        if (cells) PrintCells(grid);
         std::fflush(stdout);
         if (max_grids > 0 && grid_count >= max_grids) return 0;
+      }
+      while (disparities && disparities->Take(frame)) {
+        std::printf("DISPARITY stamp=%d.%09u bytes=%zu size=%ux%u f=%.3f t=%.4f\n",
+                    frame.header().stamp().sec(), frame.header().stamp().nanosec(),
+                    dds::SerializeToBytes<DisparityType>(frame).size(), frame.image().width(),
+                    frame.image().height(), frame.f(), frame.t());
+        std::fflush(stdout);
       }
       while (tracks.Take(array)) {
         std::printf("TRACKS n=%d", ++track_count);
