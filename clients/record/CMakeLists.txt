@@ -53,4 +53,6 @@ if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_mcap_test SOURCES mcap_writer_test.cpp LIBRARIES xhmap_mcap)
   xhmap_add_gtest(NAME xhmap_message_definition_test SOURCES message_definition_test.cpp
                   LIBRARIES xhmap_message_definitions)
+  xhmap_add_gtest(NAME xhmap_recorded_topics_test SOURCES recorded_topics_test.cpp
+                  LIBRARIES xhmap_recorded_topics xhmap_message_definitions)
 endif()
