@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <chrono>
@@ -17,7 +18,9 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "services/common/dds/participant.h"
 
@@ -88,6 +91,36 @@ std::vector<std::uint8_t> SerializeToBytes(const typename PubSubType::type& mess
   return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
 }
 
+// The raw type 'type_name' on 'participant' (registered here with the size
+// limit 'max_bytes' unless it already is: raw endpoints of one type on one
+// participant share its type support) and a new topic 'topic' of it, which
+// the caller deletes. Throws DdsError, also when the type is registered as
+// a typed one.
+inline std::pair<RawBytesType*, eprosima::fastdds::dds::Topic*> CreateRawTopic(
+    Participant& participant, const std::string& topic, const std::string& type_name,
+    std::uint32_t max_bytes = std::numeric_limits<std::uint32_t>::max()) {
+  namespace edds = eprosima::fastdds::dds;
+  auto* p = participant.get();
+  const edds::TypeSupport registered = p->find_type(type_name);
+  RawBytesType* type = nullptr;
+  if (!registered.empty()) {
+    type = dynamic_cast<RawBytesType*>(registered.get());
+    if (type == nullptr) {
+      throw DdsError("type " + type_name + " is registered as a typed one; topic '" + topic +
+                     "' needs a participant of its own");
+    }
+  } else {
+    type = new RawBytesType(type_name, max_bytes);
+    edds::TypeSupport support(type);
+    if (support.register_type(p) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot register raw type " + type_name);
+    }
+  }
+  edds::Topic* t = p->create_topic(topic, type_name, edds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError("cannot create raw topic '" + topic + "'");
+  return {type, t};
+}
+
 // A writer of RawSamples on 'topic' under 'type_name', from a data_writer
 // profile. Its participant must not have the topic already (use a
 // participant of its own).
@@ -99,12 +132,7 @@ class RawWriter {
     namespace edds = eprosima::fastdds::dds;
     using eprosima::fastrtps::types::ReturnCode_t;
     auto* p = participant.get();
-    edds::TypeSupport type(new RawBytesType(type_name));
-    if (p->find_type(type_name).empty() && type.register_type(p) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("cannot register raw type " + type_name);
-    }
-    topic_ = p->create_topic(topic, type_name, edds::TOPIC_QOS_DEFAULT);
-    if (topic_ == nullptr) throw DdsError("cannot create raw topic '" + topic + "'");
+    topic_ = CreateRawTopic(participant, topic, type_name).second;
     publisher_ = p->create_publisher(edds::PUBLISHER_QOS_DEFAULT);
     edds::DataWriterQos qos;
     if (publisher_ == nullptr ||

@@ -1,8 +1,9 @@
 #include "services/common/dds/raw_reader.h"
 
+#include <tuple>
+
 #include <fastrtps/types/TypesBase.h>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 
 namespace xhmap::dds {
 
@@ -14,24 +15,7 @@ RawReader::RawReader(Participant& participant, const std::string& topic,
                      const ReaderLimits& limits, std::function<void()> on_data)
     : participant_(participant), topic_name_(topic), events_(participant.events(), topic) {
   auto* p = participant.get();
-  const edds::TypeSupport registered = p->find_type(type_name);
-  if (!registered.empty()) {
-    // Readers of one type on one participant share its type support, and
-    // so the size limit of the first.
-    type_ = dynamic_cast<RawBytesType*>(registered.get());
-    if (type_ == nullptr) {
-      throw DdsError("type " + type_name + " is registered as a typed one; topic '" + topic +
-                     "' needs a participant of its own");
-    }
-  } else {
-    type_ = new RawBytesType(type_name, limits.max_sample_bytes);
-    edds::TypeSupport type(type_);
-    if (type.register_type(p) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("cannot register raw type " + type_name);
-    }
-  }
-  topic_ = p->create_topic(topic, type_name, edds::TOPIC_QOS_DEFAULT);
-  if (topic_ == nullptr) throw DdsError("cannot create raw topic '" + topic + "'");
+  std::tie(type_, topic_) = CreateRawTopic(participant, topic, type_name, limits.max_sample_bytes);
   subscriber_ = p->create_subscriber(edds::SUBSCRIBER_QOS_DEFAULT);
   edds::DataReaderQos qos;
   if (subscriber_ == nullptr ||
