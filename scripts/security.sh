@@ -25,7 +25,7 @@
 #       now for 10 years by default (the permissions always are).
 #   scripts/security.sh demo DIR
 #       create-keystore and the enclaves /xhmap/camera, /xhmap/tilt,
-#       /xhmap/obstacles, /xhmap/viewer and /xhmap/listener
+#       /xhmap/obstacles, /xhmap/viewer, /xhmap/listener and /xhmap/recorder
 #
 # Then: ROS_SECURITY_KEYSTORE=DIR ROS_SECURITY_ENABLE=true
 # ROS_SECURITY_STRATEGY=Enforce (see README, Secure deployment).
@@ -52,6 +52,9 @@ enclave_topics() {
         "rt/stereo/disparity rt/tilt/imu" ;;
     /xhmap/viewer) echo "; rt/obstacles/grid rt/obstacles/xhmap rt/obstacles/tracks" ;;
     /xhmap/listener) echo "; rt/obstacles/grid rt/obstacles/tracks rt/diagnostics rt/tilt/imu" ;;
+    /xhmap/recorder)
+      echo "; rt/stereo/disparity rt/stereo/left/image_rect rt/tilt/imu rt/obstacles/grid" \
+        "rt/obstacles/xhmap rt/obstacles/tracks rt/diagnostics" ;;
     *) return 1 ;;
   esac
 }
@@ -296,7 +299,8 @@ case "$1" in
   demo)
     [ $# -eq 2 ] || usage
     create_keystore "$2"
-    for name in /xhmap/camera /xhmap/tilt /xhmap/obstacles /xhmap/viewer /xhmap/listener; do
+    for name in /xhmap/camera /xhmap/tilt /xhmap/obstacles /xhmap/viewer /xhmap/listener \
+      /xhmap/recorder; do
       create_enclave "$2" "$name"
     done
     ;;

@@ -5,7 +5,8 @@
 # on SIGINT/SIGTERM.
 xhmap_add_library(NAME xhmap_dds
   SOURCES participant.cpp endpoints.cpp events.cpp environment.cpp stop_signal.cpp security.cpp
-      keystore_check.cpp ros_graph.cpp sequence_checks.cpp shm_cleanup.cpp socket_buffers.cpp
+      keystore_check.cpp ros_graph.cpp raw_reader.cpp sequence_checks.cpp shm_cleanup.cpp
+      socket_buffers.cpp
   PUBLIC xhmap_msgs fastrtps fastcdr Threads::Threads
   PRIVATE xhmap_text OpenSSL::Crypto)
 # Position independent: the Python listeners' shared library links it.

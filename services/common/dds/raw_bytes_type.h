@@ -1,10 +1,13 @@
 #ifndef XHMAP_DDS_RAW_BYTES_TYPE_H_
 #define XHMAP_DDS_RAW_BYTES_TYPE_H_
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <chrono>
@@ -15,7 +18,9 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "services/common/dds/participant.h"
 
@@ -30,9 +35,14 @@ struct RawSample {
 // any type name: what test tools need to send what no conforming writer
 // would (bad bool bytes, truncated sequences, ...). Matches readers of the
 // real type by name.
+//
+// Readers of raw bytes (RawReader) give a size limit: a larger sample is
+// dropped before it is copied, and counted.
 class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
  public:
-  explicit RawBytesType(const std::string& type_name) {
+  explicit RawBytesType(const std::string& type_name,
+                        std::uint32_t max_bytes = std::numeric_limits<std::uint32_t>::max())
+      : max_bytes_(max_bytes) {
     setName(type_name.c_str());
     m_typeSize = 4096;  // a first reservation; larger samples reallocate
     m_isGetKeyDefined = false;
@@ -47,6 +57,11 @@ class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
   }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     auto& bytes = static_cast<RawSample*>(data)->bytes;
+    if (payload->length > max_bytes_) {
+      oversized_.fetch_add(1, std::memory_order_relaxed);
+      bytes.clear();
+      return false;  // Fast DDS drops the sample
+    }
     bytes.assign(payload->data, payload->data + payload->length);
     return true;
   }
@@ -57,6 +72,13 @@ class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
   void* createData() override { return new RawSample(); }
   void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+
+  // Samples dropped for being larger than the limit.
+  std::uint64_t oversized() const { return oversized_.load(); }
+
+ private:
+  const std::uint32_t max_bytes_;
+  std::atomic<std::uint64_t> oversized_{0};
 };
 
 // The bytes the generated type support puts on the wire for 'message'.
@@ -67,6 +89,36 @@ std::vector<std::uint8_t> SerializeToBytes(const typename PubSubType::type& mess
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
   if (!type.serialize(data, &payload)) return {};
   return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
+
+// The raw type 'type_name' on 'participant' (registered here with the size
+// limit 'max_bytes' unless it already is: raw endpoints of one type on one
+// participant share its type support) and a new topic 'topic' of it, which
+// the caller deletes. Throws DdsError, also when the type is registered as
+// a typed one.
+inline std::pair<RawBytesType*, eprosima::fastdds::dds::Topic*> CreateRawTopic(
+    Participant& participant, const std::string& topic, const std::string& type_name,
+    std::uint32_t max_bytes = std::numeric_limits<std::uint32_t>::max()) {
+  namespace edds = eprosima::fastdds::dds;
+  auto* p = participant.get();
+  const edds::TypeSupport registered = p->find_type(type_name);
+  RawBytesType* type = nullptr;
+  if (!registered.empty()) {
+    type = dynamic_cast<RawBytesType*>(registered.get());
+    if (type == nullptr) {
+      throw DdsError("type " + type_name + " is registered as a typed one; topic '" + topic +
+                     "' needs a participant of its own");
+    }
+  } else {
+    type = new RawBytesType(type_name, max_bytes);
+    edds::TypeSupport support(type);
+    if (support.register_type(p) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot register raw type " + type_name);
+    }
+  }
+  edds::Topic* t = p->create_topic(topic, type_name, edds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError("cannot create raw topic '" + topic + "'");
+  return {type, t};
 }
 
 // A writer of RawSamples on 'topic' under 'type_name', from a data_writer
@@ -80,12 +132,7 @@ class RawWriter {
     namespace edds = eprosima::fastdds::dds;
     using eprosima::fastrtps::types::ReturnCode_t;
     auto* p = participant.get();
-    edds::TypeSupport type(new RawBytesType(type_name));
-    if (p->find_type(type_name).empty() && type.register_type(p) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("cannot register raw type " + type_name);
-    }
-    topic_ = p->create_topic(topic, type_name, edds::TOPIC_QOS_DEFAULT);
-    if (topic_ == nullptr) throw DdsError("cannot create raw topic '" + topic + "'");
+    topic_ = CreateRawTopic(participant, topic, type_name).second;
     publisher_ = p->create_publisher(edds::PUBLISHER_QOS_DEFAULT);
     edds::DataWriterQos qos;
     if (publisher_ == nullptr ||
