@@ -31,7 +31,7 @@ import re
 import sys
 
 # Shared libraries a core may use: no DDS, no generated types, no YAML.
-PURE_COMMON = {"geometry", "grid", "pictures", "text", "disparity_io"}
+PURE_COMMON = {"geometry", "grid", "pictures", "text", "disparity_io", "mcap"}
 # Edge libraries a core's option loaders and programs may use.
 OPTIONS_COMMON = {"config"}
 PROGRAM_COMMON = {"config", "program"}

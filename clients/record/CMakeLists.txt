@@ -1,12 +1,5 @@
 # xhmap-record: records DDS topics into an MCAP file as rosbag2's MCAP
-# storage writes it. The MCAP writer is a library of its own, with no DDS.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
-pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
-
-xhmap_add_library(NAME xhmap_mcap
-  SOURCES crc32.cpp mcap_records.cpp chunk_compression.cpp output_file.cpp mcap_writer.cpp
-  PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)
+# storage writes it (the file format itself: services/common/mcap).
 
 # The ROS 2 message definitions stored as schemas: the standard types of
 # msg/ and the project's own, compiled into a table.
@@ -50,7 +43,6 @@ target_link_libraries(xhmap-record
 xhmap_target_warnings(xhmap-record)
 
 if(BUILD_TESTING)
-  xhmap_add_gtest(NAME xhmap_mcap_test SOURCES mcap_writer_test.cpp LIBRARIES xhmap_mcap)
   xhmap_add_gtest(NAME xhmap_message_definition_test SOURCES message_definition_test.cpp
                   LIBRARIES xhmap_message_definitions)
   xhmap_add_gtest(NAME xhmap_recorded_topics_test SOURCES recorded_topics_test.cpp

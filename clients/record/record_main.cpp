@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "clients/record/chunk_compression.h"
-#include "clients/record/mcap_writer.h"
+#include "services/common/mcap/chunk_compression.h"
+#include "services/common/mcap/mcap_writer.h"
 #include "clients/record/recorded_topics.h"
 #include "clients/record/recorder.h"
 #include "services/common/dds/environment.h"
@@ -35,7 +35,7 @@ constexpr char kProgram[] = "xhmap-record";
 struct Args {
   std::string output;
   double duration_s = 0.0;  // 0: until stopped
-  xhmap::record::Compression compression = xhmap::record::Compression::kZstd;
+  xhmap::mcap::Compression compression = xhmap::mcap::Compression::kZstd;
   std::size_t chunk_size = 4u << 20;
   int domain = -1;  // -1: ROS_DOMAIN_ID
   std::string transport = xhmap::dds::kDefaultTransport;
@@ -62,7 +62,7 @@ std::string Description() {
          "Exit: 0 done, 2 bad arguments or output not writable, 4 a DDS or write error.";
 }
 
-void Progress(const xhmap::record::McapWriter& writer, double elapsed_s) {
+void Progress(const xhmap::mcap::McapWriter& writer, double elapsed_s) {
   std::fprintf(stderr, "%s: %.0f s, %llu messages, %.1f MB written\n", kProgram, elapsed_s,
                static_cast<unsigned long long>(writer.message_count()),
                writer.bytes_written() / 1e6);
@@ -70,16 +70,17 @@ void Progress(const xhmap::record::McapWriter& writer, double elapsed_s) {
 
 int Main(int argc, char** argv) {
   namespace record = xhmap::record;
+  namespace mcap = xhmap::mcap;
   Args args;
   CLI::App app(Description(), kProgram);
   app.add_option("--output", args.output, "the MCAP file to write (replaced if it exists)")
       ->required();
   app.add_option("--duration", args.duration_s, "stop after S seconds (default 0: until stopped)")
       ->check(xhmap::program::NonNegative());
-  const std::map<std::string, record::Compression> compressions = {
-      {"zstd", record::Compression::kZstd},
-      {"lz4", record::Compression::kLz4},
-      {"none", record::Compression::kNone}};
+  const std::map<std::string, mcap::Compression> compressions = {
+      {"zstd", mcap::Compression::kZstd},
+      {"lz4", mcap::Compression::kLz4},
+      {"none", mcap::Compression::kNone}};
   xhmap::program::AddChoiceOption(app, "--compression", compressions, &args.compression,
                                   "chunk compression: zstd (default), lz4 or none");
   app.add_option("--chunk-size", args.chunk_size,
@@ -104,13 +105,13 @@ int Main(int argc, char** argv) {
   }
 
   xhmap::dds::StopSignal stop;
-  record::McapWriterOptions options;
+  mcap::McapWriterOptions options;
   options.compression = args.compression;
   options.chunk_size = args.chunk_size;
-  std::unique_ptr<record::McapWriter> writer;
+  std::unique_ptr<mcap::McapWriter> writer;
   try {
-    writer = std::make_unique<record::McapWriter>(args.output, options);
-  } catch (const record::OutputError& e) {
+    writer = std::make_unique<mcap::McapWriter>(args.output, options);
+  } catch (const mcap::OutputError& e) {
     std::fprintf(stderr, "%s: --output: %s\n", kProgram, e.what());
     return xhmap::program::kExitUsage;
   }
@@ -125,7 +126,7 @@ int Main(int argc, char** argv) {
     std::string names;
     for (const auto& t : topics) names += " " + t.ros_name;
     std::fprintf(stderr, "%s: recording%s into %s (%s)\n", kProgram, names.c_str(),
-                 args.output.c_str(), record::CompressionName(args.compression).c_str());
+                 args.output.c_str(), mcap::CompressionName(args.compression).c_str());
     const auto start = std::chrono::steady_clock::now();
     auto next_progress = start + std::chrono::seconds(1);
     const auto elapsed = [&] {

@@ -22,7 +22,7 @@ std::uint64_t Now() {
 
 }  // namespace
 
-Recorder::Recorder(dds::Participant& participant, McapWriter& writer,
+Recorder::Recorder(dds::Participant& participant, mcap::McapWriter& writer,
                    const std::vector<RecordedTopic>& topics)
     : writer_(writer) {
   std::map<std::string, std::uint16_t> schemas;  // ROS type -> schema id

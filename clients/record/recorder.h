@@ -8,7 +8,7 @@
 #include <mutex>
 #include <vector>
 
-#include "clients/record/mcap_writer.h"
+#include "services/common/mcap/mcap_writer.h"
 #include "clients/record/recorded_topics.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/raw_reader.h"
@@ -25,7 +25,7 @@ namespace xhmap::record {
 class Recorder {
  public:
   // Throws dds::DdsError, UnknownMessageType.
-  Recorder(dds::Participant& participant, McapWriter& writer,
+  Recorder(dds::Participant& participant, mcap::McapWriter& writer,
            const std::vector<RecordedTopic>& topics);
   ~Recorder();
   Recorder(const Recorder&) = delete;
@@ -48,7 +48,7 @@ class Recorder {
   };
   void Notify();
 
-  McapWriter& writer_;
+  mcap::McapWriter& writer_;
   std::vector<Stream> streams_;
   dds::RawSample sample_;
   std::mutex mutex_;

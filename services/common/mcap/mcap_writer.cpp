@@ -1,8 +1,8 @@
-#include "clients/record/mcap_writer.h"
+#include "services/common/mcap/mcap_writer.h"
 
 #include <algorithm>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 
 McapWriter::McapWriter(const std::string& path, const McapWriterOptions& options)
     : options_(options), file_(path) {
@@ -144,4 +144,4 @@ void McapWriter::Emit(const std::uint8_t* data, std::size_t size) {
   file_.Write(data, size);
 }
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap

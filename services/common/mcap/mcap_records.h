@@ -13,7 +13,7 @@
 // specification lays them out: <opcode u8><content length u64><content>,
 // integers little-endian, strings and maps with a u32 byte length first,
 // timestamps as u64 nanoseconds.
-namespace xhmap::record {
+namespace xhmap::mcap {
 
 // Begins and ends every MCAP file.
 inline constexpr std::array<std::uint8_t, 8> kMcapMagic = {0x89, 'M', 'C',  'A',
@@ -108,6 +108,6 @@ void AppendChunkHead(std::vector<std::uint8_t>& out, std::uint64_t message_start
 // The footer's content length: summary start, summary offset start, CRC.
 inline constexpr std::size_t kFooterContentBytes = 8 + 8 + 4;
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap
 
 #endif  // XHMAP_RECORD_MCAP_RECORDS_H_

@@ -1,8 +1,8 @@
-#include "clients/record/mcap_records.h"
+#include "services/common/mcap/mcap_records.h"
 
 #include <cstring>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 namespace {
 
 void PutLittle(std::vector<std::uint8_t>& out, std::uint64_t value, int bytes) {
@@ -183,4 +183,4 @@ void AppendFooter(std::vector<std::uint8_t>& out, std::uint64_t summary_start,
   EndRecord(out, at);
 }
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 
 // How the records of a chunk are compressed: MCAP's well-known formats, a
 // zstd frame or an LZ4 frame (not raw LZ4 blocks).
@@ -36,6 +36,6 @@ void Compress(Compression compression, const std::uint8_t* data, std::size_t siz
 void Decompress(Compression compression, const std::uint8_t* data, std::size_t size,
                 std::size_t uncompressed_size, std::vector<std::uint8_t>& out);
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap
 
 #endif  // XHMAP_RECORD_CHUNK_COMPRESSION_H_

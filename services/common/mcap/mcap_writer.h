@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "clients/record/chunk_compression.h"
-#include "clients/record/crc32.h"
-#include "clients/record/mcap_records.h"
-#include "clients/record/output_file.h"
+#include "services/common/mcap/chunk_compression.h"
+#include "services/common/mcap/crc32.h"
+#include "services/common/mcap/mcap_records.h"
+#include "services/common/mcap/output_file.h"
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 
 struct McapWriterOptions {
   std::string profile = "ros2";
@@ -87,6 +87,6 @@ class McapWriter {
   std::vector<std::uint8_t> scratch_;
 };
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap
 
 #endif  // XHMAP_RECORD_MCAP_WRITER_H_

@@ -1,11 +1,11 @@
-#include "clients/record/chunk_compression.h"
+#include "services/common/mcap/chunk_compression.h"
 
 #include <cstring>
 
 #include <lz4frame.h>
 #include <zstd.h>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 namespace {
 
 // Fast levels: a recorder must keep up with the sensors on a small CPU.
@@ -115,4 +115,4 @@ void Decompress(Compression compression, const std::uint8_t* data, std::size_t s
   }
 }
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 
 // A file that could not be created or written; the message names the path
 // and the system's reason.
@@ -40,6 +40,6 @@ class OutputFile {
   std::uint64_t size_ = 0;
 };
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap
 
 #endif  // XHMAP_RECORD_OUTPUT_FILE_H_

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 
 // The CRC-32 of zlib, PNG and MCAP (reflected polynomial 0xEDB88320, initial
 // value and final xor 0xFFFFFFFF), computed incrementally:
@@ -22,6 +22,6 @@ class Crc32 {
 // The CRC-32 of one buffer.
 std::uint32_t Crc32Of(const std::uint8_t* data, std::size_t size);
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap
 
 #endif  // XHMAP_RECORD_CRC32_H_

@@ -1,4 +1,4 @@
-#include "clients/record/mcap_writer.h"
+#include "services/common/mcap/mcap_writer.h"
 
 #include <unistd.h>
 
@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "clients/record/chunk_compression.h"
-#include "clients/record/crc32.h"
-#include "clients/record/mcap_records.h"
+#include "services/common/mcap/chunk_compression.h"
+#include "services/common/mcap/crc32.h"
+#include "services/common/mcap/mcap_records.h"
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 namespace {
 
 using Bytes = std::vector<std::uint8_t>;
@@ -308,4 +308,4 @@ TEST(ChunkCompressionTest, RefusesAWrongStatedSize) {
 }
 
 }  // namespace
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap

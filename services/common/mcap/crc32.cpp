@@ -1,8 +1,8 @@
-#include "clients/record/crc32.h"
+#include "services/common/mcap/crc32.h"
 
 #include <array>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 namespace {
 
 // Slicing by 4: table[k][b] is the CRC state change of byte b followed by k
@@ -49,4 +49,4 @@ std::uint32_t Crc32Of(const std::uint8_t* data, std::size_t size) {
   return crc.value();
 }
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap

@@ -1,4 +1,4 @@
-#include "clients/record/output_file.h"
+#include "services/common/mcap/output_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -6,7 +6,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace xhmap::record {
+namespace xhmap::mcap {
 namespace {
 
 std::string Reason(int error) { return std::strerror(error); }
@@ -41,4 +41,4 @@ void OutputFile::Close() {
   if (::close(fd) != 0) throw OutputError("cannot close '" + path_ + "': " + Reason(errno));
 }
 
-}  // namespace xhmap::record
+}  // namespace xhmap::mcap
