@@ -16,14 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "services/common/mcap/chunk_compression.h"
-#include "services/common/mcap/mcap_writer.h"
 #include "clients/record/recorded_topics.h"
 #include "clients/record/recorder.h"
 #include "services/common/dds/environment.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/ros_graph.h"
 #include "services/common/dds/stop_signal.h"
+#include "services/common/mcap/chunk_compression.h"
+#include "services/common/mcap/mcap_writer.h"
 #include "services/common/program/command_line.h"
 #include "services/common/program/guarded_main.h"
 

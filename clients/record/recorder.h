@@ -8,10 +8,10 @@
 #include <mutex>
 #include <vector>
 
-#include "services/common/mcap/mcap_writer.h"
 #include "clients/record/recorded_topics.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/raw_reader.h"
+#include "services/common/mcap/mcap_writer.h"
 
 namespace xhmap::record {
 
