@@ -2,8 +2,9 @@
 # Debian's packages. Build from the repository root (scripts/compose.sh does):
 #   docker-compose -f docker/compose.yaml build
 #
-# Stage 'build' installs the build dependencies (scripts/setup.sh) and builds
-# only the service programs, without tests or benchmarks. The runtime stage
+# Stage 'build' installs the build dependencies (scripts/setup.sh
+# --build-only) and builds only the service programs, without tests or
+# benchmarks. The runtime stage
 # installs only the packages holding the shared libraries those programs load.
 # BASE_IMAGE is a Debian 12 image (scripts/compose.sh makes one locally with
 # debootstrap).
@@ -12,7 +13,7 @@ ARG BASE_IMAGE=debian:bookworm
 FROM ${BASE_IMAGE} AS build
 WORKDIR /opt/xhmap
 COPY scripts/setup.sh scripts/setup.sh
-RUN bash scripts/setup.sh && rm -rf /var/lib/apt/lists/*
+RUN bash scripts/setup.sh --build-only && rm -rf /var/lib/apt/lists/*
 COPY CMakeLists.txt ./
 COPY cmake cmake
 COPY idl idl

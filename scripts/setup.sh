@@ -1,30 +1,40 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages xhmap needs to build, test and run, and
-# the pinned npm packages of the recording tests (tests/record, from its
-# package-lock.json); or only the Debian packages named as arguments
-# (scripts/compose.sh does that). Idempotent; run as root (or with sudo
-# available).
+# the pinned npm packages of the JavaScript test tools (tests/record, from
+# its package-lock.json). With --build-only, only what building the programs
+# needs (the container image's build stage); with package names as
+# arguments, only those (scripts/compose.sh, scripts/build.sh). Idempotent;
+# run as root (or with sudo available).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-PACKAGES=(
+BUILD_PACKAGES=(
   build-essential cmake ninja-build pkg-config git clang-format-14
   libfastrtps-dev libfastcdr-dev fastddsgen
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
   libopencv-imgcodecs-dev libopencv-videoio-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev libzstd-dev liblz4-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools fastdds-tools iproute2
   libssl-dev openssl
   python3
 )
-# Node and npm for the MCAP reader of tests/record: Debian's, unless a
-# node with npm is already there.
-if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(nodejs npm); fi
+# The second DDS vendor, the network tools of the namespace tests, and Node
+# with npm for the JavaScript test tools (Debian's, unless a node with npm
+# is already there).
+TEST_PACKAGES=(
+  libgtest-dev libgmock-dev libbenchmark-dev
+  cyclonedds-dev cyclonedds-tools fastdds-tools iproute2
+)
+if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(nodejs npm); fi
+
 npm_tools=1
-if [ $# -gt 0 ]; then
+if [ "${1:-}" = "--build-only" ]; then
+  PACKAGES=("${BUILD_PACKAGES[@]}")
+  npm_tools=0
+elif [ $# -gt 0 ]; then
   PACKAGES=("$@")
   npm_tools=0
+else
+  PACKAGES=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}")
 fi
 
 # The exact versions of tests/record/package-lock.json, again only when the
