@@ -50,10 +50,15 @@ int main(int argc, char** argv) {
     options.name = "xhmap_frames_probe";
     options.security = dds::ResolveSecurity(dds::ReadSecurityVariables(), {});
     dds::Participant participant(options);
-    // The map profile is what ROS 2's static broadcaster and tf2 listeners
-    // use: reliable, transient local, keep last 1.
-    dds::Reader<tf2_msgs::msg::dds_::TFMessage_PubSubType> tf_static(
-        participant, "rt/tf_static", "map", dds::SampleLimit(kMaxSampleBytes));
+    // The map profile is what ROS 2's static broadcaster uses: reliable,
+    // transient local. rt/tf_static has no key and two writers (camera,
+    // tilt), so the reader keeps 100 samples, as tf2's static listener does:
+    // with keep last 1 the second writer's sample could replace the first
+    // before it was taken.
+    dds::ReaderLimits tf_limits = dds::SampleLimit(kMaxSampleBytes);
+    tf_limits.max_samples = 100;
+    dds::Reader<tf2_msgs::msg::dds_::TFMessage_PubSubType> tf_static(participant, "rt/tf_static",
+                                                                     "map", tf_limits);
     dds::Reader<sensor_msgs::msg::dds_::Imu_PubSubType> imu(
         participant, "rt/tilt/imu", "sensor_data", dds::SampleLimit(kMaxSampleBytes));
     std::cout << "READY probe" << std::endl;
