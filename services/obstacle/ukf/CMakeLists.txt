@@ -6,7 +6,7 @@ xhmap_add_library(NAME xhmap_ukf
 
 # The cores of xhmap-ukf-filter and xhmap-ukf-sim, testable in-process.
 xhmap_add_library(NAME xhmap_ukf_tools
-  SOURCES filter_csv.cpp paper_experiment.cpp
+  SOURCES filter_csv.cpp paper_experiment.cpp paper_monte_carlo.cpp
   PUBLIC xhmap_ukf
   PRIVATE xhmap_text)
 
@@ -35,7 +35,7 @@ if(BUILD_TESTING)
     LIBRARIES xhmap_ukf xhmap_allocation_counter)
 
   xhmap_add_gtest(NAME xhmap_ukf_tools_test
-    SOURCES filter_csv_test.cpp paper_experiment_test.cpp plot_test.cpp
+    SOURCES filter_csv_test.cpp paper_experiment_test.cpp paper_monte_carlo_test.cpp plot_test.cpp
     LIBRARIES xhmap_ukf_command_line xhmap_ukf_plot xhmap_test_support)
   # The filter test also runs the built xhmap-ukf-filter program.
   add_dependencies(xhmap_ukf_tools_test xhmap-ukf-filter)

@@ -132,30 +132,4 @@ int LagFromRmse(const std::vector<double>& rmse, double band) {
   return lag;
 }
 
-ConvergenceResult MeasureConvergence(const PaperExperimentOptions& o, std::uint64_t seed,
-                                     int runs) {
-  ConvergenceResult result;
-  std::vector<double> sum_sq(static_cast<std::size_t>(o.steps), 0.0);
-  for (int r = 1; r <= runs; ++r) {
-    const PaperRun run = RunPaperExperiment(o, seed + static_cast<std::uint64_t>(r));
-    for (int k = 0; k < o.steps; ++k) {
-      const double e = run.filtered_z_m[k] - run.truth_z_m;
-      sum_sq[k] += e * e;
-    }
-  }
-  result.rmse_z_m.resize(sum_sq.size());
-  double steady = 0.0;
-  int steady_count = 0;
-  for (int k = 0; k < o.steps; ++k) {
-    result.rmse_z_m[k] = std::sqrt(sum_sq[k] / std::max(runs, 1));
-    if (k >= o.steps / 2) {
-      steady += sum_sq[k] / std::max(runs, 1);
-      ++steady_count;
-    }
-  }
-  result.steady_rmse_z_m = steady_count > 0 ? std::sqrt(steady / steady_count) : 0.0;
-  result.lag_steps = LagFromRmse(result.rmse_z_m, 2.0 * result.steady_rmse_z_m);
-  return result;
-}
-
 }  // namespace xhmap::ukf

@@ -78,17 +78,6 @@ double SampleStandardDeviation(const std::vector<double>& values);
 // j >= k; rmse.size() if the last value is above the band.
 int LagFromRmse(const std::vector<double>& rmse, double band);
 
-struct ConvergenceResult {
-  std::vector<double> rmse_z_m;  // per step, over the runs
-  double steady_rmse_z_m = 0.0;  // RMS of rmse_z over the second half
-  int lag_steps = 0;             // LagFromRmse(rmse_z, 2 * steady_rmse_z)
-};
-
-// Runs 'runs' seeds (seed + 1 ... seed + runs) and measures the lag of the
-// filtered Z on the RMSE curve, which averages out single-run excursions.
-ConvergenceResult MeasureConvergence(const PaperExperimentOptions& options, std::uint64_t seed,
-                                     int runs);
-
 }  // namespace xhmap::ukf
 
 #endif  // XHMAP_UKF_PAPER_EXPERIMENT_H_

@@ -63,26 +63,6 @@ TEST(PaperExperimentTest, NoiseHasTheStatedSpread) {
   EXPECT_GT(hi, 0.049);
 }
 
-// With the uniform reading of "10%" the raw Z spread is the paper's 0.040 m
-// and the default Q gives its R = 0.1 reduction (0.0105 / 0.040 = 0.26),
-// on average over seeds.
-TEST(PaperExperimentTest, UniformNoiseReproducesPaperFigures) {
-  PaperExperimentOptions o;
-  o.noise = NoiseModel::kUniform;
-  o.r_px2 = 0.1;
-  o.steps = 100;
-  double raw = 0.0;
-  double filtered = 0.0;
-  constexpr int kSeeds = 40;
-  for (int s = 0; s < kSeeds; ++s) {
-    const PaperRun run = RunPaperExperiment(o, 100 + s);
-    raw += SampleStandardDeviation(run.raw_z_m) / kSeeds;
-    filtered += SampleStandardDeviation(run.filtered_z_m) / kSeeds;
-  }
-  EXPECT_NEAR(raw, 0.040, 0.003);
-  EXPECT_NEAR(filtered / raw, 0.0105 / 0.040, 0.05);
-}
-
 TEST(PaperExperimentTest, LargerRSmoothsMore) {
   PaperExperimentOptions o;
   o.steps = 500;
@@ -103,25 +83,6 @@ TEST(PaperExperimentTest, StatisticsByHand) {
   EXPECT_EQ(LagFromRmse({1, 1, 1}, 2.0), 0);
   EXPECT_EQ(LagFromRmse({1, 1, 3}, 2.0), 3);
   EXPECT_EQ(LagFromRmse({}, 2.0), 0);
-}
-
-TEST(PaperExperimentTest, ConvergenceLagGrowsWithR) {
-  PaperExperimentOptions o;
-  o.steps = 200;
-  o.r_px2 = 0.01;
-  const ConvergenceResult fast = MeasureConvergence(o, 1, 100);
-  o.r_px2 = 0.1;
-  const ConvergenceResult slow = MeasureConvergence(o, 1, 100);
-  ASSERT_EQ(fast.rmse_z_m.size(), 200u);
-  EXPECT_LT(slow.steady_rmse_z_m, fast.steady_rmse_z_m);
-  EXPECT_GE(slow.lag_steps, fast.lag_steps);
-  EXPECT_LT(slow.lag_steps, 200);
-  // The lag is where the RMSE curve stays below twice its steady value.
-  const double band = 2.0 * slow.steady_rmse_z_m;
-  for (int k = slow.lag_steps; k < 200; ++k) EXPECT_LE(slow.rmse_z_m[k], band);
-  if (slow.lag_steps > 0) {
-    EXPECT_GT(slow.rmse_z_m[slow.lag_steps - 1], band);
-  }
 }
 
 // The experiment's filter and xhmap-ukf-filter fed its measurements with the

@@ -16,6 +16,7 @@
 #include "services/common/program/guarded_main.h"
 #include "services/obstacle/ukf/filter_csv_command_line.h"
 #include "services/obstacle/ukf/paper_experiment.h"
+#include "services/obstacle/ukf/paper_monte_carlo.h"
 #include "services/obstacle/ukf/plot.h"
 
 namespace {
@@ -30,8 +31,11 @@ constexpr int kExitRunError = 1;
 // Seeds stay exact as doubles, as they once were parsed.
 constexpr long long kLargestSeed = 1000000000000000;
 
+// The paper's quoted figures (section 2.5): R = 0.1, 100 steps.
 constexpr double kPaperRawStdZ = 0.040;
 constexpr double kPaperFilteredStdZ = 0.0105;
+constexpr double kPaperR = 0.1;
+constexpr int kPaperSteps = 100;
 
 struct SimArguments {
   PaperExperimentOptions experiment;
@@ -45,9 +49,12 @@ constexpr char kDescription[] =
 (section 2.5): a static point at d = 147.7 px, u = 17.5 px (ground truth
 Z = 1.4418 m) measured with 10% noise and filtered by the constant-position
 UKF [Z, X] with Simon's sigma points, for R = 0.01 and 0.1 and 100 and 500
-steps. Prints the standard deviations of Z and X before and after
-filtering and the lag to converge; with --out writes figures 2.1-2.4 as PNG
-and the measurements as t,d,u CSV (input for xhmap-ukf-filter).
+steps, with the configured Q and with Q = 0. Over --runs seeds it prints the
+standard deviations of Z and X before and after filtering (mean +- sd), the
+95% interval of the mean ratio, the range of 95% of single runs, the first
+seed alone, and the lag to converge; the paper's quoted figures stand beside
+the row they correspond to. With --out writes figures 2.1-2.4 as PNG and the
+measurements as t,d,u CSV (input for xhmap-ukf-filter).
 
 What the paper leaves open, and what is assumed here:
   f and B   only f B = d Z = 212.95 px m follows from the paper. B = 0.12 m
@@ -58,8 +65,10 @@ What the paper leaves open, and what is assumed here:
   R         the measurement noise variance of d and u [px^2], R = r I; the
             paper calls it process noise.
   Q         not given; Q = diag(2e-7, 2e-7) m^2 per step by default, the value
-            for which R = 0.1 gives the paper's filtered/raw ratio of Z
-            (0.0105 / 0.040); every other figure is then a prediction.
+            for which uniform noise, R = 0.1 and 100 steps gave seed 1 the
+            paper's filtered/raw ratio of Z (0.0105 / 0.040). Over many seeds
+            the mean ratio of that row is higher: the table says by how much.
+            Q = 0 (the paper's point does not move) is in the table too.
   10% noise of the true d and u: "gaussian" (default) has standard deviation
             10% of the value; "uniform" adds value * U(-5%, +5%), standard
             deviation 2.9%, which gives the paper's raw Z std of 0.040 m
@@ -67,7 +76,7 @@ What the paper leaves open, and what is assumed here:
   start     x0 = the first measurement triangulated; P0 = diagonal of
             J Rn J^T for the simulated noise Rn. Every step, the first too, is
             one predict + update.
-  lag       over --runs seeded runs: the first step from which the RMSE of the
+  lag       over the runs: the first step from which the RMSE of the
             filtered Z stays within 2x its steady-state value (the RMS over
             the second half of the steps).)";
 
@@ -82,7 +91,7 @@ std::optional<int> Parse(int argc, char** argv, SimArguments* a) {
   auto& e = a->experiment;
   CLI::App app(kDescription, "xhmap-ukf-sim");
   app.footer(kExitStatuses);
-  app.add_option("--seed", a->seed, "seed of the single run in the table and figures")
+  app.add_option("--seed", a->seed, "first seed of the runs, and the seed of the figures")
       ->check(xhmap::program::IntegerIn(0, kLargestSeed))
       ->capture_default_str();
   app.add_option("--out", a->out_dir,
@@ -107,7 +116,7 @@ std::optional<int> Parse(int argc, char** argv, SimArguments* a) {
   app.add_option("--q-x", e.q_x_m2, "Q diagonal, X [m^2]")
       ->check(NonNegative())
       ->capture_default_str();
-  app.add_option("--runs", a->runs, "runs for the lag")
+  app.add_option("--runs", a->runs, "runs (seeds --seed, --seed + 1, ...) behind every figure")
       ->check(xhmap::program::IntegerIn(1, 100000))
       ->capture_default_str();
   xhmap::ukf::AddSigmaPointOptions(app, &e.sigma_points);
@@ -168,56 +177,144 @@ void WriteMeasurements(const std::string& path, const PaperRun& run) {
   std::cout << "wrote " << path << '\n';
 }
 
-int Run(const SimArguments& a) {
-  const auto camera = xhmap::ukf::PaperCamera(a.experiment);
-  const double truth_x = xhmap::ukf::PaperTruthLateral(a.experiment);
-  std::printf("Paper section 2.5: static point, constant-position UKF [Z, X], %s sigma points\n",
-              xhmap::ukf::ToString(a.experiment.sigma_points.scheme));
-  std::printf(
-      "truth d = %.1f px, u = %.1f px, Z = %.4f m, X = %.5f m; f B = %.3f px m, "
-      "B = %.3f m, f = %.1f px, cx = %.1f px\n",
-      a.experiment.disparity_px, a.experiment.column_px, a.experiment.depth_m, truth_x,
-      camera.focal_px * camera.baseline_m, camera.baseline_m, camera.focal_px, camera.cx_px);
-  std::printf(
-      "R = r I [px^2] (measurement noise), Q = diag(%g, %g) m^2 per step, %g%% noise, "
-      "seed %llu, lag over %d runs\n",
-      a.experiment.q_z_m2, a.experiment.q_x_m2, 100.0 * a.experiment.noise_fraction,
-      static_cast<unsigned long long>(a.seed), a.runs);
-  std::printf(
-      "assumed (see --help): B (the paper gives neither f nor B); Q, fitted so that R = 0.1\n"
-      "gives the paper's ratio 0.0105 / 0.040; noise 'gaussian' = sd %g%% of the value,\n"
-      "'uniform' = value * U(-%g%%, +%g%%), the reading that matches the paper's raw Z sd;\n"
-      "lag = first step from which the RMSE of Z over the runs stays within 2x its\n"
-      "steady-state value (second half)\n\n",
-      100.0 * a.experiment.noise_fraction, 50.0 * a.experiment.noise_fraction,
-      50.0 * a.experiment.noise_fraction);
-  std::printf("%-9s %6s %5s | %9s %9s %6s | %9s %9s %6s %7s | %5s\n", "noise", "R", "steps",
-              "std Z raw", "std Z ukf", "ratio", "std X raw", "std X ukf", "ratio", "X ukf%",
-              "lag");
-  for (NoiseModel noise : {NoiseModel::kGaussian, NoiseModel::kUniform}) {
-    for (double r : {0.01, 0.1}) {
-      for (int steps : {100, 500}) {
-        PaperExperimentOptions o = a.experiment;
-        o.noise = noise;
-        o.r_px2 = r;
-        o.steps = steps;
-        const PaperRun run = xhmap::ukf::RunPaperExperiment(o, a.seed);
-        const auto lag = xhmap::ukf::MeasureConvergence(o, a.seed, a.runs);
-        const double zr = xhmap::ukf::SampleStandardDeviation(run.raw_z_m);
-        const double zf = xhmap::ukf::SampleStandardDeviation(run.filtered_z_m);
-        const double xr = xhmap::ukf::SampleStandardDeviation(run.raw_x_m);
-        const double xf = xhmap::ukf::SampleStandardDeviation(run.filtered_x_m);
-        std::printf("%-9s %6.2f %5d | %9.4f %9.4f %6.3f | %9.6f %9.6f %6.3f %6.2f%% | %5d%s\n",
-                    xhmap::ukf::ToString(noise), r, steps, zr, zf, zf / zr, xr, xf, xf / xr,
-                    100.0 * xf / std::abs(run.truth_x_m), lag.lag_steps,
-                    run.refused_steps > 0 ? "  (steps refused!)" : "");
+// "mean +- sd" of a figure.
+std::string MeanSd(const xhmap::ukf::FigureStatistics& s, int decimals) {
+  return Fixed(s.mean, decimals) + " +- " + Fixed(s.sd, decimals);
+}
+
+std::string Interval(double low, double high, int decimals) {
+  return "[" + Fixed(low, decimals) + ", " + Fixed(high, decimals) + "]";
+}
+
+struct TableCase {
+  NoiseModel noise;
+  double r_px2;
+  int steps;
+  bool no_process_noise;  // Q = 0
+};
+
+// The rows: both noise readings, R = 0.01 and 0.1, 100 and 500 steps, with
+// the configured Q; then Q = 0 for the same cases.
+std::vector<TableCase> TableCases() {
+  std::vector<TableCase> cases;
+  for (bool zero_q : {false, true}) {
+    for (NoiseModel noise : {NoiseModel::kGaussian, NoiseModel::kUniform}) {
+      for (double r : {0.01, 0.1}) {
+        for (int steps : {100, 500}) cases.push_back({noise, r, steps, zero_q});
       }
     }
   }
-  std::printf("%-9s %6.2f %5d | %9.4f %9.4f %6.3f | %9s %9s %6s %7s | %5s\n", "paper", 0.1, 100,
-              kPaperRawStdZ, kPaperFilteredStdZ, kPaperFilteredStdZ / kPaperRawStdZ, "n/a", "n/a",
-              "~1", "", "n/a");
-  std::printf("(X ukf%%: filtered X std relative to X; lag in steps)\n");
+  return cases;
+}
+
+bool IsPaperCase(const TableCase& c) {
+  return c.noise == NoiseModel::kUniform && c.r_px2 == kPaperR && c.steps == kPaperSteps &&
+         !c.no_process_noise;
+}
+
+PaperExperimentOptions CaseOptions(const PaperExperimentOptions& base, const TableCase& c) {
+  PaperExperimentOptions o = base;
+  o.noise = c.noise;
+  o.r_px2 = c.r_px2;
+  o.steps = c.steps;
+  if (c.no_process_noise) o.q_z_m2 = o.q_x_m2 = 0.0;
+  return o;
+}
+
+void PrintAssumptions(const SimArguments& a) {
+  const auto& e = a.experiment;
+  const auto camera = xhmap::ukf::PaperCamera(e);
+  std::printf("Paper section 2.5: static point, constant-position UKF [Z, X], %s sigma points\n",
+              xhmap::ukf::ToString(e.sigma_points.scheme));
+  std::printf("from the paper: d = %.1f px, u = %.1f px, Z = %.4f m, %g%% noise, R = 0.01, 0.1\n",
+              e.disparity_px, e.column_px, e.depth_m, 100.0 * e.noise_fraction);
+  std::printf(
+      "assumed (see --help):\n"
+      "  B = %.3f m (the paper gives neither f nor B), so f = d Z / B = %.1f px (f B = %.3f px m)\n"
+      "  cx = %.1f px, so the true X = (u - cx) Z / f = %.5f m\n"
+      "  Q = diag(%g, %g) m^2 per step%s\n"
+      "  noise: 'gaussian' = sd %g%% of the value; 'uniform' = value * U(-%g%%, +%g%%), fitted:\n"
+      "  the reading whose raw Z sd is the paper's 0.040 m\n"
+      "  x0 = the first measurement triangulated, P0 = diag(J Rn J^T) of the simulated noise\n"
+      "  lag = first step from which the RMSE of Z over the runs stays within 2x its\n"
+      "  steady-state value (RMS over the second half)\n",
+      camera.baseline_m, camera.focal_px, camera.focal_px * camera.baseline_m, camera.cx_px,
+      xhmap::ukf::PaperTruthLateral(e), e.q_z_m2, e.q_x_m2,
+      e.q_z_m2 == PaperExperimentOptions{}.q_z_m2 && e.q_x_m2 == PaperExperimentOptions{}.q_x_m2
+          ? ", fitted: the value for which uniform noise,\n  R = 0.1, 100 steps gave seed 1 "
+            "the paper's ratio 0.0105 / 0.040"
+          : "",
+      100.0 * e.noise_fraction, 50.0 * e.noise_fraction, 50.0 * e.noise_fraction);
+  std::printf(
+      "Every figure is over %d runs (seeds %llu to %llu): mean +- sd, the 95%% interval of the\n"
+      "mean (mean -+ 1.96 sd / sqrt(runs)) and the 2.5..97.5%% range of single runs;\n"
+      "\"seed %llu\" is that one run alone. Standard deviations over each run's steps [m];\n"
+      "ratio = filtered / raw.\n\n",
+      a.runs, static_cast<unsigned long long>(a.seed),
+      static_cast<unsigned long long>(a.seed + a.runs - 1),
+      static_cast<unsigned long long>(a.seed));
+}
+
+std::string CaseLabel(const TableCase& c) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%-8s %4.2f %7s %5d", xhmap::ukf::ToString(c.noise), c.r_px2,
+                c.no_process_noise ? "0" : "Q", c.steps);
+  return buffer;
+}
+
+void PrintPaperComparison(const xhmap::ukf::PaperTableRow& row) {
+  const double paper = kPaperFilteredStdZ / kPaperRawStdZ;
+  const auto& r = row.ratio_z;
+  const auto where = [](double v, double lo, double hi) {
+    return v < lo ? "below" : v > hi ? "above" : "inside";
+  };
+  std::printf(
+      "  ^ paper (quoted), R = %.2f, %d steps: std Z raw %.4f, ukf %.4f, ratio %.3f: %s the\n"
+      "    95%% interval of the mean of the row above, %s its range of single runs\n",
+      kPaperR, kPaperSteps, kPaperRawStdZ, kPaperFilteredStdZ, paper,
+      where(paper, r.mean_low, r.mean_high), where(paper, r.runs_low, r.runs_high));
+}
+
+int Run(const SimArguments& a) {
+  PrintAssumptions(a);
+  const std::vector<TableCase> cases = TableCases();
+  std::vector<xhmap::ukf::PaperTableRow> rows;
+  std::vector<PaperRun> singles;
+  for (const TableCase& c : cases) {
+    const PaperExperimentOptions o = CaseOptions(a.experiment, c);
+    rows.push_back(xhmap::ukf::RunPaperTableRow(o, a.seed, a.runs));
+    singles.push_back(xhmap::ukf::RunPaperExperiment(o, a.seed));
+  }
+  std::printf(
+      "Z (Q column: Q as above, or 0)\n%-8s %4s %7s %5s | %-17s %-17s | %-15s %-16s %-16s | %6s "
+      "%4s\n",
+      "noise", "R", "Q", "steps", "std Z raw", "std Z ukf", "ratio", "mean 95%", "runs 95%", "seed",
+      "lag");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& row = rows[i];
+    const PaperRun& one = singles[i];
+    std::printf("%s | %-17s %-17s | %-15s %-16s %-16s | %6.3f %4d%s\n", CaseLabel(cases[i]).c_str(),
+                MeanSd(row.raw_std_z, 4).c_str(), MeanSd(row.ukf_std_z, 4).c_str(),
+                MeanSd(row.ratio_z, 3).c_str(),
+                Interval(row.ratio_z.mean_low, row.ratio_z.mean_high, 3).c_str(),
+                Interval(row.ratio_z.runs_low, row.ratio_z.runs_high, 3).c_str(),
+                xhmap::ukf::SampleStandardDeviation(one.filtered_z_m) /
+                    xhmap::ukf::SampleStandardDeviation(one.raw_z_m),
+                row.convergence.lag_steps, row.refused_steps > 0 ? "  (steps refused!)" : "");
+    if (IsPaperCase(cases[i])) PrintPaperComparison(row);
+  }
+  std::printf(
+      "\nX (the paper quotes no X figures; X ukf%% = mean std X ukf / |true X|)\n"
+      "%-8s %4s %7s %5s | %-21s %-21s | %-15s %-16s | %6s\n",
+      "noise", "R", "Q", "steps", "std X raw", "std X ukf", "ratio", "mean 95%", "X ukf%");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& row = rows[i];
+    std::printf("%s | %-21s %-21s | %-15s %-16s | %5.2f%%\n", CaseLabel(cases[i]).c_str(),
+                MeanSd(row.raw_std_x, 6).c_str(), MeanSd(row.ukf_std_x, 6).c_str(),
+                MeanSd(row.ratio_x, 3).c_str(),
+                Interval(row.ratio_x.mean_low, row.ratio_x.mean_high, 3).c_str(),
+                100.0 * row.ukf_std_x.mean / std::abs(singles[i].truth_x_m));
+  }
 
   if (a.out_dir.empty()) {
     std::printf("\nno --out DIR: figures not written\n");
@@ -229,6 +326,7 @@ int Run(const SimArguments& a) {
   std::filesystem::create_directories(a.out_dir, error);
   if (error) throw std::runtime_error("cannot create " + a.out_dir + ": " + error.message());
   const std::string dir = a.out_dir + "/";
+  const auto camera = xhmap::ukf::PaperCamera(a.experiment);
   PaperExperimentOptions o = a.experiment;
   o.steps = 100;
   o.r_px2 = 0.01;
