@@ -8,7 +8,7 @@ import subprocess
 import unittest
 
 from xhmap_testing import domains, probe
-from xhmap_testing.probe import Diag, Grid, ProbeFormatError, Ready, Tracks
+from xhmap_testing.probe import Cells, Diag, Disparity, Grid, ProbeFormatError, Ready, Tracks
 
 PROBE_SOURCE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "services",
                             "service_probe.cpp")
@@ -40,7 +40,26 @@ class PrintedFormTest(unittest.TestCase):
         cls.formats = printf_formats()
 
     def test_the_probe_prints_the_forms_this_parser_reads(self):
-        self.assertEqual(set(self.formats), {"GRID", "TRACKS", "ITEM", "DIAG"})
+        self.assertEqual(set(self.formats),
+                         {"GRID", "TRACKS", "ITEM", "DIAG", "CELLS", "DISPARITY"})
+
+    def test_a_cells_line(self):
+        line = c_format(self.formats["CELLS"], 1765432100, 5000000, 0.1, 6000, 300, 100)
+        self.assertEqual(line, "CELLS stamp=1765432100.005000000 resolution=0.1000 unknown=6000 "
+                               "free=300 occupied=100")
+        self.assertEqual(probe.parse_line(line),
+                         Cells("1765432100.005000000", 0.1, 6000, 300, 100))
+        with self.assertRaises(ProbeFormatError):
+            probe.parse_line(line.replace("free=300", "free=x"))
+
+    def test_a_disparity_line(self):
+        line = c_format(self.formats["DISPARITY"], 7, 123, 1228944, 640, 480, 486.0, 0.12)
+        self.assertEqual(line, "DISPARITY stamp=7.000000123 bytes=1228944 size=640x480 f=486.000 "
+                               "t=0.1200")
+        self.assertEqual(probe.parse_line(line),
+                         Disparity("7.000000123", 1228944, 640, 480, 486.0, 0.12))
+        with self.assertRaises(ProbeFormatError):
+            probe.parse_line(line.replace("f=486.000", "f=nan?"))
 
     def test_a_grid_line(self):
         line = c_format(self.formats["GRID"], 17, 1765432100, 5000000, 3, 4, 3, 3, 80, 80, 12)

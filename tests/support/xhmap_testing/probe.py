@@ -5,6 +5,8 @@ parsed into records. One line per record:
   GRID n=K stamp=SEC.NANOSEC occupied=A/B free=C/D size=WxH outside=E
   TRACKS n=K ID:X:Y ...
   DIAG name=NAME level=L tilt=T bad=N rate=R | KEY=VALUE ...
+  CELLS stamp=SEC.NANOSEC resolution=R unknown=U free=F occupied=O  (--cells)
+  DISPARITY stamp=SEC.NANOSEC bytes=B size=WxH f=F t=T            (--disparity)
 
 (in a DIAG line the probe writes the values' spaces, and the tilt's, as
 '_'). Lines that start with another word are not the probe's records (DDS
@@ -52,6 +54,29 @@ class Tracks:
 
 
 @dataclass(frozen=True)
+class Cells:
+    """The cell counts of the grid the GRID line before it described."""
+
+    stamp: str  # SEC.NANOSEC as printed, exact
+    resolution: float  # [m]
+    unknown: int
+    free: int
+    occupied: int
+
+
+@dataclass(frozen=True)
+class Disparity:
+    """One disparity frame the probe took."""
+
+    stamp: str  # SEC.NANOSEC as printed, exact
+    size_bytes: int  # serialized
+    width: int
+    height: int
+    focal_px: float
+    baseline_m: float
+
+
+@dataclass(frozen=True)
 class Diag:
     """One DiagnosticStatus; 'values' holds all its key/value pairs."""
 
@@ -81,12 +106,18 @@ _FORMS = {
                        r"size=(\d+)x(\d+) outside=(\d+)"),
     "TRACKS": re.compile(r"TRACKS n=(\d+)((?: \d+:[^\s:]+:[^\s:]+)*)"),
     "DIAG": re.compile(r"DIAG name=(\S+) level=(-?\d+) tilt=(\S*) bad=(.*?) rate=(.*?) \|(.*)"),
+    "CELLS": re.compile(r"CELLS stamp=(-?\d+\.\d{9}) resolution=(\S+) unknown=(\d+) free=(\d+) "
+                        r"occupied=(\d+)"),
+    "DISPARITY": re.compile(r"DISPARITY stamp=(-?\d+\.\d{9}) bytes=(\d+) size=(\d+)x(\d+) "
+                            r"f=(\S+) t=(\S+)"),
 }
 _EXPECTED = {
     "READY": "READY WHAT",
     "GRID": "GRID n=K stamp=SEC.NANOSEC occupied=A/B free=C/D size=WxH outside=E",
     "TRACKS": "TRACKS n=K ID:X:Y ...",
     "DIAG": "DIAG name=NAME level=L tilt=T bad=N rate=R |[ KEY=VALUE]...",
+    "CELLS": "CELLS stamp=SEC.NANOSEC resolution=R unknown=U free=F occupied=O",
+    "DISPARITY": "DISPARITY stamp=SEC.NANOSEC bytes=B size=WxH f=F t=T",
 }
 _DIAG_VALUE = re.compile(r" ([\w.]+)=(\S*)")
 
@@ -120,6 +151,14 @@ def parse_line(line):
             except ValueError:
                 raise _malformed(line, word, "track %r" % item) from None
         return Tracks(int(m.group(1)), positions)
+    try:
+        if word == "CELLS":
+            return Cells(m.group(1), float(m.group(2)), *(int(v) for v in m.groups()[2:]))
+        if word == "DISPARITY":
+            return Disparity(m.group(1), int(m.group(2)), int(m.group(3)), int(m.group(4)),
+                             float(m.group(5)), float(m.group(6)))
+    except ValueError:
+        raise _malformed(line, word, "not a number") from None
     return Diag(m.group(1), int(m.group(2)), m.group(3), m.group(4), m.group(5),
                 dict(_DIAG_VALUE.findall(m.group(6))))
 
