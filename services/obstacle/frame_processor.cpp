@@ -83,6 +83,8 @@ FrameOutcome FrameProcessor::Process(const cv::Mat& disparity,
   tracker_result_ = tracker_.Step(stamp_s, geometry, detections_);
   if (tracker_result_.status != tracking::FrameStatus::kOk) ++tracker_refused_frames_;
   if (tracker_result_.reset) ++tracker_resets_;
+  track_births_ += static_cast<std::uint64_t>(tracker_result_.born);
+  track_deaths_ += static_cast<std::uint64_t>(tracker_result_.deleted);
   if (publish_tracks_) ToObstacleArrayMessage(tracker_.tracks(), header_, tracks_msg_);
   ++frames_;
   return FrameOutcome::kPublished;

@@ -65,6 +65,8 @@ class FrameProcessor {
   // Roll rotation the pipeline applied [rad] (measured minus calibrated).
   double roll_compensation_rad() const { return roll_compensation_rad_; }
   const tracking::FrameResult& tracker_result() const { return tracker_result_; }
+  // The tracks after the last Process call, tentative ones included.
+  const tracking::Tracker& tracker() const { return tracker_; }
   // Why the last refused frame was refused.
   const std::string& refusal() const { return refusal_; }
 
@@ -76,6 +78,9 @@ class FrameProcessor {
   std::uint64_t tracker_refused_frames() const { return tracker_refused_frames_; }
   // Times the tracker started again after the clock jumped back.
   std::uint64_t tracker_resets() const { return tracker_resets_; }
+  // Tracks started and deleted.
+  std::uint64_t track_births() const { return track_births_; }
+  std::uint64_t track_deaths() const { return track_deaths_; }
 
  private:
   bool publish_xhmap_;
@@ -101,6 +106,8 @@ class FrameProcessor {
   std::uint64_t refused_frames_ = 0;
   std::uint64_t tracker_refused_frames_ = 0;
   std::uint64_t tracker_resets_ = 0;
+  std::uint64_t track_births_ = 0;
+  std::uint64_t track_deaths_ = 0;
 };
 
 }  // namespace xhmap::obstacle

@@ -229,6 +229,10 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
   EXPECT_GE(TrackNear(tracks, 3.888, -(150 - 319.5) * 3.888 / 486.0, 0.3), 0) << "box B";
   EXPECT_GT(OccupiedCells(processor.grid_message()), 0);
   EXPECT_EQ(processor.grid_message().header().frame_id(), "base_link");
+  // Two boxes, both alive: two births at least, and births - deaths live.
+  EXPECT_GE(processor.track_births(), 2u);
+  EXPECT_EQ(processor.track_births() - processor.track_deaths(),
+            processor.tracker().tracks().size());
 }
 
 TEST(FrameProcessorTest, FillsTheMessagesOfTheFrame) {

@@ -308,6 +308,19 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   s.Add("pipeline_errors", processor_.refused_frames());
   s.Add("tracker_refused_frames", processor_.tracker_refused_frames());
   s.Add("tracker_resets", processor_.tracker_resets());
+  // Track quality: confirmed and coasting (occluded or merged) tracks of the
+  // last frame, births and deaths since the last report, per minute.
+  int confirmed = 0;
+  int coasting = 0;
+  for (const auto& track : processor_.tracker().tracks()) {
+    confirmed += track.confirmed ? 1 : 0;
+    coasting += track.coasting ? 1 : 0;
+  }
+  s.Add("tracks_confirmed", static_cast<std::uint64_t>(confirmed));
+  s.Add("tracks_coasting", static_cast<std::uint64_t>(coasting));
+  const double per_minute = dt > 0 ? 60.0 / dt : 0.0;
+  s.Add("track_births_per_min", (processor_.track_births() - births_at_report_) * per_minute);
+  s.Add("track_deaths_per_min", (processor_.track_deaths() - deaths_at_report_) * per_minute);
   s.Add("reader_resets", reader_resets_);
   s.Add("resident_mb", service::ResidentMegabytes());
   s.Add("samples_lost", participant_.events().samples_lost.load());
@@ -319,6 +332,8 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   diagnostics_.Publish(s, now);
   reported_tilt_live_ = tilt.live;
   frames_at_report_ = frames;
+  births_at_report_ = processor_.track_births();
+  deaths_at_report_ = processor_.track_deaths();
   latency_sum_s_ = processing_sum_s_ = 0.0;
   latency_count_ = 0;
   last_report_ = now;

@@ -103,6 +103,8 @@ class ObstacleNode {
 
   // Counters for diagnostics (the per-frame ones are the processor's).
   std::uint64_t frames_at_report_ = 0;
+  std::uint64_t births_at_report_ = 0;
+  std::uint64_t deaths_at_report_ = 0;
   std::uint64_t dropped_ = 0;  // valid frames superseded before processing
   std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_disparity_{};
   std::array<std::uint64_t, static_cast<int>(BadSample::kCount)> bad_imu_{};

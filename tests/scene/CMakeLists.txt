@@ -5,3 +5,11 @@ xhmap_add_gtest(NAME xhmap_xh_scene_test
   SOURCES xh_scene_test.cpp
   LIBRARIES xhmap_xh_pictures xhmap_scene_testing
   TIMEOUT 300)
+
+# The tracker on 60 s of the demo scene with the shipped configuration.
+xhmap_add_gtest(NAME xhmap_tracking_scene_test
+  SOURCES tracking_scene_test.cpp
+  LIBRARIES xhmap_obstacle_frame xhmap_obstacle_options xhmap_scene_options xhmap_camera_options
+  TIMEOUT 900)
+target_compile_definitions(xhmap_tracking_scene_test PRIVATE
+  XHMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,6 +31,9 @@ const Eigen::Matrix2d& OpticalToBase() {
   return t;
 }
 
+// The most a track's depth uncertainty widens "at the same depth" [m].
+constexpr double kMaxDepthSlackM = 0.3;
+
 }  // namespace
 
 void CheckTrackerOptions(const TrackerOptions& o) {
@@ -46,6 +49,7 @@ void CheckTrackerOptions(const TrackerOptions& o) {
   Require(o.confirm_hits >= 1 && o.confirm_hits <= o.confirm_window, "confirm_hits",
           "must be in [1, confirm_window]");
   Require(o.max_misses >= 1, "max_misses", "must be >= 1");
+  Require(o.max_coasting_misses >= o.max_misses, "max_coasting_misses", "must be >= max_misses");
   Require(std::isfinite(o.size_smoothing) && o.size_smoothing > 0.0 && o.size_smoothing <= 1.0,
           "size_smoothing", "must be in (0, 1]");
   Require(positive(o.min_depth_m), "min_depth_m", "must be > 0");
@@ -150,6 +154,24 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
   used_.assign(valid_.size(), 0);
   gated_.assign(valid_.size(), 0);
 
+  // A detection holding one confirmed track's centre and reaching into
+  // another's columns, both at its depth: merged, used by none.
+  for (std::size_t c = 0; c < valid_.size(); ++c) {
+    int centres = 0;
+    int reached = 0;
+    for (const Track& t : tracks_) {
+      if (t.remove || !t.predicted || !t.confirmed) continue;
+      const Detection& d = detections[valid_[c]];
+      if (CoverOfTrack(d, t, camera) != Cover::kSameDepth) continue;
+      ++reached;
+      if (CoverOfTrack(d, t, camera, /*centre_only=*/true) == Cover::kSameDepth) ++centres;
+    }
+    if (centres >= 1 && reached >= 2) {
+      used_[c] = 1;
+      ++result.merged_detections;
+    }
+  }
+
   // Confirmed tracks take their detections first; tentative tracks share
   // what is left, so a young duplicate cannot starve an established track.
   const int rows = static_cast<int>(tracks_.size());
@@ -190,7 +212,18 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
         static_cast<int>(std::bitset<32>(t.history).count()) >= options_.confirm_hits) {
       t.confirmed = true;
     }
-    if (t.misses >= options_.max_misses || (!t.confirmed && t.frames >= options_.confirm_window)) {
+    t.coasting = false;
+    if (!hit && t.confirmed && t.predicted) {
+      for (int v : valid_) {
+        if (CoverOfTrack(detections[v], t, camera) != Cover::kNone) {
+          t.coasting = true;
+          ++result.coasting;
+          break;
+        }
+      }
+    }
+    const int miss_limit = t.coasting ? options_.max_coasting_misses : options_.max_misses;
+    if (t.misses >= miss_limit || (!t.confirmed && t.frames >= options_.confirm_window)) {
       t.remove = true;
     }
   }
@@ -206,11 +239,19 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
       ++result.unassigned_in_gate;
       continue;
     }
+    const Detection& d = detections[valid_[c]];
+    const bool merged = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
+      return t.coasting && CoverOfTrack(d, t, camera) == Cover::kSameDepth;
+    });
+    if (merged) {
+      ++result.unassigned_merged;
+      continue;
+    }
     if (static_cast<int>(tracks_.size()) >= options_.max_tracks) {
       ++result.dropped_detections;
       continue;
     }
-    if (Birth(detections[valid_[c]], time_s, camera)) {
+    if (Birth(d, time_s, camera)) {
       ++result.born;
     } else {
       ++result.filter_failures;
@@ -286,6 +327,30 @@ bool Tracker::Birth(const Detection& d, double time_s, const geometry::StereoInt
   return true;
 }
 
+ImageFootprint Tracker::PredictedFootprint(const Track& t) const {
+  ImageFootprint f;
+  f.d_px = t.prediction.mean[0];
+  f.u_px = t.prediction.mean[1];
+  f.width_m = t.width_m;
+  f.depth_m = t.depth_m;
+  return f;
+}
+
+Cover Tracker::CoverOfTrack(const Detection& d, const Track& t,
+                            const geometry::StereoIntrinsics& camera, bool centre_only) const {
+  ImageFootprint track = PredictedFootprint(t);
+  if (centre_only) track.width_m = 0.0;
+  // Three standard deviations of the predicted depth (sigma_Z = Z^2 / (f B)
+  // sigma_d), at most kMaxDepthSlackM: a long coasting track's spread would
+  // otherwise put it at every depth.
+  const double fb = camera.focal_px * camera.baseline_m;
+  const double z = fb / track.d_px;
+  const double slack_m = std::min(
+      kMaxDepthSlackM, 3.0 * z * z / fb * std::sqrt(std::max(t.prediction.covariance(0, 0), 0.0)));
+  return CoverOf({d.u_px, d.d_px, d.width_m, d.depth_m}, track, camera.focal_px, camera.baseline_m,
+                 slack_m);
+}
+
 void Tracker::Publish(double time_s) {
   output_.clear();
   const Eigen::Matrix2d& T = OpticalToBase();
@@ -304,6 +369,7 @@ void Tracker::Publish(double time_s) {
     o.consecutive_misses = t.misses;
     o.age_s = time_s - t.first_time_s;
     o.confirmed = t.confirmed;
+    o.coasting = t.coasting;
     output_.push_back(o);
   }
 }

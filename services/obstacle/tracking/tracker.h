@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "services/obstacle/tracking/assignment.h"
+#include "services/obstacle/tracking/occlusion.h"
 #include "services/obstacle/ukf/sigma_points.h"
 #include "services/obstacle/ukf/stereo_models.h"
 
@@ -33,9 +34,17 @@ struct TrackerOptions {
   // Squared Mahalanobis distance in (d, u) beyond which a detection cannot
   // belong to a track: chi-square with 2 degrees of freedom, 9.21 = 99%.
   double gate_chi2 = 9.21;
-  int confirm_hits = 3;         // M: a track is confirmed after M hits ...
-  int confirm_window = 5;       // N: ... within its first N frames (<= 32), else deleted
-  int max_misses = 5;           // K: deleted after K frames in a row without a detection
+  int confirm_hits = 3;    // M: a track is confirmed after M hits ...
+  int confirm_window = 5;  // N: ... within its first N frames (<= 32), else deleted
+  int max_misses = 5;      // K: deleted after K frames in a row without a detection
+  // A confirmed track missed while a detection covers its predicted columns,
+  // nearer (an occluder) or at its depth (two obstacles merged into one
+  // group), coasts: it is deleted only after this many misses in a row
+  // (>= max_misses), and a detection merged with it starts no new track. A
+  // detection holding the predicted centres of two or more confirmed tracks
+  // at its depth is theirs merged: it updates none of them (its centroid
+  // lies between them), and they coast.
+  int max_coasting_misses = 50;
   double size_smoothing = 0.3;  // weight of a new detection's size, in (0, 1]
   double min_depth_m = 0.05;    // [m] depth below which the model refuses a state
   int max_tracks = 64;          // detections beyond it start no track
@@ -65,6 +74,7 @@ struct TrackedObstacle {
   int consecutive_misses = 0;  // frames since the last one
   double age_s = 0.0;          // since the first detection
   bool confirmed = false;
+  bool coasting = false;  // missed in the last frame while a detection covered it
 };
 
 enum class FrameStatus {
@@ -84,6 +94,9 @@ struct FrameResult {
   int deleted = 0;              // tracks removed
   int rejected_detections = 0;  // non-finite values, d <= 0 or negative size
   int unassigned_in_gate = 0;   // unassociated, inside a track's gate: no birth
+  int unassigned_merged = 0;    // unassociated, merged with a coasting track: no birth
+  int merged_detections = 0;    // held two or more confirmed tracks: used by none
+  int coasting = 0;             // confirmed tracks missed but covered (see max_coasting_misses)
   int dropped_detections = 0;   // unassociated but no room for a new track
   int filter_failures = 0;      // filter steps refused (see ukf::Status)
   bool reset = false;           // time jumped back: the tracks were dropped first
@@ -130,12 +143,19 @@ class Tracker {
     double width_m = 0.0;
     double depth_m = 0.0;
     bool confirmed = false;
+    bool coasting = false;  // missed this frame while a detection covered it
     bool remove = false;
   };
 
   // Assigns the free detections to the confirmed or to the tentative tracks.
   void Assign(const Detection* detections, bool confirmed);
   bool Birth(const Detection& detection, double time_s, const geometry::StereoIntrinsics& camera);
+  // Where the track's prediction puts it in this frame's image.
+  ImageFootprint PredictedFootprint(const Track& track) const;
+  // How 'detection' covers the predicted track (see CoverOf); with
+  // 'centre_only', how it covers the track's centre column.
+  Cover CoverOfTrack(const Detection& detection, const Track& track,
+                     const geometry::StereoIntrinsics& camera, bool centre_only = false) const;
   void Publish(double time_s);
 
   TrackerOptions options_;

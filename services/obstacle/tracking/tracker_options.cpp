@@ -1,5 +1,6 @@
 #include "services/obstacle/tracking/tracker_options.h"
 
+#include <algorithm>
 #include <string>
 
 namespace xhmap::tracking {
@@ -48,6 +49,13 @@ TrackerOptions CreateTrackerOptions(const Dictionary& d) {
                       ", expected at most confirm_window = " + std::to_string(o.confirm_window));
   }
   o.max_misses = d.GetInt("max_misses", defaults.max_misses, {1, 1000});
+  o.max_coasting_misses = d.GetInt(
+      "max_coasting_misses", std::max(defaults.max_coasting_misses, o.max_misses), {1, 100000});
+  if (o.max_coasting_misses < o.max_misses) {
+    throw d.Error("max_coasting_misses",
+                  "got " + std::to_string(o.max_coasting_misses) +
+                      ", expected at least max_misses = " + std::to_string(o.max_misses));
+  }
   o.size_smoothing = d.GetDouble("size_smoothing", defaults.size_smoothing, {kTiny, 1.0});
   o.min_depth_m = d.GetDouble("min_depth_m", defaults.min_depth_m, {kTiny, 100.0});
   o.max_tracks = d.GetInt("max_tracks", defaults.max_tracks, {1, 100000});

@@ -34,7 +34,8 @@ TEST(TrackerOptionsTest, ReadsEveryKey) {
       "sigma_points: {scheme: merwe, alpha: 0.5, beta: 2, kappa: 0}\n"
       "disparity_std_px: 0.3\ncolumn_std_px: 1.5\nacceleration_std_mps2: 0.4\n"
       "initial_velocity_std_mps: 2\ngate_chi2: 13.8\nconfirm_hits: 2\nconfirm_window: 4\n"
-      "max_misses: 7\nsize_smoothing: 0.5\nmin_depth_m: 0.2\nmax_tracks: 10\n"
+      "max_misses: 7\nmax_coasting_misses: 9\nsize_smoothing: 0.5\nmin_depth_m: 0.2\nmax_tracks: "
+      "10\n"
       "max_detections: 20\n");
   const TrackerOptions o = CreateTrackerOptions(d);
   EXPECT_NO_THROW(d.CheckAllKeysUsed());
@@ -48,6 +49,7 @@ TEST(TrackerOptionsTest, ReadsEveryKey) {
   EXPECT_EQ(o.confirm_hits, 2);
   EXPECT_EQ(o.confirm_window, 4);
   EXPECT_EQ(o.max_misses, 7);
+  EXPECT_EQ(o.max_coasting_misses, 9);
   EXPECT_NEAR(o.size_smoothing, 0.5, kPrecision);
   EXPECT_NEAR(o.min_depth_m, 0.2, kPrecision);
   EXPECT_EQ(o.max_tracks, 10);
@@ -68,6 +70,21 @@ TEST(TrackerOptionsTest, ErrorsNameTheKey) {
   EXPECT_NE(LoadError("tracking: {gate_chi: 9}\n").find("tracking.gate_chi: unknown key"),
             std::string::npos);
   EXPECT_EQ(LoadError("tracking: {max_misses: 3}\n"), "");
+  EXPECT_EQ(LoadError("tracking: {max_misses: 7, max_coasting_misses: 7}\n"), "");
+  EXPECT_NE(LoadError("tracking: {max_misses: 7, max_coasting_misses: 6}\n")
+                .find("tracking.max_coasting_misses: got 6, expected at least max_misses = 7"),
+            std::string::npos);
+}
+
+// Without the key, coasting lasts at least as long as a plain miss.
+TEST(TrackerOptionsTest, CoastingFollowsALargerMissLimit) {
+  const TrackerOptions defaults;
+  EXPECT_EQ(
+      CreateTrackerOptions(config::Dictionary::LoadString("max_misses: 3\n")).max_coasting_misses,
+      defaults.max_coasting_misses);
+  EXPECT_EQ(
+      CreateTrackerOptions(config::Dictionary::LoadString("max_misses: 80\n")).max_coasting_misses,
+      80);
 }
 
 }  // namespace

@@ -69,8 +69,7 @@ TEST(PaperMonteCarloTest, DisjointSeedBlocksAgreeWithinTheirIntervals) {
   const double se_a = (a.ratio_z.mean_high - a.ratio_z.mean_low) / (2 * 1.959963984540054);
   const double se_b = (b.ratio_z.mean_high - b.ratio_z.mean_low) / (2 * 1.959963984540054);
   EXPECT_NEAR(se_a, a.ratio_z.sd / std::sqrt(200.0), kPrecision);
-  EXPECT_LT(std::abs(a.ratio_z.mean - b.ratio_z.mean),
-            1.959963984540054 * std::hypot(se_a, se_b));
+  EXPECT_LT(std::abs(a.ratio_z.mean - b.ratio_z.mean), 1.959963984540054 * std::hypot(se_a, se_b));
   // Single runs spread far wider than the mean's interval.
   EXPECT_GT(a.ratio_z.runs_high - a.ratio_z.runs_low,
             5.0 * (a.ratio_z.mean_high - a.ratio_z.mean_low));

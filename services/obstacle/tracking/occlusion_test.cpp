@@ -1,0 +1,160 @@
+#include "services/obstacle/tracking/occlusion.h"
+
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "services/obstacle/tracking/tracker.h"
+
+namespace xhmap::tracking {
+namespace {
+
+constexpr double kFocalPx = 486.0;
+constexpr double kBaselineM = 0.12;
+constexpr double kFb = kFocalPx * kBaselineM;
+
+double DisparityAt(double z_m) { return kFb / z_m; }
+
+// A track 2.916 m ahead (d = 20 px) at column 300, 0.5 m wide (41.7 px
+// either side), 0.3 m deep.
+const ImageFootprint kTrack{300.0, 20.0, 0.5, 0.3};
+constexpr double kSlackM = 0.1;
+
+Cover CoverBy(const ImageFootprint& detection) {
+  return CoverOf(detection, kTrack, kFocalPx, kBaselineM, kSlackM);
+}
+
+TEST(OcclusionTest, ColumnsOverlapUpToTheTwoHalfWidths) {
+  // A nearer detection (d = 30 px) 0.5 m wide: 62.5 px either side; with
+  // the track's 41.67 px the centres may be 104.17 px apart.
+  EXPECT_EQ(CoverBy({300.0 + 104.1, 30.0, 0.5, 0.3}), Cover::kInFront);
+  EXPECT_EQ(CoverBy({300.0 - 104.1, 30.0, 0.5, 0.3}), Cover::kInFront);
+  EXPECT_EQ(CoverBy({300.0 + 104.2, 30.0, 0.5, 0.3}), Cover::kNone);
+  EXPECT_EQ(CoverBy({300.0 - 104.2, 30.0, 0.5, 0.3}), Cover::kNone);
+}
+
+TEST(OcclusionTest, DepthsOverlapUpToHalfTheExtentsAndTheSlack) {
+  // Half of 0.3 + 0.3 plus 0.1 m of slack: 0.4 m either way.
+  const double z = kFb / kTrack.d_px;
+  EXPECT_EQ(CoverBy({300.0, 20.0, 0.5, 0.3}), Cover::kSameDepth);
+  EXPECT_EQ(CoverBy({300.0, DisparityAt(z - 0.399), 0.5, 0.3}), Cover::kSameDepth);
+  EXPECT_EQ(CoverBy({300.0, DisparityAt(z - 0.401), 0.5, 0.3}), Cover::kInFront);
+  EXPECT_EQ(CoverBy({300.0, DisparityAt(z + 0.399), 0.5, 0.3}), Cover::kSameDepth);
+  // Behind the track it hides nothing.
+  EXPECT_EQ(CoverBy({300.0, DisparityAt(z + 0.401), 0.5, 0.3}), Cover::kNone);
+}
+
+TEST(OcclusionTest, NoDisparityCoversNothing) {
+  EXPECT_EQ(CoverBy({300.0, 0.0, 0.5, 0.3}), Cover::kNone);
+  EXPECT_EQ(CoverOf({300.0, 20.0, 0.5, 0.3}, {300.0, 0.0, 0.5, 0.3}, kFocalPx, kBaselineM, 0.1),
+            Cover::kNone);
+}
+
+// Frames of static obstacles in the optical frame, detected exactly.
+class CoastingTest : public ::testing::Test {
+ protected:
+  static TrackerOptions Options() {
+    TrackerOptions o;
+    o.max_misses = 4;
+    o.max_coasting_misses = 8;
+    o.acceleration_std_mps2 = 0.1;
+    return o;
+  }
+  // (x, z) [m] of the optical frame, width and depth [m].
+  static Detection At(double x_m, double z_m, double width_m = 0.4, double depth_m = 0.3) {
+    return {kFocalPx * x_m / z_m + 319.5, kFb / z_m, width_m, depth_m, 100};
+  }
+  FrameResult Frame(const std::vector<Detection>& detections) {
+    const double t = frame_++ / 10.0;
+    return tracker_.Step(t, {kFocalPx, kBaselineM, 319.5}, detections);
+  }
+  const TrackedObstacle* Track(std::uint64_t id) const {
+    for (const auto& t : tracker_.tracks()) {
+      if (t.id == id) return &t;
+    }
+    return nullptr;
+  }
+  Tracker tracker_{Options()};
+  int frame_ = 0;
+};
+
+TEST_F(CoastingTest, AnOccludedTrackCoastsAndKeepsItsId) {
+  const Detection bin = At(0.0, 4.0);
+  for (int i = 0; i < 5; ++i) Frame({bin});
+  ASSERT_NE(Track(1), nullptr);
+  ASSERT_TRUE(Track(1)->confirmed);
+  // A box nearer, in front of the bin: the bin is not seen.
+  const Detection box = At(0.1, 2.5);
+  for (int i = 0; i < 7; ++i) {
+    const FrameResult r = Frame({box});
+    ASSERT_NE(Track(1), nullptr) << "miss " << i + 1;
+    EXPECT_TRUE(Track(1)->coasting);
+    EXPECT_EQ(r.coasting, 1);
+  }
+  Frame({bin, box});
+  ASSERT_NE(Track(1), nullptr);
+  EXPECT_FALSE(Track(1)->coasting);
+  EXPECT_EQ(Track(1)->consecutive_misses, 0);
+}
+
+TEST_F(CoastingTest, CoastingEndsAtItsMissLimit) {
+  for (int i = 0; i < 5; ++i) Frame({At(0.0, 4.0)});
+  const Detection box = At(0.1, 2.5);
+  for (int i = 0; i < 7; ++i) Frame({box});
+  ASSERT_NE(Track(1), nullptr);
+  EXPECT_EQ(Track(1)->consecutive_misses, 7);
+  Frame({box});  // the eighth
+  EXPECT_EQ(Track(1), nullptr);
+}
+
+TEST_F(CoastingTest, AnUncoveredTrackIsDeletedAfterMaxMisses) {
+  for (int i = 0; i < 5; ++i) Frame({At(0.0, 4.0)});
+  // A box beside the bin, not in front of it.
+  const Detection box = At(1.5, 2.5);
+  for (int i = 0; i < 3; ++i) {
+    Frame({box});
+    ASSERT_NE(Track(1), nullptr);
+    EXPECT_FALSE(Track(1)->coasting);
+  }
+  Frame({box});
+  EXPECT_EQ(Track(1), nullptr);
+}
+
+TEST_F(CoastingTest, AMergedDetectionUpdatesNeitherTrackAndStartsNone) {
+  const Detection left = At(-0.25, 3.0, 0.3);
+  const Detection right = At(0.25, 3.0, 0.3);
+  for (int i = 0; i < 5; ++i) Frame({left, right});
+  ASSERT_EQ(tracker_.tracks().size(), 2u);
+  const Detection merged = At(0.0, 3.0, 0.8);
+  for (int i = 0; i < 6; ++i) {
+    const FrameResult r = Frame({merged});
+    EXPECT_EQ(r.merged_detections, 1);
+    EXPECT_EQ(r.associated, 0);
+    EXPECT_EQ(r.born, 0);
+    EXPECT_EQ(r.coasting, 2);
+  }
+  const FrameResult apart = Frame({left, right});
+  EXPECT_EQ(apart.associated, 2);
+  EXPECT_EQ(apart.born, 0);
+  ASSERT_NE(Track(1), nullptr);
+  ASSERT_NE(Track(2), nullptr);
+}
+
+TEST_F(CoastingTest, ANewObstacleInFrontOfACoastingTrackIsBorn) {
+  for (int i = 0; i < 5; ++i) Frame({At(0.0, 4.0)});
+  const FrameResult r = Frame({At(0.0, 2.0)});
+  EXPECT_EQ(r.born, 1);
+  EXPECT_EQ(r.coasting, 1);
+}
+
+TEST(CoastingOptionsTest, CoastingMayNotEndBeforeAPlainMiss) {
+  TrackerOptions o;
+  o.max_misses = 5;
+  o.max_coasting_misses = 5;
+  EXPECT_NO_THROW(CheckTrackerOptions(o));
+  o.max_coasting_misses = 4;
+  EXPECT_THROW(CheckTrackerOptions(o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace xhmap::tracking
