@@ -38,7 +38,8 @@ xhmap_add_library(NAME xhmap_xh_options SOURCES xh_options.cpp PUBLIC xhmap_xh x
 # Floor calibration from disparity files of an empty floor.
 add_executable(xhmap-calibrate calibrate_main.cpp)
 target_link_libraries(xhmap-calibrate PRIVATE
-  xhmap_xh_options xhmap_xh_pictures xhmap_disparity_io xhmap_program xhmap_command_line)
+  xhmap_xh_options xhmap_xh_pictures xhmap_disparity_options xhmap_progress xhmap_program
+  xhmap_command_line)
 xhmap_target_warnings(xhmap-calibrate)
 
 if(BUILD_TESTING)

@@ -13,10 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "services/common/disparity_io/disparity_io.h"
 #include "services/common/geometry/angles.h"
 #include "services/common/program/command_line.h"
+#include "services/common/program/disparity_options.h"
 #include "services/common/program/guarded_main.h"
+#include "services/common/program/progress.h"
 #include "services/obstacle/xh/floor_calibration.h"
 #include "services/obstacle/xh/stage_pictures.h"
 #include "services/obstacle/xh/xh_options.h"
@@ -34,9 +35,8 @@ constexpr int kExitNoFloor = 1;
 constexpr int kExitWrite = 3;
 constexpr int kExitOtherError = 4;
 
-// The largest --max-width and --max-height [px]: a 16384 x 16384 float frame
-// is 1 GiB.
-constexpr int kLargestSizeCapPx = 16384;
+// Without a terminal, a progress line every this many frames.
+constexpr std::size_t kProgressLineEvery = 10;
 
 constexpr char kDescription[] =
     "Fits the floor band v_floor(d) = base + increment (d - reference) +- spread\n"
@@ -55,9 +55,7 @@ struct Arguments {
   double cy = NAN;
   CalibrationOptions calibration;
   RollPitch tilt;
-  std::string format = "auto";
-  double scale16 = 1.0 / 256.0;
-  xhmap::io::ImageSizeLimit size_limit;
+  xhmap::program::DisparityFileOptions files;
   std::string output;
   std::string plot;
   bool quiet = false;
@@ -102,31 +100,7 @@ std::optional<int> Parse(int argc, char** argv, Arguments* a) {
                  "pitch of the camera during calibration, nose down + [rad], below 1 in "
                  "magnitude (0)")
       ->check(Finite());
-  app.add_option("--format", a->format, "auto, plain8, plain16, kitti or pfm")
-      ->check(CLI::Validator(
-          [](std::string& name) -> std::string {
-            try {
-              xhmap::io::ParseDisparityFormat(name);
-            } catch (const std::exception& e) {
-              return e.what();
-            }
-            return "";
-          },
-          ""))
-      ->capture_default_str();
-  app.add_option("--scale16", a->scale16, "disparity per count for plain16 (1/256)")
-      ->check(Positive());
-  const auto size_cap = xhmap::program::IntegerIn(1, kLargestSizeCapPx);
-  app.add_option("--max-width", a->size_limit.max_width_px,
-                 "largest frame width read [px]; a larger file is refused before it is decoded")
-      ->type_name("N")
-      ->check(size_cap)
-      ->capture_default_str();
-  app.add_option("--max-height", a->size_limit.max_height_px,
-                 "largest frame height read [px]; a larger file is refused before it is decoded")
-      ->type_name("N")
-      ->check(size_cap)
-      ->capture_default_str();
+  xhmap::program::AddDisparityFileOptions(app, &a->files);
   app.add_flag("--estimate-roll", a->calibration.estimate_roll,
                "find the camera's roll relative to the floor in the frames (the band is then "
                "fitted on the frames levelled by it)");
@@ -147,15 +121,6 @@ std::optional<int> Parse(int argc, char** argv, Arguments* a) {
     return xhmap::program::RefuseCommandLine(app, e.what());
   }
   return std::nullopt;
-}
-
-void Progress(std::size_t done, std::size_t total) {
-  constexpr int kWidth = 30;
-  const int filled = static_cast<int>(kWidth * done / total);
-  std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu frames", filled, "##############################",
-               kWidth - filled, "", done, total);
-  if (done == total) std::fputc('\n', stderr);
-  std::fflush(stderr);
 }
 
 void PrintFit(const CalibrationResult& r, const Arguments& a) {
@@ -181,26 +146,23 @@ void PrintFit(const CalibrationResult& r, const Arguments& a) {
 int Main(int argc, char** argv) {
   Arguments args;
   if (const auto status = Parse(argc, argv, &args)) return *status;
-  const xhmap::io::DisparityFormat format = xhmap::io::ParseDisparityFormat(args.format);
-
   FloorCalibrator calibrator(args.calibration);
-  cv::Size size;
+  xhmap::program::DisparityFileReader reader(args.files);
+  std::optional<xhmap::program::Progress> progress;
+  if (!args.quiet) {
+    progress = xhmap::program::Progress::OnStandardError(args.inputs.size(), kProgressLineEvery);
+  }
   try {
     for (std::size_t i = 0; i < args.inputs.size(); ++i) {
-      const cv::Mat frame =
-          xhmap::io::ReadDisparity(args.inputs[i], format, args.scale16, args.size_limit);
-      if (i == 0) size = frame.size();
-      if (frame.size() != size) {
-        throw std::runtime_error(args.inputs[i] + ": size differs from the first frame's");
-      }
-      calibrator.AddFrame(frame);
-      if (!args.quiet) Progress(i + 1, args.inputs.size());
+      calibrator.AddFrame(reader.Read(args.inputs[i]));
+      if (progress) progress->Update(i + 1);
     }
   } catch (const std::exception& e) {
-    if (!args.quiet) std::fputc('\n', stderr);
+    if (progress) progress->Finish();
     std::fprintf(stderr, "xhmap-calibrate: %s\n", e.what());
     return xhmap::program::kExitUsage;
   }
+  const cv::Size size = reader.size();
 
   StereoIntrinsics geometry;
   geometry.focal_px = args.focal;
