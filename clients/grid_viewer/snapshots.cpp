@@ -1,8 +1,8 @@
 #include "clients/grid_viewer/snapshots.h"
 
 #include <cmath>
-#include <cstdio>
-#include <stdexcept>
+
+#include "services/common/pictures/snapshots.h"
 
 namespace xhmap::clients {
 
@@ -29,24 +29,9 @@ void FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg,
   }
 }
 
-namespace {
-
-void WriteAtomically(const std::string& path, const cv::Mat& image) {
-  const std::string part = path + ".part.png";
-  pictures::WritePng(part, image);
-  if (std::rename(part.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot replace " + path);
-  }
-}
-
-}  // namespace
-
 void WriteSnapshots(const std::string& dir, const grid::OccupancyGrid& grid, const grid::XhMap* map,
                     const std::vector<pictures::TrackMark>& tracks) {
-  WriteAtomically(dir + "/grid.png", pictures::RenderOccupancyGrid(grid, {}, 6, tracks));
-  if (map != nullptr && map->layout.cells() > 0) {
-    WriteAtomically(dir + "/xhmap.png", pictures::RenderXhMap(*map));
-  }
+  pictures::WriteGridSnapshots(dir + "/grid.png", dir + "/xhmap.png", grid, map, {}, tracks);
 }
 
 }  // namespace xhmap::clients

@@ -1,7 +1,7 @@
 # PNG pictures for people of the plain grid and XH-map data: what clients
 # and the obstacle core's tools draw. OpenCV and the grid data only.
 xhmap_add_library(NAME xhmap_pictures
-  SOURCES drawing.cpp pictures.cpp
+  SOURCES drawing.cpp pictures.cpp snapshots.cpp
   PUBLIC xhmap_grid OpenCV::core
   PRIVATE OpenCV::imgproc OpenCV::imgcodecs)
 
