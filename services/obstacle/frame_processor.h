@@ -65,6 +65,11 @@ class FrameProcessor {
   // Roll rotation the pipeline applied [rad] (measured minus calibrated).
   double roll_compensation_rad() const { return roll_compensation_rad_; }
   const tracking::FrameResult& tracker_result() const { return tracker_result_; }
+  // The pipeline and its result of the last published frame (for pictures).
+  const xh::Pipeline& pipeline() const { return pipeline_; }
+  const xh::PipelineResult& pipeline_result() const { return pipeline_.result(); }
+  // Every live track, tentative ones included (see tracking::Tracker).
+  const std::vector<tracking::TrackedObstacle>& tracks() const { return tracker_.tracks(); }
   // Why the last refused frame was refused.
   const std::string& refusal() const { return refusal_; }
 

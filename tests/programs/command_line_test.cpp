@@ -38,6 +38,7 @@ std::vector<Program> Programs() {
   const std::string scene = "scene.yaml --out scene_out";
   const std::string filter = "--focal 500 --baseline 0.1";
   const std::string peer = "recv-grid --domain 1 --topic t";
+  const std::string detect = "--focal 486 --baseline 0.12 --output out a.pfm";
   std::vector<Program> programs = {
       {"camera", XHMAP_CAMERA_BINARY, "", kServiceOptions, kServiceBad},
       {"tilt", XHMAP_TILT_BINARY, "", kServiceOptions, kServiceBad},
@@ -93,6 +94,20 @@ std::vector<Program> Programs() {
         {calibrate + " --format tiff", "--format"},
         {calibrate + " --roll 1.5", "--roll"},
         {"--focal 486 --baseline 0.12 --output x.yaml", "DISPARITY"}}},
+      {"detect",
+       XHMAP_DETECT_BINARY,
+       detect,
+       {"--config", "--pipeline", "--output", "--summary", "--format", "--focal", "--baseline",
+        "--cx", "--cy", "--roll", "--pitch", "--rate", "--progress-every", "--disparity-format",
+        "--scale16", "--max-width", "--max-height", "INPUT"},
+       {{detect + " --format xml", "--format"},
+        {detect + " --focal 0", "--focal"},
+        {detect + " --rate 0", "--rate"},
+        {detect + " --max-height 0", "--max-height"},
+        {detect + " --disparity-format tiff", "--disparity-format"},
+        {detect + " --pitch 1.5", "--pitch"},
+        {"--focal 486 --baseline 0.12 a.pfm", "--output"},
+        {"--focal 486 --baseline 0.12 --output out", "INPUT"}}},
       {"scene",
        XHMAP_SCENE_BINARY,
        scene,
