@@ -70,6 +70,7 @@ xhmap_add_fuzzer(NAME disparity_pfm SOURCES disparity_pfm_fuzzer.cpp
                  LIBRARIES xhmap_disparity_io)
 xhmap_add_fuzzer(NAME disparity_png SOURCES disparity_png_fuzzer.cpp
                  LIBRARIES xhmap_disparity_io)
+xhmap_add_fuzzer(NAME mcap SOURCES mcap_fuzzer.cpp LIBRARIES xhmap_mcap)
 xhmap_add_fuzzer(NAME config SOURCES config_fuzzer.cpp
                  LIBRARIES xhmap_config xhmap_service xhmap_camera_options
                            xhmap_camera_service_options xhmap_tilt_options
@@ -85,5 +86,5 @@ add_custom_target(xhmap_fuzzers DEPENDS ${xhmap_fuzz_targets})
 # Writes the seed corpora; see make_seeds.cpp.
 add_executable(xhmap_fuzz_make_seeds make_seeds.cpp)
 target_include_directories(xhmap_fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(xhmap_fuzz_make_seeds PRIVATE xhmap_msgs xhmap_disparity_io)
+target_link_libraries(xhmap_fuzz_make_seeds PRIVATE xhmap_msgs xhmap_disparity_io xhmap_mcap)
 xhmap_target_warnings(xhmap_fuzz_make_seeds)

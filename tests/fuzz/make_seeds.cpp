@@ -29,6 +29,7 @@
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
 #include "services/common/disparity_io/disparity_io.h"
+#include "services/common/mcap/mcap_writer.h"
 
 namespace {
 
@@ -322,6 +323,38 @@ void TextSeeds() {
              "base: &b {focal_px: 486, baseline_m: 0.12}\ncamera:\n  <<: *b\n  width: [1, 2]\n");
 }
 
+// --- MCAP recordings ---------------------------------------------------------
+
+// Small recordings as xhmap-record writes them, one per chunk compression,
+// plus one cut short the way a killed recorder leaves a file.
+void McapSeeds() {
+  namespace mcap = xhmap::mcap;
+  for (const mcap::Compression c :
+       {mcap::Compression::kNone, mcap::Compression::kLz4, mcap::Compression::kZstd}) {
+    const fs::path dir = root / "mcap";
+    fs::create_directories(dir);
+    const std::string path = (dir / ("recording_" + mcap::CompressionName(c))).string();
+    {
+      mcap::McapWriterOptions options;
+      options.compression = c;
+      options.chunk_size = 200;
+      mcap::McapWriter writer(path, options);
+      const std::uint16_t schema = writer.AddSchema("sensor_msgs/msg/Imu", "ros2msg", "float64 x");
+      const std::uint16_t channel = writer.AddChannel(schema, "/tilt/imu", "cdr", {{"k", "v"}});
+      for (std::uint32_t i = 0; i < 6; ++i) {
+        const std::vector<std::uint8_t> data(16 + 8 * i, static_cast<std::uint8_t>(i));
+        writer.Write(channel, i, 1000 + i, 900 + i, data.data(), data.size());
+      }
+      writer.Close();
+    }
+    if (c == mcap::Compression::kNone) {
+      std::ifstream in(path, std::ios::binary);
+      std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+      WriteBytes("mcap", "recording_cut", bytes.substr(0, bytes.size() * 2 / 3));
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -339,6 +372,7 @@ int main(int argc, char** argv) {
     XhMapSeeds();
     DisparityFileSeeds();
     TextSeeds();
+    McapSeeds();
   } catch (const std::exception& e) {
     std::cerr << "xhmap_fuzz_make_seeds: " << e.what() << "\n";
     return 1;
