@@ -47,8 +47,10 @@ xhmap_target_warnings(xhmap-obstacles)
 # xhmap-detect: the service's per-frame work offline, over disparity files
 # or a recording. Its inputs, rows and command line are a library for tests.
 xhmap_add_library(NAME xhmap_obstacle_detect
-  SOURCES detect_command_line.cpp detect_inputs.cpp detect_output.cpp offline_detector.cpp
-  PUBLIC xhmap_obstacle_frame xhmap_obstacle_options xhmap_disparity_options xhmap_xh
+  SOURCES detect_command_line.cpp detect_inputs.cpp detect_output.cpp detect_recording.cpp
+          offline_detector.cpp
+  PUBLIC xhmap_obstacle_frame xhmap_obstacle_options xhmap_disparity_options xhmap_xh xhmap_mcap
+         xhmap_dds
   PRIVATE xhmap_xh_pictures xhmap_pictures xhmap_command_line OpenCV::imgcodecs)
 
 add_executable(xhmap-detect detect_main.cpp)

@@ -17,6 +17,7 @@
 #include "services/common/program/progress.h"
 #include "services/obstacle/detect_command_line.h"
 #include "services/obstacle/detect_inputs.h"
+#include "services/obstacle/detect_recording.h"
 #include "services/obstacle/obstacle_options.h"
 #include "services/obstacle/offline_detector.h"
 #include "services/obstacle/xh/xh_options.h"
@@ -90,6 +91,58 @@ int RunFiles(const DetectArguments& a, const xhmap::obstacle::ObstacleServiceOpt
   return 0;
 }
 
+// Runs every disparity frame of the recording, with its IMU samples unless
+// the tilt is fixed; returns the exit status.
+int RunRecording(const DetectArguments& a, const xhmap::obstacle::ObstacleServiceOptions& options,
+                 OfflineDetector& detector) {
+  const std::string& path = a.inputs.front();
+  auto progress = xhmap::program::Progress::OnStandardError(0, a.progress_every);
+  try {
+    xhmap::obstacle::RecordingFrames frames(path, options.cx_px, options.cy_px,
+                                            options.limits.frame,
+                                            xhmap::obstacle::LowestCountedDisparityPx(options));
+    cv::Mat view;
+    xhmap::geometry::StereoIntrinsics geometry;
+    double stamp_s = 0.0;
+    std::size_t frame = 0;
+    const auto tilt = [&](double s, const xhmap::geometry::RollPitch& t) {
+      detector.AddTilt(s, t);
+    };
+    while (frames.Next(view, geometry, stamp_s, tilt)) {
+      try {
+        if (!detector.Process(frame, view, geometry, stamp_s)) {
+          progress.Finish();
+          std::fprintf(stderr, "%s: %s: frame %zu refused: %s\n", kProgram, path.c_str(), frame,
+                       detector.refusal().c_str());
+        }
+      } catch (const std::runtime_error& e) {
+        progress.Finish();
+        throw Failure{xhmap::obstacle::kDetectExitWrite, e.what()};
+      }
+      ++frame;
+      progress.Update(frame);
+    }
+    progress.Finish();
+    if (frames.truncated()) {
+      std::fprintf(stderr,
+                   "%s: %s: the recording is cut off (%s); its frames before that were run\n",
+                   kProgram, path.c_str(), frames.end_detail().c_str());
+    }
+    if (frames.bad_total() > 0) {
+      std::fprintf(stderr, "%s: %s: %llu recorded samples failed the checks and were skipped\n",
+                   kProgram, path.c_str(), static_cast<unsigned long long>(frames.bad_total()));
+    }
+    if (frame == 0) {
+      throw Failure{xhmap::program::kExitUsage,
+                    path + ": no disparity frames on /stereo/disparity"};
+    }
+  } catch (const xhmap::mcap::McapError& e) {
+    progress.Finish();
+    throw Failure{xhmap::program::kExitUsage, e.what()};
+  }
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   DetectArguments args;
   const std::vector<std::string> words(argv + 1, argv + argc);
@@ -112,11 +165,10 @@ int Main(int argc, char** argv) {
     } catch (const std::runtime_error& e) {
       throw Failure{xhmap::obstacle::kDetectExitWrite, e.what()};
     }
-    if (xhmap::obstacle::KindOfInput(args.inputs.front()) == xhmap::obstacle::InputKind::kMcap) {
-      throw Failure{xhmap::program::kExitUsage,
-                    args.inputs.front() + ": MCAP input is not supported by this build"};
-    }
-    const int status = RunFiles(args, options, *detector);
+    const bool recording =
+        xhmap::obstacle::KindOfInput(args.inputs.front()) == xhmap::obstacle::InputKind::kMcap;
+    const int status =
+        recording ? RunRecording(args, options, *detector) : RunFiles(args, options, *detector);
     try {
       detector->Close();
     } catch (const std::runtime_error& e) {

@@ -182,6 +182,13 @@ TEST_F(DetectMainTest, BadInputsExit2NamingTheFile) {
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find(corrupt), std::string::npos) << run.err;
 
+  // A recording that is not MCAP: no camera options needed, the file named.
+  const std::string not_mcap = dir_.Write("run.mcap", "not an MCAP recording at all");
+  run =
+      testing::RunProgram(kDetect, "--config " + kDemoConfig + " --output " + out + " " + not_mcap);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find(not_mcap), std::string::npos) << run.err;
+
   const std::string unknown = dir_.Write("frame.bmp", "BM");
   run = testing::RunProgram(kDetect, DemoRun("--output " + out + " " + unknown));
   EXPECT_EQ(run.status, 2);

@@ -10,3 +10,11 @@ foreach(scenario services arguments)
     ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 endforeach()
 set_tests_properties(record_services PROPERTIES RUN_SERIAL TRUE)
+
+# xhmap-detect on a recording of the running services.
+add_test(NAME record_detect
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_detect.py
+          --bin ${PROJECT_BINARY_DIR} --config ${PROJECT_SOURCE_DIR}/tests/services
+          --profiles ${XHMAP_QOS_PROFILES_FILE})
+set_tests_properties(record_detect PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE
+  ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
