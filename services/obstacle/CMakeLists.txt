@@ -51,7 +51,7 @@ xhmap_add_library(NAME xhmap_obstacle_detect
           offline_detector.cpp
   PUBLIC xhmap_obstacle_frame xhmap_obstacle_options xhmap_disparity_options xhmap_xh xhmap_mcap
          xhmap_dds
-  PRIVATE xhmap_xh_pictures xhmap_pictures xhmap_command_line OpenCV::imgcodecs)
+  PRIVATE xhmap_xh_pictures xhmap_pictures xhmap_command_line)
 
 add_executable(xhmap-detect detect_main.cpp)
 target_link_libraries(xhmap-detect PRIVATE

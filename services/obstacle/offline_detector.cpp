@@ -9,8 +9,6 @@
 #include <system_error>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "services/common/pictures/snapshots.h"
 #include "services/obstacle/xh/stage_pictures.h"
 
@@ -40,13 +38,7 @@ std::vector<pictures::TrackMark> ConfirmedTrackMarks(
 void WriteCells(const std::string& path, const grid::OccupancyGrid& grid) {
   cv::Mat cells(grid.height, grid.width, CV_8UC1);
   std::memcpy(cells.data, grid.data.data(), grid.data.size());
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, cells);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot write the grid cells");
+  pictures::WriteImage(path, cells, "the grid cells");
 }
 
 std::string SummaryLine(const char* name, const std::string& value) {

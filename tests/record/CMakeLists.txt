@@ -1,7 +1,7 @@
 # xhmap-record against the running services, read back by an independent
 # MCAP reader (read_mcap.mjs and its npm packages, see package.json).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(scenario services arguments)
+foreach(scenario services arguments detect)
   add_test(NAME record_${scenario}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_record.py
             --bin ${PROJECT_BINARY_DIR} --config ${PROJECT_SOURCE_DIR}/tests/services
@@ -9,12 +9,5 @@ foreach(scenario services arguments)
   set_tests_properties(record_${scenario} PROPERTIES LABELS dds TIMEOUT 120
     ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 endforeach()
-set_tests_properties(record_services PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(record_services record_detect PROPERTIES RUN_SERIAL TRUE)
 
-# xhmap-detect on a recording of the running services.
-add_test(NAME record_detect
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_detect.py
-          --bin ${PROJECT_BINARY_DIR} --config ${PROJECT_SOURCE_DIR}/tests/services
-          --profiles ${XHMAP_QOS_PROFILES_FILE})
-set_tests_properties(record_detect PROPERTIES LABELS dds TIMEOUT 180 RUN_SERIAL TRUE
-  ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")

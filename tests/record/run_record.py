@@ -12,6 +12,7 @@ and @foxglove/rosmsg2-serialization, installed here by scripts/setup.sh).
              (size, resolution, cell counts) and so do the disparity frames
              (serialized size, image size, f, t); the killed recording is a
              readable prefix of complete chunks.
+  detect     xhmap-detect on a recording of the services (detect_scenario.py).
   arguments  a bad argument exits 2 with a message naming it; so does an
              output file that cannot be created.
 
@@ -34,6 +35,8 @@ from xhmap_testing.domains import random_domain
 from xhmap_testing.outcome import Failure, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import Services, dds_env
+
+from detect_scenario import scenario_detect
 
 RECORDER = "clients/record/xhmap-record"
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -176,7 +179,8 @@ def scenario_arguments(args, folder):
               "%s: exit %s, message names %s: %s" % (" ".join(extra), status, named, said[:200]))
 
 
-SCENARIOS = {"services": scenario_services, "arguments": scenario_arguments}
+SCENARIOS = {"services": scenario_services, "arguments": scenario_arguments,
+             "detect": scenario_detect}
 
 
 def main():

@@ -19,14 +19,18 @@ void Text(cv::Mat& image, const std::string& text, cv::Point at, double scale,
   cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
 
-void WritePng(const std::string& path, const cv::Mat& image) {
+void WriteImage(const std::string& path, const cv::Mat& image, const std::string& what) {
   bool ok = false;
   try {
     ok = cv::imwrite(path, image);
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write the picture");
+  if (!ok) throw std::runtime_error(path + ": cannot write " + what);
+}
+
+void WritePng(const std::string& path, const cv::Mat& image) {
+  WriteImage(path, image, "the picture");
 }
 
 }  // namespace xhmap::pictures

@@ -23,6 +23,10 @@ void Text(cv::Mat& image, const std::string& text, cv::Point at, double scale = 
 // Writes a PNG; throws std::runtime_error naming the file on failure.
 void WritePng(const std::string& path, const cv::Mat& image);
 
+// Writes an image in the format its extension names (.png, .pgm, ...);
+// throws std::runtime_error naming the file and 'what' it holds on failure.
+void WriteImage(const std::string& path, const cv::Mat& image, const std::string& what);
+
 }  // namespace xhmap::pictures
 
 #endif  // XHMAP_PICTURES_DRAWING_H_

@@ -1,36 +1,25 @@
-#!/usr/bin/env python3
-"""xhmap-detect on a recording of the running services.
+"""The detect scenario of run_record.py: xhmap-detect on a recording of the
+running services.
 
-  services   runs the camera, tilt and obstacle services (the test
-             configurations of tests/services), records /stereo/disparity
-             and /tilt/imu with xhmap-record (uncompressed), stops them, and
-             runs xhmap-detect on the file with the obstacle service's test
-             configuration. It must exit 0 with one output set (grid, XH-map,
-             floor overlay, cells) per recorded disparity message, counted
-             here from the file's records; in the last frames a confirmed
-             track sits at each of the scene's obstacles and the grid holds
-             an occupied cell in each obstacle's disc. A copy cut off in the
-             middle of a record (what a killed recorder leaves) runs its
-             complete frames and says it was cut.
-
-usage: PYTHONPATH=tests/support run_detect.py --bin BUILD_DIR --config DIR
-           --profiles FILE
-Every process started is stopped at the end, also on failure, SIGTERM or
-Ctrl-C; the files are written to a temporary folder that is removed.
-Exit 0 pass, 1 fail.
+The camera, tilt and obstacle services (the test configurations of
+tests/services) run, xhmap-record records /stereo/disparity and /tilt/imu
+(uncompressed), and xhmap-detect runs on the file with the obstacle
+service's test configuration. It must exit 0 with one output set (grid,
+XH-map, floor overlay, cells) per recorded disparity message, counted here
+from the file's records; in the last frames a confirmed track sits at each
+of the scene's obstacles and the grid holds an occupied cell in each
+obstacle's disc. A copy cut off in the middle of a record (what a killed
+recorder leaves) runs its complete frames and says it was cut.
 """
-import argparse
 import csv
 import math
 import os
 import struct
-import sys
-import tempfile
 
 from xhmap_testing import scene
 from xhmap_testing.domains import random_domain
-from xhmap_testing.outcome import Failure, run_case
-from xhmap_testing.process import exit_on_signals, run
+from xhmap_testing.outcome import Failure
+from xhmap_testing.process import run
 from xhmap_testing.services import Services, dds_env
 
 RECORDER = "clients/record/xhmap-record"
@@ -125,9 +114,9 @@ def detect(args, recording, out):
     return run(argv, 120, name="detect")
 
 
-def scenario_services(args, folder):
+def scenario_detect(args, folder):
     domain = random_domain()
-    print("run_detect: services on domain %d" % domain, flush=True)
+    print("run_record: detect, services on domain %d" % domain, flush=True)
     path = os.path.join(folder, "run.mcap")
     with Services(args.bin, args.config, domain, dds_env(args.profiles)) as services:
         for name in ("tilt", "obstacles", "camera"):
@@ -178,19 +167,3 @@ def scenario_services(args, folder):
     said = "\n".join(p.lines())
     check(p.returncode == 0 and "cut off" in said,
           "a recording cut in half runs its complete frames and says so\n" + p.describe())
-
-
-def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True, help="build folder")
-    parser.add_argument("--config", required=True, help="folder of the service configurations")
-    parser.add_argument("--profiles", required=True, help="Fast DDS XML profiles")
-    args = parser.parse_args()
-    exit_on_signals()
-    with tempfile.TemporaryDirectory(prefix="xhmap_detect_") as folder:
-        return run_case("detect services", lambda: scenario_services(args, folder))
-
-
-if __name__ == "__main__":
-    sys.exit(main())
