@@ -61,7 +61,7 @@ xhmap_target_warnings(xhmap-detect)
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_obstacle_detect_test
                   SOURCES detect_command_line_test.cpp detect_inputs_test.cpp
-                          detect_output_test.cpp
+                          detect_output_test.cpp detect_recording_test.cpp
                   LIBRARIES xhmap_obstacle_detect xhmap_test_support)
   # Runs the built program on files written by the test, and on shared/data
   # when it is there.
