@@ -232,7 +232,7 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
   // Two boxes, both alive: two births at least, and births - deaths live.
   EXPECT_GE(processor.track_births(), 2u);
   EXPECT_EQ(processor.track_births() - processor.track_deaths(),
-            processor.tracker().tracks().size());
+            processor.tracks().size());
 }
 
 TEST(FrameProcessorTest, FillsTheMessagesOfTheFrame) {

@@ -312,7 +312,7 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   // last frame, births and deaths since the last report, per minute.
   int confirmed = 0;
   int coasting = 0;
-  for (const auto& track : processor_.tracker().tracks()) {
+  for (const auto& track : processor_.tracks()) {
     confirmed += track.confirmed ? 1 : 0;
     coasting += track.coasting ? 1 : 0;
   }

@@ -124,7 +124,7 @@ std::vector<ObjectScore> RunDemoScene(double until_s, Disparity disparity) {
     EXPECT_EQ(processor.Process(input, scene_options.camera, t),
               obstacle::FrameOutcome::kPublished)
         << processor.refusal();
-    const auto& tracks = processor.tracker().tracks();
+    const auto& tracks = processor.tracks();
     for (const auto& o : frame.obstacles) {
       const int visible = cv::countNonZero(frame.label == scene::kLabelObstacleBase + o.index);
       if (visible < kVisiblePixels) continue;
