@@ -5,9 +5,18 @@
 # (simulated), the obstacle service, and the terminal grid viewer, which also
 # writes PNG snapshots of the grid and the XH-map to ${XHMAP_SNAPSHOT_DIR:-out}.
 # Ctrl-C stops everything cleanly. Extra arguments go to the viewer.
+#
+# scripts/run.sh --foxglove [VIEWER ARGS...] also starts xhmap-foxglove on
+# 127.0.0.1:${XHMAP_FOXGLOVE_PORT:-8765}: the live view in a browser at
+# http://127.0.0.1:8765/ and Foxglove's "Open connection" at ws://127.0.0.1:8765.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${XHMAP_BUILD_DIR:-$root/build}"
+foxglove=0
+if [ "${1:-}" = "--foxglove" ]; then
+  foxglove=1
+  shift
+fi
 
 bash "$root/scripts/build.sh"
 
@@ -35,4 +44,10 @@ pids+=($!)
 pids+=($!)
 "$build/services/camera/xhmap-camera" --config config/camera.yaml >"$logs/camera.log" 2>&1 &
 pids+=($!)
+if [ "$foxglove" -eq 1 ]; then
+  port="${XHMAP_FOXGLOVE_PORT:-8765}"
+  "$build/clients/foxglove/xhmap-foxglove" --port "$port" >"$logs/foxglove.log" 2>&1 &
+  pids+=($!)
+  echo "run: live view at http://127.0.0.1:$port/, Foxglove at ws://127.0.0.1:$port"
+fi
 "$build/clients/grid_viewer/xhmap-grid-viewer" --snapshots "$snapshots" "$@"

@@ -25,7 +25,8 @@
 #       now for 10 years by default (the permissions always are).
 #   scripts/security.sh demo DIR
 #       create-keystore and the enclaves /xhmap/camera, /xhmap/tilt,
-#       /xhmap/obstacles, /xhmap/viewer, /xhmap/listener and /xhmap/recorder
+#       /xhmap/obstacles, /xhmap/viewer, /xhmap/listener, /xhmap/recorder and
+#       /xhmap/foxglove
 #
 # Then: ROS_SECURITY_KEYSTORE=DIR ROS_SECURITY_ENABLE=true
 # ROS_SECURITY_STRATEGY=Enforce (see README, Secure deployment).
@@ -53,6 +54,10 @@ enclave_topics() {
     /xhmap/viewer) echo "; rt/obstacles/grid rt/obstacles/xhmap rt/obstacles/tracks" ;;
     /xhmap/listener) echo "; rt/obstacles/grid rt/obstacles/tracks rt/diagnostics rt/tilt/imu" ;;
     /xhmap/recorder)
+      echo "; rt/stereo/disparity rt/stereo/left/image_rect rt/tilt/imu rt/obstacles/grid" \
+        "rt/obstacles/xhmap rt/obstacles/tracks rt/diagnostics" ;;
+    # xhmap-foxglove bridges any of the topics xhmap-record can record.
+    /xhmap/foxglove)
       echo "; rt/stereo/disparity rt/stereo/left/image_rect rt/tilt/imu rt/obstacles/grid" \
         "rt/obstacles/xhmap rt/obstacles/tracks rt/diagnostics" ;;
     *) return 1 ;;
@@ -300,7 +305,7 @@ case "$1" in
     [ $# -eq 2 ] || usage
     create_keystore "$2"
     for name in /xhmap/camera /xhmap/tilt /xhmap/obstacles /xhmap/viewer /xhmap/listener \
-      /xhmap/recorder; do
+      /xhmap/recorder /xhmap/foxglove; do
       create_enclave "$2" "$name"
     done
     ;;

@@ -14,15 +14,15 @@ BUILD_PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
   libopencv-imgcodecs-dev libopencv-videoio-dev
   libeigen3-dev libyaml-cpp-dev libcli11-dev libzstd-dev liblz4-dev
-  libssl-dev openssl
+  libssl-dev openssl libboost-dev
   python3
 )
-# The second DDS vendor, the network tools of the namespace tests, and Node
-# with npm for the JavaScript test tools (Debian's, unless a node with npm
-# is already there).
+# The second DDS vendor, the network tools of the namespace tests, the
+# browser of the live view's test, and Node with npm for the JavaScript test
+# tools (Debian's, unless a node with npm is already there).
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
-  cyclonedds-dev cyclonedds-tools fastdds-tools iproute2
+  cyclonedds-dev cyclonedds-tools fastdds-tools iproute2 chromium
 )
 if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(nodejs npm); fi
 

@@ -36,10 +36,15 @@ xhmap_add_library(NAME xhmap_message_definitions
 # Which topics can be recorded, with their types and QoS.
 xhmap_add_library(NAME xhmap_recorded_topics SOURCES recorded_topics.cpp PRIVATE xhmap_dds)
 
+# Raw readers of those topics, taken on the owner's thread (the recorder's
+# and xhmap-foxglove's).
+xhmap_add_library(NAME xhmap_topic_readers SOURCES topic_readers.cpp
+  PUBLIC xhmap_recorded_topics xhmap_dds)
+
 add_executable(xhmap-record record_main.cpp recorder.cpp)
 target_link_libraries(xhmap-record
-  PRIVATE xhmap_mcap xhmap_message_definitions xhmap_recorded_topics xhmap_dds xhmap_program
-          xhmap_command_line)
+  PRIVATE xhmap_mcap xhmap_message_definitions xhmap_topic_readers xhmap_recorded_topics
+          xhmap_dds xhmap_program xhmap_command_line)
 xhmap_target_warnings(xhmap-record)
 
 if(BUILD_TESTING)

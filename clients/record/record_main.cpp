@@ -43,13 +43,6 @@ struct Args {
   std::vector<std::string> topics;
 };
 
-std::string KnownTopicList() {
-  std::string out;
-  for (const auto& kind : xhmap::record::KnownTopics())
-    out += (out.empty() ? "/" : ", /") + kind.name;
-  return out;
-}
-
 std::string Description() {
   std::string defaults;
   for (const auto& t : xhmap::record::DefaultTopics()) defaults += " " + t;
@@ -57,7 +50,7 @@ std::string Description() {
          "messages as received, ROS topic names, chunked and indexed). A TOPIC is a ROS name\n"
          "(/obstacles/grid, with a namespace /robot1/obstacles/grid) or a DDS name\n"
          "(rt/obstacles/grid) of: " +
-         KnownTopicList() + ".\nDefault:" + defaults +
+         xhmap::record::KnownTopicList() + ".\nDefault:" + defaults +
          ".\nStops after --duration or on Ctrl-C/SIGTERM; progress on stderr once a second.\n"
          "Exit: 0 done, 2 bad arguments or output not writable, 4 a DDS or write error.";
 }
@@ -98,8 +91,9 @@ int Main(int argc, char** argv) {
   for (const std::string& given : args.topics) {
     const auto topic = record::ResolveTopic(given);
     if (!topic) {
-      return xhmap::program::RefuseCommandLine(
-          app, "topic '" + given + "' is not one that can be recorded (" + KnownTopicList() + ")");
+      return xhmap::program::RefuseCommandLine(app, "topic '" + given +
+                                                        "' is not one that can be recorded (" +
+                                                        xhmap::record::KnownTopicList() + ")");
     }
     if (seen.insert(topic->dds_name).second) topics.push_back(*topic);
   }

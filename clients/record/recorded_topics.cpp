@@ -37,6 +37,12 @@ std::vector<std::string> DefaultTopics() {
   return {"/stereo/disparity", "/tilt/imu", "/obstacles/grid", "/obstacles/tracks", "/diagnostics"};
 }
 
+std::string KnownTopicList() {
+  std::string out;
+  for (const TopicKind& kind : KnownTopics()) out += (out.empty() ? "/" : ", /") + kind.name;
+  return out;
+}
+
 std::optional<RecordedTopic> ResolveTopic(const std::string& given) {
   std::string name = given;
   if (name.rfind("rt/", 0) == 0) name = name.substr(3);

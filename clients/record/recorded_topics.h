@@ -20,6 +20,8 @@ struct TopicKind {
 // Every topic that can be recorded, and the ones recorded by default.
 const std::vector<TopicKind>& KnownTopics();
 std::vector<std::string> DefaultTopics();
+// The ROS names of KnownTopics() for messages: "/stereo/disparity, /tilt/imu, ...".
+std::string KnownTopicList();
 
 // One topic to record.
 struct RecordedTopic {

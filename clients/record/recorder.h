@@ -2,20 +2,17 @@
 #define XHMAP_RECORD_RECORDER_H_
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <memory>
-#include <mutex>
 #include <vector>
 
 #include "clients/record/recorded_topics.h"
+#include "clients/record/topic_readers.h"
 #include "services/common/dds/participant.h"
-#include "services/common/dds/raw_reader.h"
 #include "services/common/mcap/mcap_writer.h"
 
 namespace xhmap::record {
 
-// The DDS side of xhmap-record: one raw reader per topic, each sample
+// The DDS side of xhmap-record: one raw reader per topic (TopicReaders), each sample
 // written to the MCAP file as the bytes that arrived (CDR with its
 // encapsulation header) on the topic's channel, as rosbag2 records: log
 // time the reception time, publish time the writer's source timestamp.
@@ -27,7 +24,6 @@ class Recorder {
   // Throws dds::DdsError, UnknownMessageType.
   Recorder(dds::Participant& participant, mcap::McapWriter& writer,
            const std::vector<RecordedTopic>& topics);
-  ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
@@ -35,26 +31,15 @@ class Recorder {
   // returns how many. Throws what McapWriter::Write throws.
   std::size_t Poll(std::chrono::milliseconds timeout);
   // Wakes a Poll that waits (to stop).
-  void Interrupt();
+  void Interrupt() { readers_.Interrupt(); }
 
   // Samples dropped for being over their topic's size limit.
-  std::uint64_t oversized() const;
+  std::uint64_t oversized() const { return readers_.oversized(); }
 
  private:
-  struct Stream {
-    RecordedTopic topic;
-    std::uint16_t channel_id = 0;
-    std::unique_ptr<dds::RawReader> reader;
-  };
-  void Notify();
-
   mcap::McapWriter& writer_;
-  std::vector<Stream> streams_;
-  dds::RawSample sample_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::uint64_t arrivals_ = 0;
-  std::uint64_t handled_ = 0;  // arrivals_ when Poll last took samples
+  std::vector<std::uint16_t> channel_ids_;  // by topic
+  TopicReaders readers_;
 };
 
 }  // namespace xhmap::record

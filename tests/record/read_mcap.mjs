@@ -22,29 +22,17 @@ import { loadDecompressHandlers } from "@mcap/support";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 
+import { gridLine, stamp } from "./ros_summary.mjs";
+
 const failures = [];
 function check(ok, what) {
   if (!ok) failures.push(what);
   return ok;
 }
 
-function stamp(header) {
-  return `${header.stamp.sec}.${String(header.stamp.nanosec).padStart(9, "0")}`;
-}
-
 // One line for the messages the tests compare with what a probe received.
 function describe(topic, message, bytes) {
-  if (topic.endsWith("/obstacles/grid")) {
-    let unknown = 0, free = 0, occupied = 0;
-    for (const v of message.data) {
-      if (v < 0) unknown++;
-      else if (v === 0) free++;
-      else if (v >= 50) occupied++;
-    }
-    const { width, height, resolution } = message.info;
-    return `GRID stamp=${stamp(message.header)} size=${width}x${height} ` +
-      `resolution=${resolution.toFixed(4)} unknown=${unknown} free=${free} occupied=${occupied}`;
-  }
+  if (topic.endsWith("/obstacles/grid")) return gridLine(message);
   if (topic.endsWith("/stereo/disparity")) {
     const { width, height } = message.image;
     check(message.image.data.length === message.image.step * height,

@@ -31,6 +31,7 @@ import tempfile
 import time
 
 from xhmap_testing.domains import random_domain
+from xhmap_testing.grid_records import compare_by_stamp, fields, probe_grids
 from xhmap_testing.outcome import Failure, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import Services, dds_env
@@ -41,11 +42,6 @@ READER = os.path.join(HERE, "read_mcap.mjs")
 DEFAULT_TOPICS = ("/stereo/disparity", "/tilt/imu", "/obstacles/grid", "/obstacles/tracks",
                   "/diagnostics")
 RECORD_S = 4.0
-
-
-def fields(line):
-    """KEY=VALUE pairs of one output line."""
-    return dict(re.findall(r"(\w+)=(\S+)", line))
 
 
 def read(path, prefix=False):
@@ -80,28 +76,10 @@ def check_recording(path, what):
     return lines
 
 
-def compare_by_stamp(recorded, received, keys, what, minimum=3):
-    """Records of the reader and of the probe with the same stamp agree on
-    'keys'; at least 'minimum' stamps are in both."""
-    probe = {r["stamp"]: r for r in received}
-    both = [r for r in recorded if r["stamp"] in probe]
-    differ = [(r, probe[r["stamp"]]) for r in both
-              if any(r[k] != probe[r["stamp"]][k] for k in keys)]
-    check(len(both) >= minimum and not differ,
-          "%s: %d recorded equal to what the probe received (%s), of %d recorded, %d received%s"
-          % (what, len(both), ", ".join(keys), len(recorded), len(received),
-             "; differ: %s" % differ[:2] if differ else ""))
-
-
-def probe_grids(lines):
-    """GRID lines with the CELLS line the probe prints after each."""
-    out = []
-    for grid, cells in zip(lines, lines[1:]):
-        if grid.startswith("GRID ") and cells.startswith("CELLS "):
-            g, c = fields(grid), fields(cells)
-            out.append({"stamp": c["stamp"], "size": g["size"], "resolution": c["resolution"],
-                        "unknown": c["unknown"], "free": c["free"], "occupied": c["occupied"]})
-    return out
+def compare(recorded, received, keys, what):
+    """Records of the reader and of the probe with the same stamp agree on 'keys'."""
+    ok, said = compare_by_stamp(recorded, received, keys)
+    check(ok, "%s: %s" % (what, said))
 
 
 def scenario_services(args, folder):
@@ -136,12 +114,11 @@ def scenario_services(args, folder):
     zstd_lines = check_recording(zstd_path, "zstd, SIGINT")
     check_recording(lz4_path, "lz4, --duration")
     check_recording(none_path, "none, SIGTERM")
-    compare_by_stamp([fields(l) for l in zstd_lines if l.startswith("GRID ")],
-                     probe_grids(probe_lines),
-                     ("size", "resolution", "unknown", "free", "occupied"), "grids")
-    compare_by_stamp([fields(l) for l in zstd_lines if l.startswith("DISPARITY ")],
-                     [fields(l) for l in probe_lines if l.startswith("DISPARITY ")],
-                     ("bytes", "size", "f", "t"), "disparity frames")
+    compare([fields(l) for l in zstd_lines if l.startswith("GRID ")], probe_grids(probe_lines),
+            ("size", "resolution", "unknown", "free", "occupied"), "grids")
+    compare([fields(l) for l in zstd_lines if l.startswith("DISPARITY ")],
+            [fields(l) for l in probe_lines if l.startswith("DISPARITY ")],
+            ("bytes", "size", "f", "t"), "disparity frames")
     for line in zstd_lines:
         if line.startswith(("FILE", "CHANNEL", "OK")):
             print("  reader| " + line)

@@ -6,7 +6,7 @@ set(support_test_env ${XHMAP_PYTHON_TEST_ENV}
     ROS_LOCALHOST_ONLY=1
     FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE}
     XHMAP_SERVICE_PROBE=$<TARGET_FILE:xhmap_service_probe>)
-foreach(name process domains probe scene nav2 outcome arguments)
+foreach(name process domains probe scene nav2 outcome arguments grid_records)
   add_test(NAME python_testing_${name}
     COMMAND ${Python3_EXECUTABLE} -B -m unittest -v test_${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
