@@ -189,7 +189,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void Flush() {
     Report();
-    if (writing_ || closed_ || !state_.Next(current_)) return;
+    if (writing_ || closed_ || write_failed_ || !state_.Next(current_)) return;
     writing_ = true;
     auto done = [self = shared_from_this()](error_code ec, std::size_t) { self->OnWrite(ec); };
     if (current_.binary) {
@@ -206,7 +206,13 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     writing_ = false;
     const bool data = current_.binary;
     current_ = Outgoing{};
-    if (ec) return Close();
+    if (ec) {
+      // The read side ends the session: closing here could cut short a
+      // close handshake the stream has started (a client would see 1006
+      // instead of the close code it was sent).
+      write_failed_ = true;
+      return;
+    }
     if (data) {
       ++sent_;
       ++server_.sent;
@@ -232,6 +238,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   std::size_t message_bytes_ = 0;
   bool discarding_ = false;
   bool writing_ = false;
+  bool write_failed_ = false;
   bool closed_ = false;
   bool accepted_ = false;
   Outgoing current_;

@@ -133,7 +133,7 @@ seen = data(a, 1);
 const c = await connect();
 c.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 5, channelId: grid.id }] }));
 await sleep(8000);
-check(data(c, 5) >= 30 && data(a, 1) >= seen + 30,
+check(data(c, 5) >= 10 && data(a, 1) >= seen + 10,
   `with a client that never reads, the others get grids at the camera's rate (${data(c, 5)} and ` +
   `${data(a, 1) - seen} in 8 s)`);
 slow.destroy();

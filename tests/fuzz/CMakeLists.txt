@@ -78,6 +78,8 @@ xhmap_add_fuzzer(NAME config SOURCES config_fuzzer.cpp
 target_compile_definitions(xhmap_fuzz_config PRIVATE XHMAP_CONFIG_DIR="${XHMAP_CONFIG_DIR}")
 xhmap_add_fuzzer(NAME tilt_csv SOURCES tilt_csv_fuzzer.cpp LIBRARIES xhmap_tilt)
 xhmap_add_fuzzer(NAME ukf_csv SOURCES ukf_csv_fuzzer.cpp LIBRARIES xhmap_ukf_tools xhmap_text)
+xhmap_add_fuzzer(NAME foxglove_request SOURCES foxglove_request_fuzzer.cpp
+                 LIBRARIES xhmap_foxglove_protocol)
 
 # All fuzz targets at once (scripts/fuzz.sh builds this).
 add_custom_target(xhmap_fuzzers DEPENDS ${xhmap_fuzz_targets})
