@@ -30,9 +30,9 @@ constexpr auto kIdleTimeout = std::chrono::seconds(30);
 // A request's header and body at most [bytes]; a page request has no body.
 constexpr std::uint32_t kMaxRequestHeader = 8 * 1024;
 constexpr std::uint64_t kMaxRequestBody = 4 * 1024;
-// A WebSocket message over this is not even read to its end: the
-// connection is closed (code 1009). Messages between the client's limit
-// and this are read, dropped and answered with a status.
+// A WebSocket message over this is not read to its end: the connection is
+// closed (code 1009). Messages between the client's limit and this are
+// read, dropped and answered with a status.
 constexpr std::uint64_t kHardMessageLimit = 1u << 20;
 // Bytes read from a client at a time.
 constexpr std::size_t kReadChunk = 16 * 1024;
@@ -118,7 +118,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       res.set(http::field::sec_websocket_protocol, kSubprotocol);
       res.set(http::field::server, "xhmap-foxglove");
     }));
-    ws_.read_message_max(kHardMessageLimit);
+    // The size limits are OnRead's: Beast 1.74's own limit tears the
+    // connection down while the client still sends, and the client then
+    // misses the close frame (its teardown stops after one read).
+    ws_.read_message_max(0);
     ws_.async_accept(request, [self = shared_from_this()](error_code ec) { self->OnAccept(ec); });
   }
 
@@ -168,6 +171,13 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void OnRead(error_code ec, std::size_t n) {
     if (ec) return Close();
     message_bytes_ += n;
+    if (message_bytes_ > kHardMessageLimit) {
+      // Not read any further: closed with 1009, the client's close frame
+      // awaited (what is still coming is read and dropped meanwhile).
+      return ws_.async_close(
+          websocket::close_reason(websocket::close_code::too_big, "message over 1 MiB"),
+          [self = shared_from_this()](error_code) { self->Close(); });
+    }
     if (!discarding_ && in_.size() > server_.options.client.max_incoming_bytes) discarding_ = true;
     if (discarding_) in_.consume(in_.size());
     if (ws_.is_message_done()) {
