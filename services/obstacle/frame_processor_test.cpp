@@ -231,8 +231,7 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
   EXPECT_EQ(processor.grid_message().header().frame_id(), "base_link");
   // Two boxes, both alive: two births at least, and births - deaths live.
   EXPECT_GE(processor.track_births(), 2u);
-  EXPECT_EQ(processor.track_births() - processor.track_deaths(),
-            processor.tracks().size());
+  EXPECT_EQ(processor.track_births() - processor.track_deaths(), processor.tracks().size());
 }
 
 TEST(FrameProcessorTest, FillsTheMessagesOfTheFrame) {

@@ -14,9 +14,9 @@
 #include <gtest/gtest.h>
 
 #include "services/camera/scene/scene.h"
+#include "services/camera/scene/scene_options.h"
 #include "services/camera/stereo/camera_core.h"
 #include "services/camera/stereo/camera_options.h"
-#include "services/camera/scene/scene_options.h"
 #include "services/common/config/dictionary.h"
 #include "services/common/geometry/angles.h"
 #include "services/common/geometry/frames.h"
@@ -50,13 +50,11 @@ struct Truth {
 Truth TruthOf(const scene::GroundTruthObstacle& o, bool cylinder,
               const geometry::CameraMounting& mounting) {
   // A cylinder's visible half has its mean depth pi/4 r in front of the axis.
-  const double front_x =
-      o.center_m.x() - (cylinder ? 0.25 * geometry::kPi * 0.5 * o.footprint_m.x()
-                                 : 0.5 * o.footprint_m.x());
+  const double front_x = o.center_m.x() - (cylinder ? 0.25 * geometry::kPi * 0.5 * o.footprint_m.x()
+                                                    : 0.5 * o.footprint_m.x());
   const Eigen::Vector3d point(front_x, o.center_m.y(), 0.5 * o.height_m);
   const Eigen::Matrix3d to_base = geometry::OpticalToBaseRotation(mounting);
-  const Eigen::Vector3d optical =
-      to_base.transpose() * (point - scene::LeftCameraCentre(mounting));
+  const Eigen::Vector3d optical = to_base.transpose() * (point - scene::LeftCameraCentre(mounting));
   const Eigen::Vector3d v_optical =
       to_base.transpose() * Eigen::Vector3d(o.velocity_mps.x(), o.velocity_mps.y(), 0.0);
   return {Eigen::Vector2d(optical.z(), -optical.x()),
@@ -90,8 +88,7 @@ enum class Disparity {
 
 std::vector<ObjectScore> RunDemoScene(double until_s, Disparity disparity) {
   const std::string root = XHMAP_SOURCE_DIR;
-  const scene::SceneOptions scene_options =
-      scene::LoadSceneFile(root + "/config/scenes/demo.yaml");
+  const scene::SceneOptions scene_options = scene::LoadSceneFile(root + "/config/scenes/demo.yaml");
   const scene::Scene scene(scene_options);
   const auto config = config::Dictionary::LoadFile(root + "/config/obstacle.yaml");
   obstacle::ObstacleServiceOptions options =
@@ -121,8 +118,7 @@ std::vector<ObjectScore> RunDemoScene(double until_s, Disparity disparity) {
     scene.RenderInto(t, false, frame);
     const cv::Mat& input = matcher ? matched.disparity : frame.disparity;
     processor.AddTilt(t, tilt);
-    EXPECT_EQ(processor.Process(input, scene_options.camera, t),
-              obstacle::FrameOutcome::kPublished)
+    EXPECT_EQ(processor.Process(input, scene_options.camera, t), obstacle::FrameOutcome::kPublished)
         << processor.refusal();
     const auto& tracks = processor.tracks();
     for (const auto& o : frame.obstacles) {
