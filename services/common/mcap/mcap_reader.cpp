@@ -84,8 +84,8 @@ void McapReader::Open() {
   if (fstat(fileno(file_), &info) != 0 || !S_ISREG(info.st_mode)) Fail(0, "not a regular file");
   file_size_ = static_cast<std::uint64_t>(info.st_size);
   std::array<std::uint8_t, kMcapMagic.size()> magic{};
-  if (file_size_ < magic.size() || std::fread(magic.data(), 1, magic.size(), file_) != magic.size() ||
-      magic != kMcapMagic) {
+  if (file_size_ < magic.size() ||
+      std::fread(magic.data(), 1, magic.size(), file_) != magic.size() || magic != kMcapMagic) {
     Fail(0, "not an MCAP file (no MCAP magic at its start)");
   }
   position_ = magic.size();
@@ -141,7 +141,8 @@ void McapReader::ReadExact(std::uint8_t* out, std::uint64_t size) {
   if (size == 0) return;
   if (std::fread(out, 1, size, file_) != size) {
     // The size was checked against the file's: it shrank, or a read error.
-    Fail(position_, "read failed" + std::string(std::ferror(file_) ? ": I/O error" : ": short read"));
+    Fail(position_,
+         "read failed" + std::string(std::ferror(file_) ? ": I/O error" : ": short read"));
   }
 }
 
@@ -209,7 +210,8 @@ bool McapReader::Next(McapMessage& message) {
 
 void McapReader::LoadChunk(std::uint64_t offset, std::uint64_t length) {
   const auto fail = [&](const std::string& what) { Fail(offset, "Chunk record: " + what); };
-  if (length < kChunkFixedBytes) fail("shorter than its fixed fields");
+  // The fixed fields, the compression name's length and the records' size.
+  if (length < kChunkFixedBytes + 8) fail("shorter than its fixed fields");
   std::array<std::uint8_t, kChunkFixedBytes> head{};
   ReadExact(head.data(), head.size());
   Fields fixed(head.data(), head.size(), "Chunk", fail);

@@ -64,9 +64,9 @@ struct McapMessage {
   const Channel* channel = nullptr;
   const Schema* schema = nullptr;
   std::uint32_t sequence = 0;
-  std::uint64_t log_time = 0;      // [ns]
-  std::uint64_t publish_time = 0;  // [ns]
-  std::vector<std::uint8_t> data;  // the message bytes (CDR with its header for ROS 2)
+  std::uint64_t log_time = 0;       // [ns]
+  std::uint64_t publish_time = 0;   // [ns]
+  std::vector<std::uint8_t> data;   // the message bytes (CDR with its header for ROS 2)
   std::uint64_t record_offset = 0;  // of the Message record, or of the Chunk that holds it
 };
 

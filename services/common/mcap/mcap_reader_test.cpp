@@ -20,6 +20,9 @@ namespace {
 
 using Bytes = std::vector<std::uint8_t>;
 
+// A Chunk record's fields before its compression name [bytes].
+constexpr std::uint64_t kChunkFixedBytes = 8 + 8 + 8 + 4 + 4;
+
 struct Sent {
   std::string topic;
   std::uint32_t sequence;
@@ -50,8 +53,8 @@ std::vector<Sent> WriteRecording(const std::string& path, Compression compressio
   const std::uint16_t b = w.AddChannel(imu, "/tilt/imu", "cdr");
   std::vector<Sent> sent;
   for (int i = 0; i < count; ++i) {
-    Sent s{i % 3 == 0 ? "/tilt/imu" : "/obstacles/grid", static_cast<std::uint32_t>(i),
-           1000u + i, 500u + i, Bytes(static_cast<std::size_t>(20 + 7 * i))};
+    Sent s{i % 3 == 0 ? "/tilt/imu" : "/obstacles/grid", static_cast<std::uint32_t>(i), 1000u + i,
+           500u + i, Bytes(static_cast<std::size_t>(20 + 7 * i))};
     for (std::size_t k = 0; k < s.data.size(); ++k) s.data[k] = static_cast<std::uint8_t>(i + k);
     w.Write(i % 3 == 0 ? b : a, s.sequence, s.log_time, s.publish_time, s.data.data(),
             s.data.size());
@@ -74,8 +77,8 @@ void ExpectSame(const McapMessage& got, const Sent& want) {
   EXPECT_EQ(got.channel->topic, want.topic);
   EXPECT_EQ(got.channel->message_encoding, "cdr");
   ASSERT_NE(got.schema, nullptr);
-  EXPECT_EQ(got.schema->name, want.topic == "/tilt/imu" ? "sensor_msgs/msg/Imu"
-                                                        : "nav_msgs/msg/OccupancyGrid");
+  EXPECT_EQ(got.schema->name,
+            want.topic == "/tilt/imu" ? "sensor_msgs/msg/Imu" : "nav_msgs/msg/OccupancyGrid");
   EXPECT_EQ(got.schema->encoding, "ros2msg");
   EXPECT_EQ(got.sequence, want.sequence);
   EXPECT_EQ(got.log_time, want.log_time);
@@ -271,6 +274,17 @@ TEST_F(McapReaderTest, LengthsThatOverrunTheirContainerAreErrors) {
   chunk[kRecordPrefixBytes + 8 + 8 + 8 + 4 + 4 + 0] += 1;  // past the empty compression name
   McapReader c(Put(HandMade(chunk), "c.mcap"));
   EXPECT_THROW(c.Next(m), McapError);
+
+  // A chunk too short for its records' size field, naming a long compression.
+  for (const std::uint64_t length : {kChunkFixedBytes + 7, kChunkFixedBytes + 8}) {
+    Bytes shortened = {static_cast<std::uint8_t>(Opcode::kChunk)};
+    for (int i = 0; i < 8; ++i) shortened.push_back(static_cast<std::uint8_t>(length >> (8 * i)));
+    Bytes content(length, 0);
+    content[kChunkFixedBytes - 1] = 0x7f;  // compression name of ~2 GB
+    shortened.insert(shortened.end(), content.begin(), content.end());
+    McapReader e(Put(HandMade(shortened), "e.mcap"));
+    EXPECT_THROW(e.Next(m), McapError) << "chunk length " << length;
+  }
 
   // A record length past the end of the file is a cut, not an error.
   Bytes cut = HandMade(records);
