@@ -29,7 +29,7 @@
 #   rate_hz        [Hz] frame rate, also the time step of files and scenes (default 15)
 #   loop           finite sources start again at their end (default true)
 #   source:
-#     type         scene | files | video | replay; the section of that name
+#     type         scene | files | video | replay | mcap; the section of that name
 #                  follows, and only that one
 #     scene:       file (a scene file) or scene (an inline scene mapping);
 #                  mode: stereo_pair (render and match, default) | ground_truth
@@ -51,6 +51,13 @@
 #                  format: auto | plain8 | plain16 | kitti | pfm; scale16
 #                  [px per count] for plain16; max_image_width,
 #                  max_image_height as for files
+#     mcap:        a recording (xhmap-record or rosbag2 MCAP) played back as
+#                  recorded, same bytes and header stamps: path (required),
+#                  topic (/stereo/disparity), rate (1 = recorded speed, 2 =
+#                  twice as fast, 0 = no waiting), loop (false), step (false:
+#                  true = one frame per line on standard input); rate_hz,
+#                  loop above, camera, calibration and matcher do not apply
+#                  (README, "Replay")
 #   camera:        {focal_px, baseline_m, cx_px, cy_px, width, height}: the
 #                  rectified geometry of files, video or replay input (not
 #                  with scene, which brings its own, nor with calibration);

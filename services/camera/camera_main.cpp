@@ -1,5 +1,6 @@
 // xhmap-camera: publishes stereo disparity maps as stereo_msgs/DisparityImage.
 #include "services/camera/camera_node.h"
+#include "services/camera/camera_replay_node.h"
 #include "services/camera/camera_service_options.h"
 #include "services/camera/media_module.h"
 #include "services/camera/stereo/camera_options.h"
@@ -21,8 +22,8 @@ int main(int argc, char** argv) {
       "xhmap-camera",
       "Publishes 32FC1 disparity maps [px] as stereo_msgs/DisparityImage on rt/stereo/disparity,\n"
       "optionally the rectified left image (mono8) on rt/stereo/left/image_rect, and a status\n"
-      "on rt/diagnostics once a second. Sources: scene, files, video, replay (see\n"
-      "config/camera.yaml).\n"
+      "on rt/diagnostics once a second. Sources: scene, files, video, replay (disparity files),\n"
+      "mcap (a recording, played as recorded; see config/camera.yaml and the README).\n"
       "Exit: 0 stopped or source finished, 1 runtime error, 2 bad arguments or configuration.",
       "config/camera.yaml",
       {},
@@ -43,6 +44,10 @@ int main(int argc, char** argv) {
       },
       [](const xhmap::service::DdsOptions& dds, const CameraFile& options,
          const xhmap::service::CommandLine&, xhmap::dds::StopSignal& stop) {
+        if (xhmap::stereo::IsRecordingPlayback(options.camera.source_type)) {
+          xhmap::camera::CameraReplayNode node(dds, options.camera.mcap, options.service);
+          return node.Run(stop);
+        }
         xhmap::camera::CameraNode node(dds, options.camera, options.service, options.media);
         return node.Run(stop);
       });

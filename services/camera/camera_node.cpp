@@ -21,6 +21,8 @@ const char* ToString(stereo::SourceType type) {
       return "video";
     case stereo::SourceType::kReplay:
       return "replay";
+    case stereo::SourceType::kMcap:
+      return "mcap";
   }
   return "unknown";
 }

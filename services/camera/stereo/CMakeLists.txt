@@ -15,7 +15,8 @@ set_target_properties(xhmap_stereo_media_options PROPERTIES POSITION_INDEPENDENT
 xhmap_add_library(NAME xhmap_stereo
   SOURCES camera_core.cpp camera_info.cpp disparity_pipeline.cpp rectifier.cpp scene_source.cpp
       stereo_matcher.cpp
-  PUBLIC xhmap_geometry xhmap_scene xhmap_stereo_media_options OpenCV::core OpenCV::calib3d
+  PUBLIC xhmap_geometry xhmap_scene xhmap_stereo_media_options xhmap_mcap OpenCV::core
+         OpenCV::calib3d
   PRIVATE OpenCV::imgproc)
 
 # The file and device sources: image pairs (imgcodecs), video devices

@@ -79,6 +79,16 @@ std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& o) {
         return p;
       }
       break;
+    case SourceType::kMcap:
+      if (o.pipeline.calibration) {
+        return OptionProblem{"calibration",
+                             "a recording holds disparities: remove the calibration"};
+      }
+      if (!(o.mcap.rate >= 0.0) || !std::isfinite(o.mcap.rate)) {
+        return OptionProblem{"source.mcap.rate",
+                             "got " + std::to_string(o.mcap.rate) + ", expected >= 0"};
+      }
+      return std::nullopt;  // no matching
   }
   if (auto p = Prefixed("matcher.", FindMatcherOptionsProblem(o.pipeline.matcher))) return p;
   if (o.pipeline.calibration) {
@@ -89,7 +99,11 @@ std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& o) {
   return std::nullopt;
 }
 
-bool NeedsMediaSources(SourceType type) { return type != SourceType::kScene; }
+bool NeedsMediaSources(SourceType type) {
+  return type != SourceType::kScene && type != SourceType::kMcap;
+}
+
+bool IsRecordingPlayback(SourceType type) { return type == SourceType::kMcap; }
 
 std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& o, const MediaSources* media) {
   if (const auto problem = FindCameraOptionsProblem(o)) {
@@ -109,6 +123,10 @@ std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& o, const Med
       return media->open_video(VideoSection(o));
     case SourceType::kReplay:
       return media->open_disparity_replay(ReplaySection(o));
+    case SourceType::kMcap:
+      throw std::invalid_argument(
+          "camera option source.type: a recording (mcap) is played by the node, frame by frame "
+          "as recorded; it has no frame source");
   }
   throw std::invalid_argument("camera option source.type: unknown source type");
 }

@@ -11,6 +11,7 @@
 #include "services/camera/stereo/media_sources.h"
 #include "services/camera/stereo/option_problem.h"
 #include "services/camera/stereo/scene_source.h"
+#include "services/common/mcap/recording_playback.h"
 
 namespace xhmap::stereo {
 
@@ -19,6 +20,9 @@ enum class SourceType {
   kFiles,   // image pairs from files
   kVideo,   // cv::VideoCapture devices
   kReplay,  // recorded disparity files
+  // A recorded rt/stereo/disparity topic (MCAP), played back by the node as
+  // recorded: no frame source, no matching (see camera_node.h).
+  kMcap,
 };
 
 // Everything the camera service computes with. Only the section of
@@ -33,6 +37,7 @@ struct CameraOptions {
   ImagePairSourceOptions files;
   VideoSourceOptions video;
   DisparityReplayOptions replay;
+  mcap::ReplayOptions mcap;  // kMcap; rate_hz and loop do not apply (it has its own)
 
   // For kScene the geometry is the scene's camera and no calibration may be
   // given (the scene renders rectified pairs).
@@ -44,13 +49,16 @@ struct CameraOptions {
 std::optional<OptionProblem> FindCameraOptionsProblem(const CameraOptions& options);
 
 // True for the source types CreateFrameSource opens through MediaSources
-// (files, video, replay); the scene is built in.
+// (files, video, replay); the scene is built in, and mcap needs neither.
 bool NeedsMediaSources(SourceType type);
+
+// True for the source type the node plays itself, with no frame source.
+bool IsRecordingPlayback(SourceType type);
 
 // Opens the configured source. 'media' opens the file and device sources; it
 // may be null when the options select the scene. Throws SourceError (missing
 // device or file, or a file or device source without 'media') and
-// std::invalid_argument (bad options).
+// std::invalid_argument (bad options, or kMcap, which has no frame source).
 std::unique_ptr<FrameSource> CreateFrameSource(const CameraOptions& options,
                                                const MediaSources* media);
 

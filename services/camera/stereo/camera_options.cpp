@@ -6,6 +6,7 @@
 
 #include "services/camera/scene/scene_options.h"
 #include "services/camera/stereo/camera_info_options.h"
+#include "services/common/config/replay_option.h"
 
 namespace xhmap::stereo {
 namespace {
@@ -24,7 +25,7 @@ void Raise(const Dictionary& d, const std::optional<OptionProblem>& problem) {
 // A section that belongs to another source type is an error, not silently
 // ignored.
 void RefuseOtherSections(const Dictionary& source, const std::string& type) {
-  for (const char* section : {"scene", "files", "video", "replay"}) {
+  for (const char* section : {"scene", "files", "video", "replay", "mcap"}) {
     if (section != type && source.Has(section)) {
       throw source.Error(section, "given, but source.type is '" + type + "'");
     }
@@ -239,7 +240,7 @@ CameraOptions CreateCameraOptions(const Dictionary& d) {
   o.loop = d.GetBool("loop", true);
 
   const Dictionary source = d.GetDictionary("source");
-  const std::string type = source.GetChoice("type", {"scene", "files", "video", "replay"});
+  const std::string type = source.GetChoice("type", {"scene", "files", "video", "replay", "mcap"});
   RefuseOtherSections(source, type);
   const Dictionary section = source.GetDictionary(type);
   if (type == "scene") {
@@ -251,9 +252,19 @@ CameraOptions CreateCameraOptions(const Dictionary& d) {
   } else if (type == "video") {
     o.source_type = SourceType::kVideo;
     ReadVideoSection(section, &o);
-  } else {
+  } else if (type == "replay") {
     o.source_type = SourceType::kReplay;
     ReadReplaySection(section, &o);
+  } else {
+    o.source_type = SourceType::kMcap;
+    o.mcap = config::ReadReplayOptions(
+        section, config::ReplaySource{"/stereo/disparity", "stereo_msgs/msg/DisparityImage", true});
+    // The messages carry their geometry and were matched when recorded.
+    for (const char* key : {"camera", "calibration", "matcher"}) {
+      if (d.Has(key)) throw d.Error(key, "not used with source.type 'mcap' (recorded disparities)");
+    }
+    Raise(d, FindCameraOptionsProblem(o));
+    return o;
   }
 
   const bool rectified_input = type != "scene";

@@ -9,6 +9,7 @@
 
 #include "services/camera/stereo/linked_media_sources.h"
 #include "services/camera/stereo/stereo_test_util.h"
+#include "services/common/mcap/mcap_writer.h"
 #include "services/common/testing/error_of.h"
 #include "services/common/testing/temp_dir.h"
 
@@ -134,6 +135,34 @@ TEST(CameraOptionsTest, ReadsEverySourceType) {
     EXPECT_EQ(o.replay.files.pattern, "d_%04d.pfm");
     EXPECT_EQ(o.replay.files.start_index, 3);
     EXPECT_EQ(o.replay.format, io::DisparityFormat::kPfm);
+  }
+}
+
+TEST(CameraOptionsTest, ReadsAnMcapSourceAndRefusesWhatItDoesNotUse) {
+  xhmap::testing::TempDir dir("camera_mcap");
+  {
+    mcap::McapWriter w(dir.File("run.mcap"), mcap::McapWriterOptions{});
+    const std::uint16_t schema = w.AddSchema("stereo_msgs/msg/DisparityImage", "ros2msg", "");
+    const std::uint8_t byte = 0;
+    w.Write(w.AddChannel(schema, "/stereo/disparity", "cdr"), 0, 1, 1, &byte, 1);
+  }
+  const std::string section =
+      "source:\n  type: mcap\n  mcap: {path: run.mcap, rate: 2, step: true}\n";
+  const auto o =
+      CreateCameraOptions(config::Dictionary::LoadFile(dir.Write("camera.yaml", section)));
+  EXPECT_EQ(o.source_type, SourceType::kMcap);
+  EXPECT_EQ(o.mcap.path, dir.File("run.mcap"));
+  EXPECT_EQ(o.mcap.topic, "/stereo/disparity");
+  EXPECT_DOUBLE_EQ(o.mcap.rate, 2.0);
+  EXPECT_TRUE(o.mcap.step);
+  EXPECT_FALSE(NeedsMediaSources(o.source_type));
+  EXPECT_TRUE(IsRecordingPlayback(o.source_type));
+  EXPECT_THROW(CreateFrameSource(o, nullptr), std::invalid_argument);
+  for (const std::string& extra : {std::string(kRectifiedCamera), std::string("matcher: {}\n")}) {
+    const std::string error = xhmap::testing::ErrorOf<config::ConfigError>([&] {
+      CreateCameraOptions(config::Dictionary::LoadFile(dir.Write("camera.yaml", section + extra)));
+    });
+    EXPECT_NE(error.find("not used with source.type 'mcap'"), std::string::npos) << error;
   }
 }
 

@@ -1,8 +1,8 @@
 # What every service executable shares: the 'dds:' options section, the
 # command line, the 1 Hz diagnostics publisher and the tf_static message.
 xhmap_add_library(NAME xhmap_service
-  SOURCES service_options.cpp diagnostics.cpp transforms.cpp
-  PUBLIC xhmap_dds xhmap_config xhmap_msgs xhmap_program xhmap_command_line xhmap_geometry
+  SOURCES service_options.cpp diagnostics.cpp transforms.cpp recording_player.cpp
+  PUBLIC xhmap_dds xhmap_config xhmap_mcap xhmap_msgs xhmap_program xhmap_command_line xhmap_geometry
   PRIVATE xhmap_health)
 
 if(BUILD_TESTING)
