@@ -21,7 +21,7 @@ tilt:
   # (the IMU at mounting.xyz_m in it, no rotation: the readings already have
   # its axes), so RViz can place the IMU.
   base_frame: base_link
-  source: simulated      # simulated | csv | iio
+  source: simulated      # simulated | csv | iio | mcap
 
   # Simulated: angle = offset + amplitude * sin(2 pi f t + phase) plus Gaussian
   # noise, seeded. These values hold the demo camera's fixed mounting
@@ -38,6 +38,12 @@ tilt:
   csv:
     path: tilt_log.csv
     loop: true
+
+  # A recording's rt/tilt/imu (xhmap-record or rosbag2 MCAP) played back as
+  # recorded, on the clock the camera's replay of the same file uses; the
+  # samples were filtered when recorded (README, "Replay"). A given section
+  # is checked even when not chosen, so it is only shown here:
+  # mcap: {path: run.mcap, topic: /tilt/imu, rate: 1.0, loop: false}
 
   # Linux IIO accelerometer: either the device folder or its 'name' attribute
   # (searched below devices_root).

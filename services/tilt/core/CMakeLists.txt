@@ -11,7 +11,7 @@ xhmap_add_library(NAME xhmap_tilt
     source_factory.cpp
     tilt_estimator.cpp
     tilt_sample.cpp
-  PUBLIC xhmap_geometry Eigen3::Eigen
+  PUBLIC xhmap_geometry xhmap_mcap Eigen3::Eigen
   PRIVATE xhmap_text)
 
 # Typed tilt options from the YAML dictionary.

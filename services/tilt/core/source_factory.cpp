@@ -10,6 +10,8 @@ const char* ToString(SourceKind kind) {
       return "csv";
     case SourceKind::kIio:
       return "iio";
+    case SourceKind::kMcap:
+      return "mcap";
   }
   return "unknown";
 }
@@ -22,6 +24,8 @@ std::unique_ptr<TiltSource> CreateTiltSource(const SourceOptions& options) {
       return std::make_unique<CsvTiltSource>(options.csv);
     case SourceKind::kIio:
       return std::make_unique<IioTiltSource>(options.iio);
+    case SourceKind::kMcap:
+      throw TiltSourceError("source mcap: a recording is played by the node, not read as samples");
   }
   throw TiltSourceError("unknown tilt source kind");
 }

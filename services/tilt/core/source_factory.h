@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "services/common/mcap/recording_playback.h"
 #include "services/tilt/core/csv_source.h"
 #include "services/tilt/core/iio_source.h"
 #include "services/tilt/core/simulated_source.h"
@@ -10,9 +11,11 @@
 
 namespace xhmap::tilt {
 
-enum class SourceKind { kSimulated, kCsv, kIio };
+// kMcap: a recorded rt/tilt/imu played by the node as recorded (no
+// TiltSource, no filtering: the samples were filtered when recorded).
+enum class SourceKind { kSimulated, kCsv, kIio, kMcap };
 
-// Lower-case name as used in configuration files: simulated, csv, iio.
+// Lower-case name as used in configuration files: simulated, csv, iio, mcap.
 const char* ToString(SourceKind kind);
 
 struct SourceOptions {
@@ -20,10 +23,11 @@ struct SourceOptions {
   SimulatedSourceOptions simulated;  // used when kind is kSimulated
   CsvSourceOptions csv;              // used when kind is kCsv
   IioSourceOptions iio;              // used when kind is kIio
+  mcap::ReplayOptions mcap;          // used when kind is kMcap
 };
 
 // Builds the source 'options.kind' names. Throws TiltSourceError when it
-// cannot be opened.
+// cannot be opened, and for kMcap (which the node plays itself).
 std::unique_ptr<TiltSource> CreateTiltSource(const SourceOptions& options);
 
 }  // namespace xhmap::tilt

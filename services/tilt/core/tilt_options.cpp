@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 
 #include "services/common/config/frame_id_option.h"
+#include "services/common/config/replay_option.h"
 #include "services/common/geometry/angles.h"
 #include "services/tilt/core/accel_tilt.h"
 
@@ -135,16 +136,19 @@ void ReadFilter(const Dictionary& d, double rate_hz, TiltEstimatorOptions* o) {
 
 TiltOptions CreateTiltOptions(const Dictionary& d) {
   TiltOptions o;
-  o.rate_hz = d.GetDouble("rate_hz", {0.1, 1000.0});
+  const std::string kind = d.GetChoice("source", {"simulated", "csv", "iio", "mcap"});
+  // A recording plays at its own times: rate_hz is only the filter's.
+  o.rate_hz = kind == "mcap" ? d.GetDouble("rate_hz", 50.0, {0.1, 1000.0})
+                             : d.GetDouble("rate_hz", {0.1, 1000.0});
   o.frame_id = config::GetFrameId(d, "frame_id", o.frame_id);
   o.base_frame = config::GetFrameId(d, "base_frame", o.base_frame);
   if (o.base_frame == o.frame_id) {
     throw d.Error("base_frame", "is '" + o.base_frame + "', the frame_id itself");
   }
-  const std::string kind = d.GetChoice("source", {"simulated", "csv", "iio"});
-  o.source.kind = kind == "csv"   ? SourceKind::kCsv
-                  : kind == "iio" ? SourceKind::kIio
-                                  : SourceKind::kSimulated;
+  o.source.kind = kind == "csv"    ? SourceKind::kCsv
+                  : kind == "iio"  ? SourceKind::kIio
+                  : kind == "mcap" ? SourceKind::kMcap
+                                   : SourceKind::kSimulated;
 
   // The chosen source's section is required; the others are checked if present.
   auto section = [&d, &kind](const char* key) {
@@ -154,6 +158,10 @@ TiltOptions CreateTiltOptions(const Dictionary& d) {
   if (auto s = section("simulated")) o.source.simulated = ReadSimulated(*s);
   if (auto s = section("csv")) o.source.csv = ReadCsv(*s);
   if (auto s = section("iio")) o.source.iio = ReadIio(*s);
+  if (auto s = section("mcap")) {
+    o.source.mcap =
+        config::ReadReplayOptions(*s, config::ReplaySource{"/tilt/imu", "sensor_msgs/msg/Imu"});
+  }
 
   if (auto m = d.GetOptionalDictionary("mounting")) {
     o.estimator.sensor_to_body = ReadMounting(*m);

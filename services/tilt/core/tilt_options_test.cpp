@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include "services/common/geometry/angles.h"
+#include "services/common/mcap/mcap_writer.h"
 #include "services/common/testing/error_of.h"
+#include "services/common/testing/temp_dir.h"
 #include "services/tilt/core/accel_tilt.h"
+#include "services/tilt/core/source_factory.h"
 
 namespace xhmap::tilt {
 namespace {
@@ -101,6 +104,31 @@ TEST(TiltOptionsTest, IioByName) {
   EXPECT_EQ(o.source.iio.device_path, "");
 }
 
+TEST(TiltOptionsTest, McapPlaysARecordedImuTopic) {
+  xhmap::testing::TempDir dir("tilt_mcap");
+  const std::string path = dir.File("run.mcap");
+  {
+    mcap::McapWriter w(path, mcap::McapWriterOptions{});
+    const std::uint16_t schema = w.AddSchema("sensor_msgs/msg/Imu", "ros2msg", "");
+    const std::uint8_t byte = 0;
+    w.Write(w.AddChannel(schema, "/tilt/imu", "cdr"), 0, 1, 1, &byte, 1);
+  }
+  // rate_hz is optional: the recording has its own times.
+  const TiltOptions o = FromString("source: mcap\nmcap: {path: " + path + ", loop: true}\n");
+  EXPECT_EQ(o.source.kind, SourceKind::kMcap);
+  EXPECT_STREQ(ToString(o.source.kind), "mcap");
+  EXPECT_EQ(o.source.mcap.path, path);
+  EXPECT_EQ(o.source.mcap.topic, "/tilt/imu");
+  EXPECT_TRUE(o.source.mcap.loop);
+  EXPECT_THROW(CreateTiltSource(o.source), TiltSourceError);
+  // Stepping is the camera's.
+  EXPECT_NE(LoadError("source: mcap\nmcap: {path: " + path + ", step: true}\n").find("step"),
+            std::string::npos);
+  EXPECT_NE(LoadError("source: mcap\nmcap: {path: " + path + ", topic: /imu}\n")
+                .find("tilt.yaml: mcap.topic: '" + path + "' has no message on topic '/imu'"),
+            std::string::npos);
+}
+
 TEST(TiltOptionsTest, MountingAngles) {
   const TiltOptions o = FromString(
       "rate_hz: 50\nsource: simulated\nsimulated: {}\n"
@@ -145,7 +173,7 @@ TEST(TiltOptionsTest, BadFilesNameTheKeyPath) {
       {"rate_hz: fast\nsource: simulated\n", "tilt.yaml: rate_hz: got 'fast'"},
       {"rate_hz: 50\n", "tilt.yaml: source: missing (required)"},
       {"rate_hz: 50\nsource: gps\n",
-       "tilt.yaml: source: got 'gps', expected one of: simulated, csv, iio"},
+       "tilt.yaml: source: got 'gps', expected one of: simulated, csv, iio, mcap"},
       {"rate_hz: 50\nsource: simulated\n", "tilt.yaml: simulated: missing (required)"},
       {"rate_hz: 50\nsource: csv\n", "tilt.yaml: csv: missing (required)"},
       {"rate_hz: 50\nsource: csv\ncsv: {loop: true}\n", "tilt.yaml: csv.path: missing (required)"},
