@@ -10,3 +10,19 @@ foreach(scenario services arguments)
     ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 endforeach()
 set_tests_properties(record_services PROPERTIES RUN_SERIAL TRUE)
+
+# Replay: record the demo, play it back through the camera's and the tilt
+# service's mcap sources, compare the grids (run_replay.py).
+add_executable(xhmap_test_mcap_messages mcap_messages.cpp)
+target_include_directories(xhmap_test_mcap_messages PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(xhmap_test_mcap_messages PRIVATE xhmap_mcap xhmap_dds xhmap_msgs)
+xhmap_target_warnings(xhmap_test_mcap_messages)
+foreach(scenario replay bad_files)
+  add_test(NAME replay_${scenario}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.py
+            --bin ${PROJECT_BINARY_DIR} --config ${PROJECT_SOURCE_DIR}/tests/services
+            --profiles ${XHMAP_QOS_PROFILES_FILE} --scenario ${scenario})
+  set_tests_properties(replay_${scenario} PROPERTIES LABELS dds TIMEOUT 180
+    ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
+endforeach()
+set_tests_properties(replay_replay PROPERTIES RUN_SERIAL TRUE)
