@@ -45,7 +45,7 @@ target_compile_definitions(xhmap_camera_media_loader PRIVATE
   XHMAP_CAMERA_MEDIA_MODULE_NAME="$<TARGET_FILE_NAME:xhmap_camera_media>"
   XHMAP_CAMERA_MEDIA_MODULE_INSTALL_DIR="${XHMAP_CAMERA_MEDIA_MODULE_INSTALL_DIR}")
 
-add_executable(xhmap-camera camera_main.cpp camera_node.cpp camera_replay_node.cpp)
+add_executable(xhmap-camera camera_main.cpp camera_node.cpp)
 target_link_libraries(xhmap-camera PRIVATE xhmap_camera_conversions xhmap_camera_options
                                            xhmap_camera_service_options xhmap_camera_media_loader
                                            xhmap_service)

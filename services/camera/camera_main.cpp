@@ -1,9 +1,11 @@
 // xhmap-camera: publishes stereo disparity maps as stereo_msgs/DisparityImage.
+#include "DisparityImagePubSubTypes.h"
+#include "services/camera/camera_conversions.h"
 #include "services/camera/camera_node.h"
-#include "services/camera/camera_replay_node.h"
 #include "services/camera/camera_service_options.h"
 #include "services/camera/media_module.h"
 #include "services/camera/stereo/camera_options.h"
+#include "services/common/service/replay_node.h"
 #include "services/common/service/service_main.h"
 
 namespace {
@@ -44,8 +46,19 @@ int main(int argc, char** argv) {
       },
       [](const xhmap::service::DdsOptions& dds, const CameraFile& options,
          const xhmap::service::CommandLine&, xhmap::dds::StopSignal& stop) {
+        // A recording is played as recorded (same bytes and header stamps),
+        // so that the obstacle service pairs each frame with the tilt sample
+        // it met live.
         if (xhmap::stereo::IsRecordingPlayback(options.camera.source_type)) {
-          xhmap::camera::CameraReplayNode node(dds, options.camera.mcap, options.service);
+          xhmap::service::ReplayNode<stereo_msgs::msg::dds_::DisparityImage_PubSubType> node(
+              dds, options.camera.mcap,
+              {"xhmap-camera", "xhmap_camera", "camera", "stereo/disparity"});
+          if (const auto& mounting = options.service.mounting) {
+            tf2_msgs::msg::dds_::TFMessage_ transforms;
+            xhmap::camera::ToStaticTransformsMessage(options.service.frames, *mounting,
+                                                     xhmap::service::WallTime(), transforms);
+            node.SendStaticTransforms(transforms);
+          }
           return node.Run(stop);
         }
         xhmap::camera::CameraNode node(dds, options.camera, options.service, options.media);

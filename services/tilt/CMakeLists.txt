@@ -5,7 +5,7 @@ xhmap_add_library(NAME xhmap_tilt_conversions
   SOURCES tilt_conversions.cpp
   PUBLIC xhmap_tilt xhmap_tilt_options xhmap_service xhmap_msgs)
 
-add_executable(xhmap-tilt tilt_main.cpp tilt_node.cpp tilt_replay_node.cpp)
+add_executable(xhmap-tilt tilt_main.cpp tilt_node.cpp)
 target_link_libraries(xhmap-tilt PRIVATE xhmap_tilt_conversions xhmap_tilt_options xhmap_service)
 xhmap_target_warnings(xhmap-tilt)
 

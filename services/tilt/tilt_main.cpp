@@ -1,8 +1,10 @@
 // xhmap-tilt: publishes the robot's roll and pitch as sensor_msgs/Imu.
+#include "ImuPubSubTypes.h"
+#include "services/common/service/replay_node.h"
 #include "services/common/service/service_main.h"
 #include "services/tilt/core/tilt_options.h"
+#include "services/tilt/tilt_conversions.h"
 #include "services/tilt/tilt_node.h"
-#include "services/tilt/tilt_replay_node.h"
 
 int main(int argc, char** argv) {
   const xhmap::service::ServiceMainSpec spec{
@@ -21,8 +23,14 @@ int main(int argc, char** argv) {
       },
       [](const xhmap::service::DdsOptions& dds, const xhmap::tilt::TiltOptions& options,
          const xhmap::service::CommandLine&, xhmap::dds::StopSignal& stop) {
+        // A recording is played as recorded, on the clock the camera's
+        // replay of the same file uses (mcap::RecordingPlayback).
         if (options.source.kind == xhmap::tilt::SourceKind::kMcap) {
-          xhmap::tilt::TiltReplayNode node(dds, options);
+          xhmap::service::ReplayNode<sensor_msgs::msg::dds_::Imu_PubSubType> node(
+              dds, options.source.mcap, {"xhmap-tilt", "xhmap_tilt", "tilt", "tilt/imu"});
+          tf2_msgs::msg::dds_::TFMessage_ transforms;
+          xhmap::tilt::ToImuTransformMessage(options, xhmap::service::WallTime(), transforms);
+          node.SendStaticTransforms(transforms);
           return node.Run(stop);
         }
         xhmap::tilt::TiltNode node(dds, options);

@@ -1,5 +1,5 @@
 // Prints the grids, disparity frames and IMU samples of an MCAP recording,
-// one line each, for run_replay.py, read with McapReader:
+// one line each, for run_record.py (scenario replay), read with McapReader:
 //   GRID stamp=S.N size=WxH resolution=R origin=X,Y cells=HASH unknown=A free=B occupied=C
 //   DISPARITY stamp=S.N size=WxH
 //   IMU stamp=S.N

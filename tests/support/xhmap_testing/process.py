@@ -63,14 +63,16 @@ def _matcher(pattern):
 class Process:
     """One child process in its own process group.
 
-    stdout and stderr are collected as one stream of lines, or apart with
+    With input_pipe=True its standard input is a pipe for send() and
+    close_input() (else it reads nothing). stdout and stderr are collected
+    as one stream of lines, or apart with
     separate_stderr=True (then stderr lines are in errors()). Every line has
     its arrival time (time.monotonic()). Start it from the thread that also
     lives longest: the child is signalled when that thread ends.
     """
 
     def __init__(self, argv, env=None, name=None, cwd=None, separate_stderr=False,
-                 stop_timeout_s=10.0):
+                 stop_timeout_s=10.0, input_pipe=False):
         self.argv = [str(a) for a in argv]
         self.name = name or os.path.basename(self.argv[0])
         self.stop_timeout_s = stop_timeout_s  # stop()'s default, and the 'with' block's
@@ -81,7 +83,8 @@ class Process:
         self._lines = []
         self._errors = []
         self._popen = subprocess.Popen(
-            self.argv, env=env, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+            self.argv, env=env, cwd=cwd,
+            stdin=subprocess.PIPE if input_pipe else subprocess.DEVNULL, stdout=subprocess.PIPE,
             stderr=subprocess.PIPE if separate_stderr else subprocess.STDOUT, text=True,
             errors="replace", start_new_session=True, preexec_fn=_die_with_parent)
         # start_new_session: the child leads a new session and process group.
@@ -93,6 +96,15 @@ class Process:
                                                   args=(self._popen.stderr, False), daemon=True))
         for reader in self._readers:
             reader.start()
+
+    def send(self, text):
+        """Writes 'text' to its standard input (input_pipe=True)."""
+        self._popen.stdin.write(text)
+        self._popen.stdin.flush()
+
+    def close_input(self):
+        """Ends its standard input (input_pipe=True)."""
+        self._popen.stdin.close()
 
     def __enter__(self):
         return self
