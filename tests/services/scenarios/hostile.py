@@ -46,7 +46,8 @@ def scenario_hostile(run):
 
 
 # What xhmap_raw_publisher sends, and the diagnostics key that must count
-# it: (--type, --case, key). Every case is sent HOSTILE_REPEATS times.
+# it: (--type, --case, key). Every disparity case is sent HOSTILE_REPEATS
+# times, every IMU case IMU_REPEATS times (see below).
 HOSTILE_CASES = [
     ("disparity", "bad_bool", "bad_disparity_malformed"),
     ("disparity", "bad_bool3", "bad_disparity_malformed"),
@@ -65,6 +66,11 @@ HOSTILE_CASES = [
     ("imu", "nan", "bad_imu_orientation"),
 ]
 HOSTILE_REPEATS = 3
+# IMU samples are best effort beside the tilt service's 50 Hz stream, and on
+# loaded clean-clone runs all three of a case were lost twice (0 of 3 NaN,
+# 0 of 3 future-stamped), with the publisher waiting a second after its
+# match: 2 s of them at 10 Hz, of which at least one must be counted.
+IMU_REPEATS = 20
 # The memory the obstacle service may hold after an attack, over what it
 # held before [kB]: tests/services/obstacle_limits.yaml allows 1024 x 1024
 # frames (4 MiB), 2 queued in the reader, 2 kept by the service, one being
@@ -102,17 +108,18 @@ def scenario_hostile_bytes(run):
         what = "%s %s" % (kind, case)
         # "large": a valid 2048 x 2048 frame, over the 1024 x 1024 limit.
         size = ["--width", "2048", "--height", "2048"] if case == "large" else []
+        repeats = IMU_REPEATS if kind == "imu" else HOSTILE_REPEATS
         lost_before = int(last_diag().get("samples_lost", "0"))
         resets_before = int(last_diag().get("reader_resets", "0"))
         sender = run.spawn("hostile_" + case, [
             run.bin("tests/dds/xhmap_raw_publisher"), "--domain", str(run.domain), "--type", kind,
-            "--case", "good" if case == "large" else case, "--count", str(HOSTILE_REPEATS),
+            "--case", "good" if case == "large" else case, "--count", str(repeats),
             "--rate", "10", "--linger", "1"] + size)
         if sender.wait(60) is None:
             sender.stop(signal.SIGKILL)
-        run.check(sender.returncode == 0 and "SENT %d" % HOSTILE_REPEATS in sender.lines(),
-                  "%s: the raw publisher sent %d samples" % (what, HOSTILE_REPEATS))
-        want = counted.get(key, 0) + HOSTILE_REPEATS
+        run.check(sender.returncode == 0 and "SENT %d" % repeats in sender.lines(),
+                  "%s: the raw publisher sent %d samples" % (what, repeats))
+        want = counted.get(key, 0) + repeats
         deadline = time.monotonic() + 6
         got = -1
         while time.monotonic() < deadline:
@@ -132,16 +139,18 @@ def scenario_hostile_bytes(run):
         lost = int(last_diag().get("samples_lost", "0")) - lost_before
         resets = int(last_diag().get("reader_resets", "0")) - resets_before
         if case == "huge":
-            run.check(got > want - HOSTILE_REPEATS or lost > 0 or resets > 0,
+            run.check(got > want - repeats or lost > 0 or resets > 0,
                       "%s: counted as %s (%d of %d), lost (%d) or reclaimed (%d reader resets)"
-                      % (what, key, got - want + HOSTILE_REPEATS, HOSTILE_REPEATS, lost, resets))
+                      % (what, key, got - want + repeats, repeats, lost, resets))
         else:
             # A sanitized service is slow enough that the camera's stream
             # may push a hostile disparity sample out of the keep-last
             # history before it is taken, as for IMU samples.
             shared = kind == "imu" or run.args.sanitized
-            enough = want - HOSTILE_REPEATS + 1 if shared else want
-            run.check(got >= enough, "%s: counted as %s (%d, expected %d)" % (what, key, got, want))
+            enough = want - repeats + 1 if shared else want
+            run.check(enough <= got <= want,
+                      "%s: counted as %s (%d, expected %d%s)"
+                      % (what, key, got, want, " or at least %d" % enough if shared else ""))
         run.check(obstacles.running(), "%s: the obstacle service is alive" % what)
         mark = watch.line_count()
         run.check(run.wait_good_grids(watch, 2, 10, mark),
