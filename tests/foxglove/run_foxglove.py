@@ -85,10 +85,10 @@ def node(script, *argv, name=None):
                    name=name or script)
 
 
-def start_bridge(run, extra=()):
+def start_bridge(run, extra=(), env=None):
     """xhmap-foxglove on a port the system picks; (process, port)."""
     bridge = run.spawn("foxglove", [run.bin(BRIDGE), "--domain", str(run.domain), "--port", "0"]
-                       + list(extra))
+                       + list(extra), env=env)
     line = bridge.wait_for(r"serving http://127\.0\.0\.1:\d+/", 20)
     check(line is not None, "xhmap-foxglove serves: %s" % " / ".join(bridge.lines()[-5:]))
     return bridge, int(re.search(r"127\.0\.0\.1:(\d+)/", line).group(1))
@@ -204,8 +204,14 @@ def scenario_hostile(args):
         start_services(run)
         # The disparity too: 1.2 MB frames that a client that never reads
         # would pile up without the bounds.
+        # In the sanitized tree ASan keeps freed memory in its quarantine
+        # (256 MB): RSS would measure that, not the bridge's bounds. The
+        # option means nothing to a build without ASan.
+        env = dict(run.env)
+        env["ASAN_OPTIONS"] = ":".join(filter(None, [env.get("ASAN_OPTIONS", ""),
+                                                     "quarantine_size_mb=0"]))
         bridge, port = start_bridge(run, ["/obstacles/grid", "/obstacles/tracks", "/diagnostics",
-                                          "/stereo/disparity"])
+                                          "/stereo/disparity"], env=env)
         time.sleep(3.0)
         before = rss_mb(bridge.pid)
         peak = before

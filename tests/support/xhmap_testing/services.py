@@ -63,9 +63,9 @@ class Services:
         """A program of the build folder."""
         return os.path.join(self.build_dir, relative)
 
-    def spawn(self, name, argv):
-        """Starts any process on this set's environment."""
-        p = self.process_class(argv, env=self.env, name=name)
+    def spawn(self, name, argv, env=None):
+        """Starts any process on this set's environment (or on 'env')."""
+        p = self.process_class(argv, env=self.env if env is None else env, name=name)
         self.procs.append(p)
         return p
 
