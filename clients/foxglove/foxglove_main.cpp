@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -83,25 +82,23 @@ int Main(int argc, char** argv) {
   if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
 
   if (args.topics.empty()) args.topics = DefaultTopics();
-  std::vector<record::RecordedTopic> topics;
+  std::string unknown;
+  const auto resolved = record::ResolveTopics(args.topics, &unknown);
+  if (!resolved) {
+    return xhmap::program::RefuseCommandLine(app, "topic '" + unknown +
+                                                      "' is not one that can be bridged (" +
+                                                      record::KnownTopicList() + ")");
+  }
+  const std::vector<record::RecordedTopic>& topics = *resolved;
   std::vector<foxglove::Channel> channels;
-  std::set<std::string> seen;
-  for (const std::string& given : args.topics) {
-    const auto topic = record::ResolveTopic(given);
-    if (!topic) {
-      return xhmap::program::RefuseCommandLine(app, "topic '" + given +
-                                                        "' is not one that can be bridged (" +
-                                                        record::KnownTopicList() + ")");
-    }
-    if (!seen.insert(topic->dds_name).second) continue;
-    topics.push_back(*topic);
+  for (const record::RecordedTopic& topic : topics) {
     foxglove::Channel c;
     c.id = static_cast<std::uint32_t>(channels.size() + 1);
-    c.topic = topic->ros_name;
+    c.topic = topic.ros_name;
     c.encoding = "cdr";
-    c.schema_name = topic->kind.ros_type;
+    c.schema_name = topic.kind.ros_type;
     c.schema_encoding = "ros2msg";
-    c.schema = record::FullMessageDefinition(topic->kind.ros_type);
+    c.schema = record::FullMessageDefinition(topic.kind.ros_type);
     channels.push_back(std::move(c));
   }
 

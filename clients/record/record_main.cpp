@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -86,17 +85,14 @@ int Main(int argc, char** argv) {
   if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
 
   if (args.topics.empty()) args.topics = record::DefaultTopics();
-  std::vector<record::RecordedTopic> topics;
-  std::set<std::string> seen;
-  for (const std::string& given : args.topics) {
-    const auto topic = record::ResolveTopic(given);
-    if (!topic) {
-      return xhmap::program::RefuseCommandLine(app, "topic '" + given +
-                                                        "' is not one that can be recorded (" +
-                                                        xhmap::record::KnownTopicList() + ")");
-    }
-    if (seen.insert(topic->dds_name).second) topics.push_back(*topic);
+  std::string unknown;
+  const auto resolved = record::ResolveTopics(args.topics, &unknown);
+  if (!resolved) {
+    return xhmap::program::RefuseCommandLine(app, "topic '" + unknown +
+                                                      "' is not one that can be recorded (" +
+                                                      record::KnownTopicList() + ")");
   }
+  const std::vector<record::RecordedTopic>& topics = *resolved;
 
   xhmap::dds::StopSignal stop;
   mcap::McapWriterOptions options;

@@ -1,5 +1,7 @@
 #include "clients/record/recorded_topics.h"
 
+#include <set>
+
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/topic_limits.h"
 
@@ -56,6 +58,21 @@ std::optional<RecordedTopic> ResolveTopic(const std::string& given) {
     }
   }
   return std::nullopt;
+}
+
+std::optional<std::vector<RecordedTopic>> ResolveTopics(const std::vector<std::string>& given,
+                                                        std::string* unknown) {
+  std::vector<RecordedTopic> topics;
+  std::set<std::string> seen;
+  for (const std::string& name : given) {
+    const auto topic = ResolveTopic(name);
+    if (!topic) {
+      *unknown = name;
+      return std::nullopt;
+    }
+    if (seen.insert(topic->dds_name).second) topics.push_back(*topic);
+  }
+  return topics;
 }
 
 std::string DdsTypeName(const std::string& ros_type) {

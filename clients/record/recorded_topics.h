@@ -35,6 +35,12 @@ struct RecordedTopic {
 // ("rt/obstacles/grid"); nothing when it is not a known topic.
 std::optional<RecordedTopic> ResolveTopic(const std::string& given);
 
+// The topics 'given' names (ResolveTopic), in order, each once however often
+// it is named (by DDS name). Nothing when one is not a known topic; that
+// name is then in 'unknown'.
+std::optional<std::vector<RecordedTopic>> ResolveTopics(const std::vector<std::string>& given,
+                                                        std::string* unknown);
+
 // "nav_msgs/msg/OccupancyGrid" -> "nav_msgs::msg::dds_::OccupancyGrid_", the
 // type name ROS 2 writers announce.
 std::string DdsTypeName(const std::string& ros_type);

@@ -28,6 +28,19 @@ TEST(RecordedTopicsTest, RefusesUnknownAndMalformedNames) {
   }
 }
 
+TEST(RecordedTopicsTest, ResolvesAListOnceEachInOrder) {
+  std::string unknown;
+  const auto topics =
+      ResolveTopics({"/obstacles/grid", "tilt/imu", "rt/obstacles/grid", "/tilt/imu"}, &unknown);
+  ASSERT_TRUE(topics.has_value());
+  ASSERT_EQ(topics->size(), 2u);
+  EXPECT_EQ((*topics)[0].dds_name, "rt/obstacles/grid");
+  EXPECT_EQ((*topics)[1].dds_name, "rt/tilt/imu");
+  EXPECT_TRUE(unknown.empty());
+  EXPECT_FALSE(ResolveTopics({"/tilt/imu", "/no/such", "/also/not"}, &unknown).has_value());
+  EXPECT_EQ(unknown, "/no/such");
+}
+
 TEST(RecordedTopicsTest, AnnouncesTheRos2TypeNames) {
   EXPECT_EQ(DdsTypeName("nav_msgs/msg/OccupancyGrid"), "nav_msgs::msg::dds_::OccupancyGrid_");
   EXPECT_EQ(DdsTypeName("stereo_msgs/msg/DisparityImage"),
