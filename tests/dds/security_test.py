@@ -25,7 +25,6 @@ that is removed at the end.
             under Permissive a warning and the service runs.
 Exit: 0 pass, 1 fail, 77 skipped (no raw socket for the capture).
 """
-import argparse
 import os
 import re
 import shutil
@@ -34,6 +33,7 @@ import tempfile
 import time
 
 from xhmap_testing import probe, scene
+from xhmap_testing.arguments import program_parser
 from xhmap_testing.capture import CaptureUnavailable, LoopbackCapture
 from xhmap_testing.domains import random_domain
 from xhmap_testing.outcome import Failure, Skip, run_case
@@ -277,8 +277,7 @@ CASES = {"flow": case_flow, "refusals": case_refusals}
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = program_parser(__doc__)
     parser.add_argument("--bin", required=True, help="build folder")
     parser.add_argument("--source", required=True, help="source folder")
     parser.add_argument("--profiles", required=True, help="the shipped Fast DDS XML profiles")

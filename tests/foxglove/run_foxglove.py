@@ -32,7 +32,6 @@ usage: PYTHONPATH=tests/support run_foxglove.py --bin BUILD_DIR --config DIR
 Every process started is stopped at the end, also on failure, SIGTERM or
 Ctrl-C. Exit 0 pass, 1 fail.
 """
-import argparse
 import json
 import os
 import re
@@ -44,6 +43,7 @@ import urllib.error
 import urllib.request
 
 from xhmap_testing import scene
+from xhmap_testing.arguments import services_parser
 from xhmap_testing.domains import random_domain
 from xhmap_testing.grid_records import compare_by_stamp, fields, probe_grids
 from xhmap_testing.outcome import Failure, Skip, run_case
@@ -307,11 +307,7 @@ SCENARIOS = {"client": scenario_client, "hostile": scenario_hostile,
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True, help="build folder")
-    parser.add_argument("--config", required=True, help="folder of the service configurations")
-    parser.add_argument("--profiles", required=True, help="Fast DDS XML profiles")
+    parser = services_parser(__doc__)
     parser.add_argument("--scenario", required=True, choices=sorted(SCENARIOS))
     parser.add_argument("--artifacts", default=os.path.join(os.getcwd()),
                         help="where the browser screenshot is kept (default: here)")

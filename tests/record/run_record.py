@@ -39,7 +39,6 @@ Every process started is stopped at the end, also on failure, SIGTERM or
 Ctrl-C; the recordings are written to a temporary folder that is removed.
 Exit 0 pass, 1 fail.
 """
-import argparse
 import os
 import re
 import signal
@@ -49,6 +48,7 @@ import sys
 import tempfile
 import time
 
+from xhmap_testing.arguments import services_parser
 from xhmap_testing.domains import random_domain
 from xhmap_testing.grid_records import compare_by_stamp, fields, probe_grids
 from xhmap_testing.outcome import Failure, run_case
@@ -371,11 +371,7 @@ SCENARIOS = {"services": scenario_services, "arguments": scenario_arguments,
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True, help="build folder")
-    parser.add_argument("--config", required=True, help="folder of the service configurations")
-    parser.add_argument("--profiles", required=True, help="Fast DDS XML profiles")
+    parser = services_parser(__doc__)
     parser.add_argument("--scenario", required=True, choices=sorted(SCENARIOS))
     args = parser.parse_args()
     exit_on_signals()
