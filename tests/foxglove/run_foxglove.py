@@ -85,6 +85,13 @@ def node(script, *argv, name=None):
                    name=name or script)
 
 
+def check_node_script(name, status, lines, what):
+    """Shows a node script's output and checks that it exited 0 after an OK line."""
+    for line in lines:
+        print("  %s| %s" % (name, line))
+    check(status == 0 and any(l.startswith("OK") for l in lines), "%s (exit %s)" % (what, status))
+
+
 def start_bridge(run, extra=(), env=None):
     """xhmap-foxglove on a port the system picks; (process, port)."""
     bridge = run.spawn("foxglove", [run.bin(BRIDGE), "--domain", str(run.domain), "--port", "0"]
@@ -221,10 +228,7 @@ def scenario_hostile(args):
                 time.sleep(0.2)
             status = hostile.wait(60)
             lines = hostile.lines()
-        for line in lines:
-            print("  hostile| " + line)
-        check(status == 0 and any(l.startswith("OK") for l in lines),
-              "the hostile clients get what they should (exit %s)" % status)
+        check_node_script("hostile", status, lines, "the hostile clients get what they should")
         check(bridge.running(), "xhmap-foxglove is still running")
         check(peak - before < RSS_GROWTH_LIMIT_MB,
               "memory stays bounded with a client that never reads: RSS %.0f MB -> peak %.0f MB "
@@ -264,10 +268,8 @@ def scenario_browser(args):
                   name="browser") as browser:
             status = browser.wait(120)
             lines = browser.lines()
-        for line in lines:
-            print("  browser| " + line)
-        check(status == 0 and any(l.startswith("OK") for l in lines),
-              "the page in headless Chromium shows the obstacles and the tracks (exit %s)" % status)
+        check_node_script("browser", status, lines,
+                          "the page in headless Chromium shows the obstacles and the tracks")
         check(os.path.getsize(shot) > 1000, "screenshot kept: %s" % shot)
         print("SCREENSHOT %s" % shot, flush=True)
         finish(bridge)
