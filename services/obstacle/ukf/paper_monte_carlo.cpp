@@ -82,6 +82,7 @@ PaperTableRow RunPaperTableRow(const PaperExperimentOptions& o, std::uint64_t fi
   }
   row.raw_std_z = Summarize(raw_z);
   row.ukf_std_z = Summarize(ukf_z);
+  if (!ratio_z.empty()) row.first_ratio_z = ratio_z.front();
   row.ratio_z = Summarize(ratio_z);
   row.raw_std_x = Summarize(raw_x);
   row.ukf_std_x = Summarize(ukf_x);

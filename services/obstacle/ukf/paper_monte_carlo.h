@@ -48,6 +48,7 @@ struct PaperTableRow {
   std::uint64_t first_seed = 0;  // runs used seeds first_seed ... first_seed + runs - 1
   FigureStatistics raw_std_z, ukf_std_z, ratio_z;
   FigureStatistics raw_std_x, ukf_std_x, ratio_x;
+  double first_ratio_z = 0.0;     // ratio_z of the run of first_seed alone
   int refused_steps = 0;          // over all runs
   ConvergenceResult convergence;  // the lag, from the same runs
 };

@@ -53,6 +53,7 @@ TEST(PaperMonteCarloTest, RowIsTheRunsOfItsSeeds) {
   }
   const FigureStatistics expected = Summarize(ratios);
   EXPECT_EQ(row.runs, 3);
+  EXPECT_NEAR(row.first_ratio_z, ratios.front(), kPrecision);
   EXPECT_NEAR(row.ratio_z.mean, expected.mean, kPrecision);
   EXPECT_NEAR(row.ratio_z.sd, expected.sd, kPrecision);
   EXPECT_NEAR(row.ratio_z.runs_low, expected.runs_low, kPrecision);

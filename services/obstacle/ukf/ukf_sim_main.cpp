@@ -279,11 +279,9 @@ int Run(const SimArguments& a) {
   PrintAssumptions(a);
   const std::vector<TableCase> cases = TableCases();
   std::vector<xhmap::ukf::PaperTableRow> rows;
-  std::vector<PaperRun> singles;
   for (const TableCase& c : cases) {
     const PaperExperimentOptions o = CaseOptions(a.experiment, c);
     rows.push_back(xhmap::ukf::RunPaperTableRow(o, a.seed, a.runs));
-    singles.push_back(xhmap::ukf::RunPaperExperiment(o, a.seed));
   }
   std::printf(
       "Z (Q column: Q as above, or 0)\n%-8s %4s %7s %5s | %-17s %-17s | %-15s %-16s %-16s | %6s "
@@ -292,14 +290,11 @@ int Run(const SimArguments& a) {
       "lag");
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const auto& row = rows[i];
-    const PaperRun& one = singles[i];
     std::printf("%s | %-17s %-17s | %-15s %-16s %-16s | %6.3f %4d%s\n", CaseLabel(cases[i]).c_str(),
                 MeanSd(row.raw_std_z, 4).c_str(), MeanSd(row.ukf_std_z, 4).c_str(),
                 MeanSd(row.ratio_z, 3).c_str(),
                 Interval(row.ratio_z.mean_low, row.ratio_z.mean_high, 3).c_str(),
-                Interval(row.ratio_z.runs_low, row.ratio_z.runs_high, 3).c_str(),
-                xhmap::ukf::SampleStandardDeviation(one.filtered_z_m) /
-                    xhmap::ukf::SampleStandardDeviation(one.raw_z_m),
+                Interval(row.ratio_z.runs_low, row.ratio_z.runs_high, 3).c_str(), row.first_ratio_z,
                 row.convergence.lag_steps, row.refused_steps > 0 ? "  (steps refused!)" : "");
     if (IsPaperCase(cases[i])) PrintPaperComparison(row);
   }
@@ -313,7 +308,7 @@ int Run(const SimArguments& a) {
                 MeanSd(row.raw_std_x, 6).c_str(), MeanSd(row.ukf_std_x, 6).c_str(),
                 MeanSd(row.ratio_x, 3).c_str(),
                 Interval(row.ratio_x.mean_low, row.ratio_x.mean_high, 3).c_str(),
-                100.0 * row.ukf_std_x.mean / std::abs(singles[i].truth_x_m));
+                100.0 * row.ukf_std_x.mean / std::abs(xhmap::ukf::PaperTruthLateral(a.experiment)));
   }
 
   if (a.out_dir.empty()) {
