@@ -112,63 +112,54 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
     return xhmap::program::kExitUsage;
   }
-  try {
-    dds::Participant participant(dds::RosParticipantOptions(
-        dds::ReadRosEnvironment(), args.domain, args.transport, args.profiles, "xhmap_foxglove",
-        dds::SecurityConfig{"/xhmap/foxglove", ""}));
-    const dds::RosGraph graph(participant, dds::NodeNamespace(""), "foxglove");
-    record::TopicReaders readers(participant, topics);
-    const auto interrupt = stop.OnStop([&readers] { readers.Interrupt(); });
-    server->Start();
-    std::string names;
-    for (const auto& t : topics) names += " " + t.ros_name;
-    std::fprintf(stderr, "%s: serving %s/ (live view) and %s (Foxglove, %s):%s\n", kProgram,
-                 Url("http", args.bind, server->port()).c_str(),
-                 Url("ws", args.bind, server->port()).c_str(), foxglove::kSubprotocol,
-                 names.c_str());
-    const auto sink = [&server](std::size_t topic, const dds::RawSample& sample,
-                                std::uint64_t received_ns, std::uint64_t) {
-      auto payload = std::make_shared<foxglove::Payload>();
-      payload->bytes = sample.bytes;
-      payload->received_ns = received_ns;
-      server->Publish(topic, std::move(payload));
-    };
-    const auto report = [&server] {
-      const auto now = server->stats();
-      std::fprintf(stderr,
-                   "%s: %llu clients, %llu messages sent, %llu dropped for slow clients, %llu "
-                   "bad requests answered, %llu connections refused\n",
-                   kProgram, static_cast<unsigned long long>(now.clients),
-                   static_cast<unsigned long long>(now.sent),
-                   static_cast<unsigned long long>(now.dropped + now.dropped_posts),
-                   static_cast<unsigned long long>(now.statuses),
-                   static_cast<unsigned long long>(now.refused));
-      return now;
-    };
-    // Counts every 10 s while they change, and at the end.
-    auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    foxglove::ServerStats last{};
-    while (!stop.stopped()) {
-      readers.Poll(std::chrono::milliseconds(100), sink);
-      if (std::chrono::steady_clock::now() < next_report) continue;
-      next_report += std::chrono::seconds(10);
-      const auto now = server->stats();
-      if (now.sent != last.sent || now.dropped != last.dropped || now.clients != last.clients) {
-        last = report();
-      }
+  dds::Participant participant(dds::RosParticipantOptions(
+      dds::ReadRosEnvironment(), args.domain, args.transport, args.profiles, "xhmap_foxglove",
+      dds::SecurityConfig{"/xhmap/foxglove", ""}));
+  const dds::RosGraph graph(participant, dds::NodeNamespace(""), "foxglove");
+  record::TopicReaders readers(participant, topics);
+  const auto interrupt = stop.OnStop([&readers] { readers.Interrupt(); });
+  server->Start();
+  std::string names;
+  for (const auto& t : topics) names += " " + t.ros_name;
+  std::fprintf(stderr, "%s: serving %s/ (live view) and %s (Foxglove, %s):%s\n", kProgram,
+               Url("http", args.bind, server->port()).c_str(),
+               Url("ws", args.bind, server->port()).c_str(), foxglove::kSubprotocol, names.c_str());
+  const auto sink = [&server](std::size_t topic, const dds::RawSample& sample,
+                              std::uint64_t received_ns, std::uint64_t) {
+    auto payload = std::make_shared<foxglove::Payload>();
+    payload->bytes = sample.bytes;
+    payload->received_ns = received_ns;
+    server->Publish(topic, std::move(payload));
+  };
+  const auto report = [&server] {
+    const auto now = server->stats();
+    std::fprintf(stderr,
+                 "%s: %llu clients, %llu messages sent, %llu dropped for slow clients, %llu "
+                 "bad requests answered, %llu connections refused\n",
+                 kProgram, static_cast<unsigned long long>(now.clients),
+                 static_cast<unsigned long long>(now.sent),
+                 static_cast<unsigned long long>(now.dropped + now.dropped_posts),
+                 static_cast<unsigned long long>(now.statuses),
+                 static_cast<unsigned long long>(now.refused));
+    return now;
+  };
+  // Counts every 10 s while they change, and at the end.
+  auto next_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  foxglove::ServerStats last{};
+  while (!stop.stopped()) {
+    readers.Poll(std::chrono::milliseconds(100), sink);
+    if (std::chrono::steady_clock::now() < next_report) continue;
+    next_report += std::chrono::seconds(10);
+    const auto now = server->stats();
+    if (now.sent != last.sent || now.dropped != last.dropped || now.clients != last.clients) {
+      last = report();
     }
-    server->Stop();
-    report();
-    if (readers.oversized() > 0) {
-      std::fprintf(stderr, "%s: %llu samples over their topic's size limit were dropped\n",
-                   kProgram, static_cast<unsigned long long>(readers.oversized()));
-    }
-    std::fprintf(stderr, "%s: stopped\n", kProgram);
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
-    return kExitError;
   }
+  server->Stop();
+  report();
+  record::ReportOversized(kProgram, readers.oversized());
+  std::fprintf(stderr, "%s: stopped\n", kProgram);
+  return 0;
 }
 
 }  // namespace

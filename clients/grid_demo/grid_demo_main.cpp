@@ -71,32 +71,27 @@ int Main(int argc, char** argv) {
   if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
 
   xhmap::dds::StopSignal stop;
-  try {
-    xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
-        xhmap::dds::ReadRosEnvironment(), domain, transport, profiles, "xhmap_grid_demo",
-        xhmap::dds::SecurityConfig{}));
-    xhmap::dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> writer(
-        participant, "rt/obstacles/grid", "map");
-    nav_msgs::msg::dds_::OccupancyGrid_ grid;
-    grid.header().frame_id("base_link");
-    grid.info().resolution(kResolution);
-    grid.info().width(kWidth);
-    grid.info().height(kHeight);
-    grid.info().origin().position().y(-kHeight * kResolution / 2);
-    const auto start = std::chrono::steady_clock::now();
-    for (int n = 0; !stop.stopped() && (frames == 0 || n < frames); ++n) {
-      const double t =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      FillGrid(t, grid);
-      writer.Write(grid);
-      stop.WaitFor(std::chrono::duration_cast<std::chrono::nanoseconds>(
-          std::chrono::duration<double>(1.0 / rate_hz)));
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "xhmap-grid-demo: " << e.what() << "\n";
-    return kExitError;
+  xhmap::dds::Participant participant(
+      xhmap::dds::RosParticipantOptions(xhmap::dds::ReadRosEnvironment(), domain, transport,
+                                        profiles, "xhmap_grid_demo", xhmap::dds::SecurityConfig{}));
+  xhmap::dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> writer(
+      participant, "rt/obstacles/grid", "map");
+  nav_msgs::msg::dds_::OccupancyGrid_ grid;
+  grid.header().frame_id("base_link");
+  grid.info().resolution(kResolution);
+  grid.info().width(kWidth);
+  grid.info().height(kHeight);
+  grid.info().origin().position().y(-kHeight * kResolution / 2);
+  const auto start = std::chrono::steady_clock::now();
+  for (int n = 0; !stop.stopped() && (frames == 0 || n < frames); ++n) {
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    FillGrid(t, grid);
+    writer.Write(grid);
+    stop.WaitFor(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(1.0 / rate_hz)));
   }
+  return 0;
 }
 
 }  // namespace

@@ -101,67 +101,61 @@ int Main(int argc, char** argv) {
   if (!isatty(STDOUT_FILENO)) args.plain = true;
 
   xhmap::dds::StopSignal stop;
-  try {
-    xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
-        xhmap::dds::ReadRosEnvironment(), args.domain, args.transport, args.profiles,
-        "xhmap_grid_viewer", xhmap::dds::SecurityConfig{"/xhmap/viewer", ""}));
-    namespace dds = xhmap::dds;
-    const dds::RosGraph graph(participant, dds::NodeNamespace(""), "viewer");
-    dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(
-        participant, args.topic, "map", dds::SampleLimit(dds::kGridMaxSampleBytes));
-    const auto interrupt = stop.OnStop([&reader] { reader.Interrupt(); });
-    dds::Reader<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_reader(
-        participant, "rt/obstacles/xhmap", "default", dds::SampleLimit(dds::kXhMapMaxSampleBytes));
-    dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(
-        participant, "rt/obstacles/tracks", "default",
-        dds::SampleLimit(dds::kTracksMaxSampleBytes));
-    xhmap_msgs::msg::dds_::ObstacleArray_ tracks;
-    std::vector<xhmap::pictures::TrackMark> track_marks;
-    std::vector<xhmap::clients::TrackLine> track_lines;
-    bool have_tracks = false;
-    xhmap_msgs::msg::dds_::XHMap_ xhmap_msg;
-    xhmap::grid::XhMap xh_map;
-    xhmap::grid::OccupancyGrid core_grid;
-    bool have_map = false;
-    auto next_snapshot = std::chrono::steady_clock::now();
-    nav_msgs::msg::dds_::OccupancyGrid_ grid;
-    int count = 0;
-    auto last = std::chrono::steady_clock::now();
-    while (!stop.stopped()) {
-      reader.Wait(std::chrono::milliseconds(200));
-      while (xhmap_reader.Take(xhmap_msg))
-        have_map = xhmap::grid::FromXHMapMessage(xhmap_msg, xh_map);
-      bool new_tracks = false;
-      while (tracks_reader.Take(tracks)) new_tracks = true;
-      if (new_tracks) {
-        xhmap::clients::FromTracksMessage(tracks, track_marks, track_lines);
-        have_tracks = true;
-      }
-      while (reader.Take(grid)) {
-        Show(grid, ++count, args.plain, have_tracks ? &track_lines : nullptr);
-        const auto now = std::chrono::steady_clock::now();
-        if (!args.snapshots.empty() && now >= next_snapshot &&
-            xhmap::grid::FromOccupancyGridMessage(grid, core_grid)) {
-          xhmap::clients::WriteSnapshots(args.snapshots, core_grid, have_map ? &xh_map : nullptr,
-                                         track_marks);
-          next_snapshot =
-              now + std::chrono::milliseconds(static_cast<int>(args.snapshot_period_s * 1000));
-        }
-        last = std::chrono::steady_clock::now();
-        if (args.frames > 0 && count >= args.frames) return 0;
-      }
-      if (args.timeout_s > 0 &&
-          std::chrono::steady_clock::now() - last > std::chrono::duration<double>(args.timeout_s)) {
-        std::cerr << "xhmap-grid-viewer: no grid on " << args.topic << " for " << args.timeout_s
-                  << " s\n";
-        return 3;
-      }
+  xhmap::dds::Participant participant(xhmap::dds::RosParticipantOptions(
+      xhmap::dds::ReadRosEnvironment(), args.domain, args.transport, args.profiles,
+      "xhmap_grid_viewer", xhmap::dds::SecurityConfig{"/xhmap/viewer", ""}));
+  namespace dds = xhmap::dds;
+  const dds::RosGraph graph(participant, dds::NodeNamespace(""), "viewer");
+  dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> reader(
+      participant, args.topic, "map", dds::SampleLimit(dds::kGridMaxSampleBytes));
+  const auto interrupt = stop.OnStop([&reader] { reader.Interrupt(); });
+  dds::Reader<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_reader(
+      participant, "rt/obstacles/xhmap", "default", dds::SampleLimit(dds::kXhMapMaxSampleBytes));
+  dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(
+      participant, "rt/obstacles/tracks", "default", dds::SampleLimit(dds::kTracksMaxSampleBytes));
+  xhmap_msgs::msg::dds_::ObstacleArray_ tracks;
+  std::vector<xhmap::pictures::TrackMark> track_marks;
+  std::vector<xhmap::clients::TrackLine> track_lines;
+  bool have_tracks = false;
+  xhmap_msgs::msg::dds_::XHMap_ xhmap_msg;
+  xhmap::grid::XhMap xh_map;
+  xhmap::grid::OccupancyGrid core_grid;
+  bool have_map = false;
+  auto next_snapshot = std::chrono::steady_clock::now();
+  nav_msgs::msg::dds_::OccupancyGrid_ grid;
+  int count = 0;
+  auto last = std::chrono::steady_clock::now();
+  while (!stop.stopped()) {
+    reader.Wait(std::chrono::milliseconds(200));
+    while (xhmap_reader.Take(xhmap_msg))
+      have_map = xhmap::grid::FromXHMapMessage(xhmap_msg, xh_map);
+    bool new_tracks = false;
+    while (tracks_reader.Take(tracks)) new_tracks = true;
+    if (new_tracks) {
+      xhmap::clients::FromTracksMessage(tracks, track_marks, track_lines);
+      have_tracks = true;
     }
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "xhmap-grid-viewer: " << e.what() << "\n";
-    return kExitError;
+    while (reader.Take(grid)) {
+      Show(grid, ++count, args.plain, have_tracks ? &track_lines : nullptr);
+      const auto now = std::chrono::steady_clock::now();
+      if (!args.snapshots.empty() && now >= next_snapshot &&
+          xhmap::grid::FromOccupancyGridMessage(grid, core_grid)) {
+        xhmap::clients::WriteSnapshots(args.snapshots, core_grid, have_map ? &xh_map : nullptr,
+                                       track_marks);
+        next_snapshot =
+            now + std::chrono::milliseconds(static_cast<int>(args.snapshot_period_s * 1000));
+      }
+      last = std::chrono::steady_clock::now();
+      if (args.frames > 0 && count >= args.frames) return 0;
+    }
+    if (args.timeout_s > 0 &&
+        std::chrono::steady_clock::now() - last > std::chrono::duration<double>(args.timeout_s)) {
+      std::cerr << "xhmap-grid-viewer: no grid on " << args.topic << " for " << args.timeout_s
+                << " s\n";
+      return 3;
+    }
   }
+  return 0;
 }
 
 }  // namespace

@@ -105,45 +105,36 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "%s: --output: %s\n", kProgram, e.what());
     return xhmap::program::kExitUsage;
   }
-  try {
-    namespace dds = xhmap::dds;
-    dds::Participant participant(dds::RosParticipantOptions(
-        dds::ReadRosEnvironment(), args.domain, args.transport, args.profiles, "xhmap_record",
-        dds::SecurityConfig{"/xhmap/recorder", ""}));
-    const dds::RosGraph graph(participant, dds::NodeNamespace(""), "recorder");
-    record::Recorder recorder(participant, *writer, topics);
-    const auto interrupt = stop.OnStop([&recorder] { recorder.Interrupt(); });
-    std::string names;
-    for (const auto& t : topics) names += " " + t.ros_name;
-    std::fprintf(stderr, "%s: recording%s into %s (%s)\n", kProgram, names.c_str(),
-                 args.output.c_str(), mcap::CompressionName(args.compression).c_str());
-    const auto start = std::chrono::steady_clock::now();
-    auto next_progress = start + std::chrono::seconds(1);
-    const auto elapsed = [&] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    };
-    while (!stop.stopped() && (args.duration_s <= 0 || elapsed() < args.duration_s)) {
-      recorder.Poll(std::chrono::milliseconds(100));
-      if (std::chrono::steady_clock::now() >= next_progress) {
-        Progress(*writer, elapsed());
-        next_progress += std::chrono::seconds(1);
-      }
+  namespace dds = xhmap::dds;
+  dds::Participant participant(dds::RosParticipantOptions(
+      dds::ReadRosEnvironment(), args.domain, args.transport, args.profiles, "xhmap_record",
+      dds::SecurityConfig{"/xhmap/recorder", ""}));
+  const dds::RosGraph graph(participant, dds::NodeNamespace(""), "recorder");
+  record::Recorder recorder(participant, *writer, topics);
+  const auto interrupt = stop.OnStop([&recorder] { recorder.Interrupt(); });
+  std::string names;
+  for (const auto& t : topics) names += " " + t.ros_name;
+  std::fprintf(stderr, "%s: recording%s into %s (%s)\n", kProgram, names.c_str(),
+               args.output.c_str(), mcap::CompressionName(args.compression).c_str());
+  const auto start = std::chrono::steady_clock::now();
+  auto next_progress = start + std::chrono::seconds(1);
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  while (!stop.stopped() && (args.duration_s <= 0 || elapsed() < args.duration_s)) {
+    recorder.Poll(std::chrono::milliseconds(100));
+    if (std::chrono::steady_clock::now() >= next_progress) {
+      Progress(*writer, elapsed());
+      next_progress += std::chrono::seconds(1);
     }
-    recorder.Poll(std::chrono::milliseconds(0));
-    writer->Close();
-    Progress(*writer, elapsed());
-    if (recorder.oversized() > 0) {
-      std::fprintf(stderr, "%s: %llu samples over their topic's size limit were dropped\n",
-                   kProgram, static_cast<unsigned long long>(recorder.oversized()));
-    }
-    std::fprintf(stderr, "%s: wrote %s: %llu messages in %u chunks\n", kProgram,
-                 args.output.c_str(), static_cast<unsigned long long>(writer->message_count()),
-                 writer->chunk_count());
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
-    return kExitError;
   }
+  recorder.Poll(std::chrono::milliseconds(0));
+  writer->Close();
+  Progress(*writer, elapsed());
+  record::ReportOversized(kProgram, recorder.oversized());
+  std::fprintf(stderr, "%s: wrote %s: %llu messages in %u chunks\n", kProgram, args.output.c_str(),
+               static_cast<unsigned long long>(writer->message_count()), writer->chunk_count());
+  return 0;
 }
 
 }  // namespace

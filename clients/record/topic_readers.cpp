@@ -1,5 +1,7 @@
 #include "clients/record/topic_readers.h"
 
+#include <cstdio>
+
 namespace xhmap::record {
 namespace {
 
@@ -69,6 +71,12 @@ std::uint64_t TopicReaders::oversized() const {
   std::uint64_t n = 0;
   for (const auto& reader : readers_) n += reader->oversized();
   return n;
+}
+
+void ReportOversized(const char* program, std::uint64_t oversized) {
+  if (oversized == 0) return;
+  std::fprintf(stderr, "%s: %llu samples over their topic's size limit were dropped\n", program,
+               static_cast<unsigned long long>(oversized));
 }
 
 }  // namespace xhmap::record

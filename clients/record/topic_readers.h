@@ -55,6 +55,10 @@ class TopicReaders {
   std::uint64_t handled_ = 0;  // arrivals_ when Poll last took samples
 };
 
+// Says "<program>: N samples over their topic's size limit were dropped" on
+// standard error when 'oversized' is not 0.
+void ReportOversized(const char* program, std::uint64_t oversized);
+
 }  // namespace xhmap::record
 
 #endif  // XHMAP_RECORD_TOPIC_READERS_H_

@@ -36,7 +36,7 @@ from xhmap_testing import probe, scene
 from xhmap_testing.arguments import program_parser
 from xhmap_testing.capture import CaptureUnavailable, LoopbackCapture
 from xhmap_testing.domains import random_domain
-from xhmap_testing.outcome import Failure, Skip, run_case
+from xhmap_testing.outcome import Failure, Skip, check, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import PROBE, PROGRAMS, clean_dds_env
 
@@ -56,12 +56,6 @@ EXIT_DDS_ERROR = 4
 ANSI_COLOUR = re.compile(r"\x1b\[[0-9;]*m")
 # The disparity stream carries at least this much over UDP while it flows [bytes].
 MIN_CAPTURED_BYTES = 5 * 1024 * 1024
-
-
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        raise Failure(what)
 
 
 class Run:

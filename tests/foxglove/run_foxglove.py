@@ -46,7 +46,7 @@ from xhmap_testing import scene
 from xhmap_testing.arguments import services_parser
 from xhmap_testing.domains import random_domain
 from xhmap_testing.grid_records import compare_by_stamp, fields, probe_grids
-from xhmap_testing.outcome import Failure, Skip, run_case
+from xhmap_testing.outcome import Failure, Skip, check, check_refused, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import Services, dds_env
 
@@ -64,12 +64,6 @@ DEFAULT_TOPICS = {
 # How much the bridge's resident memory may grow while a client never reads
 # disparity frames of 1.2 MB at 10 Hz [MB]: its queue is bounded to 16 MiB.
 RSS_GROWTH_LIMIT_MB = 60
-
-
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        raise Failure(what)
 
 
 def need_node_packages(*names):
@@ -294,12 +288,7 @@ def scenario_arguments(args):
             (["--domain", "999"], "--domain"),
             (["--port", str(busy)], "127.0.0.1:%d" % busy),
         ]
-        for extra, named in cases:
-            with Process([bridge] + extra, env=env, name="foxglove") as p:
-                status = p.wait(20)
-                said = " / ".join(p.lines())
-            check(status == 2 and named in said,
-                  "%s: exit %s, message names %s: %s" % (" ".join(extra), status, named, said[:200]))
+        check_refused([bridge], cases, env, "foxglove")
     finally:
         taken.close()
 

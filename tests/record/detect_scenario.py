@@ -18,7 +18,7 @@ import struct
 
 from xhmap_testing import scene
 from xhmap_testing.domains import random_domain
-from xhmap_testing.outcome import Failure
+from xhmap_testing.outcome import check
 from xhmap_testing.process import run
 from xhmap_testing.services import Services, dds_env
 
@@ -30,12 +30,6 @@ RESOLUTION_M = 0.1
 ORIGIN_M = (0.0, -4.0)
 OCCUPIED_MIN = 65  # services/common/grid/cell_values.h kOccupancyObstacleMin
 LAST_FRAMES = 5
-
-
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        raise Failure(what)
 
 
 def message_counts(path):

@@ -51,7 +51,7 @@ import time
 from xhmap_testing.arguments import services_parser
 from xhmap_testing.domains import random_domain
 from xhmap_testing.grid_records import compare_by_stamp, fields, probe_grids
-from xhmap_testing.outcome import Failure, run_case
+from xhmap_testing.outcome import Failure, check, check_refused, run_case
 from xhmap_testing.process import Process, exit_on_signals
 from xhmap_testing.services import Services, dds_env
 
@@ -78,12 +78,6 @@ def read(path, prefix=False):
     argv = ["node", READER] + (["--prefix"] if prefix else []) + [path]
     done = subprocess.run(argv, capture_output=True, text=True, timeout=120)
     return done.returncode, (done.stdout + done.stderr).splitlines()
-
-
-def check(ok, what):
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        raise Failure(what)
 
 
 def channel_counts(lines):
@@ -172,12 +166,7 @@ def scenario_arguments(args, folder):
          os.path.join(folder, "missing", "x.mcap")),
         (["--output", folder], folder),
     ]
-    for extra, named in cases:
-        with Process([recorder] + extra, env=env, name="record") as p:
-            status = p.wait(20)
-            said = " / ".join(p.lines())
-        check(status == 2 and named in said,
-              "%s: exit %s, message names %s: %s" % (" ".join(extra), status, named, said[:200]))
+    check_refused([recorder], cases, env, "record")
 
 
 def dump(args, path):

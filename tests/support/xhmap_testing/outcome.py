@@ -29,3 +29,23 @@ def run_case(name, case, on_failure=None):
         return 1
     print("PASS %s" % name)
     return 0
+
+
+def check(ok, what):
+    """Prints PASS or FAIL 'what'; raises Failure(what) when not 'ok'."""
+    print(("PASS " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        raise Failure(what)
+
+
+def check_refused(command, cases, env, name):
+    """Runs command + extra for each (extra, named) of 'cases': each must
+    exit 2 with a message that contains 'named'."""
+    from .process import Process
+
+    for extra, named in cases:
+        with Process(command + extra, env=env, name=name) as p:
+            status = p.wait(20)
+            said = " / ".join(p.lines())
+        check(status == 2 and named in said,
+              "%s: exit %s, message names %s: %s" % (" ".join(extra), status, named, said[:200]))
