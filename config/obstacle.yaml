@@ -26,6 +26,7 @@ obstacle:
     disparity_std_px: 0.5
     column_std_px: 2.0
     acceleration_std_mps2: 1.0
+    coasting_acceleration_std_mps2: 0.1   # the same while a track coasts unseen
     gate_chi2: 9.21          # 99% in (d, u)
     confirm_hits: 3          # M hits ...
     confirm_window: 5        # ... in N frames confirm a track

@@ -202,12 +202,20 @@ TEST(TrackingSceneTest, StereoBmUntilTheMovingObstaclesMeet) {
 }
 
 // The whole minute, merge included: figures printed; every object is
-// tracked nearly whenever it is seen.
+// tracked nearly whenever it is seen. The crate, the bin and the cylinder
+// keep one id through the merge (both merged tracks coast on their
+// velocity). The walking box does not yet: at 30.6 s, as the cylinder
+// leaves the view beside it, the box's track takes the cylinder's last
+// sliver at the image's edge and the cylinder's track the box, so the box
+// is scored against the second id from then on.
+constexpr std::size_t kWalkingBox = 1;
+
 TEST(TrackingSceneTest, ExactDisparityWholeRun) {
   const std::vector<ObjectScore> scores = RunDemoScene(kDurationS, Disparity::kExact);
   for (std::size_t k = 0; k < scores.size(); ++k) {
     SCOPED_TRACE("object " + std::to_string(k));
     EXPECT_GE(scores[k].tracked_frames, scores[k].seen_frames - 20);
+    EXPECT_LE(scores[k].ids.size(), k == kWalkingBox ? 2u : 1u);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "services/obstacle/tracking/occlusion.h"
 
+#include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -147,12 +149,72 @@ TEST_F(CoastingTest, ANewObstacleInFrontOfACoastingTrackIsBorn) {
   EXPECT_EQ(r.coasting, 1);
 }
 
+// Two obstacles merged into one group for 'frames' frames at 10 Hz, with
+// the demo's acceleration noise; returns the tracker after it.
+Tracker MergedFor(int frames, double coasting_acceleration_std_mps2) {
+  TrackerOptions o;
+  o.max_misses = 5;
+  o.max_coasting_misses = 50;
+  o.acceleration_std_mps2 = 1.0;
+  o.coasting_acceleration_std_mps2 = coasting_acceleration_std_mps2;
+  Tracker tracker(o);
+  const auto at = [](double x_m, double width_m) {
+    return Detection{kFocalPx * x_m / 3.0 + 319.5, kFb / 3.0, width_m, 0.3, 100};
+  };
+  int frame = 0;
+  const geometry::StereoIntrinsics camera{kFocalPx, kBaselineM, 319.5};
+  for (int i = 0; i < 20; ++i) tracker.Step(frame++ / 10.0, camera, {at(-0.3, 0.3), at(0.3, 0.3)});
+  for (int i = 0; i < frames; ++i) tracker.Step(frame++ / 10.0, camera, {at(0.0, 0.9)});
+  return tracker;
+}
+
+double PositionStd(const TrackedObstacle& t) { return std::sqrt(t.position_covariance_m2.trace()); }
+
+TEST(MergedCoastingTest, TwoMergedTracksCoastForSecondsWithoutSpreadingOut) {
+  const Tracker tracker = MergedFor(40, 0.1);
+  ASSERT_EQ(tracker.tracks().size(), 2u);
+  for (const TrackedObstacle& t : tracker.tracks()) {
+    SCOPED_TRACE(t.id);
+    EXPECT_TRUE(t.coasting);
+    EXPECT_EQ(t.consecutive_misses, 40);
+    EXPECT_NEAR(t.position_m.x(), 3.0, 0.1);
+    EXPECT_NEAR(std::abs(t.position_m.y()), 0.3, 0.1);
+    // Its velocity's spread when the merge began, over 4 s, dominates.
+    EXPECT_LT(PositionStd(t), 1.5);
+  }
+}
+
+TEST(MergedCoastingTest, CoastingSpreadFollowsItsOwnAcceleration) {
+  // Over 3 s the spread grows with the coasting acceleration, not with
+  // the one of a track that is seen.
+  const Tracker slow = MergedFor(30, 0.1);
+  const Tracker fast = MergedFor(30, 1.0);
+  ASSERT_EQ(slow.tracks().size(), 2u);
+  ASSERT_EQ(fast.tracks().size(), 2u);
+  std::printf("position std after 3 s coasting: %.3f m (0.1 m/s^2), %.3f m (1 m/s^2)\n",
+              PositionStd(slow.tracks()[0]), PositionStd(fast.tracks()[0]));
+  EXPECT_LT(PositionStd(slow.tracks()[0]), 0.6 * PositionStd(fast.tracks()[0]));
+  // Spread over metres, the tracks still coast: where they are is the
+  // centre of the predicted state, not the mean of d = f B / Z over it.
+  for (const TrackedObstacle& t : fast.tracks()) EXPECT_TRUE(t.coasting);
+}
+
 TEST(CoastingOptionsTest, CoastingMayNotEndBeforeAPlainMiss) {
   TrackerOptions o;
   o.max_misses = 5;
   o.max_coasting_misses = 5;
   EXPECT_NO_THROW(CheckTrackerOptions(o));
   o.max_coasting_misses = 4;
+  EXPECT_THROW(CheckTrackerOptions(o), std::invalid_argument);
+}
+
+TEST(CoastingOptionsTest, CoastingAccelerationMustBePositive) {
+  TrackerOptions o;
+  o.coasting_acceleration_std_mps2 = 1e-9;
+  EXPECT_NO_THROW(CheckTrackerOptions(o));
+  o.coasting_acceleration_std_mps2 = 0.0;
+  EXPECT_THROW(CheckTrackerOptions(o), std::invalid_argument);
+  o.coasting_acceleration_std_mps2 = std::nan("");
   EXPECT_THROW(CheckTrackerOptions(o), std::invalid_argument);
 }
 

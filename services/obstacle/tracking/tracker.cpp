@@ -43,6 +43,8 @@ void CheckTrackerOptions(const TrackerOptions& o) {
   Require(positive(o.disparity_std_px), "disparity_std_px", "must be > 0");
   Require(positive(o.column_std_px), "column_std_px", "must be > 0");
   Require(positive(o.acceleration_std_mps2), "acceleration_std_mps2", "must be > 0");
+  Require(positive(o.coasting_acceleration_std_mps2), "coasting_acceleration_std_mps2",
+          "must be > 0");
   Require(positive(o.initial_velocity_std_mps), "initial_velocity_std_mps", "must be > 0");
   Require(positive(o.gate_chi2), "gate_chi2", "must be > 0");
   Require(o.confirm_window >= 1 && o.confirm_window <= 32, "confirm_window", "must be in [1, 32]");
@@ -129,9 +131,11 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
   h.min_depth_m = options_.min_depth_m;
   const Eigen::Matrix4d Q = ukf::ConstantVelocityProcessNoise(dt, options_.acceleration_std_mps2,
                                                               options_.acceleration_std_mps2);
+  const Eigen::Matrix4d coasting_Q = ukf::ConstantVelocityProcessNoise(
+      dt, options_.coasting_acceleration_std_mps2, options_.coasting_acceleration_std_mps2);
   for (Track& t : tracks_) {
     t.predicted = false;
-    if (t.filter.Predict(Model{}, dt, Q) != ukf::Status::kOk) {
+    if (t.filter.Predict(Model{}, dt, t.coasting ? coasting_Q : Q) != ukf::Status::kOk) {
       ++result.filter_failures;
       t.remove = true;
       continue;
@@ -327,10 +331,20 @@ bool Tracker::Birth(const Detection& d, double time_s, const geometry::StereoInt
   return true;
 }
 
-ImageFootprint Tracker::PredictedFootprint(const Track& t) const {
+ImageFootprint Tracker::PredictedFootprint(const Track& t,
+                                           const geometry::StereoIntrinsics& camera) const {
+  // The predicted state's centre seen by the camera, not the unscented mean
+  // of the measurement: a track that coasts for seconds has a spread of
+  // metres in depth, and the mean of d = f B / Z over it lies far nearer
+  // than the centre (and u with it).
+  ukf::ConstantVelocityMeasurement h;
+  h.camera = camera;
+  h.min_depth_m = options_.min_depth_m;
+  ukf::StereoMeasurement centre;
+  if (!h(t.filter.state(), &centre)) centre = t.prediction.mean;
   ImageFootprint f;
-  f.d_px = t.prediction.mean[0];
-  f.u_px = t.prediction.mean[1];
+  f.d_px = centre[0];
+  f.u_px = centre[1];
   f.width_m = t.width_m;
   f.depth_m = t.depth_m;
   return f;
@@ -338,7 +352,7 @@ ImageFootprint Tracker::PredictedFootprint(const Track& t) const {
 
 Cover Tracker::CoverOfTrack(const Detection& d, const Track& t,
                             const geometry::StereoIntrinsics& camera, bool centre_only) const {
-  ImageFootprint track = PredictedFootprint(t);
+  ImageFootprint track = PredictedFootprint(t, camera);
   if (centre_only) track.width_m = 0.0;
   // Three standard deviations of the predicted depth (sigma_Z = Z^2 / (f B)
   // sigma_d), at most kMaxDepthSlackM: a long coasting track's spread would

@@ -26,10 +26,14 @@ struct Detection {
 };
 
 struct TrackerOptions {
-  ukf::SigmaPointOptions sigma_points;    // Simon's by default (all weights > 0)
-  double disparity_std_px = 0.5;          // [px] measurement noise of d
-  double column_std_px = 2.0;             // [px] measurement noise of u
-  double acceleration_std_mps2 = 1.0;     // [m/s^2] white-noise acceleration, per axis
+  ukf::SigmaPointOptions sigma_points;  // Simon's by default (all weights > 0)
+  double disparity_std_px = 0.5;        // [px] measurement noise of d
+  double column_std_px = 2.0;           // [px] measurement noise of u
+  double acceleration_std_mps2 = 1.0;   // [m/s^2] white-noise acceleration, per axis
+  // [m/s^2] the same for a track that coasts (missed while covered): it
+  // keeps its velocity, and its spread grows with this instead, so that
+  // seconds unseen do not spread it over metres (and over the camera).
+  double coasting_acceleration_std_mps2 = 0.1;
   double initial_velocity_std_mps = 1.0;  // [m/s] of a new track, per axis
   // Squared Mahalanobis distance in (d, u) beyond which a detection cannot
   // belong to a track: chi-square with 2 degrees of freedom, 9.21 = 99%.
@@ -151,7 +155,8 @@ class Tracker {
   void Assign(const Detection* detections, bool confirmed);
   bool Birth(const Detection& detection, double time_s, const geometry::StereoIntrinsics& camera);
   // Where the track's prediction puts it in this frame's image.
-  ImageFootprint PredictedFootprint(const Track& track) const;
+  ImageFootprint PredictedFootprint(const Track& track,
+                                    const geometry::StereoIntrinsics& camera) const;
   // How 'detection' covers the predicted track (see CoverOf); with
   // 'centre_only', how it covers the track's centre column.
   Cover CoverOfTrack(const Detection& detection, const Track& track,

@@ -38,6 +38,8 @@ TrackerOptions CreateTrackerOptions(const Dictionary& d) {
   o.column_std_px = d.GetDouble("column_std_px", defaults.column_std_px, {kTiny, 1000.0});
   o.acceleration_std_mps2 =
       d.GetDouble("acceleration_std_mps2", defaults.acceleration_std_mps2, {kTiny, 100.0});
+  o.coasting_acceleration_std_mps2 = d.GetDouble(
+      "coasting_acceleration_std_mps2", defaults.coasting_acceleration_std_mps2, {kTiny, 100.0});
   o.initial_velocity_std_mps =
       d.GetDouble("initial_velocity_std_mps", defaults.initial_velocity_std_mps, {kTiny, 100.0});
   o.gate_chi2 = d.GetDouble("gate_chi2", defaults.gate_chi2, {kTiny, 1000.0});

@@ -33,6 +33,7 @@ TEST(TrackerOptionsTest, ReadsEveryKey) {
   const auto d = config::Dictionary::LoadString(
       "sigma_points: {scheme: merwe, alpha: 0.5, beta: 2, kappa: 0}\n"
       "disparity_std_px: 0.3\ncolumn_std_px: 1.5\nacceleration_std_mps2: 0.4\n"
+      "coasting_acceleration_std_mps2: 0.05\n"
       "initial_velocity_std_mps: 2\ngate_chi2: 13.8\nconfirm_hits: 2\nconfirm_window: 4\n"
       "max_misses: 7\nmax_coasting_misses: 9\nsize_smoothing: 0.5\nmin_depth_m: 0.2\nmax_tracks: "
       "10\n"
@@ -44,6 +45,7 @@ TEST(TrackerOptionsTest, ReadsEveryKey) {
   EXPECT_NEAR(o.disparity_std_px, 0.3, kPrecision);
   EXPECT_NEAR(o.column_std_px, 1.5, kPrecision);
   EXPECT_NEAR(o.acceleration_std_mps2, 0.4, kPrecision);
+  EXPECT_NEAR(o.coasting_acceleration_std_mps2, 0.05, kPrecision);
   EXPECT_NEAR(o.initial_velocity_std_mps, 2.0, kPrecision);
   EXPECT_NEAR(o.gate_chi2, 13.8, kPrecision);
   EXPECT_EQ(o.confirm_hits, 2);
@@ -68,6 +70,13 @@ TEST(TrackerOptionsTest, ErrorsNameTheKey) {
                 .find("julier needs n + kappa > 0"),
             std::string::npos);
   EXPECT_NE(LoadError("tracking: {gate_chi: 9}\n").find("tracking.gate_chi: unknown key"),
+            std::string::npos);
+  EXPECT_NE(LoadError("tracking: {coasting_acceleration_std_mps2: 0}\n")
+                .find("tracking.coasting_acceleration_std_mps2"),
+            std::string::npos);
+  EXPECT_EQ(LoadError("tracking: {coasting_acceleration_std_mps2: 100}\n"), "");
+  EXPECT_NE(LoadError("tracking: {coasting_acceleration_std_mps2: 100.001}\n")
+                .find("tracking.coasting_acceleration_std_mps2"),
             std::string::npos);
   EXPECT_EQ(LoadError("tracking: {max_misses: 3}\n"), "");
   EXPECT_EQ(LoadError("tracking: {max_misses: 7, max_coasting_misses: 7}\n"), "");
