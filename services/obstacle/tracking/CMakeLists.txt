@@ -1,5 +1,5 @@
-# Multi-obstacle tracking with one constant-velocity UKF per obstacle.
-xhmap_add_library(NAME xhmap_tracking SOURCES assignment.cpp occlusion.cpp tracker.cpp PUBLIC xhmap_ukf)
+# Multi-obstacle tracking with one UKF per obstacle (constant velocity or position).
+xhmap_add_library(NAME xhmap_tracking SOURCES assignment.cpp occlusion.cpp track_filter.cpp tracker.cpp PUBLIC xhmap_ukf)
 
 # TrackerOptions from a configuration file section.
 xhmap_add_library(NAME xhmap_tracking_options
@@ -8,7 +8,7 @@ xhmap_add_library(NAME xhmap_tracking_options
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_tracking_test
-    SOURCES assignment_test.cpp occlusion_test.cpp tracker_test.cpp
+    SOURCES assignment_test.cpp occlusion_test.cpp tracker_constant_position_test.cpp tracker_test.cpp
     LIBRARIES xhmap_tracking xhmap_allocation_counter)
   xhmap_add_gtest(NAME xhmap_tracking_options_test
     SOURCES tracker_options_test.cpp

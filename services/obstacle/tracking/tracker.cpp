@@ -9,8 +9,6 @@
 namespace xhmap::tracking {
 namespace {
 
-using Model = ukf::ConstantVelocityModel;
-
 // Larger than any sum of gated costs, so the assignment first maximises the
 // number of gated pairs.
 double ForbiddenCost(double gate, int n) { return 1e3 * (gate + 1.0) * (n + 1); }
@@ -38,12 +36,13 @@ constexpr double kMaxDepthSlackM = 0.3;
 
 void CheckTrackerOptions(const TrackerOptions& o) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  const std::string sigma = ukf::CheckSigmaPointOptions(o.sigma_points, Model::kStateDim);
+  const std::string sigma = ukf::CheckSigmaPointOptions(o.sigma_points, StateDim(o.motion_model));
   Require(sigma.empty(), "sigma_points", sigma);
   Require(positive(o.disparity_std_px), "disparity_std_px", "must be > 0");
   Require(positive(o.column_std_px), "column_std_px", "must be > 0");
   Require(positive(o.acceleration_std_mps2), "acceleration_std_mps2", "must be > 0");
   Require(positive(o.initial_velocity_std_mps), "initial_velocity_std_mps", "must be > 0");
+  Require(positive(o.position_noise_std_m), "position_noise_std_m", "must be > 0");
   Require(positive(o.gate_chi2), "gate_chi2", "must be > 0");
   Require(o.confirm_window >= 1 && o.confirm_window <= 32, "confirm_window", "must be in [1, 32]");
   Require(o.confirm_hits >= 1 && o.confirm_hits <= o.confirm_window, "confirm_hits",
@@ -124,19 +123,17 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
   last_time_s_ = time_s;
 
   // Time update and predicted measurements.
-  ukf::ConstantVelocityMeasurement h;
-  h.camera = camera;
-  h.min_depth_m = options_.min_depth_m;
-  const Eigen::Matrix4d Q = ukf::ConstantVelocityProcessNoise(dt, options_.acceleration_std_mps2,
-                                                              options_.acceleration_std_mps2);
+  ProcessNoise noise;
+  noise.acceleration_std_mps2 = options_.acceleration_std_mps2;
+  noise.position_std_m = options_.position_noise_std_m;
   for (Track& t : tracks_) {
     t.predicted = false;
-    if (t.filter.Predict(Model{}, dt, Q) != ukf::Status::kOk) {
+    if (t.filter.Predict(dt, noise) != ukf::Status::kOk) {
       ++result.filter_failures;
       t.remove = true;
       continue;
     }
-    if (t.filter.PredictMeasurement(h, R_, &t.prediction) == ukf::Status::kOk) {
+    if (t.filter.PredictMeasurement(camera, options_.min_depth_m, R_) == ukf::Status::kOk) {
       t.predicted = true;
     } else {
       ++result.filter_failures;
@@ -189,8 +186,7 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
     bool hit = false;
     if (c >= 0) {
       const Detection& d = detections[valid_[c]];
-      if (t.filter.Update(t.prediction, ukf::StereoMeasurement(d.d_px, d.u_px)) ==
-          ukf::Status::kOk) {
+      if (t.filter.Update(ukf::StereoMeasurement(d.d_px, d.u_px)) == ukf::Status::kOk) {
         hit = true;
         ++result.associated;
         const double a = options_.size_smoothing;
@@ -281,7 +277,7 @@ void Tracker::Assign(const Detection* detections, bool confirmed) {
     const Track& t = tracks_[rows_[i]];
     for (int j = 0; j < cols; ++j) {
       const Detection& d = detections[valid_[cols_[j]]];
-      const double m2 = t.prediction.MahalanobisSquared(ukf::StereoMeasurement(d.d_px, d.u_px));
+      const double m2 = t.filter.MahalanobisSquared(ukf::StereoMeasurement(d.d_px, d.u_px));
       if (m2 <= gate) {
         cost_[static_cast<std::size_t>(i) * cols + j] = m2;
         gated_[cols_[j]] = 1;
@@ -301,20 +297,9 @@ bool Tracker::Birth(const Detection& d, double time_s, const geometry::StereoInt
   ukf::StereoPoint p;
   if (!ukf::Triangulate(camera, ukf::StereoMeasurement(d.d_px, d.u_px), R_, &p)) return false;
   if (!(p.z_m >= options_.min_depth_m)) return false;
-  Eigen::Vector4d x = Eigen::Vector4d::Zero();
-  x[Model::kX] = p.x_m;
-  x[Model::kZ] = p.z_m;
-  // p.covariance is in (Z, X) order.
-  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
-  P(Model::kZ, Model::kZ) = p.covariance(0, 0);
-  P(Model::kX, Model::kX) = p.covariance(1, 1);
-  P(Model::kZ, Model::kX) = P(Model::kX, Model::kZ) = p.covariance(0, 1);
-  const double v2 = options_.initial_velocity_std_mps * options_.initial_velocity_std_mps;
-  P(Model::kVx, Model::kVx) = v2;
-  P(Model::kVz, Model::kVz) = v2;
   Track t;
-  t.filter = ukf::ConstantVelocityFilter(sigma_points_);
-  if (t.filter.Reset(x, P) != ukf::Status::kOk) return false;
+  t.filter = TrackFilter(options_.motion_model, sigma_points_);
+  if (t.filter.Reset(p, options_.initial_velocity_std_mps) != ukf::Status::kOk) return false;
   t.id = next_id_++;
   t.history = 1;
   t.frames = 1;
@@ -329,8 +314,8 @@ bool Tracker::Birth(const Detection& d, double time_s, const geometry::StereoInt
 
 ImageFootprint Tracker::PredictedFootprint(const Track& t) const {
   ImageFootprint f;
-  f.d_px = t.prediction.mean[0];
-  f.u_px = t.prediction.mean[1];
+  f.d_px = t.filter.predicted_measurement()[ukf::kDisparity];
+  f.u_px = t.filter.predicted_measurement()[ukf::kColumn];
   f.width_m = t.width_m;
   f.depth_m = t.depth_m;
   return f;
@@ -345,8 +330,9 @@ Cover Tracker::CoverOfTrack(const Detection& d, const Track& t,
   // otherwise put it at every depth.
   const double fb = camera.focal_px * camera.baseline_m;
   const double z = fb / track.d_px;
-  const double slack_m = std::min(
-      kMaxDepthSlackM, 3.0 * z * z / fb * std::sqrt(std::max(t.prediction.covariance(0, 0), 0.0)));
+  const double slack_m =
+      std::min(kMaxDepthSlackM,
+               3.0 * z * z / fb * std::sqrt(std::max(t.filter.predicted_covariance()(0, 0), 0.0)));
   return CoverOf({d.u_px, d.d_px, d.width_m, d.depth_m}, track, camera.focal_px, camera.baseline_m,
                  slack_m);
 }
@@ -355,14 +341,12 @@ void Tracker::Publish(double time_s) {
   output_.clear();
   const Eigen::Matrix2d& T = OpticalToBase();
   for (const Track& t : tracks_) {
-    const Eigen::Vector4d& x = t.filter.state();
-    const Eigen::Matrix4d& P = t.filter.covariance();
     TrackedObstacle o;
     o.id = t.id;
-    o.position_m = T * x.segment<2>(Model::kX);
-    o.position_covariance_m2 = T * P.block<2, 2>(Model::kX, Model::kX) * T.transpose();
-    o.velocity_mps = T * x.segment<2>(Model::kVx);
-    o.velocity_covariance_m2ps2 = T * P.block<2, 2>(Model::kVx, Model::kVx) * T.transpose();
+    o.position_m = T * t.filter.position_xz_m();
+    o.position_covariance_m2 = T * t.filter.position_covariance_xz_m2() * T.transpose();
+    o.velocity_mps = T * t.filter.velocity_xz_mps();
+    o.velocity_covariance_m2ps2 = T * t.filter.velocity_covariance_xz_m2ps2() * T.transpose();
     o.width_m = t.width_m;
     o.depth_m = t.depth_m;
     o.detection_count = t.detection_count;

@@ -9,11 +9,13 @@
 
 #include "services/obstacle/tracking/assignment.h"
 #include "services/obstacle/tracking/occlusion.h"
+#include "services/obstacle/tracking/track_filter.h"
 #include "services/obstacle/ukf/sigma_points.h"
 #include "services/obstacle/ukf/stereo_models.h"
 
-// Multi-obstacle tracking: one constant-velocity UKF per obstacle, fed with
-// the stereo detections of the XH-map extraction.
+// Multi-obstacle tracking: one UKF per obstacle (constant velocity, or the
+// paper's constant position), fed with the stereo detections of the XH-map
+// extraction.
 namespace xhmap::tracking {
 
 // One obstacle found in one frame.
@@ -26,11 +28,14 @@ struct Detection {
 };
 
 struct TrackerOptions {
+  MotionModel motion_model = MotionModel::kConstantVelocity;
   ukf::SigmaPointOptions sigma_points;    // Simon's by default (all weights > 0)
   double disparity_std_px = 0.5;          // [px] measurement noise of d
   double column_std_px = 2.0;             // [px] measurement noise of u
   double acceleration_std_mps2 = 1.0;     // [m/s^2] white-noise acceleration, per axis
   double initial_velocity_std_mps = 1.0;  // [m/s] of a new track, per axis
+  // [m / sqrt(s)] constant position: random walk per axis, Q = std^2 dt.
+  double position_noise_std_m = 0.05;
   // Squared Mahalanobis distance in (d, u) beyond which a detection cannot
   // belong to a track: chi-square with 2 degrees of freedom, 9.21 = 99%.
   double gate_chi2 = 9.21;
@@ -61,7 +66,8 @@ void CheckTrackerOptions(const TrackerOptions& options);
 
 // A track as published, in base_link (REP-103: x forward, y left): x = Z and
 // y = -X of the camera's optical frame, origin at the camera. (Mounting
-// height and pitch are not applied here.)
+// height and pitch are not applied here.) Under the constant-position model
+// the velocity and its covariance are zero.
 struct TrackedObstacle {
   std::uint64_t id = 0;  // from 1, monotonic, never reused
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
@@ -132,9 +138,8 @@ class Tracker {
  private:
   struct Track {
     std::uint64_t id = 0;
-    ukf::ConstantVelocityFilter filter;
-    ukf::ConstantVelocityFilter::MeasurementPrediction prediction;
-    bool predicted = false;     // 'prediction' valid for this frame
+    TrackFilter filter;
+    bool predicted = false;     // the filter's predicted measurement is of this frame
     std::uint32_t history = 0;  // bit k: a hit k frames ago
     int frames = 0;             // frames since birth, the birth frame included
     int detection_count = 0;

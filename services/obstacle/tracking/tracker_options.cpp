@@ -11,7 +11,8 @@ using config::Range;
 
 constexpr double kTiny = 1e-12;
 
-ukf::SigmaPointOptions ReadSigmaPoints(const Dictionary& d, const ukf::SigmaPointOptions& base) {
+ukf::SigmaPointOptions ReadSigmaPoints(const Dictionary& d, const ukf::SigmaPointOptions& base,
+                                       MotionModel model) {
   ukf::SigmaPointOptions o = base;
   const std::string scheme =
       d.GetChoice("scheme", ukf::ToString(base.scheme), {"simon", "julier", "merwe"});
@@ -21,7 +22,7 @@ ukf::SigmaPointOptions ReadSigmaPoints(const Dictionary& d, const ukf::SigmaPoin
   o.alpha = d.GetDouble("alpha", base.alpha, {kTiny, 1.0});
   o.beta = d.GetDouble("beta", base.beta, {0.0, 10.0});
   o.kappa = d.GetDouble("kappa", base.kappa, {-100.0, 100.0});
-  const std::string problem = ukf::CheckSigmaPointOptions(o, ukf::ConstantVelocityModel::kStateDim);
+  const std::string problem = ukf::CheckSigmaPointOptions(o, StateDim(model));
   if (!problem.empty()) throw d.Error("kappa", problem);
   return o;
 }
@@ -31,8 +32,14 @@ ukf::SigmaPointOptions ReadSigmaPoints(const Dictionary& d, const ukf::SigmaPoin
 TrackerOptions CreateTrackerOptions(const Dictionary& d) {
   const TrackerOptions defaults;
   TrackerOptions o;
+  o.motion_model = d.GetChoice("motion_model", ToString(defaults.motion_model),
+                               {ToString(MotionModel::kConstantVelocity),
+                                ToString(MotionModel::kConstantPosition)}) ==
+                           ToString(MotionModel::kConstantPosition)
+                       ? MotionModel::kConstantPosition
+                       : MotionModel::kConstantVelocity;
   if (auto sigma = d.GetOptionalDictionary("sigma_points")) {
-    o.sigma_points = ReadSigmaPoints(*sigma, defaults.sigma_points);
+    o.sigma_points = ReadSigmaPoints(*sigma, defaults.sigma_points, o.motion_model);
   }
   o.disparity_std_px = d.GetDouble("disparity_std_px", defaults.disparity_std_px, {kTiny, 100.0});
   o.column_std_px = d.GetDouble("column_std_px", defaults.column_std_px, {kTiny, 1000.0});
@@ -40,6 +47,8 @@ TrackerOptions CreateTrackerOptions(const Dictionary& d) {
       d.GetDouble("acceleration_std_mps2", defaults.acceleration_std_mps2, {kTiny, 100.0});
   o.initial_velocity_std_mps =
       d.GetDouble("initial_velocity_std_mps", defaults.initial_velocity_std_mps, {kTiny, 100.0});
+  o.position_noise_std_m =
+      d.GetDouble("position_noise_std_m", defaults.position_noise_std_m, {kTiny, 100.0});
   o.gate_chi2 = d.GetDouble("gate_chi2", defaults.gate_chi2, {kTiny, 1000.0});
   o.confirm_window = d.GetInt("confirm_window", defaults.confirm_window, {1, 32});
   o.confirm_hits = d.GetInt("confirm_hits", defaults.confirm_hits, {1, 32});

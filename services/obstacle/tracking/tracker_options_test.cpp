@@ -76,6 +76,33 @@ TEST(TrackerOptionsTest, ErrorsNameTheKey) {
             std::string::npos);
 }
 
+TEST(TrackerOptionsTest, MotionModel) {
+  const TrackerOptions defaults;
+  EXPECT_EQ(defaults.motion_model, MotionModel::kConstantVelocity);
+  EXPECT_EQ(CreateTrackerOptions(config::Dictionary::LoadString("{}")).motion_model,
+            MotionModel::kConstantVelocity);
+  const TrackerOptions paper = CreateTrackerOptions(config::Dictionary::LoadString(
+      "motion_model: constant_position\nposition_noise_std_m: 0.02\n"));
+  EXPECT_EQ(paper.motion_model, MotionModel::kConstantPosition);
+  EXPECT_NEAR(paper.position_noise_std_m, 0.02, kPrecision);
+  EXPECT_EQ(CreateTrackerOptions(config::Dictionary::LoadString("motion_model: constant_velocity"))
+                .motion_model,
+            MotionModel::kConstantVelocity);
+  EXPECT_NE(LoadError("tracking: {motion_model: constant_acceleration}\n")
+                .find("tracking.motion_model: got 'constant_acceleration', expected one of: "
+                      "constant_velocity, constant_position"),
+            std::string::npos);
+  EXPECT_NE(
+      LoadError("tracking: {position_noise_std_m: 0}\n").find("tracking.position_noise_std_m"),
+      std::string::npos);
+  // Sigma points are checked against the chosen model's state count.
+  EXPECT_EQ(LoadError("tracking: {sigma_points: {scheme: julier, kappa: -3}}\n"), "");
+  EXPECT_NE(LoadError("tracking: {motion_model: constant_position,"
+                      " sigma_points: {scheme: julier, kappa: -3}}\n")
+                .find("tracking.sigma_points.kappa"),
+            std::string::npos);
+}
+
 // Without the key, coasting lasts at least as long as a plain miss.
 TEST(TrackerOptionsTest, CoastingFollowsALargerMissLimit) {
   const TrackerOptions defaults;
