@@ -19,10 +19,25 @@ obstacle:
   tilt_timeout_s: 0.5      # an IMU sample older than this is stale [s]
   publish_xhmap: true
   publish_tracks: true
+  publish_disc_map: false  # the paper's grey-level map on rt/obstacles/disc_map (mono8)
   pipeline_file: pipeline.yaml   # XH-map stages, floor band, grid (see that file)
 
-  # One constant-velocity UKF per obstacle (see services/obstacle/tracking).
+  # The disc map: one disc of diameter D = q c per XH-map cell with q > 0
+  # pixels, seen from above, camera at the bottom centre.
+  disc_map:
+    scale_px_per_count: 0.5  # c [px per pixel]
+    max_diameter_px: 40      # D is clamped to this [px]
+    resolution_m: 0.02       # [m] per picture pixel
+    width_m: 8.0             # across [m]
+    depth_m: 6.0             # ahead [m]
+
+  # One UKF per obstacle (see services/obstacle/tracking).
   tracking:
+    # constant_velocity: state [X, Z, vX, vZ], white-noise acceleration
+    # (acceleration_std_mps2); constant_position: the paper's [Z, X] of a
+    # static obstacle, a random walk of position_noise_std_m per sqrt(s).
+    motion_model: constant_velocity
+    position_noise_std_m: 0.05   # constant_position only [m / sqrt(s)]
     disparity_std_px: 0.5
     column_std_px: 2.0
     acceleration_std_mps2: 1.0

@@ -19,7 +19,7 @@ endif()
 # and main.
 xhmap_add_library(NAME xhmap_obstacle_options
   SOURCES obstacle_options.cpp
-  PUBLIC xhmap_xh xhmap_tracking
+  PUBLIC xhmap_xh xhmap_tracking xhmap_pictures
   PRIVATE xhmap_xh_options xhmap_tracking_options xhmap_config)
 
 if(BUILD_TESTING)
@@ -29,7 +29,7 @@ endif()
 
 xhmap_add_library(NAME xhmap_obstacle_frame
   SOURCES frame_processor.cpp
-  PUBLIC xhmap_obstacle_conversions
+  PUBLIC xhmap_obstacle_conversions xhmap_pictures
   PRIVATE xhmap_grid_messages xhmap_service)
 
 if(BUILD_TESTING)

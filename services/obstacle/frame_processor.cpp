@@ -39,11 +39,14 @@ double LowestCountedDisparityPx(const ObstacleServiceOptions& options) {
 FrameProcessor::FrameProcessor(const ObstacleServiceOptions& options)
     : publish_xhmap_(options.publish_xhmap),
       publish_tracks_(options.publish_tracks),
+      publish_disc_map_(options.publish_disc_map),
+      disc_map_options_(options.disc_map),
       tilt_timeout_s_(options.tilt_timeout_s),
       calibrated_tilt_{options.pipeline.calibration.roll_rad,
                        options.pipeline.calibration.pitch_rad},
       pipeline_(options.pipeline),
       tracker_(options.tracking) {
+  pictures::ValidateDiscMapOptions(disc_map_options_);
   header_.frame_id(options.frame_id);
   detections_.reserve(static_cast<std::size_t>(options.tracking.max_detections));
   // At most max_tracks are confirmed at once; reserving them keeps a new
@@ -74,6 +77,12 @@ FrameOutcome FrameProcessor::Process(const cv::Mat& disparity,
   service::SetStamp(header_.stamp(), stamp_s);
   grid::ToOccupancyGridMessage(result->grid, header_, grid_msg_);
   if (publish_xhmap_) grid::ToXHMapMessage(result->xh_map, geometry, header_, xhmap_msg_);
+  if (publish_disc_map_) {
+    pictures::RenderDiscMap(result->xh_map,
+                            {geometry.focal_px, geometry.baseline_m, geometry.cx_px},
+                            disc_map_options_, disc_map_);
+    ToMonoImageMessage(disc_map_, header_, disc_map_msg_);
+  }
 
   detections_.clear();
   for (const auto& d : result->detections) {

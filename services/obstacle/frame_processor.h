@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "ImagePubSubTypes.h"
 #include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
@@ -51,14 +52,18 @@ class FrameProcessor {
   // floor was calibrated at.
   TiltPairing PairTilt(double stamp_s) const;
 
-  // Runs one frame ('disparity' as ViewDisparity gives it). The XH-map and
-  // tracks messages are filled only when publish_xhmap / publish_tracks.
+  // Runs one frame ('disparity' as ViewDisparity gives it). The XH-map,
+  // tracks and disc map messages are filled only when publish_xhmap /
+  // publish_tracks / publish_disc_map.
   FrameOutcome Process(const cv::Mat& disparity, const geometry::StereoIntrinsics& geometry,
                        double stamp_s);
 
   const nav_msgs::msg::dds_::OccupancyGrid_& grid_message() const { return grid_msg_; }
   const xhmap_msgs::msg::dds_::XHMap_& xhmap_message() const { return xhmap_msg_; }
   const xhmap_msgs::msg::dds_::ObstacleArray_& tracks_message() const { return tracks_msg_; }
+  const sensor_msgs::msg::dds_::Image_& disc_map_message() const { return disc_map_msg_; }
+  // The paper's grey-level obstacle map of the last frame (publish_disc_map).
+  const cv::Mat& disc_map() const { return disc_map_; }
 
   // Of the last Process call.
   const TiltPairing& tilt() const { return tilt_; }
@@ -88,6 +93,8 @@ class FrameProcessor {
  private:
   bool publish_xhmap_;
   bool publish_tracks_;
+  bool publish_disc_map_;
+  pictures::DiscMapOptions disc_map_options_;
   double tilt_timeout_s_;
   geometry::RollPitch calibrated_tilt_;
   xh::Pipeline pipeline_;
@@ -98,6 +105,8 @@ class FrameProcessor {
   nav_msgs::msg::dds_::OccupancyGrid_ grid_msg_;
   xhmap_msgs::msg::dds_::XHMap_ xhmap_msg_;
   xhmap_msgs::msg::dds_::ObstacleArray_ tracks_msg_;
+  cv::Mat disc_map_;
+  sensor_msgs::msg::dds_::Image_ disc_map_msg_;
   std::vector<tracking::Detection> detections_;
 
   TiltPairing tilt_;

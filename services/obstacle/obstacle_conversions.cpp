@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
@@ -145,6 +146,20 @@ void ToObstacleArrayMessage(const std::vector<tracking::TrackedObstacle>& tracks
     o.detection_count(static_cast<std::uint32_t>(t.detection_count));
     o.age(t.age_s);
   }
+}
+
+void ToMonoImageMessage(const cv::Mat& mono8, const std_msgs::msg::dds_::Header_& header,
+                        sensor_msgs::msg::dds_::Image_& out) {
+  if (mono8.type() != CV_8UC1) throw std::invalid_argument("mono8 image: expected CV_8UC1");
+  out.header(header);
+  out.height(static_cast<std::uint32_t>(mono8.rows));
+  out.width(static_cast<std::uint32_t>(mono8.cols));
+  if (out.encoding() != "mono8") out.encoding("mono8");
+  out.is_bigendian(0);
+  out.step(static_cast<std::uint32_t>(mono8.cols));
+  out.data().resize(mono8.total());
+  if (out.data().empty()) return;
+  mono8.copyTo(cv::Mat(mono8.rows, mono8.cols, CV_8UC1, out.data().data()));
 }
 
 }  // namespace xhmap::obstacle

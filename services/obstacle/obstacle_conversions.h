@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "DisparityImagePubSubTypes.h"
+#include "ImagePubSubTypes.h"
 #include "ImuPubSubTypes.h"
 #include "ObstacleArrayPubSubTypes.h"
 #include "services/common/geometry/roll_pitch.h"
@@ -81,6 +82,11 @@ BadSample StampNotAhead(const Time& stamp, double now_s, double max_ahead_s, dou
 void ToObstacleArrayMessage(const std::vector<tracking::TrackedObstacle>& tracks,
                             const std_msgs::msg::dds_::Header_& header,
                             xhmap_msgs::msg::dds_::ObstacleArray_& out);
+
+// A CV_8UC1 picture as sensor_msgs/Image mono8, rows packed (step = width);
+// reuses the message's buffer. Throws std::invalid_argument for another type.
+void ToMonoImageMessage(const cv::Mat& mono8, const std_msgs::msg::dds_::Header_& header,
+                        sensor_msgs::msg::dds_::Image_& out);
 
 }  // namespace xhmap::obstacle
 

@@ -40,6 +40,8 @@ ObstacleNode::ObstacleNode(const service::DdsOptions& dds, const ObstacleService
       xhmap_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/xhmap"), "default"),
       tracks_writer_(participant_, dds::TopicName(dds.ros_namespace, "obstacles/tracks"),
                      "default"),
+      disc_map_writer_(participant_, dds::TopicName(dds.ros_namespace, dds::kDiscMapTopic),
+                       "default"),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"),
                    "xhmap_obstacles", "obstacles"),
       inputs_(std::make_unique<Inputs>(participant_, dds, options.limits)),
@@ -152,6 +154,7 @@ void ObstacleNode::ProcessFrame(const cv::Mat& view, const geometry::StereoIntri
   grid_writer_.Write(processor_.grid_message());
   if (options_.publish_xhmap) xhmap_writer_.Write(processor_.xhmap_message());
   if (options_.publish_tracks) tracks_writer_.Write(processor_.tracks_message());
+  if (options_.publish_disc_map) disc_map_writer_.Write(processor_.disc_map_message());
   const auto end = std::chrono::steady_clock::now();
   processing_sum_s_ += std::chrono::duration<double>(end - start).count();
   latency_sum_s_ += service::WallTime() - stamp_s;

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "DisparityImagePubSubTypes.h"
+#include "ImagePubSubTypes.h"
 #include "ImuPubSubTypes.h"
 #include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
@@ -91,6 +92,7 @@ class ObstacleNode {
   dds::Writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grid_writer_;
   dds::Writer<xhmap_msgs::msg::dds_::XHMap_PubSubType> xhmap_writer_;
   dds::Writer<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_writer_;
+  dds::Writer<sensor_msgs::msg::dds_::Image_PubSubType> disc_map_writer_;
   service::DiagnosticsPublisher diagnostics_;
   std::mutex inputs_mutex_;  // held while inputs_ is replaced or interrupted
   std::unique_ptr<Inputs> inputs_;

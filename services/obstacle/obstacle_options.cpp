@@ -30,6 +30,23 @@ ObstacleServiceOptions CreateObstacleServiceOptions(const config::Dictionary& d,
   o.tilt_timeout_s = d.GetDouble("tilt_timeout_s", o.tilt_timeout_s, {0.001, 60.0});
   o.publish_xhmap = d.GetBool("publish_xhmap", o.publish_xhmap);
   o.publish_tracks = d.GetBool("publish_tracks", o.publish_tracks);
+  o.publish_disc_map = d.GetBool("publish_disc_map", o.publish_disc_map);
+  if (const auto m = d.GetOptionalDictionary("disc_map")) {
+    pictures::DiscMapOptions& disc = o.disc_map;
+    disc.scale_px_per_count =
+        m->GetDouble("scale_px_per_count", disc.scale_px_per_count, {1e-6, 1e4});
+    disc.max_diameter_px = m->GetDouble("max_diameter_px", disc.max_diameter_px, {1.0, 4096.0});
+    disc.resolution_m = m->GetDouble("resolution_m", disc.resolution_m, {1e-3, 10.0});
+    disc.width_m = m->GetDouble("width_m", disc.width_m, {1e-3, 1e4});
+    disc.depth_m = m->GetDouble("depth_m", disc.depth_m, {1e-3, 1e4});
+    constexpr double kMaxSidePx = 4096.0;
+    if (disc.width_m / disc.resolution_m > kMaxSidePx) {
+      throw m->Error("width_m", "at most 4096 pixels of resolution_m");
+    }
+    if (disc.depth_m / disc.resolution_m > kMaxSidePx) {
+      throw m->Error("depth_m", "at most 4096 pixels of resolution_m");
+    }
+  }
   o.pipeline_file = Resolve(config_dir, d.GetString("pipeline_file"));
   o.pipeline = xh::LoadPipelineOptions(o.pipeline_file);
   if (const auto t = d.GetOptionalDictionary("tracking")) {

@@ -5,6 +5,7 @@
 
 #include "services/common/config/dictionary.h"
 #include "services/common/geometry/frames.h"
+#include "services/common/pictures/disc_map.h"
 #include "services/obstacle/input_limits.h"
 #include "services/obstacle/tracking/tracker.h"
 #include "services/obstacle/xh/floor_calibration.h"
@@ -32,6 +33,9 @@ struct ObstacleServiceOptions {
   double tilt_timeout_s = 0.5;
   bool publish_xhmap = true;
   bool publish_tracks = true;
+  // The paper's grey-level obstacle map as a mono8 image (see disc_map.h).
+  bool publish_disc_map = false;
+  pictures::DiscMapOptions disc_map;
   std::string pipeline_file;  // resolved against the configuration's folder
   xh::PipelineOptions pipeline;
   tracking::TrackerOptions tracking;

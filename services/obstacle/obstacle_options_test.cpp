@@ -53,5 +53,27 @@ TEST(ObstacleOptionsTest, GridFrameIsBaseLinkOrAValidFrameId) {
             std::string::npos);
 }
 
+TEST(ObstacleOptionsTest, DiscMapIsOffByDefaultAndChecked) {
+  EXPECT_FALSE(Load("").publish_disc_map);
+  const ObstacleServiceOptions o =
+      Load("",
+           "publish_disc_map: true\ndisc_map: {scale_px_per_count: 0.02, max_diameter_px: 30,"
+           " resolution_m: 0.05, width_m: 10, depth_m: 204.8}\n");
+  EXPECT_TRUE(o.publish_disc_map);
+  EXPECT_DOUBLE_EQ(o.disc_map.scale_px_per_count, 0.02);
+  EXPECT_DOUBLE_EQ(o.disc_map.max_diameter_px, 30.0);
+  EXPECT_DOUBLE_EQ(o.disc_map.resolution_m, 0.05);
+  EXPECT_DOUBLE_EQ(o.disc_map.width_m, 10.0);
+  EXPECT_DOUBLE_EQ(o.disc_map.depth_m, 204.8);  // 4096 pixels, the most
+  EXPECT_NE(ErrorOf<config::ConfigError>([] {
+              Load("", "disc_map: {resolution_m: 0.05, depth_m: 204.85}\n");
+            }).find("disc_map.depth_m: at most 4096 pixels"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf<config::ConfigError>([] {
+              Load("", "disc_map: {scale_px_per_count: 0}\n");
+            }).find("disc_map.scale_px_per_count"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace xhmap::obstacle

@@ -10,7 +10,12 @@ namespace xhmap::dds {
 // writer cannot make a reader hold much.
 constexpr std::uint32_t kGridMaxSampleBytes = (64u << 20) + (64u << 10);  // 8192 x 8192 cells
 constexpr std::uint32_t kXhMapMaxSampleBytes = 1u << 20;
-constexpr std::uint32_t kTracksMaxSampleBytes = 1u << 20;  // ~4500 obstacles
+constexpr std::uint32_t kTracksMaxSampleBytes = 1u << 20;    // ~4500 obstacles
+constexpr std::uint32_t kDiscMapMaxSampleBytes = 17u << 20;  // 4096 x 4096 mono8
+
+// The obstacle service's grey-level obstacle map (sensor_msgs/Image mono8),
+// as dds::TopicName takes it: without rt/ and the namespace.
+inline constexpr const char* kDiscMapTopic = "obstacles/disc_map";
 constexpr std::uint32_t kDiagnosticsMaxSampleBytes = 1u << 20;
 constexpr std::uint32_t kImuMaxSampleBytes = 64u << 10;  // fixed fields and a frame id
 
