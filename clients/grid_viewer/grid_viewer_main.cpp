@@ -5,6 +5,8 @@
 //                     [--transport default] [--profiles FILE]
 //                     [--frames N] [--timeout S] [--plain]
 //                     [--snapshots DIR] [--snapshot-period S]
+// With --snapshots it also writes DIR/disc_map.png while the obstacle
+// service publishes rt/obstacles/disc_map (publish_disc_map).
 // Exits 0 after N grids (or on Ctrl-C), 3 when no grid arrives within the
 // timeout, 2 on bad arguments, 4 on a DDS or any other error (the message
 // says which).
@@ -17,6 +19,7 @@
 
 #include <unistd.h>
 
+#include "ImagePubSubTypes.h"
 #include "ObstacleArrayPubSubTypes.h"
 #include "OccupancyGridPubSubTypes.h"
 #include "XHMapPubSubTypes.h"
@@ -53,7 +56,8 @@ constexpr char kDescription[] =
     "Shows nav_msgs/OccupancyGrid samples as text: forward is up, '#' occupied,\n"
     "'+' possibly occupied, '.' free, blank unknown, '^' the robot, and below it the\n"
     "tracks of rt/obstacles/tracks. With --snapshots, writes DIR/grid.png (with the\n"
-    "tracks) and DIR/xhmap.png (from rt/obstacles/xhmap) every S seconds.\n"
+    "tracks), DIR/xhmap.png (from rt/obstacles/xhmap) and DIR/disc_map.png (from\n"
+    "rt/obstacles/disc_map, when published) every S seconds.\n"
     "Exit: 0 after N grids or on Ctrl-C, 2 bad arguments, 3 no grid within the\n"
     "timeout, 4 a DDS or other error.";
 
@@ -115,6 +119,12 @@ int Main(int argc, char** argv) {
     dds::Reader<xhmap_msgs::msg::dds_::ObstacleArray_PubSubType> tracks_reader(
         participant, "rt/obstacles/tracks", "default",
         dds::SampleLimit(dds::kTracksMaxSampleBytes));
+    dds::Reader<sensor_msgs::msg::dds_::Image_PubSubType> disc_map_reader(
+        participant, dds::TopicName("", dds::kDiscMapTopic), "default",
+        dds::SampleLimit(dds::kDiscMapMaxSampleBytes));
+    sensor_msgs::msg::dds_::Image_ disc_map_msg;
+    cv::Mat disc_map;
+    bool have_disc_map = false;
     xhmap_msgs::msg::dds_::ObstacleArray_ tracks;
     std::vector<xhmap::pictures::TrackMark> track_marks;
     std::vector<xhmap::clients::TrackLine> track_lines;
@@ -131,6 +141,9 @@ int Main(int argc, char** argv) {
       reader.Wait(std::chrono::milliseconds(200));
       while (xhmap_reader.Take(xhmap_msg))
         have_map = xhmap::grid::FromXHMapMessage(xhmap_msg, xh_map);
+      while (disc_map_reader.Take(disc_map_msg)) {
+        if (xhmap::clients::FromMonoImageMessage(disc_map_msg, disc_map)) have_disc_map = true;
+      }
       bool new_tracks = false;
       while (tracks_reader.Take(tracks)) new_tracks = true;
       if (new_tracks) {
@@ -144,6 +157,7 @@ int Main(int argc, char** argv) {
             xhmap::grid::FromOccupancyGridMessage(grid, core_grid)) {
           xhmap::clients::WriteSnapshots(args.snapshots, core_grid, have_map ? &xh_map : nullptr,
                                          track_marks);
+          if (have_disc_map) xhmap::clients::WriteDiscMapSnapshot(args.snapshots, disc_map);
           next_snapshot =
               now + std::chrono::milliseconds(static_cast<int>(args.snapshot_period_s * 1000));
         }

@@ -29,6 +29,23 @@ void FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg,
   }
 }
 
+bool FromMonoImageMessage(const sensor_msgs::msg::dds_::Image_& msg, cv::Mat& out) {
+  const std::size_t width = msg.width();
+  const std::size_t height = msg.height();
+  if (msg.encoding() != "mono8" || width == 0 || height == 0 || msg.step() < width ||
+      msg.data().size() < static_cast<std::size_t>(msg.step()) * height) {
+    return false;
+  }
+  const cv::Mat view(static_cast<int>(height), static_cast<int>(width), CV_8UC1,
+                     const_cast<std::uint8_t*>(msg.data().data()), msg.step());
+  view.copyTo(out);
+  return true;
+}
+
+void WriteDiscMapSnapshot(const std::string& dir, const cv::Mat& disc_map) {
+  pictures::WritePngAtomically(dir + "/disc_map.png", disc_map);
+}
+
 void WriteSnapshots(const std::string& dir, const grid::OccupancyGrid& grid, const grid::XhMap* map,
                     const std::vector<pictures::TrackMark>& tracks) {
   pictures::WriteGridSnapshots(dir + "/grid.png", dir + "/xhmap.png", grid, map, {}, tracks);

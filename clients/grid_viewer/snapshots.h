@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
+#include "ImagePubSubTypes.h"
 #include "ObstacleArrayPubSubTypes.h"
 #include "clients/grid_viewer/grid_text.h"
 #include "services/common/grid/occupancy_grid.h"
@@ -22,6 +25,15 @@ void FromTracksMessage(const xhmap_msgs::msg::dds_::ObstacleArray_& msg,
 // std::runtime_error naming the file on failure.
 void WriteSnapshots(const std::string& dir, const grid::OccupancyGrid& grid, const grid::XhMap* map,
                     const std::vector<pictures::TrackMark>& tracks = {});
+
+// The pixels of a mono8 sensor_msgs/Image (the obstacle service's disc
+// map), copied into 'out'; false, leaving 'out' alone, for another
+// encoding, an empty image, or a step or data size that does not match.
+bool FromMonoImageMessage(const sensor_msgs::msg::dds_::Image_& msg, cv::Mat& out);
+
+// Writes <dir>/disc_map.png atomically. Throws std::runtime_error naming
+// the file on failure.
+void WriteDiscMapSnapshot(const std::string& dir, const cv::Mat& disc_map);
 
 }  // namespace xhmap::clients
 

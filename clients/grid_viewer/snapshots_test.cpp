@@ -1,5 +1,6 @@
 #include "clients/grid_viewer/snapshots.h"
 
+#include <cstdio>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -36,6 +37,34 @@ TEST(SnapshotsTest, TracksFromTheMessageSkipNonFinite) {
   EXPECT_DOUBLE_EQ(tracks[0].y_m, -0.4);
   EXPECT_DOUBLE_EQ(tracks[0].vy_mps, 0.1);
   EXPECT_DOUBLE_EQ(tracks[0].width_m, 0.5);
+}
+
+TEST(SnapshotsTest, DiscMapFromAMono8Message) {
+  sensor_msgs::msg::dds_::Image_ msg;
+  msg.encoding("mono8");
+  msg.width(3);
+  msg.height(2);
+  msg.step(4);  // one byte of padding per row
+  msg.data({1, 2, 3, 0, 4, 5, 6, 0});
+  cv::Mat image;
+  ASSERT_TRUE(FromMonoImageMessage(msg, image));
+  ASSERT_EQ(image.size(), cv::Size(3, 2));
+  EXPECT_EQ(image.at<unsigned char>(0, 2), 3);
+  EXPECT_EQ(image.at<unsigned char>(1, 0), 4);
+  const cv::Mat before = image.clone();
+  msg.data().pop_back();  // shorter than step * height
+  EXPECT_FALSE(FromMonoImageMessage(msg, image));
+  msg.data().push_back(0);
+  msg.encoding("rgb8");
+  EXPECT_FALSE(FromMonoImageMessage(msg, image));
+  msg.encoding("mono8");
+  msg.step(2);  // less than a row
+  EXPECT_FALSE(FromMonoImageMessage(msg, image));
+  EXPECT_EQ(cv::countNonZero(image != before), 0);
+  const std::string dir = ::testing::TempDir();
+  WriteDiscMapSnapshot(dir, image);
+  const std::string path = dir + "/disc_map.png";
+  EXPECT_EQ(std::remove(path.c_str()), 0) << path;
 }
 
 }  // namespace
