@@ -9,14 +9,23 @@
 # scripts/run.sh --foxglove [VIEWER ARGS...] also starts xhmap-foxglove on
 # 127.0.0.1:${XHMAP_FOXGLOVE_PORT:-8765}: the live view in a browser at
 # http://127.0.0.1:8765/ and Foxglove's "Open connection" at ws://127.0.0.1:8765.
+#
+# scripts/run.sh --paper [VIEWER ARGS...] runs the paper's system instead:
+# the services with config/paper/*.yaml (README, "The paper's system"); the
+# viewer then also writes disc_map.png. The two flags combine, in any order.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${XHMAP_BUILD_DIR:-$root/build}"
 foxglove=0
-if [ "${1:-}" = "--foxglove" ]; then
-  foxglove=1
+config="config"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --foxglove) foxglove=1 ;;
+    --paper) config="config/paper" ;;
+    *) break ;;
+  esac
   shift
-fi
+done
 
 bash "$root/scripts/build.sh"
 
@@ -27,7 +36,7 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST
 snapshots="${XHMAP_SNAPSHOT_DIR:-$root/out}"
 mkdir -p "$snapshots"
 logs="$(mktemp -d)"
-echo "run: domain $ROS_DOMAIN_ID, discovery range $ROS_AUTOMATIC_DISCOVERY_RANGE; service logs in $logs; Ctrl-C to stop"
+echo "run: $config/*.yaml, domain $ROS_DOMAIN_ID, discovery range $ROS_AUTOMATIC_DISCOVERY_RANGE; service logs in $logs; Ctrl-C to stop"
 
 pids=()
 cleanup() {
@@ -38,11 +47,11 @@ cleanup() {
 trap cleanup INT TERM EXIT
 
 cd "$root"
-"$build/services/tilt/xhmap-tilt" --config config/tilt.yaml >"$logs/tilt.log" 2>&1 &
+"$build/services/tilt/xhmap-tilt" --config "$config/tilt.yaml" >"$logs/tilt.log" 2>&1 &
 pids+=($!)
-"$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml >"$logs/obstacles.log" 2>&1 &
+"$build/services/obstacle/xhmap-obstacles" --config "$config/obstacle.yaml" >"$logs/obstacles.log" 2>&1 &
 pids+=($!)
-"$build/services/camera/xhmap-camera" --config config/camera.yaml >"$logs/camera.log" 2>&1 &
+"$build/services/camera/xhmap-camera" --config "$config/camera.yaml" >"$logs/camera.log" 2>&1 &
 pids+=($!)
 if [ "$foxglove" -eq 1 ]; then
   port="${XHMAP_FOXGLOVE_PORT:-8765}"

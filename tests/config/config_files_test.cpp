@@ -76,6 +76,20 @@ Loader LoaderFor(const std::string& relative) {
       {"pipeline.yaml", [](const std::string& path) { xh::LoadPipelineOptions(path); }},
       {"floor_calibration.yaml", [](const std::string& path) { xh::LoadFloorCalibration(path); }},
   };
+  // The paper preset: the same programs, paths from config/paper/.
+  static const std::map<std::string, Loader> kPaperLoaders = {
+      {"paper/tilt.yaml", kLoaders.at("tilt.yaml")},
+      {"paper/camera.yaml", CameraServiceFile()},
+      {"paper/obstacle.yaml", ServiceFile("obstacle",
+                                          [](const config::Dictionary& d) {
+                                            obstacle::CreateObstacleServiceOptions(
+                                                d, ConfigDir() + "/paper");
+                                          })},
+      {"paper/pipeline.yaml", kLoaders.at("pipeline.yaml")},
+  };
+  if (const auto paper = kPaperLoaders.find(relative); paper != kPaperLoaders.end()) {
+    return paper->second;
+  }
   const auto it = kLoaders.find(relative);
   return it == kLoaders.end() ? Loader() : it->second;
 }

@@ -13,3 +13,10 @@ xhmap_add_gtest(NAME xhmap_tracking_scene_test
   TIMEOUT 900)
 target_compile_definitions(xhmap_tracking_scene_test PRIVATE
   XHMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# config/paper/ on 3 s of the demo scene.
+xhmap_add_gtest(NAME xhmap_paper_preset_test
+  SOURCES paper_preset_test.cpp
+  LIBRARIES xhmap_obstacle_frame xhmap_obstacle_options xhmap_scene_options xhmap_pictures)
+target_compile_definitions(xhmap_paper_preset_test PRIVATE
+  XHMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
