@@ -17,7 +17,7 @@ if(XHMAP_SANITIZE)
   set(sanitized_flag --sanitized)
 endif()
 foreach(scenario frames grid tilt tilt_kill tilt_kill_rolled restart cyclone cyclone_rate hostile
-                 hostile_bytes calibrate)
+                 hostile_bytes calibrate paper)
   add_test(NAME services_${scenario}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_services.py
             --bin ${PROJECT_BINARY_DIR} --config ${CMAKE_CURRENT_SOURCE_DIR}

@@ -35,6 +35,9 @@ xhmap_service_probe and checks one scenario:
               line), past the leases grids keep flowing, a late probe gets
               the last grid, and no shared-memory file a killed process
               owned remains
+  paper       the services on config/paper/*.yaml (scripts/run.sh --paper)
+              publish rt/obstacles/disc_map: the grid viewer writes it as
+              disc_map.png
   calibrate   xhmap-obstacles --calibrate on an empty floor writes a floor band
               that matches the exact line of the scene, with the tilt recorded
               as level without a tilt stream and as measured with one
@@ -50,7 +53,7 @@ import sys
 from xhmap_testing.arguments import services_parser
 from xhmap_testing.process import exit_on_signals
 
-from scenarios import basic, calibrate, frames, hostile, kill_cycle, tilt_kill
+from scenarios import basic, calibrate, frames, hostile, kill_cycle, paper, tilt_kill
 from service_run import Run
 
 SCENARIOS = {
@@ -66,6 +69,7 @@ SCENARIOS = {
     "hostile_bytes": hostile.scenario_hostile_bytes,
     "kill_cycle": kill_cycle.scenario_kill_cycle,
     "calibrate": calibrate.scenario_calibrate,
+    "paper": paper.scenario_paper,
 }
 
 
