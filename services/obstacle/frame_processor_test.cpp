@@ -139,7 +139,8 @@ stereo_msgs::msg::dds_::DisparityImage_ DisparityMessage(const cv::Mat& frame) {
 // The node's per-frame path without the DDS take: each IMU sample and
 // frame is validated as DrainImu and TakeFrame do, then processed.
 TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
-  const ObstacleServiceOptions options = Options();
+  ObstacleServiceOptions options = Options();
+  options.publish_disc_map = true;
   FrameProcessor processor(options);
   // Messages made before counting: box A alone for the warm-up, boxes A and
   // B in the counted frames, so a track is born and confirmed while counting
@@ -229,6 +230,10 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
   EXPECT_GE(TrackNear(tracks, 3.888, -(150 - 319.5) * 3.888 / 486.0, 0.3), 0) << "box B";
   EXPECT_GT(OccupiedCells(processor.grid_message()), 0);
   EXPECT_EQ(processor.grid_message().header().frame_id(), "base_link");
+  // The disc map of the last frame: both boxes drawn.
+  EXPECT_EQ(processor.disc_map_message().encoding(), "mono8");
+  EXPECT_EQ(processor.disc_map_message().data().size(), processor.disc_map().total());
+  EXPECT_GT(cv::countNonZero(processor.disc_map() == pictures::kDiscMapDisc), 0);
   // Two boxes, both alive: two births at least, and births - deaths live.
   EXPECT_GE(processor.track_births(), 2u);
   EXPECT_EQ(processor.track_births() - processor.track_deaths(), processor.tracks().size());
@@ -291,6 +296,7 @@ TEST(FrameProcessorTest, DisabledMessagesAreLeftEmpty) {
   EXPECT_EQ(processor.grid_message().data().size(), 80u * 80u);
   EXPECT_EQ(processor.xhmap_message().counts().size(), 0u);
   EXPECT_EQ(processor.tracks_message().header().stamp().sec(), 0);
+  EXPECT_EQ(processor.disc_map_message().data().size(), 0u);  // publish_disc_map is off
 }
 
 TEST(FrameProcessorTest, RefusedFrameLeavesTheMessages) {

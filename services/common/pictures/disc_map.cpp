@@ -57,7 +57,11 @@ cv::Point2d DiscMapPoint(const DiscMapOptions& o, double x_m, double z_m) {
 void RenderDiscMap(const grid::XhMap& map, const DiscCamera& camera, const DiscMapOptions& o,
                    cv::Mat& out) {
   out.create(DiscMapSize(o), CV_8UC1);
-  out.setTo(kDiscMapEmpty);
+  // Row by row: cv::Mat::setTo allocates.
+  for (int row = 0; row < out.rows; ++row) {
+    unsigned char* line = out.ptr<unsigned char>(row);
+    std::fill(line, line + out.cols, kDiscMapEmpty);
+  }
   const grid::XhMapLayout& layout = map.layout;
   if (map.counts.size() != static_cast<std::size_t>(layout.cells())) return;
   const double fb = camera.focal_px * camera.baseline_m;
