@@ -186,17 +186,16 @@ TEST(TrackingSceneTest, ExactDisparityUntilTheMovingObstaclesMeet) {
 }
 
 // As the demo runs: StereoBM's disparity is noisier at range and behind
-// the walking box's edges. One id each still; the bin's velocity through its
-// occlusion (measured 0.034 m/s) and the far cylinder's position (0.136 m,
-// StereoBM's bias at 5 m) miss the targets above, so the bounds here are
-// what is met, not what is wanted.
+// the walking box's edges. One id each and the velocity target still hold;
+// the far cylinder's position (0.136 m, StereoBM's bias at 5 m) misses the
+// 0.1 m target, so that bound here is what is met, not what is wanted.
 TEST(TrackingSceneTest, StereoBmUntilTheMovingObstaclesMeet) {
   const std::vector<ObjectScore> scores = RunDemoScene(kUntilMergeS, Disparity::kMatched);
   for (std::size_t k = 0; k < scores.size(); ++k) {
     SCOPED_TRACE("object " + std::to_string(k));
     EXPECT_EQ(scores[k].ids.size(), 1u);
     EXPECT_GE(scores[k].tracked_frames, scores[k].seen_frames - 20);
-    EXPECT_LE(scores[k].mean_velocity_error(), 0.04);
+    EXPECT_LE(scores[k].mean_velocity_error(), 0.03);
     EXPECT_LE(scores[k].mean_position_error(), 0.15);
   }
 }

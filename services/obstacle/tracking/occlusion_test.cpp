@@ -199,6 +199,41 @@ TEST(MergedCoastingTest, CoastingSpreadFollowsItsOwnAcceleration) {
   for (const TrackedObstacle& t : fast.tracks()) EXPECT_TRUE(t.coasting);
 }
 
+// How far one detection 'shift_px' to the side moves a static track at
+// 4 m, with or without a nearer box covering part of its columns.
+double LateralStepM(bool hidden, double shift_px) {
+  TrackerOptions o;
+  o.acceleration_std_mps2 = 0.1;
+  Tracker tracker(o);
+  const geometry::StereoIntrinsics camera{kFocalPx, kBaselineM, 319.5};
+  const Detection bin{319.5, kFb / 4.0, 0.4, 0.3, 100};
+  int frame = 0;
+  for (int i = 0; i < 10; ++i) tracker.Step(frame++ / 10.0, camera, {bin});
+  const double before = tracker.tracks().at(0).position_m.y();
+  Detection seen = bin;
+  seen.u_px += shift_px;
+  // A box at 2.5 m whose edge reaches 15 px into the bin's 24 px half-width.
+  const Detection box{319.5 - 15.0 - 0.5 * 0.5 * (kFb / 2.5) / kBaselineM, kFb / 2.5, 0.5, 0.3,
+                      100};
+  std::vector<Detection> detections{seen};
+  if (hidden) detections.push_back(box);
+  tracker.Step(frame++ / 10.0, camera, detections);
+  for (const auto& t : tracker.tracks()) {
+    if (t.id == 1) return std::abs(t.position_m.y() - before);
+  }
+  return -1.0;
+}
+
+TEST(HiddenDetectionTest, APartlyHiddenObstacleMovesItsTrackLessAcross) {
+  const double open = LateralStepM(false, 3.0);
+  const double hidden = LateralStepM(true, 3.0);
+  std::printf("a 3 px column step moves the track %.4f m open, %.4f m partly hidden\n", open,
+              hidden);
+  ASSERT_GT(open, 0.0);
+  ASSERT_GE(hidden, 0.0);
+  EXPECT_LT(hidden, 0.3 * open);
+}
+
 TEST(CoastingOptionsTest, CoastingMayNotEndBeforeAPlainMiss) {
   TrackerOptions o;
   o.max_misses = 5;

@@ -31,6 +31,9 @@ const Eigen::Matrix2d& OpticalToBase() {
 
 // The most a track's depth uncertainty widens "at the same depth" [m].
 constexpr double kMaxDepthSlackM = 0.3;
+// A detection partly hidden by a nearer one: its column's noise is this
+// many times column_std_px (the visible part's centre follows the edge).
+constexpr double kHiddenColumnStdFactor = 5.0;
 
 }  // namespace
 
@@ -83,6 +86,9 @@ const char* ToString(FrameStatus status) {
 Tracker::Tracker(const TrackerOptions& options) : options_(options) {
   CheckTrackerOptions(options_);
   sigma_points_ = options_.sigma_points;
+  hidden_R_ = Eigen::Vector2d(options_.disparity_std_px * options_.disparity_std_px,
+                              std::pow(kHiddenColumnStdFactor * options_.column_std_px, 2))
+                  .asDiagonal();
   R_ = Eigen::Vector2d(options_.disparity_std_px * options_.disparity_std_px,
                        options_.column_std_px * options_.column_std_px)
            .asDiagonal();
@@ -189,7 +195,15 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
     bool hit = false;
     if (c >= 0) {
       const Detection& d = detections[valid_[c]];
-      if (t.filter.Update(ukf::StereoMeasurement(d.d_px, d.u_px)) == ukf::Status::kOk) {
+      // Partly hidden by a nearer detection, the obstacle's centre column
+      // moves with the occluder's edge: trust the column less.
+      const bool hidden = std::any_of(valid_.begin(), valid_.end(), [&](int v) {
+        return v != valid_[c] && CoverOfTrack(detections[v], t, camera) == Cover::kInFront;
+      });
+      if (hidden && t.filter.PredictMeasurement(camera, options_.min_depth_m, hidden_R_) !=
+                        ukf::Status::kOk) {
+        ++result.filter_failures;
+      } else if (t.filter.Update(ukf::StereoMeasurement(d.d_px, d.u_px)) == ukf::Status::kOk) {
         hit = true;
         ++result.associated;
         const double a = options_.size_smoothing;

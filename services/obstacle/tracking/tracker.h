@@ -171,6 +171,7 @@ class Tracker {
   TrackerOptions options_;
   ukf::SigmaPointOptions sigma_points_;
   ukf::StereoMeasurementCovariance R_;
+  ukf::StereoMeasurementCovariance hidden_R_;  // R of a detection partly hidden
   std::uint64_t next_id_ = 1;
   bool has_time_ = false;
   double last_time_s_ = 0.0;
