@@ -1,6 +1,7 @@
 add_subdirectory(xh)
 add_subdirectory(ukf)
 add_subdirectory(tracking)
+add_subdirectory(evaluation)
 
 # Edges of the obstacle service: validation of incoming DDS samples and
 # conversion of pipeline results to messages.
