@@ -17,6 +17,7 @@
 #include "services/common/config/dictionary.h"
 #include "services/common/service/service_options.h"
 #include "services/common/testing/temp_dir.h"
+#include "services/obstacle/evaluation/evaluation_options.h"
 #include "services/obstacle/obstacle_options.h"
 #include "services/obstacle/xh/xh_options.h"
 #include "services/tilt/core/tilt_options.h"
@@ -75,6 +76,11 @@ Loader LoaderFor(const std::string& relative) {
                                     })},
       {"pipeline.yaml", [](const std::string& path) { xh::LoadPipelineOptions(path); }},
       {"floor_calibration.yaml", [](const std::string& path) { xh::LoadFloorCalibration(path); }},
+      // The KITTI preset: xhmap-match and the camera service, xhmap-evaluate.
+      {"kitti/camera.yaml", CameraServiceFile()},
+      {"kitti/pipeline.yaml", [](const std::string& path) { xh::LoadPipelineOptions(path); }},
+      {"kitti/evaluation.yaml",
+       [](const std::string& path) { evaluation::LoadEvaluationOptions(path); }},
   };
   const auto it = kLoaders.find(relative);
   return it == kLoaders.end() ? Loader() : it->second;

@@ -59,3 +59,10 @@ endif()
 if(XHMAP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# xhmap-match: the configured matcher on rectified pairs from files, written
+# as PFM disparities (for xhmap-evaluate).
+add_executable(xhmap-match match_main.cpp)
+target_link_libraries(xhmap-match PRIVATE
+  xhmap_camera_options xhmap_disparity_io xhmap_program xhmap_command_line OpenCV::imgcodecs)
+xhmap_target_warnings(xhmap-match)

@@ -34,6 +34,24 @@ EvaluationOptions CreateEvaluationOptions(const Dictionary& d) {
     throw reference.Error("range_edges_m", "expected two or more increasing distances");
   }
 
+  const Dictionary floor = d.GetDictionary("floor");
+  o.floor_from_frame = floor.GetBool("from_frame");
+  xh::CalibrationOptions& f = o.floor;
+  f.min_disparity_px = floor.GetDouble("min_disparity_px", f.min_disparity_px, Positive());
+  f.max_disparity_px = floor.GetDouble("max_disparity_px", f.max_disparity_px, Positive());
+  f.level_width_px = floor.GetDouble("level_width_px", f.level_width_px, Positive());
+  f.min_level_pixels = floor.GetInt("min_level_pixels", f.min_level_pixels, Range<int>::AtLeast(1));
+  f.inlier_threshold_rows =
+      floor.GetDouble("inlier_threshold_rows", f.inlier_threshold_rows, Positive());
+  f.spread_quantile = floor.GetDouble("spread_quantile", f.spread_quantile, {0.0, 1.0});
+  f.max_spread_rows = floor.GetDouble("max_spread_rows", f.max_spread_rows, Positive());
+  f.estimate_roll = floor.GetBool("estimate_roll", f.estimate_roll);
+  try {
+    xh::ValidateCalibrationOptions(f);
+  } catch (const std::invalid_argument& e) {
+    throw floor.Error("min_disparity_px", e.what());
+  }
+
   const Dictionary plane = d.GetDictionary("plane");
   o.plane.inlier_distance_m = plane.GetDouble("inlier_distance_m", Positive());
   o.plane.max_depth_m = plane.GetDouble("max_depth_m", Positive());

@@ -241,6 +241,8 @@ constexpr char kOptions[] =
     "camera: {focal_px: 707.0912, baseline_m: 0.537, cx_px: 601.8873, cy_px: 183.1104, "
     "pitch_rad: 0.0}\n"
     "reference: {min_points: 3, tolerance_cells: 1, range_edges_m: [0, 10, 20]}\n"
+    "floor: {from_frame: true, min_disparity_px: 16, max_disparity_px: 100, "
+    "spread_quantile: 0.9}\n"
     "plane: {inlier_distance_m: 0.1, max_depth_m: 30, iterations: 300, seed: 7}\n";
 
 TEST(EvaluationOptionsTest, ReadsEveryKey) {
@@ -254,6 +256,11 @@ TEST(EvaluationOptionsTest, ReadsEveryKey) {
   EXPECT_EQ(o.range_edges_m, (std::vector<double>{0.0, 10.0, 20.0}));
   EXPECT_EQ(o.plane.iterations, 300);
   EXPECT_EQ(o.plane.seed, 7u);
+  EXPECT_TRUE(o.floor_from_frame);
+  EXPECT_DOUBLE_EQ(o.floor.min_disparity_px, 16.0);
+  EXPECT_DOUBLE_EQ(o.floor.max_disparity_px, 100.0);
+  EXPECT_DOUBLE_EQ(o.floor.spread_quantile, 0.9);
+  EXPECT_DOUBLE_EQ(o.floor.level_width_px, xh::CalibrationOptions{}.level_width_px);
 }
 
 TEST(EvaluationOptionsTest, RefusesUnknownKeysAndBadValues) {

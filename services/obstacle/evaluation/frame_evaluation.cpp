@@ -1,16 +1,53 @@
 #include "services/obstacle/evaluation/frame_evaluation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <tuple>
 
 namespace xhmap::evaluation {
 namespace {
 
-grid::OccupancyGrid RunPipeline(const cv::Mat& disparity, const xh::PipelineOptions& pipeline,
+// The pipeline's options and tilt for one disparity.
+struct Setup {
+  xh::PipelineOptions pipeline;
+  geometry::RollPitch tilt;
+  FrameFloor floor;
+};
+
+Setup SetUp(const cv::Mat& disparity, const xh::PipelineOptions& pipeline,
+            const EvaluationOptions& options) {
+  Setup s{pipeline, options.tilt, FrameFloor{}};
+  if (options.floor_from_frame) {
+    xh::FloorCalibrator calibrator(options.floor);
+    calibrator.AddFrame(disparity);
+    const xh::CalibrationResult r = calibrator.Finish(options.camera, geometry::RollPitch{});
+    if (r.status == xh::CalibrationStatus::kOk) {
+      const xh::FloorBand& b = r.calibration.band;
+      const double horizon = b.base_row_px - b.increment_rows_per_px * b.reference_disparity_px;
+      const double pitch = std::atan((options.camera.cy_px - horizon) / options.camera.focal_px);
+      s.pipeline.floor_mode = xh::FloorMode::kCalibrated;
+      s.pipeline.calibration = r.calibration;
+      s.pipeline.calibration.pitch_rad = pitch;
+      s.pipeline.camera_height_m =
+          b.increment_rows_per_px * options.camera.baseline_m * std::cos(pitch);
+      // Measured level: the pipeline turns the calibrated roll out of the frame.
+      s.tilt = geometry::RollPitch{0.0, pitch};
+      s.floor.from_frame = true;
+    } else {
+      s.floor.why_not = r.message;
+    }
+  }
+  s.floor.camera_height_m = s.pipeline.camera_height_m;
+  s.floor.pitch_rad = s.tilt.pitch_rad;
+  return s;
+}
+
+grid::OccupancyGrid RunPipeline(const cv::Mat& disparity, const Setup& setup,
                                 const EvaluationOptions& options) {
-  xh::Pipeline p(pipeline);
-  return p.Process(disparity, options.camera, options.tilt).grid;
+  xh::Pipeline p(setup.pipeline);
+  return p.Process(disparity, options.camera, setup.tilt).grid;
 }
 
 void AppendScore(const std::string& frame, const char* grid, const RangeScore& s,
@@ -29,6 +66,7 @@ void ValidateEvaluationOptions(const EvaluationOptions& o) {
   if (!geometry::IsValid(o.camera)) {
     throw std::invalid_argument("evaluation: camera focal_px and baseline_m must be > 0");
   }
+  if (o.floor_from_frame) xh::ValidateCalibrationOptions(o.floor);
   if (o.min_points < 1) throw std::invalid_argument("evaluation: min_points must be >= 1");
   if (o.tolerance_cells < 0) {
     throw std::invalid_argument("evaluation: tolerance_cells must be >= 0");
@@ -57,10 +95,14 @@ FrameEvaluation EvaluateFrame(const cv::Mat& matched, const cv::Mat& lidar,
   const auto road = FitRoadPlane(points, options.plane);
   if (!road) throw std::invalid_argument("no road plane fits the LiDAR points");
   e.road = *road;
+  const Setup matched_setup = SetUp(matched, pipeline, options);
+  const Setup lidar_setup = SetUp(lidar, pipeline, options);
+  e.matched_floor = matched_setup.floor;
+  e.lidar_floor = lidar_setup.floor;
   xh::GroundProjection projection;
   projection.geometry = options.camera;
-  projection.camera_height_m = pipeline.camera_height_m;
-  projection.pitch_rad = options.tilt.pitch_rad;
+  projection.camera_height_m = matched_setup.pipeline.camera_height_m;
+  projection.pitch_rad = matched_setup.tilt.pitch_rad;
   grid::GridLayout layout;
   layout.resolution_m = pipeline.grid.resolution_m;
   layout.width = pipeline.grid.width_cells;
@@ -72,8 +114,8 @@ FrameEvaluation EvaluateFrame(const cv::Mat& matched, const cv::Mat& lidar,
   reference.min_height_m = pipeline.height_band.min_height_m;
   reference.max_height_m = pipeline.height_band.max_height_m;
   e.reference = MakeReferenceCells(points, e.road.plane, projection, layout, reference);
-  e.matched_grid = RunPipeline(matched, pipeline, options);
-  e.lidar_grid = RunPipeline(lidar, pipeline, options);
+  e.matched_grid = RunPipeline(matched, matched_setup, options);
+  e.lidar_grid = RunPipeline(lidar, lidar_setup, options);
   e.matched =
       ScoreGrid(e.matched_grid, e.reference, options.range_edges_m, options.tolerance_cells);
   e.lidar = ScoreGrid(e.lidar_grid, e.reference, options.range_edges_m, options.tolerance_cells);
@@ -82,8 +124,25 @@ FrameEvaluation EvaluateFrame(const cv::Mat& matched, const cv::Mat& lidar,
 
 std::string FormatScores(const std::string& frame, const FrameEvaluation& evaluation) {
   std::string out;
-  for (const auto& [name, bins] :
-       {std::pair{"matched", &evaluation.matched}, std::pair{"lidar", &evaluation.lidar}}) {
+  const Plane& road = evaluation.road.plane;
+  char line[200];
+  // Pitch of the road seen from the camera: nose down positive.
+  std::snprintf(line, sizeof(line),
+                "%s road plane: camera %.3f m above it, pitch %.2f deg, roll %.2f deg, "
+                "%d of %d LiDAR points on it\n",
+                frame.c_str(), road.offset_m,
+                std::atan2(-road.normal.z(), -road.normal.y()) * 180.0 / M_PI,
+                std::atan2(road.normal.x(), -road.normal.y()) * 180.0 / M_PI,
+                evaluation.road.inliers, evaluation.road.candidates);
+  out += line;
+  for (const auto& [name, bins, floor] :
+       {std::tuple{"matched", &evaluation.matched, &evaluation.matched_floor},
+        std::tuple{"lidar", &evaluation.lidar, &evaluation.lidar_floor}}) {
+    std::snprintf(line, sizeof(line), "%s %-7s floor %s: camera %.3f m, pitch %.2f deg",
+                  frame.c_str(), name, floor->from_frame ? "from the frame" : "of the pipeline",
+                  floor->camera_height_m, floor->pitch_rad * 180.0 / M_PI);
+    out += line;
+    out += floor->from_frame ? "\n" : " (" + floor->why_not + ")\n";
     for (const RangeScore& s : *bins) AppendScore(frame, name, s, out);
     if (bins->size() > 1) AppendScore(frame, name, Total(*bins), out);
   }
