@@ -18,6 +18,6 @@ target_link_libraries(xhmap-evaluate PRIVATE
 xhmap_target_warnings(xhmap-evaluate)
 
 if(BUILD_TESTING)
-  xhmap_add_gtest(NAME xhmap_evaluation_test SOURCES evaluation_test.cpp
+  xhmap_add_gtest(NAME xhmap_evaluation_test SOURCES evaluation_test.cpp frame_evaluation_test.cpp
                   LIBRARIES xhmap_evaluation_options)
 endif()
