@@ -16,6 +16,7 @@
 #include "services/common/config/dictionary.h"
 #include "services/common/disparity_io/disparity_io.h"
 #include "services/common/program/command_line.h"
+#include "services/common/program/failure.h"
 #include "services/common/program/guarded_main.h"
 
 namespace {
@@ -33,10 +34,7 @@ constexpr char kExitStatuses[] =
     "Exit status: 0 done, 2 bad arguments, configuration or image, 3 output cannot be\n"
     "written, 4 anything else.";
 
-struct Failure {
-  int status;
-  std::string message;
-};
+using xhmap::program::Failure;
 
 // The matcher of the camera section; the service's other sections are
 // accepted as they are.
@@ -91,7 +89,7 @@ int Main(int argc, char** argv) {
         app, "PAIRS: give a right image after each left image (got " +
                  std::to_string(inputs.size()) + " files)");
   }
-  try {
+  return xhmap::program::ReportingFailures(kProgram, [&] {
     xhmap::stereo::MatcherOptions matcher_options;
     try {
       matcher_options = LoadMatcher(config_path);
@@ -121,10 +119,7 @@ int Main(int argc, char** argv) {
       std::printf("%s\n", out.c_str());
     }
     return 0;
-  } catch (const Failure& f) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, f.message.c_str());
-    return f.status;
-  }
+  });
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "services/common/disparity_io/disparity_io.h"
 #include "services/common/program/command_line.h"
+#include "services/common/program/failure.h"
 #include "services/common/program/guarded_main.h"
 #include "services/obstacle/evaluation/evaluation_options.h"
 #include "services/obstacle/evaluation/frame_evaluation.h"
@@ -40,11 +41,7 @@ struct Arguments {
   std::vector<std::string> inputs;  // matched, LiDAR, matched, LiDAR, ...
 };
 
-// A failure with the exit status it gives.
-struct Failure {
-  int status;
-  std::string message;
-};
+using xhmap::program::Failure;
 
 std::string FrameName(const std::string& path) {
   return std::filesystem::path(path).stem().string();
@@ -77,7 +74,7 @@ int Main(int argc, char** argv) {
         app, "PAIRS: give a LiDAR disparity after each matched disparity (got " +
                  std::to_string(a.inputs.size()) + " files)");
   }
-  try {
+  return xhmap::program::ReportingFailures(kProgram, [&] {
     xhmap::xh::PipelineOptions pipeline;
     xhmap::evaluation::EvaluationOptions options;
     try {
@@ -115,10 +112,7 @@ int Main(int argc, char** argv) {
       if (!written) throw Failure{kExitWrite, png + ": cannot be written"};
     }
     return 0;
-  } catch (const Failure& f) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, f.message.c_str());
-    return f.status;
-  }
+  });
 }
 
 }  // namespace
