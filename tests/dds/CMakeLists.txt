@@ -12,6 +12,8 @@ xhmap_add_gtest(NAME xhmap_checked_reader_test SOURCES checked_reader_test.cpp
                 LIBRARIES xhmap_hostile_samples xhmap_allocation_counter LABELS dds)
 xhmap_add_gtest(NAME xhmap_ros_graph_test SOURCES ros_graph_test.cpp LIBRARIES xhmap_dds
                 LABELS dds)
+xhmap_add_gtest(NAME xhmap_shared_memory_test SOURCES shared_memory_test.cpp
+                LIBRARIES xhmap_dds LABELS dds)
 
 # Sends hostile samples (bytes as they are) to a topic.
 add_executable(xhmap_raw_publisher raw_publisher.cpp)

@@ -67,10 +67,25 @@ Received DeserializePayload(PubSubType& type,
 // DataReader::take_next_sample (and leaves the sample in the history). When
 // deserialize returns false Fast DDS removes the sample and goes on to the
 // next one. Counts what it drops.
+//
+// A 'shared_bound' > 0 [bytes] declares the type bounded at that serialized
+// size (the generated one of an unbounded type says 0): Fast DDS then lets
+// endpoints of one host that both declare it exchange samples through the
+// writer's shared memory pool (data sharing) instead of a transport, and a
+// writer refuses samples above the bound. Other readers (ROS 2 nodes, other
+// vendors, hosts) are served by the transport as before; the wire format
+// and the type name do not change.
 template <typename PubSubType>
 class CheckedType : public PubSubType {
  public:
   using Message = typename PubSubType::type;
+
+  explicit CheckedType(std::uint32_t shared_bound = 0) : shared_bound_(shared_bound) {
+    if (shared_bound_ > 0) this->m_typeSize = shared_bound_;
+  }
+
+  bool is_bounded() const override { return shared_bound_ > 0; }
+  std::uint32_t shared_bound() const { return shared_bound_; }
 
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     switch (DeserializePayload<PubSubType>(*this, *payload, *static_cast<Message*>(data),
@@ -104,6 +119,7 @@ class CheckedType : public PubSubType {
   const ReceiveCounters& counters() const { return counters_; }
 
  private:
+  const std::uint32_t shared_bound_;
   std::atomic<bool> limited_{false};
   std::atomic<std::uint32_t> max_bytes_{std::numeric_limits<std::uint32_t>::max()};
   ReceiveCounters counters_;

@@ -32,6 +32,10 @@ struct ReaderLimits {
   int max_samples = 0;
   // Remote writers matched at once.
   int max_writers = 16;
+  // Writers of this host that share memory (Writer's shared_bound) hand
+  // samples over through their pool, not a transport (CheckedType's
+  // shared_bound, at max_sample_bytes).
+  bool share_memory = false;
 };
 
 // Default limits with the given size limit.
@@ -51,16 +55,20 @@ std::uint32_t SampleBytes(std::uint64_t payload_bytes, std::uint64_t extra_bytes
 void ApplyLimits(const ReaderLimits& limits, eprosima::fastdds::dds::DataReaderQos& qos);
 
 // A writer of one topic, created from a data_writer profile of the XML file
-// ("sensor_data", "default", "map"). Owns its publisher.
+// ("sensor_data", "default", "map"). Owns its publisher. A 'shared_bound'
+// > 0 [bytes] lets readers of this host that share memory take samples from
+// the writer's shared pool (CheckedType); samples serialized larger than it
+// are refused.
 template <typename PubSubType>
 class Writer {
  public:
   using Message = typename PubSubType::type;
 
-  Writer(Participant& participant, const std::string& topic, const std::string& qos_profile)
+  Writer(Participant& participant, const std::string& topic, const std::string& qos_profile,
+         std::uint32_t shared_bound = 0)
       : participant_(participant), events_(participant.events(), topic) {
     namespace edds = eprosima::fastdds::dds;
-    edds::Topic* t = participant.GetTopic<PubSubType>(topic);
+    edds::Topic* t = participant.GetTopic<PubSubType>(topic, shared_bound);
     publisher_ = participant.get()->create_publisher(edds::PUBLISHER_QOS_DEFAULT);
     if (publisher_ == nullptr) throw DdsError("cannot create a publisher for '" + topic + "'");
     edds::DataWriterQos qos;
@@ -138,7 +146,8 @@ class Reader {
          const ReaderLimits& limits = ReaderLimits())
       : participant_(participant), events_(participant.events(), topic) {
     namespace edds = eprosima::fastdds::dds;
-    edds::Topic* t = participant.GetTopic<PubSubType>(topic);
+    edds::Topic* t =
+        participant.GetTopic<PubSubType>(topic, limits.share_memory ? limits.max_sample_bytes : 0);
     type_ = &participant.CheckedTypeOf<PubSubType>();
     type_->AcceptUpTo(limits.max_sample_bytes);
     subscriber_ = participant.get()->create_subscriber(edds::SUBSCRIBER_QOS_DEFAULT);

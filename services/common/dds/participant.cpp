@@ -3,6 +3,7 @@
 #include <ctime>
 #include <iostream>
 
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/types/TypesBase.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -108,6 +109,18 @@ void WarnOfSmallReceiveBuffers(const edds::DomainParticipantQos& qos) {
   });
 }
 
+// True when 'qos' gives the participant a shared memory transport.
+bool HasSharedMemory(const edds::DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports) return true;  // UDPv4 and SHM
+  for (const auto& descriptor : qos.transport().user_transports) {
+    if (dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+            descriptor.get()) != nullptr) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
@@ -138,6 +151,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   qos.user_data().data_vec({user_data.begin(), user_data.end()});
   ApplySecurity(options.security, qos);
   WarnOfSmallReceiveBuffers(qos);
+  shares_memory_ = !options.security.enabled && HasSharedMemory(qos);
   participant_ = factory->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
     std::string why;

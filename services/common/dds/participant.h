@@ -1,6 +1,7 @@
 #ifndef XHMAP_DDS_PARTICIPANT_H_
 #define XHMAP_DDS_PARTICIPANT_H_
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -68,15 +69,23 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   // The topic 'name' of type PubSubType, registering the type (as a
-  // CheckedType) and creating the topic on first use.
+  // CheckedType) and creating the topic on first use. The first use of a
+  // type decides its 'shared_bound' (CheckedType), which applies only when
+  // the participant shares_memory().
   template <typename PubSubType>
-  eprosima::fastdds::dds::Topic* GetTopic(const std::string& name) {
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& name, std::uint32_t shared_bound = 0) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    eprosima::fastdds::dds::TypeSupport type(new CheckedType<PubSubType>());
+    eprosima::fastdds::dds::TypeSupport type(
+        new CheckedType<PubSubType>(shares_memory_ ? shared_bound : 0));
     return CreateTopic(name, type);
   }
+
+  // Whether endpoints here may use Fast DDS data sharing: a shared memory
+  // transport is configured and DDS Security is off (Fast DDS does not share
+  // protected samples).
+  bool shares_memory() const { return shares_memory_; }
 
   // The registered type support of PubSubType (GetTopic registers it).
   template <typename PubSubType>
@@ -105,6 +114,7 @@ class Participant {
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   EventCounters events_;
   EndpointObserver* observer_ = nullptr;
+  bool shares_memory_ = false;
 };
 
 }  // namespace xhmap::dds

@@ -14,6 +14,12 @@ constexpr std::uint32_t kTracksMaxSampleBytes = 1u << 20;  // ~4500 obstacles
 constexpr std::uint32_t kDiagnosticsMaxSampleBytes = 1u << 20;
 constexpr std::uint32_t kImuMaxSampleBytes = 64u << 10;  // fixed fields and a frame id
 
+// The largest disparity map the camera writes [bytes]: 1920 x 1200 32FC1 and
+// 64 KB for the rest. It bounds the writer's shared memory pool (data
+// sharing with the services of its host: history depth x this, of which
+// only the pages written are resident); larger maps are refused.
+constexpr std::uint32_t kDisparityMaxSampleBytes = 1920u * 1200u * 4u + (64u << 10);
+
 }  // namespace xhmap::dds
 
 #endif  // XHMAP_DDS_TOPIC_LIMITS_H_
