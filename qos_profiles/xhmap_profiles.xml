@@ -9,6 +9,13 @@
     map          RELIABLE     TRANSIENT_LOCAL  KEEP_LAST 1
   History memory is PREALLOCATED_WITH_REALLOC everywhere: plain PREALLOCATED
   caps samples of unbounded sequences (images, grids) at the size of the first.
+  Writers publish SYNCHRONOUSLY: write() sends on the caller's thread (the
+  asynchronous mode's extra thread hop measured 1.72 against 1.52 ms for a
+  1.2 MB disparity map, benchmarks/services/run_transport_probe.sh).
+  Data sharing is left AUTOMATIC (Fast DDS's default): it engages between
+  endpoints of one host whose type is bounded, which the services declare for
+  rt/stereo/disparity (CheckedType's shared_bound); everyone else is served by
+  the transports below.
 
   Participant (transport) profiles:
     default           shared memory + UDPv4 on all interfaces (Fast DDS defaults)
@@ -20,8 +27,11 @@
     discovery_client  discovery server client of a server on 127.0.0.1:11811
                       (start one with: fastdds discovery -i 0 -l 127.0.0.1 -p 11811)
 
-  Shared memory segments are sized so a 640x480 32FC1 disparity (1.2 MB) goes
-  through in one piece instead of falling back to fragmented UDP.
+  Shared memory segments hold several 640x480 32FC1 disparity maps (1.2 MB).
+  Over the transports such a map still travels as ~20 fragments of 64 KB,
+  shared memory included: Fast DDS 2.9 fragments to the smallest maximum
+  message size among a participant's transports, UDP's. Data sharing avoids
+  the transports altogether.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -155,6 +165,7 @@
 
     <data_writer profile_name="sensor_data">
       <qos>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -176,6 +187,7 @@
 
     <data_writer profile_name="default">
       <qos>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
@@ -197,6 +209,7 @@
 
     <data_writer profile_name="map">
       <qos>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>

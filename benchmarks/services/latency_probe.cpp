@@ -4,7 +4,8 @@
 //   xhmap_latency_probe publish --domain N --rate HZ --seconds S
 //       publishes a rendered 640x480 32FC1 disparity of the demo scene on
 //       rt/stereo/disparity, stamped with the wall clock at write time
-//       (--rate 0: as fast as the writer goes)
+//       (--rate 0: as fast as the writer goes); --no-data-sharing: through
+//       the transports, not the shared pool the camera service offers
 //   xhmap_latency_probe measure --domain N --seconds S
 //       receives rt/stereo/disparity (raw) and rt/obstacles/grid (the
 //       service's answer, stamped like the frame it came from) and prints
@@ -25,6 +26,7 @@
 #include "services/camera/scene/scene_options.h"
 #include "services/common/dds/endpoints.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/topic_limits.h"
 #include "services/common/program/command_line.h"
 #include "services/common/service/diagnostics.h"
 
@@ -50,12 +52,15 @@ xhmap::dds::ParticipantOptions ProbeParticipant(int domain, const char* name) {
   return po;
 }
 
-int Publish(int domain, double rate_hz, double seconds, const std::string& scene_file) {
+int Publish(int domain, double rate_hz, double seconds, const std::string& scene_file, bool share) {
   const xhmap::scene::Scene scene(xhmap::scene::LoadSceneFile(scene_file));
   const xhmap::scene::Frame frame = scene.Render(0.0);
   xhmap::dds::Participant participant(ProbeParticipant(domain, "xhmap_latency_publisher"));
+  // Shares memory with the readers of this host as the camera service does,
+  // or (share false) sends through the transports as to any other reader.
   xhmap::dds::Writer<stereo_msgs::msg::dds_::DisparityImage_PubSubType> writer(
-      participant, kDisparityTopic, kDisparityProfile);
+      participant, kDisparityTopic, kDisparityProfile,
+      share ? xhmap::dds::kDisparityMaxSampleBytes : 0);
   if (!writer.WaitForReaders(2, std::chrono::seconds(20))) {
     std::fprintf(stderr, "latency probe: readers did not match\n");
     return 3;
@@ -96,8 +101,10 @@ int Publish(int domain, double rate_hz, double seconds, const std::string& scene
 
 int Measure(int domain, double seconds) {
   xhmap::dds::Participant participant(ProbeParticipant(domain, "xhmap_latency_measure"));
+  xhmap::dds::ReaderLimits raw_limits;
+  raw_limits.share_memory = true;  // as the obstacle service's reader
   xhmap::dds::Reader<stereo_msgs::msg::dds_::DisparityImage_PubSubType> raw(
-      participant, kDisparityTopic, kDisparityProfile);
+      participant, kDisparityTopic, kDisparityProfile, raw_limits);
   xhmap::dds::Reader<nav_msgs::msg::dds_::OccupancyGrid_PubSubType> grids(
       participant, "rt/obstacles/grid", "map");
   stereo_msgs::msg::dds_::DisparityImage_ d;
@@ -166,9 +173,14 @@ int main(int argc, char** argv) {
       ->check(xhmap::program::Positive())
       ->capture_default_str();
   app.add_option("--scene", scene, "scene file to render")->capture_default_str();
+  bool no_data_sharing = false;
+  app.add_flag("--no-data-sharing", no_data_sharing,
+               "publish: send through the transports only, as to readers that do not share "
+               "memory");
   if (const auto status = xhmap::program::ParseCommandLine(app, argc, argv)) return *status;
   try {
-    return role == "publish" ? Publish(domain, rate, seconds, scene) : Measure(domain, seconds);
+    return role == "publish" ? Publish(domain, rate, seconds, scene, !no_data_sharing)
+                             : Measure(domain, seconds);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "latency probe: %s\n", e.what());
     return 4;

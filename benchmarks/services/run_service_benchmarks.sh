@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Service-level figures, all on this machine (localhost-only profile):
 #  1. disparity published at 30 Hz -> grid received in another process,
-#     against the raw DDS latency of the same payload (same run);
+#     against the raw DDS latency of the same payload (same run); with data
+#     sharing as the camera publishes, then through the transports only (as
+#     readers that do not share memory receive it);
 #  2. the obstacle service's sustained rate: frames published at rising
 #     rates, grids received per second;
 #  3. resident memory of each service while the demo runs;
@@ -36,6 +38,9 @@ trap 'exit 1' INT TERM
 # A random free domain, from the range every test uses (tests/support).
 pick_domain() { PYTHONPATH="$root/tests/support" python3 -m xhmap_testing.domains; }
 
+# Options of the publishing probe (run_latency).
+publish_options=()
+
 # run_latency RATE SECONDS [KEYSTORE]: prints the probe's summary; with a
 # KEYSTORE every participant is secured (the publisher in the camera's
 # enclave, the measuring probe in one that reads disparity and grids). A
@@ -64,7 +69,7 @@ run_latency() (
   pids+=("$measure")
   sleep 1
   ROS_SECURITY_ENCLAVE_OVERRIDE="$publisher_enclave" \
-    "$probe" publish --domain "$domain" --rate "$1" --seconds "$2" > /dev/null
+    "$probe" publish --domain "$domain" --rate "$1" --seconds "$2" "${publish_options[@]}" > /dev/null
   wait "$measure"
   kill -TERM "$obstacles" 2>/dev/null
   wait "$obstacles" 2>/dev/null
@@ -102,8 +107,12 @@ if [ "$security_only" = 1 ]; then
   exit $?
 fi
 
-echo "== 1. latency at 30 Hz"
+echo "== 1. latency at 30 Hz, data sharing"
 run_latency 30 10
+echo "== 1. latency at 30 Hz, transports only"
+publish_options=(--no-data-sharing)
+run_latency 30 10
+publish_options=()
 
 echo "== 2. sustained rate"
 for rate in 30 60 120 240; do

@@ -5,6 +5,7 @@
 
 #include "services/camera/camera_conversions.h"
 #include "services/common/dds/environment.h"
+#include "services/common/dds/topic_limits.h"
 
 namespace xhmap::camera {
 namespace {
@@ -78,7 +79,7 @@ CameraNode::CameraNode(const service::DdsOptions& dds, const stereo::CameraOptio
       participant_(service::ResolveParticipantOptions(dds, "xhmap_camera")),
       graph_(participant_, dds::NodeNamespace(dds.ros_namespace), "camera"),
       disparity_writer_(participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"),
-                        "sensor_data"),
+                        "sensor_data", dds::kDisparityMaxSampleBytes),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"), "xhmap_camera",
                    "camera/" + source_kind_),
       last_report_(Clock::now()) {

@@ -18,6 +18,7 @@ dds::ReaderLimits DisparityReaderLimits(const InputLimits& limits) {
       dds::SampleBytes(std::uint64_t{limits.frame.max_width_px} * limits.frame.max_height_px * 4);
   r.max_samples = limits.max_queued_frames;
   r.max_writers = limits.max_writers;
+  r.share_memory = true;  // the camera's maps come through its shared pool
   return r;
 }
 
