@@ -25,6 +25,9 @@ namespace {
 const std::regex kSegmentLock("fastrtps_([0-9a-f]{16})_el");
 const std::regex kPortLock("fastrtps_port([0-9]{1,5})_(el|sl)");
 const std::regex kPortFile("fastrtps_port([0-9]{1,5})");
+// A data sharing pool, named after its endpoint's GUID.
+const std::regex kDataSharingPool(
+    "fast_datasharing_([0-9a-f]{2}\\.){11}[0-9a-f]{2}_[0-9a-f]{1,8}(\\.[0-9a-f]{1,8}){3}");
 
 std::string SegmentName(const std::string& id) { return "fastrtps_" + id; }
 std::string PortName(const std::string& port) { return "fastrtps_port" + port; }
@@ -225,6 +228,19 @@ class Cleaner {
     Remove(PortMutexFile(port));
   }
 
+  // A data sharing pool: its writer (or reader) maps it from creating it to
+  // removing it, and the endpoints sharing it map it while matched, so one
+  // that no process has open or mapped belongs to none.
+  void DataSharingPool(const std::string& name) {
+    const FileUse use = UseOf(Path(name));
+    if (use == FileUse::kMissing) return;
+    if (use != FileUse::kUnused) {
+      report_.kept.push_back(name);
+      return;
+    }
+    Remove(name);
+  }
+
  private:
   std::string Path(const std::string& name) const { return options_.folder + "/" + name; }
 
@@ -243,6 +259,7 @@ StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& 
   std::set<std::string> segments;
   std::map<std::string, std::vector<std::string>> ports;
   std::set<std::string> port_files;
+  std::set<std::string> pools;
   std::error_code error;
   for (std::filesystem::directory_iterator it(options.folder, error), end; !error && it != end;
        it.increment(error)) {
@@ -254,6 +271,8 @@ StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& 
       ports[m[1]].push_back(name);
     } else if (std::regex_match(name, m, kPortFile)) {
       port_files.insert(m[1]);
+    } else if (std::regex_match(name, kDataSharingPool)) {
+      pools.insert(name);
     }
   }
   Cleaner cleaner(options, report);
@@ -265,6 +284,7 @@ StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& 
   for (const auto& port : port_files) {
     if (ports.count(port) == 0) cleaner.UnusedPort(port);
   }
+  for (const auto& pool : pools) cleaner.DataSharingPool(pool);
   if (options.log != nullptr && !report.removed.empty()) {
     *options.log << "removed stale Fast DDS shared-memory files of processes that are gone:";
     for (const auto& name : report.removed) *options.log << " " << name;

@@ -55,8 +55,11 @@ struct StaleSharedMemoryReport {
 // then (fcntl F_SETLEASE), and every Fast DDS process maps the ports it
 // reads or writes from opening them to closing them, and opens one only
 // while holding its mutex, which this process then holds. Segment files
-// without a lock file are never touched. Nothing is thrown: what cannot be
-// examined or removed is kept.
+// without a lock file are never touched.
+//
+// A data sharing pool fast_datasharing_<guid> that no process has open or
+// mapped goes too: its endpoint maps it for as long as it lives. Nothing is
+// thrown: what cannot be examined or removed is kept.
 StaleSharedMemoryReport RemoveStaleSharedMemory(const StaleSharedMemoryOptions& options);
 
 // The same in /dev/shm with the default options, logging to std::cout.

@@ -34,6 +34,7 @@ constexpr char kPortMutex[] = "sem.fastrtps_port7411_mutex";
 constexpr char kSharedPort[] = "fastrtps_port7400";
 constexpr char kSharedPortLock[] = "fastrtps_port7400_sl";
 constexpr char kSharedPortMutex[] = "sem.fastrtps_port7400_mutex";
+constexpr char kPool[] = "fast_datasharing_01.0f.78.fd.1a.67.06.73.00.00.00.00_0.0.2.3";
 
 // A child process that does 'hold' (true when that worked), tells the
 // parent, then keeps what it holds until it is stopped: a live Fast DDS
@@ -267,7 +268,8 @@ TEST_F(StaleSharedMemoryTest, KeepsAYoungLockItsCreatorMayNotHaveTakenYet) {
 TEST_F(StaleSharedMemoryTest, LeavesSegmentsWithoutLockFilesAndOtherNamesAlone) {
   for (const char* name :
        {kSegment, "fastrtps_port7411_xl", "fastrtps_01234567_el", "other_port7411_el",
-        "fastrtps_0123456789ABCDEF_el", "fastrtps_port123456", "fastrtps_portx"}) {
+        "fastrtps_0123456789ABCDEF_el", "fastrtps_port123456", "fastrtps_portx",
+        "fast_datasharing_01.0f_0.0.2.3"}) {
     MakeFile(name);
   }
   const StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
@@ -275,6 +277,7 @@ TEST_F(StaleSharedMemoryTest, LeavesSegmentsWithoutLockFilesAndOtherNamesAlone) 
   EXPECT_TRUE(Exists(kSegment));
   EXPECT_TRUE(Exists("fastrtps_0123456789ABCDEF_el"));
   EXPECT_TRUE(Exists("fastrtps_port123456"));
+  EXPECT_TRUE(Exists("fast_datasharing_01.0f_0.0.2.3"));
 }
 
 // A port whose reader closed it while the reference count in it still
@@ -316,6 +319,20 @@ TEST_F(StaleSharedMemoryTest, KeepsAPortWithoutReaderThatAProcessHasOpen) {
   EXPECT_TRUE(report.removed.empty());
   EXPECT_TRUE(Exists(kPort));
   EXPECT_TRUE(Exists(kPortMutex));
+}
+
+TEST_F(StaleSharedMemoryTest, RemovesADataSharingPoolOnlyOnceNoProcessMapsIt) {
+  MakeFile(kPool);
+  ASSERT_EQ(::truncate(Path(kPool).c_str(), 4096), 0);
+  HoldingChild writer = UseFile(Path(kPool), true);
+  ASSERT_TRUE(writer.holds());
+  StaleSharedMemoryReport report = RemoveStaleSharedMemory(options_);
+  EXPECT_TRUE(report.removed.empty());
+  EXPECT_EQ(report.kept, std::vector<std::string>{kPool});
+  writer.Stop();
+  report = RemoveStaleSharedMemory(options_);
+  EXPECT_EQ(report.removed, std::vector<std::string>{kPool});
+  EXPECT_TRUE(std::filesystem::is_empty(folder_));
 }
 
 // Someone holds the mutex: it may be opening the port this moment.
