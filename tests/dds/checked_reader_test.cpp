@@ -184,13 +184,7 @@ TEST_F(CheckedReaderTest, MalformedSamplesAreCountedAndTheNextOneIsTaken) {
   ASSERT_TRUE(writer.Write(HostileDisparityBytes(HostileCase::kGood, 16, 8, 3.0)));
 
   DisparityImage_ m;
-  bool taken = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!taken && std::chrono::steady_clock::now() < deadline) {
-    reader.Wait(std::chrono::milliseconds(100));
-    taken = reader.Take(m);
-  }
-  ASSERT_TRUE(taken);
+  ASSERT_TRUE(testing::TakeWithin(reader, m, std::chrono::seconds(10)));
   EXPECT_EQ(m.header().stamp().sec(), 3);
   EXPECT_EQ(m.image().width(), 16u);
   EXPECT_EQ(reader.malformed(), 4u);

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
-#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -86,13 +85,7 @@ TEST(SharedMemoryTest, AWriterWithABoundDeliversAndRefusesLargerSamples) {
   EXPECT_FALSE(writer.Write(Disparity((64u << 10) + 4096, 1)));  // above the writer's bound
   ASSERT_TRUE(writer.Write(Disparity(64u << 10, 2)));
   DisparityImage_ m;
-  bool taken = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!taken && std::chrono::steady_clock::now() < deadline) {
-    reader.Wait(std::chrono::milliseconds(100));
-    taken = reader.Take(m);
-  }
-  ASSERT_TRUE(taken);
+  ASSERT_TRUE(testing::TakeWithin(reader, m, std::chrono::seconds(10)));
   EXPECT_EQ(m.header().stamp().sec(), 2);
   EXPECT_EQ(m.image().data().size(), 64u << 10);
   EXPECT_FALSE(reader.Take(m));

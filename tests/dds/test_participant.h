@@ -1,6 +1,7 @@
 #ifndef XHMAP_TESTS_DDS_TEST_PARTICIPANT_H_
 #define XHMAP_TESTS_DDS_TEST_PARTICIPANT_H_
 
+#include <chrono>
 #include <cstdlib>
 #include <random>
 #include <string>
@@ -22,6 +23,18 @@ inline dds::ParticipantOptions TestParticipantOptions(const std::string& name) {
   o.profiles_file = std::string(source ? source : ".") + "/qos_profiles/xhmap_profiles.xml";
   o.name = name;
   return o;
+}
+
+// Waits up to 'timeout' for a sample of 'reader' (a dds::Reader) and takes
+// it into 'out'; false when none came.
+template <typename Reader, typename Message>
+bool TakeWithin(Reader& reader, Message& out, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    reader.Wait(std::chrono::milliseconds(100));
+    if (reader.Take(out)) return true;
+  }
+  return false;
 }
 
 }  // namespace xhmap::testing
