@@ -49,9 +49,10 @@ enclave_topics() {
       echo "rt/stereo/disparity rt/stereo/left/image_rect rt/tf_static rt/diagnostics;" ;;
     /xhmap/tilt) echo "rt/tilt/imu rt/tf_static rt/diagnostics;" ;;
     /xhmap/obstacles)
-      echo "rt/obstacles/grid rt/obstacles/xhmap rt/obstacles/tracks rt/diagnostics;" \
-        "rt/stereo/disparity rt/tilt/imu" ;;
-    /xhmap/viewer) echo "; rt/obstacles/grid rt/obstacles/xhmap rt/obstacles/tracks" ;;
+      echo "rt/obstacles/grid rt/obstacles/xhmap rt/obstacles/tracks rt/obstacles/disc_map" \
+        "rt/diagnostics; rt/stereo/disparity rt/tilt/imu" ;;
+    /xhmap/viewer)
+      echo "; rt/obstacles/grid rt/obstacles/xhmap rt/obstacles/tracks rt/obstacles/disc_map" ;;
     /xhmap/listener) echo "; rt/obstacles/grid rt/obstacles/tracks rt/diagnostics rt/tilt/imu" ;;
     /xhmap/recorder)
       echo "; rt/stereo/disparity rt/stereo/left/image_rect rt/tilt/imu rt/obstacles/grid" \

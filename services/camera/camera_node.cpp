@@ -78,8 +78,10 @@ CameraNode::CameraNode(const service::DdsOptions& dds, const stereo::CameraOptio
       pipeline_(CreateMeteredPipeline(camera, media, &source_busy_s_, &delivered_at_s_)),
       participant_(service::ResolveParticipantOptions(dds, "xhmap_camera")),
       graph_(participant_, dds::NodeNamespace(dds.ros_namespace), "camera"),
-      disparity_writer_(participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"),
-                        "sensor_data", dds::kDisparityMaxSampleBytes),
+      disparity_writer_(
+          participant_, dds::TopicName(dds.ros_namespace, "stereo/disparity"), "sensor_data",
+          dds::DisparitySampleBytes(static_cast<std::uint32_t>(pipeline_->camera().width),
+                                    static_cast<std::uint32_t>(pipeline_->camera().height))),
       diagnostics_(participant_, dds::TopicName(dds.ros_namespace, "diagnostics"), "xhmap_camera",
                    "camera/" + source_kind_),
       last_report_(Clock::now()) {

@@ -19,11 +19,15 @@ inline constexpr const char* kDiscMapTopic = "obstacles/disc_map";
 constexpr std::uint32_t kDiagnosticsMaxSampleBytes = 1u << 20;
 constexpr std::uint32_t kImuMaxSampleBytes = 64u << 10;  // fixed fields and a frame id
 
-// The largest disparity map the camera writes [bytes]: 1920 x 1200 32FC1 and
-// 64 KB for the rest. It bounds the writer's shared memory pool (data
-// sharing with the services of its host: history depth x this, of which
-// only the pages written are resident); larger maps are refused.
-constexpr std::uint32_t kDisparityMaxSampleBytes = 1920u * 1200u * 4u + (64u << 10);
+// The largest serialized DisparityImage of a width x height 32FC1 map
+// [bytes]: its pixels and 64 KB for the rest. The camera bounds its writer
+// with its own geometry's: that sizes the writer's shared memory pool (data
+// sharing with the services of its host: history depth x this).
+constexpr std::uint32_t DisparitySampleBytes(std::uint32_t width, std::uint32_t height) {
+  return width * height * 4u + (64u << 10);
+}
+// The benchmarks' 1920 x 1200 bound.
+constexpr std::uint32_t kDisparityMaxSampleBytes = DisparitySampleBytes(1920, 1200);
 
 }  // namespace xhmap::dds
 
