@@ -121,8 +121,9 @@ set(tilt "$<TARGET_FILE:xhmap-tilt> --config ${service_config}/tilt.yaml --domai
 xhmap_interop_test(NAME interop_cyclone_graph_obstacles ARGS ${fastdds_env} --a-stop-after-b
   --a "${obstacles}"
   --b "${peer} recv-graph --domain {domain} --topic rt/obstacles/grid --node /xhmap/obstacles --enclave /xhmap/obstacles --timeout 30"
-  --b-match "^OK ParticipantEntitiesInfo /xhmap/obstacles: 4 writer and 2 reader gids .* enclave \"/xhmap/obstacles\"$"
+  --b-match "^OK ParticipantEntitiesInfo /xhmap/obstacles: 5 writer and 2 reader gids .* enclave \"/xhmap/obstacles\"$"
   --b-match "^WRITER [0-9a-f]{32} rt/obstacles/grid$"
+  --b-match "^WRITER [0-9a-f]{32} rt/obstacles/disc_map$"
   --b-match "^READER [0-9a-f]{32} rt/stereo/disparity$")
 xhmap_interop_test(NAME interop_cyclone_graph_camera ARGS ${fastdds_env} --a-stop-after-b
   --a "$<TARGET_FILE:xhmap-camera> --config ${service_config}/camera.yaml --domain {domain}"
