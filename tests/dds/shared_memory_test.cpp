@@ -62,6 +62,9 @@ TEST(SharedMemoryTest, ParticipantsWithShmAndNoSecurityShare) {
   ParticipantOptions udp = localhost;
   udp.transport_profile = "udp";
   udp.name = "shm_udp";
+  // The udp profile listens on every interface: announcing nothing keeps
+  // this participant's traffic off the network.
+  udp.discovery_off = true;
   Participant with_shm(localhost);
   Participant without_shm(udp);
   EXPECT_TRUE(with_shm.shares_memory());
