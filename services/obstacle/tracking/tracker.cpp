@@ -336,11 +336,11 @@ ImageFootprint Tracker::PredictedFootprint(const Track& t,
   // metres in depth, and the mean of d = f B / Z over it lies far nearer
   // than the centre (and u with it).
   const Eigen::Vector2d xz = t.filter.position_xz_m();
-  ukf::StereoMeasurement centre = t.filter.predicted_measurement();
-  if (xz.y() >= options_.min_depth_m) {
-    centre[ukf::kDisparity] = camera.focal_px * camera.baseline_m / xz.y();
-    centre[ukf::kColumn] = camera.focal_px * xz.x() / xz.y() + camera.cx_px;
-  }
+  ukf::ConstantPositionMeasurement h;  // the stereo model of a [Z, X] state
+  h.camera = camera;
+  h.min_depth_m = options_.min_depth_m;
+  ukf::StereoMeasurement centre;
+  if (!h(Eigen::Vector2d(xz.y(), xz.x()), &centre)) centre = t.filter.predicted_measurement();
   ImageFootprint f;
   f.d_px = centre[0];
   f.u_px = centre[1];
