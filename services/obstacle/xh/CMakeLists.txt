@@ -7,6 +7,7 @@ xhmap_add_library(NAME xhmap_xh
     floor_calibration.cpp
     floor_line_fit.cpp
     floor_removal.cpp
+    ground_profile.cpp
     height_band.cpp
     obstacle_extraction.cpp
     occupancy_grid.cpp
@@ -48,6 +49,7 @@ if(BUILD_TESTING)
       floor_calibration_test.cpp
       floor_line_fit_test.cpp
       floor_removal_test.cpp
+      ground_profile_test.cpp
       height_band_test.cpp
       obstacle_extraction_test.cpp
       occupancy_grid_test.cpp

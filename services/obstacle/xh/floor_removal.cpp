@@ -9,12 +9,13 @@ namespace xhmap::xh {
 namespace {
 
 template <typename T>
-void RemoveRows(const cv::Mat& src, const FloorBand& band, cv::Mat& dst, cv::Mat* removed) {
+void RemoveRows(const cv::Mat& src, const FloorBand& band, const FloorRows* rows, cv::Mat& dst,
+                cv::Mat* removed) {
   for (int v = 0; v < src.rows; ++v) {
     const T* in = src.ptr<T>(v);
     T* out = dst.ptr<T>(v);
     std::uint8_t* mask = removed ? removed->ptr<std::uint8_t>(v) : nullptr;
-    const DisparityInterval floor = FloorDisparityInterval(band, v);
+    const DisparityInterval floor = FloorIntervalOfRow(band, rows, v);
     for (int u = 0; u < src.cols; ++u) {
       const float d = static_cast<float>(in[u]);
       const bool is_floor = d > 0.0f && floor.Contains(d);
@@ -62,29 +63,40 @@ FloorBand FloorBandAtPitch(const FloorBand& c, double calibration_pitch_rad, dou
   return b;
 }
 
-void RemoveFloor(const cv::Mat& src, const FloorBand& band, cv::Mat& dst, cv::Mat* removed) {
+void RemoveFloor(const cv::Mat& src, const FloorBand& band, cv::Mat& dst, cv::Mat* removed,
+                 const FloorRows* rows) {
   if (src.type() != CV_32FC1 && src.type() != CV_8UC1) {
     throw std::invalid_argument("RemoveFloor: disparity must be CV_32FC1 or CV_8UC1");
   }
+  CheckFloorRows(rows, src.rows);
   dst.create(src.size(), src.type());
   if (removed) removed->create(src.size(), CV_8UC1);
   if (src.type() == CV_32FC1) {
-    RemoveRows<float>(src, band, dst, removed);
+    RemoveRows<float>(src, band, rows, dst, removed);
   } else {
-    RemoveRows<std::uint8_t>(src, band, dst, removed);
+    RemoveRows<std::uint8_t>(src, band, rows, dst, removed);
   }
 }
 
 void AccumulateFloorEvidence(const cv::Mat& removed, const FloorBand& band, int first_row,
-                             XhMap& map) {
+                             XhMap& map, const FloorRows* rows) {
+  CheckFloorRows(rows, removed.rows);
   const XhMapLayout& l = map.layout;
   for (int v = first_row; v < removed.rows; ++v) {
-    const int bin = l.BinOf(static_cast<float>(FloorDisparityAtRow(band, v)));
+    const int bin = l.BinOf(static_cast<float>(FloorLineOfRow(band, rows, v)));
     if (bin < 0) continue;
     const std::uint8_t* mask = removed.ptr<std::uint8_t>(v);
     for (int u = 0; u < removed.cols; ++u) {
       if (mask[u]) ++map.floor_counts[l.Index(l.BandOf(u), bin)];
     }
+  }
+}
+
+void CheckFloorRows(const FloorRows* rows, int frame_rows) {
+  if (rows && (rows->rows() != frame_rows ||
+               static_cast<int>(rows->line_disparity_px.size()) != frame_rows)) {
+    throw std::invalid_argument("floor rows: " + std::to_string(rows->rows()) +
+                                " rows given for a frame of " + std::to_string(frame_rows));
   }
 }
 

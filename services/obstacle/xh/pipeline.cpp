@@ -1,5 +1,6 @@
 #include "services/obstacle/xh/pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -24,11 +25,14 @@ void ValidatePipelineOptions(const PipelineOptions& o) {
   if (!(std::isfinite(o.roll.deadband_rad) && o.roll.deadband_rad >= 0.0)) {
     throw std::invalid_argument("pipeline: roll deadband_rad must be >= 0");
   }
-  if (o.floor_mode == FloorMode::kCalibrated) ValidateFloorBand(o.calibration.band);
+  if (o.floor_mode == FloorMode::kCalibrated || o.floor_mode == FloorMode::kProfile) {
+    ValidateFloorBand(o.calibration.band);
+  }
   if (!(std::isfinite(o.calibration.roll_rad) && std::isfinite(o.calibration.pitch_rad))) {
     throw std::invalid_argument("pipeline: calibration roll and pitch must be finite");
   }
   ValidateOnlineGroundOptions(o.online);
+  ValidateGroundProfileOptions(o.profile);
   ValidateHeightBandOptions(o.height_band);
   ValidateEvidenceOptions(o.evidence);
   ValidateGridOptions(o.grid);
@@ -39,6 +43,7 @@ Pipeline::Pipeline(PipelineOptions options)
     : options_(Validated(std::move(options))),
       stage_(options_.kernels),
       online_(options_.online),
+      profile_(options_.profile),
       rasterizer_(options_.grid, options_.evidence),
       extractor_(options_.extraction, options_.evidence) {
   result_.detections.reserve(64);
@@ -52,11 +57,15 @@ XhStageParams Pipeline::StageParams(const cv::Size& size,
       (layout_.image_width() == size.width) ? layout_ : XhMapLayout(options_.xh_map, size.width);
   switch (options_.floor_mode) {
     case FloorMode::kCalibrated:
+    case FloorMode::kProfile:
       p.floor_enabled = true;
       p.floor = options_.pitch_compensation
                     ? FloorBandAtPitch(options_.calibration.band, options_.calibration.pitch_rad,
                                        tilt.pitch_rad, geometry.focal_px)
                     : options_.calibration.band;
+      if (options_.floor_mode == FloorMode::kProfile && profile_rows_.rows() == size.height) {
+        p.floor_rows = &profile_rows_;
+      }
       break;
     case FloorMode::kOnline:
       p.floor_enabled = have_online_band_;
@@ -104,7 +113,22 @@ const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
       have_online_band_ = true;
     }
   }
-  const XhStageParams params = StageParams(disparity.size(), geometry, tilt);
+  XhStageParams params = StageParams(disparity.size(), geometry, tilt);
+  if (options_.floor_mode == FloorMode::kProfile) {
+    GroundFrame frame;
+    frame.geometry = geometry;
+    frame.pitch_rad = tilt.pitch_rad;
+    frame.band = params.floor;
+    frame.rotate = params.rotate;
+    frame.rotation = params.rotation;
+    frame.first_row = params.first_row;
+    frame.min_disparity_px = std::max(0.5, static_cast<double>(params.layout.RangeLow()));
+    const GroundProfileStats& ground = profile_.Estimate(disparity, frame, profile_rows_);
+    params.floor_rows = &profile_rows_;
+    result_.stats.profile_segments = ground.segments;
+    result_.stats.ground_seen_to_m = ground.seen_to_m;
+    result_.stats.floor_noise_px = ground.noise_px;
+  }
   if (options_.reference_stages) {
     reference_stage_.Run(disparity, params, result_.xh_map, result_.stats.pixels);
   } else {

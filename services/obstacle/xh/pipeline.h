@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "services/obstacle/xh/floor_calibration.h"
+#include "services/obstacle/xh/ground_profile.h"
 #include "services/obstacle/xh/obstacle_extraction.h"
 #include "services/obstacle/xh/occupancy_grid.h"
 #include "services/obstacle/xh/online_ground.h"
@@ -17,6 +18,7 @@ namespace xhmap::xh {
 enum class FloorMode {
   kCalibrated,  // the calibrated band, moved with the measured pitch
   kOnline,      // a v-disparity line fitted to every frame
+  kProfile,     // a ground profile fitted to every frame from the calibrated band
   kNone,        // no floor removal (the metric band alone)
 };
 
@@ -25,11 +27,12 @@ struct PipelineOptions {
   XhMapOptions xh_map;
   RollCompensationOptions roll;
   FloorMode floor_mode = FloorMode::kCalibrated;
-  // kCalibrated: the band and the tilt it was measured at. Its roll is the
+  // kCalibrated and kProfile: the band and the tilt it was measured at. Its roll is the
   // roll compensation's reference in every mode (0 = level).
   FloorCalibration calibration;
   bool pitch_compensation = true;  // move the calibrated band with the pitch
   OnlineGroundOptions online;
+  GroundProfileOptions profile;
   HeightBandOptions height_band;
   EvidenceOptions evidence;
   GridOptions grid;
@@ -50,7 +53,12 @@ struct PipelineStats {
   double roll_compensation_rad = 0.0;  // rotation applied (0 when none)
   bool floor_removed = false;          // a floor band was applied
   bool ground_estimated = false;       // kOnline: this frame gave a floor line
-  FloorBand floor;                     // the band applied
+  FloorBand floor;                     // the band applied (kProfile: below the profile)
+  // kProfile: segments fitted, depth to which the ground was seen [m] and
+  // the disparity noise measured on it [px].
+  int profile_segments = 0;
+  double ground_seen_to_m = 0.0;
+  double floor_noise_px = 0.0;
 };
 
 struct PipelineResult {
@@ -83,6 +91,8 @@ class Pipeline {
 
   const PipelineOptions& options() const { return options_; }
   const PipelineResult& result() const { return result_; }
+  // kProfile: the last frame's ground profile.
+  const GroundProfileStats& ground_profile() const { return profile_.stats(); }
 
  private:
   PipelineOptions options_;
@@ -91,6 +101,8 @@ class Pipeline {
   OnlineGroundEstimator online_;
   bool have_online_band_ = false;
   FloorBand online_band_;
+  GroundProfileEstimator profile_;
+  FloorRows profile_rows_;
   GridRasterizer rasterizer_;
   ObstacleExtractor extractor_;
   XhMapLayout layout_;

@@ -73,6 +73,31 @@ TEST(PipelineTest, OnlineModeEstimatesTheFloor) {
   EXPECT_EQ(r.detections.size(), 1u);
 }
 
+TEST(PipelineTest, ProfileModeFollowsTheFloor) {
+  for (const int type : {CV_32FC1, CV_8UC1}) {
+    Pipeline p(Options(FloorMode::kProfile));
+    const PipelineResult& r = p.Process(Frame(type), DemoGeometry(), geometry::RollPitch{0.0, 0.1});
+    EXPECT_TRUE(r.stats.floor_removed);
+    EXPECT_GT(r.stats.profile_segments, 5);
+    EXPECT_GT(r.stats.ground_seen_to_m, 5.0);
+    ASSERT_EQ(r.detections.size(), 1u);
+    EXPECT_NEAR(r.detections[0].depth_m, 486.0 * 0.12 / 24.3, 0.05);
+    int col = 0, row = 0;
+    ASSERT_TRUE(r.grid.CellOf(1.6, 0.0, col, row));
+    EXPECT_EQ(r.grid.At(col, row), grid::kOccupancyFree);
+    // The fused pass and the reference stages agree on the profile's rows.
+    PipelineOptions o = Options(FloorMode::kProfile);
+    o.reference_stages = true;
+    Pipeline reference(o);
+    reference.Process(Frame(type), DemoGeometry(), geometry::RollPitch{0.0, 0.1});
+    const PipelineResult& b =
+        reference.Process(Frame(type), DemoGeometry(), geometry::RollPitch{0.03, 0.1});
+    const PipelineResult a = p.Process(Frame(type), DemoGeometry(), geometry::RollPitch{0.03, 0.1});
+    EXPECT_EQ(a.xh_map.counts, b.xh_map.counts);
+    EXPECT_EQ(a.xh_map.floor_counts, b.xh_map.floor_counts);
+  }
+}
+
 TEST(PipelineTest, PitchMovesTheCalibratedBand) {
   Pipeline p(Options(FloorMode::kCalibrated));
   const PipelineResult& r =
@@ -82,7 +107,8 @@ TEST(PipelineTest, PitchMovesTheCalibratedBand) {
 }
 
 TEST(PipelineTest, ProcessDoesNotAllocateAfterTheFirstFrame) {
-  for (const FloorMode mode : {FloorMode::kCalibrated, FloorMode::kOnline, FloorMode::kNone}) {
+  for (const FloorMode mode :
+       {FloorMode::kCalibrated, FloorMode::kProfile, FloorMode::kOnline, FloorMode::kNone}) {
     for (const int type : {CV_32FC1, CV_8UC1}) {
       Pipeline p(Options(mode));
       const cv::Mat frame = Frame(type);

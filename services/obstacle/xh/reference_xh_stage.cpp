@@ -17,7 +17,7 @@ void ReferenceXhStage::Run(const cv::Mat& disparity, const XhStageParams& params
     disparity.copyTo(compensated_);
   }
   if (params.floor_enabled) {
-    RemoveFloor(compensated_, params.floor, no_floor_, &floor_mask_);
+    RemoveFloor(compensated_, params.floor, no_floor_, &floor_mask_, params.floor_rows);
   } else {
     compensated_.copyTo(no_floor_);
     floor_mask_.create(compensated_.size(), CV_8UC1);
@@ -27,7 +27,8 @@ void ReferenceXhStage::Run(const cv::Mat& disparity, const XhStageParams& params
   ApplyHeightBand(no_floor_, first_row, params.metric, kept_, &band_mask_);
   map.Reset(params.layout);
   AccumulateXhMap(kept_, first_row, map);
-  if (params.floor_enabled) AccumulateFloorEvidence(floor_mask_, params.floor, first_row, map);
+  if (params.floor_enabled)
+    AccumulateFloorEvidence(floor_mask_, params.floor, first_row, map, params.floor_rows);
 
   stats = XhStageStats{};
   stats.first_row = first_row;

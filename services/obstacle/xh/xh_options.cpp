@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "services/common/geometry/angles.h"
+
 namespace xhmap::xh {
 namespace {
 
@@ -106,6 +108,28 @@ FloorCalibration ReadCalibration(const Dictionary& d) {
   return c;
 }
 
+GroundProfileOptions ReadProfile(const Dictionary& p) {
+  GroundProfileOptions o;
+  o.slope_limit_rad =
+      geometry::kRadPerDeg *
+      p.GetDouble("slope_limit_deg", geometry::DegreesFromRadians(o.slope_limit_rad), {0.0, 40.0});
+  o.knot_spacing_m = p.GetDouble("knot_spacing_m", o.knot_spacing_m, {0.05, 10.0});
+  o.column_step = p.GetInt("column_step", o.column_step, {1, 64});
+  o.row_step = p.GetInt("row_step", o.row_step, {1, 16});
+  o.noise_sigmas = p.GetDouble("noise_sigmas", o.noise_sigmas, {0.5, 10.0});
+  o.min_spread_px = p.GetDouble("min_spread_px", o.min_spread_px, {0.0, 20.0});
+  o.max_spread_px = p.GetDouble("max_spread_px", o.max_spread_px, {0.0, 20.0});
+  if (o.max_spread_px < o.min_spread_px) {
+    throw p.Error("max_spread_px", "must be at least min_spread_px");
+  }
+  o.initial_noise_px = p.GetDouble("initial_noise_px", o.initial_noise_px, {0.02, 3.0});
+  o.min_support_fraction = p.GetDouble("min_support_fraction", o.min_support_fraction, {0.0, 1.0});
+  o.min_support_pixels =
+      p.GetInt("min_support_pixels", o.min_support_pixels, Range<int>::AtLeast(1));
+  o.max_height_m = p.GetDouble("max_height_m", o.max_height_m, {0.01, 100.0});
+  return o;
+}
+
 std::string Number(double x) {
   char text[64];
   std::snprintf(text, sizeof(text), "%.12g", x);
@@ -125,12 +149,13 @@ PipelineOptions CreatePipelineOptions(const Dictionary& d) {
   }
 
   const Dictionary floor = d.GetDictionary("floor");
-  const std::string mode = floor.GetChoice("mode", {"calibrated", "online", "none"});
+  const std::string mode = floor.GetChoice("mode", {"calibrated", "profile", "online", "none"});
   o.floor_mode = mode == "calibrated" ? FloorMode::kCalibrated
+                 : mode == "profile"  ? FloorMode::kProfile
                  : mode == "online"   ? FloorMode::kOnline
                                       : FloorMode::kNone;
   o.pitch_compensation = floor.GetBool("pitch_compensation", o.pitch_compensation);
-  if (o.floor_mode == FloorMode::kCalibrated) {
+  if (o.floor_mode == FloorMode::kCalibrated || o.floor_mode == FloorMode::kProfile) {
     std::string file = floor.GetString("calibration_file");
     if (file.empty()) throw floor.Error("calibration_file", "must name a file");
     if (file[0] != '/') file = Directory(d.source()) + file;
@@ -144,6 +169,9 @@ PipelineOptions CreatePipelineOptions(const Dictionary& d) {
     floor.GetString("calibration_file");
   }
   if (const auto online = floor.GetOptionalDictionary("online")) o.online = ReadOnline(*online);
+  if (const auto profile = floor.GetOptionalDictionary("profile")) {
+    o.profile = ReadProfile(*profile);
+  }
 
   const Dictionary band = d.GetDictionary("height_band");
   o.height_band.top_fraction = band.GetDouble("top_fraction", {0.0, 0.95});

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "services/common/geometry/angles.h"
 #include "services/common/testing/error_of.h"
 
 namespace xhmap::xh {
@@ -152,6 +153,27 @@ TEST(XhOptionsTest, OtherFloorModes) {
   EXPECT_EQ(online.online.column_step, 2);
   const PipelineOptions none = FromText(PipelineWith("mode: calibrated", "mode: none"));
   EXPECT_EQ(none.floor_mode, FloorMode::kNone);
+  const PipelineOptions profile = FromText(PipelineWith(
+      "mode: calibrated", "mode: profile\n  profile: {slope_limit_deg: 12, knot_spacing_m: 0.25}"));
+  EXPECT_EQ(profile.floor_mode, FloorMode::kProfile);
+  EXPECT_NEAR(profile.profile.slope_limit_rad, 12.0 * geometry::kRadPerDeg, kPrecision);
+  EXPECT_NEAR(profile.profile.knot_spacing_m, 0.25, kPrecision);
+  EXPECT_NEAR(profile.calibration.band.spread_rows, 6.0, kPrecision);  // the calibration is read
+  // Bounds: 40 degrees taken, 40.5 refused; spreads must be ordered.
+  EXPECT_NO_THROW(FromText(
+      PipelineWith("mode: calibrated", "mode: profile\n  profile: {slope_limit_deg: 40}")));
+  const std::string steep = ErrorOf<ConfigError>([] {
+    FromText(PipelineWith("mode: calibrated", "mode: profile\n  profile: {slope_limit_deg: 40.5}"));
+  });
+  EXPECT_NE(steep.find("floor.profile.slope_limit_deg"), std::string::npos) << steep;
+  const std::string spreads = ErrorOf<ConfigError>([] {
+    FromText(PipelineWith("mode: calibrated",
+                          "mode: profile\n  profile: {min_spread_px: 2, max_spread_px: 1}"));
+  });
+  EXPECT_NE(spreads.find("max_spread_px"), std::string::npos) << spreads;
+  const std::string unknown = ErrorOf<ConfigError>(
+      [] { FromText(PipelineWith("mode: calibrated", "mode: profile\n  profile: {slope: 3}")); });
+  EXPECT_NE(unknown.find("slope"), std::string::npos) << unknown;
 }
 
 TEST(XhOptionsTest, BadCalibrationFilesNameTheirKeys) {

@@ -163,6 +163,7 @@ void XhStage::Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& 
   if (params.rotate && !(std::abs(params.rotation.angle_rad) < kHalfPi)) {
     throw std::invalid_argument("XhStage: roll compensation must be below 90 degrees");
   }
+  if (params.floor_enabled) CheckFloorRows(params.floor_rows, disparity.rows);
   map.Reset(params.layout);
   stats = XhStageStats{};
   stats.first_row = std::clamp(params.first_row, 0, disparity.rows);
@@ -185,9 +186,10 @@ void XhStage::Run(const cv::Mat& disparity, const XhStageParams& params, XhMap& 
     }
   }
   for (int v = 0; v < disparity.rows; ++v) {
-    floor_bin_of_row_[v] = params.floor_enabled
-                               ? l.BinOf(static_cast<float>(FloorDisparityAtRow(params.floor, v)))
-                               : -1;
+    floor_bin_of_row_[v] =
+        params.floor_enabled
+            ? l.BinOf(static_cast<float>(FloorLineOfRow(params.floor, params.floor_rows, v)))
+            : -1;
   }
 
   internal::RowCounts counts;
@@ -253,8 +255,9 @@ void XhStage::RunRows(const cv::Mat& disparity, const XhStageParams& params, boo
       if (group_bin != -2) flush_floor(group_bin);
       group_bin = bin;
     }
-    const DisparityInterval floor =
-        params.floor_enabled ? FloorDisparityInterval(params.floor, v) : DisparityInterval::Empty();
+    const DisparityInterval floor = params.floor_enabled
+                                        ? FloorIntervalOfRow(params.floor, params.floor_rows, v)
+                                        : DisparityInterval::Empty();
     const DisparityInterval keep = MetricBandInterval(params.metric, v);
     const T* row = disparity.ptr<T>(v);
     int from = 0;  // kept pixels of columns from here on still to be added

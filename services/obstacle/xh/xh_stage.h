@@ -19,6 +19,9 @@ struct XhStageParams {
   XhMapLayout layout;  // for the frame's width
   bool floor_enabled = true;
   FloorBand floor;  // already moved to the frame's pitch
+  // When set, the floor row by row (a ground profile, one entry per row of
+  // the compensated frame) instead of 'floor'; owned by the caller.
+  const FloorRows* floor_rows = nullptr;
   MetricBand metric;
   int first_row = 0;  // rows of the compensated frame above it are not used
   bool rotate = false;

@@ -1,0 +1,357 @@
+#include "services/obstacle/xh/ground_profile.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace xhmap::xh {
+namespace {
+
+constexpr int kSlopeBins = 41;     // candidate slopes of a segment
+constexpr int kMaxSegments = 400;  // a bound on depth range / knot spacing
+constexpr double kMinDepthStepM = 1e-3;
+constexpr double kMinDepthSpreadM2 = 0.05 * 0.05;  // [m^2] depth variance a slope fit needs
+constexpr int kMinNoiseSamples = 50;               // floor residuals needed to measure the noise
+constexpr double kMadToStd = 1.4826;
+constexpr double kMinNoisePx = 0.02;
+constexpr double kMaxNoisePx = 3.0;
+constexpr double kNoiseWindowMarginPx = 1.0;         // residuals within sigmas * noise + this count
+constexpr double kByteQuantisationVar = 1.0 / 12.0;  // [px^2] of integer disparities
+constexpr double kGrazingRows = 0.25;                // rows a knot at least rises over the last one
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+GroundProfileOptions Validated(const GroundProfileOptions& o) {
+  ValidateGroundProfileOptions(o);
+  return o;
+}
+
+}  // namespace
+
+void ValidateGroundProfileOptions(const GroundProfileOptions& o) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("ground profile: " + what);
+  };
+  require(std::isfinite(o.slope_limit_rad) && o.slope_limit_rad >= 0.0 && o.slope_limit_rad <= 0.7,
+          "slope_limit_rad must be in [0, 0.7] (40 deg)");
+  require(std::isfinite(o.knot_spacing_m) && o.knot_spacing_m >= 0.05 && o.knot_spacing_m <= 10.0,
+          "knot_spacing_m must be in [0.05, 10]");
+  require(o.column_step >= 1 && o.column_step <= 64, "column_step must be in [1, 64]");
+  require(o.row_step >= 1 && o.row_step <= 16, "row_step must be in [1, 16]");
+  require(std::isfinite(o.noise_sigmas) && o.noise_sigmas >= 0.5 && o.noise_sigmas <= 10.0,
+          "noise_sigmas must be in [0.5, 10]");
+  require(std::isfinite(o.min_spread_px) && o.min_spread_px >= 0.0, "min_spread_px must be >= 0");
+  require(std::isfinite(o.max_spread_px) && o.max_spread_px >= o.min_spread_px,
+          "max_spread_px must be >= min_spread_px");
+  require(std::isfinite(o.initial_noise_px) && o.initial_noise_px >= kMinNoisePx &&
+              o.initial_noise_px <= kMaxNoisePx,
+          "initial_noise_px must be in [0.02, 3]");
+  require(std::isfinite(o.min_support_fraction) && o.min_support_fraction >= 0.0 &&
+              o.min_support_fraction <= 1.0,
+          "min_support_fraction must be in [0, 1]");
+  require(o.min_support_pixels >= 1, "min_support_pixels must be at least 1");
+  require(std::isfinite(o.max_height_m) && o.max_height_m > 0.0, "max_height_m must be > 0");
+}
+
+GroundProfileEstimator::GroundProfileEstimator(const GroundProfileOptions& options)
+    : options_(Validated(options)), noise_px_(options.initial_noise_px) {
+  slope_votes_.resize(kSlopeBins + 1);
+  stats_.knot_depth_m.reserve(kMaxSegments + 1);
+  stats_.knot_height_m.reserve(kMaxSegments + 1);
+}
+
+template <typename T>
+void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame& frame,
+                                     double depth0, double bc, int segments) {
+  const double fb = frame.geometry.focal_px * frame.geometry.baseline_m;
+  const double spacing = options_.knot_spacing_m;
+  const double noise = disparity.type() == CV_8UC1
+                           ? std::sqrt(noise_px_ * noise_px_ + kByteQuantisationVar)
+                           : noise_px_;
+  const double tolerance_scale = options_.noise_sigmas * noise;
+  const double depth_slope = std::tan(options_.slope_limit_rad);
+  const double floor_height = frame.band.increment_rows_per_px * bc;  // h, as calibrated
+  const int first = std::max(0, frame.first_row);
+  for (int v = disparity.rows - 1; v >= first; v -= options_.row_step) {
+    for (int u = options_.column_step / 2; u < disparity.cols; u += options_.column_step) {
+      int su = u, sv = v;
+      if (frame.rotate) {
+        double fu, fv;
+        frame.rotation.Inverse(u, v, fu, fv);
+        su = static_cast<int>(std::lround(fu));
+        sv = static_cast<int>(std::lround(fv));
+        if (su < 0 || sv < 0 || su >= disparity.cols || sv >= disparity.rows) continue;
+      }
+      const double d = static_cast<double>(disparity.ptr<T>(sv)[su]);
+      if (!(d >= frame.min_disparity_px) || !std::isfinite(d)) continue;
+      const double depth = fb / d;
+      const int segment = static_cast<int>((depth - depth0) / spacing);
+      if (depth < depth0 || segment >= segments) continue;
+      const double height = (FloorRow(frame.band, d) - v) * bc / d;
+      if (std::abs(height) > options_.max_height_m) continue;
+      const double tolerance = tolerance_scale * (floor_height + depth_slope * depth) / d;
+      collected_.push_back({static_cast<float>(v), static_cast<float>(d), static_cast<float>(depth),
+                            static_cast<float>(height), static_cast<float>(tolerance), segment});
+    }
+  }
+}
+
+void GroundProfileEstimator::Bucket(int segments) {
+  segment_begin_.assign(segments + 2, 0);
+  for (const Sample& s : collected_) ++segment_begin_[s.segment + 2];
+  for (int k = 2; k < segments + 2; ++k) segment_begin_[k] += segment_begin_[k - 1];
+  sorted_.resize(collected_.size());
+  for (const Sample& s : collected_) sorted_[segment_begin_[s.segment + 1]++] = s;
+}
+
+bool GroundProfileEstimator::FitSegment(int segment, double z0, double h0, double tan_up,
+                                        double tan_down, double offset_lo, double offset_hi,
+                                        double& slope, double& offset, int& inliers) {
+  const Sample* const begin = sorted_.data() + segment_begin_[segment];
+  const Sample* const end = sorted_.data() + segment_begin_[segment + 1];
+  struct Range {
+    const Sample* b;
+    const Sample* e;
+    const Sample* begin() const { return b; }
+    const Sample* end() const { return e; }
+  } samples{begin, end};
+  inliers = 0;
+  if (begin == end) return false;
+  // Each sample votes for the slopes whose line from (z0, h0) passes
+  // within its tolerance of it; a difference array makes each vote O(1).
+  std::vector<int>& votes = slope_votes_;
+  std::fill(votes.begin(), votes.end(), 0);
+  const double span = tan_up + tan_down;
+  const double bin_width = span > 0.0 ? span / (kSlopeBins - 1) : 1.0;
+  for (const Sample& s : samples) {
+    const double dz = std::max(kMinDepthStepM, s.depth_m - z0);
+    const double centre = (s.height_m - h0) / dz;
+    const double half = s.tolerance_m / dz;
+    const double lo = std::ceil((centre - half + tan_down) / bin_width);
+    const double hi = std::floor((centre + half + tan_down) / bin_width);
+    if (hi < 0.0 || lo > kSlopeBins - 1 || lo > hi) continue;
+    ++votes[static_cast<int>(std::max(lo, 0.0))];
+    --votes[static_cast<int>(std::min(hi, double(kSlopeBins - 1))) + 1];
+  }
+  // The most voted slope; of a run of equally voted bins, its middle (a
+  // few samples at one depth vote for a wide run centred on their slope).
+  int best_first = -1, best_last = -1, best_votes = 0, running = 0;
+  bool in_run = false;
+  for (int b = 0; b < kSlopeBins; ++b) {
+    running += votes[b];
+    if (running > best_votes) {
+      best_votes = running;
+      best_first = best_last = b;
+      in_run = true;
+    } else if (running == best_votes && in_run) {
+      best_last = b;
+    } else {
+      in_run = false;
+    }
+  }
+  if (best_first < 0) return false;
+  const double best = 0.5 * (best_first + best_last);
+  slope = span > 0.0 ? -tan_down + best * bin_width : 0.0;
+  // Least squares of height and slope on the inliers of the voted slope:
+  // the slope kept within the limit, the start height within the inliers'
+  // mean tolerance of the knot (a kink inside the last segment leaves its
+  // end a little off the ground).
+  double n = 0.0, sz = 0.0, sh = 0.0, szz = 0.0, szh = 0.0, stol = 0.0;
+  for (const Sample& s : samples) {
+    const double dz = s.depth_m - z0;
+    const double dh = s.height_m - h0;
+    if (std::abs(dh - slope * dz) <= s.tolerance_m) {
+      n += 1.0;
+      sz += dz;
+      sh += dh;
+      szz += dz * dz;
+      szh += dz * dh;
+      stol += s.tolerance_m;
+    }
+  }
+  offset = 0.0;
+  if (n >= 2.0 && offset_lo <= offset_hi) {
+    const double det = n * szz - sz * sz;
+    // Samples spread over depth fix the slope; a few rows at one depth
+    // keep the voted one.
+    if (det > n * n * kMinDepthSpreadM2) slope = (n * szh - sz * sh) / det;
+    slope = std::clamp(slope, -tan_down, tan_up);
+    offset = std::clamp((sh - slope * sz) / n, std::max(offset_lo, -stol / n),
+                        std::min(offset_hi, stol / n));
+  }
+  for (const Sample& s : samples) {
+    const double dz = s.depth_m - z0;
+    if (std::abs(s.height_m - h0 - offset - slope * dz) <= s.tolerance_m) ++inliers;
+  }
+  return true;
+}
+
+const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& disparity,
+                                                           const GroundFrame& frame,
+                                                           FloorRows& rows) {
+  if (disparity.type() != CV_32FC1 && disparity.type() != CV_8UC1) {
+    throw std::invalid_argument("ground profile: disparity must be CV_32FC1 or CV_8UC1");
+  }
+  if (!IsValid(frame.geometry) || !(frame.min_disparity_px > 0.0)) {
+    throw std::invalid_argument("ground profile: unusable geometry or minimum disparity");
+  }
+  if (!(std::isfinite(frame.band.base_row_px) && std::isfinite(frame.band.reference_disparity_px) &&
+        std::isfinite(frame.band.increment_rows_per_px) &&
+        frame.band.increment_rows_per_px > 0.0)) {
+    throw std::invalid_argument("ground profile: unusable floor band");
+  }
+  const int n_rows = disparity.rows;
+  rows.interval.assign(n_rows, DisparityInterval::Empty());
+  rows.line_disparity_px.assign(n_rows, kNaN);
+  stats_.ok = false;
+  stats_.segments = 0;
+  stats_.seen_to_m = 0.0;
+  stats_.max_slope_rad = 0.0;
+  stats_.end_height_m = 0.0;
+  stats_.knot_depth_m.clear();
+  stats_.knot_height_m.clear();
+
+  const double fb = frame.geometry.focal_px * frame.geometry.baseline_m;
+  const double bc = frame.geometry.baseline_m * std::cos(frame.pitch_rad);
+  const double spread =
+      std::clamp(options_.noise_sigmas * noise_px_, options_.min_spread_px, options_.max_spread_px);
+  stats_.noise_px = noise_px_;
+  auto set_row = [&](int v, double d) {
+    rows.line_disparity_px[v] = d;
+    rows.interval[v] = {d - spread, d + spread};
+  };
+  // Rows below the nearest knot: the calibrated band. The nearest knot is
+  // the floor of the bottom row.
+  const double d_bottom = FloorDisparityAtRow(frame.band, n_rows - 1);
+  if (!(d_bottom > frame.min_disparity_px)) return stats_;
+  const double depth0 = fb / d_bottom;
+  const double depth_end = fb / frame.min_disparity_px + options_.knot_spacing_m;
+  const int segments = std::min(
+      kMaxSegments, static_cast<int>(std::ceil((depth_end - depth0) / options_.knot_spacing_m)));
+  const std::size_t most = static_cast<std::size_t>((n_rows / options_.row_step + 1) *
+                                                    (disparity.cols / options_.column_step + 1));
+  if (collected_.capacity() < most) {
+    collected_.reserve(most);
+    sorted_.reserve(most);
+  }
+  if (segment_begin_.size() < static_cast<std::size_t>(kMaxSegments) + 2) {
+    segment_begin_.reserve(kMaxSegments + 2);
+  }
+  collected_.clear();
+  if (disparity.type() == CV_32FC1) {
+    Collect<float>(disparity, frame, depth0, bc, segments);
+  } else {
+    Collect<std::uint8_t>(disparity, frame, depth0, bc, segments);
+  }
+  Bucket(segments);
+
+  // Depth Z and height H to the row of the compensated frame.
+  auto row_of = [&](double depth, double height) {
+    const double d = fb / depth;
+    return FloorRow(frame.band, d) - height * d / bc;
+  };
+  // The slope limit holds in the robot's frame (forward distance); in depth
+  // along the pitched optical axis an up slope looks a little steeper.
+  const double t = std::tan(options_.slope_limit_rad);
+  const double tp = std::tan(frame.pitch_rad);
+  const double c = std::cos(frame.pitch_rad);
+  const double tan_up = t / (c * std::max(1e-6, 1.0 - t * tp));
+  const double tan_down = t / (c * (1.0 + t * tp));
+  const int sampled_columns =
+      (disparity.cols + options_.column_step - 1 - options_.column_step / 2) / options_.column_step;
+
+  double z0 = depth0, h0 = 0.0;
+  double v0 = row_of(z0, h0);
+  stats_.knot_depth_m.push_back(z0);
+  stats_.knot_height_m.push_back(h0);
+  for (int j = 0; j < segments; ++j) {
+    double slope = 0.0, offset = 0.0;
+    int inliers = 0;
+    // The start height may move as far as the last segment's slope stays
+    // within the limit; the first knot stays on the calibrated floor.
+    double offset_lo = 0.0, offset_hi = 0.0;
+    if (j > 0) {
+      const double hp = stats_.knot_height_m[j - 1];
+      offset_lo = hp - tan_down * options_.knot_spacing_m - h0;
+      offset_hi = hp + tan_up * options_.knot_spacing_m - h0;
+    }
+    if (!FitSegment(j, z0, h0, tan_up, tan_down, offset_lo, offset_hi, slope, offset, inliers)) {
+      break;
+    }
+    const double z1 = z0 + options_.knot_spacing_m;
+    double h1 = h0 + offset + slope * options_.knot_spacing_m;
+    double v1 = row_of(z1, h1);
+    if (!(v1 < v0)) {
+      // A slope falling away at a grazing angle, fitted a little too low:
+      // the ground is at most as low as the ray that still sees it.
+      v1 = v0 - kGrazingRows;
+      const double d1 = fb / z1;
+      h1 = (FloorRow(frame.band, d1) - v1) * bc / d1;
+      if ((h1 - h0) / options_.knot_spacing_m < -tan_down) break;  // hidden
+    }
+    if (std::abs(h1) > options_.max_height_m) break;
+    const double slots = std::max(1.0, (v0 - v1) / options_.row_step) * sampled_columns;
+    if (inliers < options_.min_support_pixels || inliers < options_.min_support_fraction * slots) {
+      break;
+    }
+    ++stats_.segments;
+    if (j > 0) stats_.knot_height_m.back() = h0 + offset;
+    stats_.knot_depth_m.push_back(z1);
+    stats_.knot_height_m.push_back(h1);
+    z0 = z1;
+    h0 = h1;
+    v0 = v1;
+  }
+  stats_.ok = stats_.segments > 0;
+  // The steepest segment, back from depth to the robot's forward distance.
+  for (int k = 0; k < stats_.segments; ++k) {
+    const double slope =
+        (stats_.knot_height_m[k + 1] - stats_.knot_height_m[k]) / options_.knot_spacing_m;
+    const double ground_slope = std::atan(slope * c / (1.0 + slope * c * tp));
+    if (std::abs(ground_slope) > std::abs(stats_.max_slope_rad)) {
+      stats_.max_slope_rad = ground_slope;
+    }
+  }
+  stats_.seen_to_m = z0;
+  stats_.end_height_m = h0;
+
+  // Row by row: the band below the first knot, then each segment's line.
+  const double first_knot_row = row_of(stats_.knot_depth_m[0], 0.0);
+  for (int v = n_rows - 1; v >= 0 && v >= first_knot_row; --v) {
+    set_row(v, FloorDisparityAtRow(frame.band, v));
+  }
+  for (int k = 0; k + 1 < static_cast<int>(stats_.knot_depth_m.size()); ++k) {
+    const double za = stats_.knot_depth_m[k], zb = stats_.knot_depth_m[k + 1];
+    const double va = row_of(za, stats_.knot_height_m[k]);
+    const double vb = row_of(zb, stats_.knot_height_m[k + 1]);
+    const double da = fb / za, db = fb / zb;
+    const int top = std::max(0, static_cast<int>(std::ceil(vb)));
+    const int bottom = std::min(n_rows - 1, static_cast<int>(std::floor(va)));
+    for (int v = bottom; v >= top; --v) set_row(v, da + (db - da) * (va - v) / (va - vb));
+  }
+
+  // The noise of this frame's floor points about the profile, for the
+  // next frame's band and fit.
+  residuals_.clear();
+  const double window = options_.noise_sigmas * noise_px_ + kNoiseWindowMarginPx;
+  if (residuals_.capacity() < collected_.capacity()) residuals_.reserve(collected_.capacity());
+  for (const Sample& s : collected_) {
+    const double line = rows.line_disparity_px[static_cast<int>(s.v)];
+    if (!std::isfinite(line)) continue;
+    const double r = std::abs(s.d - line);
+    if (r <= window) residuals_.push_back(static_cast<float>(r));
+  }
+  if (static_cast<int>(residuals_.size()) >= kMinNoiseSamples) {
+    auto mid = residuals_.begin() + residuals_.size() / 2;
+    std::nth_element(residuals_.begin(), mid, residuals_.end());
+    double measured = kMadToStd * static_cast<double>(*mid);
+    if (disparity.type() == CV_8UC1) {
+      measured = std::sqrt(std::max(0.0, measured * measured - kByteQuantisationVar));
+    }
+    noise_px_ = std::clamp(measured, kMinNoisePx, kMaxNoisePx);
+  }
+  return stats_;
+}
+
+}  // namespace xhmap::xh
