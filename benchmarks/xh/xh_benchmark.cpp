@@ -205,10 +205,12 @@ void BM_CalcHistBaseline(benchmark::State& state, bool bytes) {
   }
 }
 
-void BM_Pipeline(benchmark::State& state, Kernels kernels, bool bytes, bool rolled) {
+void BM_Pipeline(benchmark::State& state, Kernels kernels, bool bytes, bool rolled,
+                 FloorMode floor_mode) {
   const cv::Mat& frame = Frame(bytes, rolled);
   PipelineOptions options = Options();
   options.kernels = kernels;
+  options.floor_mode = floor_mode;
   Pipeline pipeline(options);
   const geometry::RollPitch tilt{rolled ? kRolledRad : 0.0, kPitchRad};
   std::size_t detections = 0;
@@ -252,7 +254,10 @@ void RegisterBenchmarks() {
       Configure(benchmark::RegisterBenchmark(("BM_XHMap/" + suffix).c_str(), BM_XHMap, k, f.bytes,
                                              f.rolled));
       Configure(benchmark::RegisterBenchmark(("BM_Pipeline/" + suffix).c_str(), BM_Pipeline, k,
-                                             f.bytes, f.rolled));
+                                             f.bytes, f.rolled, FloorMode::kCalibrated));
+      // The ground profile (floor.mode: profile) against the calibrated band.
+      Configure(benchmark::RegisterBenchmark(("BM_PipelineProfile/" + suffix).c_str(), BM_Pipeline,
+                                             k, f.bytes, f.rolled, FloorMode::kProfile));
     }
   }
 }
@@ -319,6 +324,8 @@ void PrintSummary(const SummaryReporter& r) {
         std::printf("%s = %.1f us per frame (target < %s us)\n", name.c_str(), us,
                     f.rolled ? "140" : "100");
       }
+      PrintRatio(r, "BM_PipelineProfile/" + std::string(f.name) + "/" + set, name,
+                 "ground profile vs calibrated band, target <= 1.15");
     }
   }
 }

@@ -13,7 +13,9 @@ constexpr int kSlopeBins = 41;     // candidate slopes of a segment
 constexpr int kMaxSegments = 400;  // a bound on depth range / knot spacing
 constexpr double kMinDepthStepM = 1e-3;
 constexpr double kMinDepthSpreadM2 = 0.05 * 0.05;  // [m^2] depth variance a slope fit needs
-constexpr int kMinNoiseSamples = 50;               // floor residuals needed to measure the noise
+constexpr int kMinNoiseSamples = 50;
+constexpr std::size_t kNoiseSamples = 2048;  // floor residuals the noise is measured on // floor
+                                             // residuals needed to measure the noise
 constexpr double kMadToStd = 1.4826;
 constexpr double kMinNoisePx = 0.02;
 constexpr double kMaxNoisePx = 3.0;
@@ -39,6 +41,8 @@ void ValidateGroundProfileOptions(const GroundProfileOptions& o) {
           "knot_spacing_m must be in [0.05, 10]");
   require(o.column_step >= 1 && o.column_step <= 64, "column_step must be in [1, 64]");
   require(o.row_step >= 1 && o.row_step <= 16, "row_step must be in [1, 16]");
+  require(o.rows_per_segment >= 1 && o.rows_per_segment <= 1000,
+          "rows_per_segment must be in [1, 1000]");
   require(std::isfinite(o.noise_sigmas) && o.noise_sigmas >= 0.5 && o.noise_sigmas <= 10.0,
           "noise_sigmas must be in [0.5, 10]");
   require(std::isfinite(o.min_spread_px) && o.min_spread_px >= 0.0, "min_spread_px must be >= 0");
@@ -65,34 +69,66 @@ template <typename T>
 void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame& frame,
                                      double depth0, double bc, int segments) {
   const double fb = frame.geometry.focal_px * frame.geometry.baseline_m;
-  const double spacing = options_.knot_spacing_m;
+  const double inv_spacing = 1.0 / options_.knot_spacing_m;
   const double noise = disparity.type() == CV_8UC1
                            ? std::sqrt(noise_px_ * noise_px_ + kByteQuantisationVar)
                            : noise_px_;
   const double tolerance_scale = options_.noise_sigmas * noise;
-  const double depth_slope = std::tan(options_.slope_limit_rad);
-  const double floor_height = frame.band.increment_rows_per_px * bc;  // h, as calibrated
+  // tolerance = scale (h + tan(limit) Z) / d, with Z = f B / d.
+  const double tolerance_h = tolerance_scale * frame.band.increment_rows_per_px * bc;
+  const double tolerance_z = tolerance_scale * std::tan(options_.slope_limit_rad) * fb;
+  const double min_d = frame.min_disparity_px;
+  const double max_height = options_.max_height_m;
+  const FloorBand& band = frame.band;
   const int first = std::max(0, frame.first_row);
-  for (int v = disparity.rows - 1; v >= first; v -= options_.row_step) {
+  const double half = 0.5;
+  // Near rows see little depth each: sample them at most rows_per_segment
+  // times a segment (the calibrated floor's rows per metre are
+  // increment f B / Z^2), far rows every row_step.
+  const double rows_per_metre_scale = band.increment_rows_per_px * fb;
+  int step = options_.row_step;
+  for (int v = disparity.rows - 1; v >= first; v -= step) {
+    const double floor_d = FloorDisparityAtRow(band, v);
+    step = options_.row_step;
+    if (floor_d > min_d) {
+      const double z = fb / floor_d;
+      const double rows_in_segment = rows_per_metre_scale / (z * z) * options_.knot_spacing_m;
+      step = std::max(step, static_cast<int>(rows_in_segment / options_.rows_per_segment));
+    }
+    // The row's floor line, FloorRow(d) = base_d + increment d.
+    const double base_d =
+        band.base_row_px - band.increment_rows_per_px * band.reference_disparity_px - v;
     for (int u = options_.column_step / 2; u < disparity.cols; u += options_.column_step) {
       int su = u, sv = v;
       if (frame.rotate) {
         double fu, fv;
         frame.rotation.Inverse(u, v, fu, fv);
-        su = static_cast<int>(std::lround(fu));
-        sv = static_cast<int>(std::lround(fv));
-        if (su < 0 || sv < 0 || su >= disparity.cols || sv >= disparity.rows) continue;
+        // Nearest pixel, as the XH stage samples; truncation is floor here.
+        if (!(fu >= -half && fv >= -half)) continue;
+        su = static_cast<int>(fu + half);
+        sv = static_cast<int>(fv + half);
+        if (su >= disparity.cols || sv >= disparity.rows) continue;
       }
       const double d = static_cast<double>(disparity.ptr<T>(sv)[su]);
-      if (!(d >= frame.min_disparity_px) || !std::isfinite(d)) continue;
-      const double depth = fb / d;
-      const int segment = static_cast<int>((depth - depth0) / spacing);
-      if (depth < depth0 || segment >= segments) continue;
-      const double height = (FloorRow(frame.band, d) - v) * bc / d;
-      if (std::abs(height) > options_.max_height_m) continue;
-      const double tolerance = tolerance_scale * (floor_height + depth_slope * depth) / d;
-      collected_.push_back({static_cast<float>(v), static_cast<float>(d), static_cast<float>(depth),
-                            static_cast<float>(height), static_cast<float>(tolerance), segment});
+      if (!(d >= min_d)) continue;   // also no match and NaN
+      const double inv_d = 1.0 / d;  // +Inf gives depth 0, below depth0
+      const double depth = fb * inv_d;
+      if (!(depth >= depth0)) continue;
+      const double along = (depth - depth0) * inv_spacing;
+      const int segment = static_cast<int>(along);
+      if (segment >= segments) continue;
+      const double height = (base_d + band.increment_rows_per_px * d) * bc * inv_d;
+      if (std::abs(height) > max_height) continue;
+      const double dz = std::max(kMinDepthStepM, (along - segment) * options_.knot_spacing_m);
+      Sample s;
+      s.v = static_cast<float>(v);
+      s.d = static_cast<float>(d);
+      s.dz = static_cast<float>(dz);
+      s.inv_dz = static_cast<float>(1.0 / dz);
+      s.height_m = static_cast<float>(height);
+      s.tolerance_m = static_cast<float>((tolerance_h + tolerance_z * inv_d) * inv_d);
+      s.segment = segment;
+      collected_.push_back(s);
     }
   }
 }
@@ -105,9 +141,9 @@ void GroundProfileEstimator::Bucket(int segments) {
   for (const Sample& s : collected_) sorted_[segment_begin_[s.segment + 1]++] = s;
 }
 
-bool GroundProfileEstimator::FitSegment(int segment, double z0, double h0, double tan_up,
-                                        double tan_down, double offset_lo, double offset_hi,
-                                        double& slope, double& offset, int& inliers) {
+bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, double tan_down,
+                                        double offset_lo, double offset_hi, double& slope,
+                                        double& offset, int& inliers) {
   const Sample* const begin = sorted_.data() + segment_begin_[segment];
   const Sample* const end = sorted_.data() + segment_begin_[segment + 1];
   struct Range {
@@ -124,15 +160,24 @@ bool GroundProfileEstimator::FitSegment(int segment, double z0, double h0, doubl
   std::fill(votes.begin(), votes.end(), 0);
   const double span = tan_up + tan_down;
   const double bin_width = span > 0.0 ? span / (kSlopeBins - 1) : 1.0;
+  // In bin units from the lowest slope, clamped to [-1, kSlopeBins] so
+  // the conversions to int stay defined; bins [lo, hi] get the vote.
+  const float inv_width = static_cast<float>(1.0 / bin_width);
+  const float h0f = static_cast<float>(h0);
+  const float shift = static_cast<float>(tan_down / bin_width);
+  const float top = static_cast<float>(kSlopeBins);
   for (const Sample& s : samples) {
-    const double dz = std::max(kMinDepthStepM, s.depth_m - z0);
-    const double centre = (s.height_m - h0) / dz;
-    const double half = s.tolerance_m / dz;
-    const double lo = std::ceil((centre - half + tan_down) / bin_width);
-    const double hi = std::floor((centre + half + tan_down) / bin_width);
-    if (hi < 0.0 || lo > kSlopeBins - 1 || lo > hi) continue;
-    ++votes[static_cast<int>(std::max(lo, 0.0))];
-    --votes[static_cast<int>(std::min(hi, double(kSlopeBins - 1))) + 1];
+    const float centre = (s.height_m - h0f) * s.inv_dz * inv_width + shift;
+    const float half = s.tolerance_m * s.inv_dz * inv_width;
+    // ceil(x) for the low end, floor for the high, on clamped values.
+    const float lo_f = std::min(std::max(centre - half, -1.0f), top);
+    const float hi_f = std::min(std::max(centre + half, -1.0f), top);
+    int lo = static_cast<int>(lo_f + 1.0f) - 1;        // floor, for lo_f >= -1
+    if (static_cast<float>(lo) < lo_f) ++lo;           // ceil
+    const int hi = static_cast<int>(hi_f + 1.0f) - 1;  // floor
+    if (hi < 0 || lo > kSlopeBins - 1 || lo > hi) continue;
+    ++votes[std::max(lo, 0)];
+    --votes[std::min(hi, kSlopeBins - 1) + 1];
   }
   // The most voted slope; of a run of equally voted bins, its middle (a
   // few samples at one depth vote for a wide run centred on their slope).
@@ -159,7 +204,7 @@ bool GroundProfileEstimator::FitSegment(int segment, double z0, double h0, doubl
   // end a little off the ground).
   double n = 0.0, sz = 0.0, sh = 0.0, szz = 0.0, szh = 0.0, stol = 0.0;
   for (const Sample& s : samples) {
-    const double dz = s.depth_m - z0;
+    const double dz = s.dz;
     const double dh = s.height_m - h0;
     if (std::abs(dh - slope * dz) <= s.tolerance_m) {
       n += 1.0;
@@ -180,9 +225,10 @@ bool GroundProfileEstimator::FitSegment(int segment, double z0, double h0, doubl
     offset = std::clamp((sh - slope * sz) / n, std::max(offset_lo, -stol / n),
                         std::min(offset_hi, stol / n));
   }
+  const float base = static_cast<float>(h0 + offset);
+  const float fslope = static_cast<float>(slope);
   for (const Sample& s : samples) {
-    const double dz = s.depth_m - z0;
-    if (std::abs(s.height_m - h0 - offset - slope * dz) <= s.tolerance_m) ++inliers;
+    if (std::abs(s.height_m - base - fslope * s.dz) <= s.tolerance_m) ++inliers;
   }
   return true;
 }
@@ -276,7 +322,7 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
       offset_lo = hp - tan_down * options_.knot_spacing_m - h0;
       offset_hi = hp + tan_up * options_.knot_spacing_m - h0;
     }
-    if (!FitSegment(j, z0, h0, tan_up, tan_down, offset_lo, offset_hi, slope, offset, inliers)) {
+    if (!FitSegment(j, h0, tan_up, tan_down, offset_lo, offset_hi, slope, offset, inliers)) {
       break;
     }
     const double z1 = z0 + options_.knot_spacing_m;
@@ -291,7 +337,9 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
       if ((h1 - h0) / options_.knot_spacing_m < -tan_down) break;  // hidden
     }
     if (std::abs(h1) > options_.max_height_m) break;
-    const double slots = std::max(1.0, (v0 - v1) / options_.row_step) * sampled_columns;
+    const double rows_sampled =
+        std::min((v0 - v1) / options_.row_step, static_cast<double>(options_.rows_per_segment));
+    const double slots = std::max(1.0, rows_sampled) * sampled_columns;
     if (inliers < options_.min_support_pixels || inliers < options_.min_support_fraction * slots) {
       break;
     }
@@ -336,7 +384,10 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   residuals_.clear();
   const double window = options_.noise_sigmas * noise_px_ + kNoiseWindowMarginPx;
   if (residuals_.capacity() < collected_.capacity()) residuals_.reserve(collected_.capacity());
-  for (const Sample& s : collected_) {
+  // At most kNoiseSamples of them, evenly over the frame.
+  const std::size_t stride = collected_.size() / kNoiseSamples + 1;
+  for (std::size_t i = 0; i < collected_.size(); i += stride) {
+    const Sample& s = collected_[i];
     const double line = rows.line_disparity_px[static_cast<int>(s.v)];
     if (!std::isfinite(line)) continue;
     const double r = std::abs(s.d - line);

@@ -35,8 +35,9 @@ namespace xhmap::xh {
 struct GroundProfileOptions {
   double slope_limit_rad = 0.17453292519943295;  // [rad] 10 deg: steeper ground is an obstacle
   double knot_spacing_m = 0.5;                   // [m] depth between knots
-  int column_step = 8;                           // every n-th column is sampled
-  int row_step = 2;                              // every n-th row is sampled
+  int column_step = 24;                          // every n-th column is sampled
+  int row_step = 2;                              // every n-th row at most is sampled
+  int rows_per_segment = 6;                      // rows sampled per segment at most (near rows)
   double noise_sigmas = 3.0;                     // band half-width and fit tolerance, in noise stds
   double min_spread_px = 0.5;                    // [px] least band half-width
   double max_spread_px = 4.0;                    // [px] most band half-width
@@ -92,7 +93,8 @@ class GroundProfileEstimator {
   struct Sample {
     float v;         // compensated row
     float d;         // [px]
-    float depth_m;   // Z
+    float dz;        // [m] Z beyond its segment's start
+    float inv_dz;    // [1/m]
     float height_m;  // H
     float tolerance_m;
     int segment;
@@ -102,11 +104,11 @@ class GroundProfileEstimator {
                int segments);
   // Orders the collected samples by segment (a counting sort).
   void Bucket(int segments);
-  // The slope from knot (z0, h0) most of segment 'segment' agrees with,
+  // The slope from the segment's start knot, at height h0, most of segment 'segment' agrees with,
   // and the start height's change 'offset' within [offset_lo, offset_hi];
   // false without samples.
-  bool FitSegment(int segment, double z0, double h0, double tan_up, double tan_down,
-                  double offset_lo, double offset_hi, double& slope, double& offset, int& inliers);
+  bool FitSegment(int segment, double h0, double tan_up, double tan_down, double offset_lo,
+                  double offset_hi, double& slope, double& offset, int& inliers);
 
   GroundProfileOptions options_;
   double noise_px_;

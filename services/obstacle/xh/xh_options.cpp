@@ -116,6 +116,7 @@ GroundProfileOptions ReadProfile(const Dictionary& p) {
   o.knot_spacing_m = p.GetDouble("knot_spacing_m", o.knot_spacing_m, {0.05, 10.0});
   o.column_step = p.GetInt("column_step", o.column_step, {1, 64});
   o.row_step = p.GetInt("row_step", o.row_step, {1, 16});
+  o.rows_per_segment = p.GetInt("rows_per_segment", o.rows_per_segment, {1, 1000});
   o.noise_sigmas = p.GetDouble("noise_sigmas", o.noise_sigmas, {0.5, 10.0});
   o.min_spread_px = p.GetDouble("min_spread_px", o.min_spread_px, {0.0, 20.0});
   o.max_spread_px = p.GetDouble("max_spread_px", o.max_spread_px, {0.0, 20.0});
