@@ -20,3 +20,12 @@ xhmap_add_gtest(NAME xhmap_paper_preset_test
   LIBRARIES xhmap_obstacle_frame xhmap_obstacle_options xhmap_scene_options xhmap_pictures)
 target_compile_definitions(xhmap_paper_preset_test PRIVATE
   XHMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Ramps, steps, drop-offs and noisy disparity through the shipped pipeline
+# configuration, calibrated against profile floor modes.
+xhmap_add_gtest(NAME xhmap_ground_scene_test
+  SOURCES ground_scene_test.cpp
+  LIBRARIES xhmap_xh_options xhmap_scene_testing
+  TIMEOUT 300)
+target_compile_definitions(xhmap_ground_scene_test PRIVATE
+  XHMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,205 @@
+// Floors that are not flat and disparity that is not clean, through the
+// shipped pipeline configuration: a stereo source the project's demo does
+// not use (640x480, f = 525 px, B = 0.12 m, 0.6 m up, pitched 8 degrees
+// down) with three boxes at 2.5-5.2 m, its floor calibrated from frames of
+// the empty flat floor with the same noise. Each world runs in the
+// calibrated mode and in the profile mode; the test prints both and asserts
+// the profile mode's targets.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "services/camera/scene/scene.h"
+#include "services/camera/scene/scene_testing.h"
+#include "services/common/geometry/angles.h"
+#include "services/obstacle/xh/pipeline.h"
+#include "services/obstacle/xh/xh_options.h"
+
+namespace xhmap::xh {
+namespace {
+
+constexpr double kDeg = geometry::kRadPerDeg;
+constexpr double kPitch = 8.0 * kDeg;
+constexpr double kHeightM = 0.6;
+constexpr int kFrames = 6;      // the profile's noise estimate settles over the first
+constexpr int kJudged = 4;      // the last frames are judged
+constexpr double kNearM = 0.3;  // cells this close to an obstacle or a transition are excused
+constexpr int kGridCells = 80 * 80;
+
+geometry::StereoIntrinsics Geometry() { return {525.0, 0.12, 319.5, 239.5}; }
+
+scene::SceneOptions Camera(double sigma, double dropout) {
+  scene::SceneOptions o;
+  o.camera.focal_px = 525.0;
+  o.camera.baseline_m = 0.12;
+  o.camera.cx_px = 319.5;
+  o.camera.cy_px = 239.5;
+  o.camera.width = 640;
+  o.camera.height = 480;
+  o.mounting.height_m = kHeightM;
+  o.mounting.pitch_rad = kPitch;
+  o.noise.disparity_sigma_px = sigma;
+  o.noise.dropout_fraction = dropout;
+  o.noise.seed = 5;
+  o.max_range_m = 20.0;
+  return o;
+}
+
+std::vector<scene::Box> ThreeBoxes() {
+  using scene::testing::MakeBox;
+  return {MakeBox(2.5, 0.8, 0.4, 0.4, 0.6), MakeBox(3.8, -0.9, 0.5, 0.5, 0.8),
+          MakeBox(5.2, 0.2, 0.6, 0.6, 1.0)};
+}
+
+// The floor calibrated like xhmap-calibrate does, from empty flat floor
+// frames of the same noise.
+FloorCalibration Calibrate(double sigma, double dropout) {
+  const scene::Scene empty(Camera(sigma, dropout));
+  CalibrationOptions o;
+  o.min_disparity_px = 9.0;
+  o.max_disparity_px = 48.0;
+  FloorCalibrator c(o);
+  for (int i = 0; i < 4; ++i) c.AddFrame(empty.Render(0.1 * i).disparity);
+  const CalibrationResult r = c.Finish(Geometry(), geometry::RollPitch{0.0, kPitch});
+  EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.message;
+  return r.calibration;
+}
+
+PipelineOptions Shipped(const FloorCalibration& calibration, FloorMode mode) {
+  PipelineOptions o = LoadPipelineOptions(std::string(XHMAP_SOURCE_DIR) + "/config/pipeline.yaml");
+  o.camera_height_m = kHeightM;
+  o.calibration = calibration;
+  o.floor_mode = mode;
+  return o;
+}
+
+double DistanceToFootprint(const scene::GroundTruthObstacle& o, double x, double y) {
+  const double dx = std::max(0.0, std::abs(x - o.center_m.x()) - 0.5 * o.footprint_m.x());
+  const double dy = std::max(0.0, std::abs(y - o.center_m.y()) - 0.5 * o.footprint_m.y());
+  return std::hypot(dx, dy);
+}
+
+struct Outcome {
+  int false_cells = 0;  // most over the judged frames
+  int boxes_found = 0;  // fewest over the judged frames
+  int boxes = 0;
+};
+
+// With 'count_false', occupied cells farther than kNearM from every
+// obstacle and from every x in 'excused_x_m' (the ground's transitions);
+// and the boxes whose footprint has an occupied cell within one cell.
+Outcome Judge(const PipelineResult& r, const scene::Frame& frame,
+              const std::vector<double>& excused_x_m, bool count_false) {
+  Outcome o;
+  o.boxes = static_cast<int>(frame.obstacles.size());
+  std::vector<bool> found(frame.obstacles.size(), false);
+  const OccupancyGrid& g = r.grid;
+  for (int row = 0; row < g.height; ++row) {
+    for (int col = 0; col < g.width; ++col) {
+      if (g.At(col, row) < grid::kOccupancyObstacleMin) continue;
+      const double x = g.origin_x_m + (col + 0.5) * g.resolution_m;
+      const double y = g.origin_y_m + (row + 0.5) * g.resolution_m;
+      double nearest = 1e9;
+      for (std::size_t i = 0; i < frame.obstacles.size(); ++i) {
+        const double e = DistanceToFootprint(frame.obstacles[i], x, y);
+        nearest = std::min(nearest, e);
+        if (e <= g.resolution_m) found[i] = true;
+      }
+      for (const double t : excused_x_m) nearest = std::min(nearest, std::abs(x - t));
+      if (count_false && nearest > kNearM) {
+        ++o.false_cells;
+        if (std::getenv("XHMAP_DEBUG_GROUND")) std::printf("  false cell (%.2f, %.2f)\n", x, y);
+      }
+    }
+  }
+  o.boxes_found = static_cast<int>(std::count(found.begin(), found.end(), true));
+  return o;
+}
+
+struct World {
+  std::string name;
+  scene::SceneOptions scene;
+  std::vector<double> excused_x_m;
+  double calibration_sigma = 0.15;
+  double calibration_dropout = 0.02;
+};
+
+// False cells are counted on the frames with every obstacle pixel cleared
+// (through the label image): an occupied cell there is floor taken for an
+// obstacle. Disparity noise also spreads a box's own pixels over the
+// neighbouring disparity bins, cells up to half a metre in front of a box
+// at 5 m, which this does not count. Boxes are judged on the whole frames.
+Outcome RunWorld(const World& w, FloorMode mode) {
+  const FloorCalibration calibration = Calibrate(w.calibration_sigma, w.calibration_dropout);
+  Pipeline pipeline(Shipped(calibration, mode));
+  Pipeline floor_pipeline(Shipped(calibration, mode));
+  const scene::Scene s(w.scene);
+  Outcome worst;
+  worst.boxes_found = 1 << 30;
+  for (int i = 0; i < kFrames; ++i) {
+    const double t = 0.1 * i;
+    const scene::Frame frame = s.Render(t);
+    cv::Mat floor_only = frame.disparity.clone();
+    floor_only.setTo(0.0f, frame.label >= scene::kLabelObstacleBase);
+    const geometry::RollPitch tilt{0.0, kPitch};
+    const PipelineResult& f = floor_pipeline.Process(floor_only, Geometry(), tilt);
+    const Outcome floor = Judge(f, frame, w.excused_x_m, /*count_false=*/true);
+    const PipelineResult& r = pipeline.Process(frame.disparity, Geometry(), tilt);
+    const Outcome all = Judge(r, frame, w.excused_x_m, /*count_false=*/true);
+    if (std::getenv("XHMAP_DEBUG_GROUND")) {
+      std::printf(" frame %d: segments %d seen to %.2f m noise %.3f px, false %d\n", i,
+                  f.stats.profile_segments, f.stats.ground_seen_to_m, f.stats.floor_noise_px,
+                  floor.false_cells);
+    }
+    if (i < kFrames - kJudged) continue;
+    worst.false_cells = std::max(worst.false_cells, floor.false_cells);
+    worst.whole_false_cells = std::max(worst.whole_false_cells, all.false_cells);
+    worst.boxes_found = std::min(worst.boxes_found, all.boxes_found);
+    worst.boxes = all.boxes;
+  }
+  return worst;
+}
+
+void Print(const World& w, const Outcome& calibrated, const Outcome& profile) {
+  std::printf(
+      "world '%s': false cells of %d: calibrated %d, profile %d; boxes found %d/%d, %d/%d\n",
+      w.name.c_str(), kGridCells, calibrated.false_cells, profile.false_cells,
+      calibrated.boxes_found, calibrated.boxes, profile.boxes_found, profile.boxes);
+}
+
+World Noisy(double sigma, double dropout) {
+  World w;
+  char name[64];
+  std::snprintf(name, sizeof(name), "flat, %.2f px, %.0f %% dropouts", sigma, 100.0 * dropout);
+  w.name = name;
+  w.scene = Camera(sigma, dropout);
+  w.scene.boxes = ThreeBoxes();
+  return w;
+}
+
+TEST(GroundSceneTest, NoisyFlatFloor) {
+  // The floor calibrated once, at 0.15 px and 2 % dropouts, then seen with
+  // more noise (a darker room, a worse matcher): 0.5 px with 10 % dropouts
+  // gives no false cell; 1.0 px with 20 % at most 0.5 % of the grid.
+  const struct {
+    double sigma, dropout;
+    int most_false;
+  } cases[] = {{0.15, 0.02, 0}, {0.5, 0.10, 0}, {1.0, 0.20, kGridCells / 200}};
+  for (const auto& c : cases) {
+    const World w = Noisy(c.sigma, c.dropout);
+    const Outcome calibrated = RunWorld(w, FloorMode::kCalibrated);
+    const Outcome profile = RunWorld(w, FloorMode::kProfile);
+    Print(w, calibrated, profile);
+    EXPECT_LE(profile.false_cells, c.most_false) << w.name;
+    EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;
+  }
+}
+
+}  // namespace
+}  // namespace xhmap::xh
