@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -86,8 +85,9 @@ double DistanceToFootprint(const scene::GroundTruthObstacle& o, double x, double
 }
 
 struct Outcome {
-  int false_cells = 0;  // most over the judged frames
-  int boxes_found = 0;  // fewest over the judged frames
+  int false_cells = 0;        // most over the judged frames, of the floor alone
+  int whole_false_cells = 0;  // the same on the whole frames
+  int boxes_found = 0;        // fewest over the judged frames
   int boxes = 0;
 };
 
@@ -112,10 +112,7 @@ Outcome Judge(const PipelineResult& r, const scene::Frame& frame,
         if (e <= g.resolution_m) found[i] = true;
       }
       for (const double t : excused_x_m) nearest = std::min(nearest, std::abs(x - t));
-      if (count_false && nearest > kNearM) {
-        ++o.false_cells;
-        if (std::getenv("XHMAP_DEBUG_GROUND")) std::printf("  false cell (%.2f, %.2f)\n", x, y);
-      }
+      if (count_false && nearest > kNearM) ++o.false_cells;
     }
   }
   o.boxes_found = static_cast<int>(std::count(found.begin(), found.end(), true));
@@ -152,11 +149,6 @@ Outcome RunWorld(const World& w, FloorMode mode) {
     const Outcome floor = Judge(f, frame, w.excused_x_m, /*count_false=*/true);
     const PipelineResult& r = pipeline.Process(frame.disparity, Geometry(), tilt);
     const Outcome all = Judge(r, frame, w.excused_x_m, /*count_false=*/true);
-    if (std::getenv("XHMAP_DEBUG_GROUND")) {
-      std::printf(" frame %d: segments %d seen to %.2f m noise %.3f px, false %d\n", i,
-                  f.stats.profile_segments, f.stats.ground_seen_to_m, f.stats.floor_noise_px,
-                  floor.false_cells);
-    }
     if (i < kFrames - kJudged) continue;
     worst.false_cells = std::max(worst.false_cells, floor.false_cells);
     worst.whole_false_cells = std::max(worst.whole_false_cells, all.false_cells);
@@ -168,9 +160,11 @@ Outcome RunWorld(const World& w, FloorMode mode) {
 
 void Print(const World& w, const Outcome& calibrated, const Outcome& profile) {
   std::printf(
-      "world '%s': false cells of %d: calibrated %d, profile %d; boxes found %d/%d, %d/%d\n",
-      w.name.c_str(), kGridCells, calibrated.false_cells, profile.false_cells,
-      calibrated.boxes_found, calibrated.boxes, profile.boxes_found, profile.boxes);
+      "world '%s': false cells of %d (floor alone / whole frame): calibrated %d / %d, profile %d / "
+      "%d; boxes found %d/%d, %d/%d\n",
+      w.name.c_str(), kGridCells, calibrated.false_cells, calibrated.whole_false_cells,
+      profile.false_cells, profile.whole_false_cells, calibrated.boxes_found, calibrated.boxes,
+      profile.boxes_found, profile.boxes);
 }
 
 World Noisy(double sigma, double dropout) {
@@ -198,6 +192,125 @@ TEST(GroundSceneTest, NoisyFlatFloor) {
     Print(w, calibrated, profile);
     EXPECT_LE(profile.false_cells, c.most_false) << w.name;
     EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;
+  }
+}
+
+// A ramp of 'degrees' (down when negative) from 'start_m', boxes beside
+// it on the flat part and one standing on the ramp.
+World Ramp(double degrees, double start_m) {
+  World w;
+  char name[64];
+  std::snprintf(name, sizeof(name), "%+.0f deg ramp from %.1f m", degrees, start_m);
+  w.name = name;
+  w.scene = Camera(0.15, 0.02);
+  w.scene.ground.segments = {{start_m, degrees * kDeg, 0.0}};
+  using scene::testing::MakeBox;
+  w.scene.boxes = {MakeBox(2.0, 0.9, 0.4, 0.4, 0.6), MakeBox(start_m + 1.5, -0.4, 0.5, 0.5, 0.6)};
+  w.excused_x_m = {start_m};
+  return w;
+}
+
+TEST(GroundSceneTest, RampsAreFloor) {
+  for (const double degrees : {3.0, 5.0, 10.0, -3.0, -5.0, -10.0}) {
+    for (const double start : {2.0, 3.0, 4.0}) {
+      const World w = Ramp(degrees, start);
+      const Outcome calibrated = RunWorld(w, FloorMode::kCalibrated);
+      const Outcome profile = RunWorld(w, FloorMode::kProfile);
+      Print(w, calibrated, profile);
+      EXPECT_EQ(profile.false_cells, 0) << w.name;
+      EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;  // also the one on the ramp
+    }
+  }
+}
+
+// Occupied cells of the floor alone within 'within_m' beyond x, across the
+// view (|y| < 1 m), on the last frame.
+int OccupiedBeyond(const World& w, FloorMode mode, double x, double within_m,
+                   double slope_limit_deg = 10.0) {
+  const FloorCalibration calibration = Calibrate(w.calibration_sigma, w.calibration_dropout);
+  PipelineOptions options = Shipped(calibration, mode);
+  options.profile.slope_limit_rad = slope_limit_deg * kDeg;
+  Pipeline pipeline(options);
+  const scene::Scene s(w.scene);
+  int occupied = 0;
+  for (int i = 0; i < kFrames; ++i) {
+    const scene::Frame frame = s.Render(0.1 * i);
+    cv::Mat floor_only = frame.disparity.clone();
+    floor_only.setTo(0.0f, frame.label >= scene::kLabelObstacleBase);
+    const PipelineResult& r =
+        pipeline.Process(floor_only, Geometry(), geometry::RollPitch{0.0, kPitch});
+    if (i + 1 < kFrames) continue;
+    const OccupancyGrid& g = r.grid;
+    for (int row = 0; row < g.height; ++row) {
+      for (int col = 0; col < g.width; ++col) {
+        const double cx = g.origin_x_m + (col + 0.5) * g.resolution_m;
+        const double cy = g.origin_y_m + (row + 0.5) * g.resolution_m;
+        if (cx >= x && cx <= x + within_m && std::abs(cy) < 1.0 &&
+            g.At(col, row) >= grid::kOccupancyObstacleMin) {
+          ++occupied;
+        }
+      }
+    }
+  }
+  return occupied;
+}
+
+TEST(GroundSceneTest, SteepSlopesAndKerbsAreObstacles) {
+  // A 15 degree slope from 3 m rises 0.27 m a metre: an obstacle within a
+  // metre of its foot. So is a 0.12 m kerb across the view at 3 m.
+  World steep;
+  steep.name = "15 deg slope from 3 m";
+  steep.scene = Camera(0.15, 0.02);
+  steep.scene.ground.segments = {{3.0, 15.0 * kDeg, 0.0}};
+  World kerb;
+  kerb.name = "0.12 m kerb at 3 m";
+  kerb.scene = Camera(0.15, 0.02);
+  kerb.scene.ground.segments = {{3.0, 0.0, 0.12}};
+  for (const World* w : {&steep, &kerb}) {
+    const int calibrated = OccupiedBeyond(*w, FloorMode::kCalibrated, 2.9, 1.0);
+    const int profile = OccupiedBeyond(*w, FloorMode::kProfile, 2.9, 1.0);
+    std::printf(
+        "world '%s': occupied cells within 1 m beyond the foot: calibrated %d, profile %d\n",
+        w->name.c_str(), calibrated, profile);
+    // Across the 2 m the grid sees there (|y| < 1 m), at least half the
+    // cells of one row.
+    EXPECT_GE(profile, 10) << w->name;
+  }
+  // The limit, inside and outside: with a limit of 16 degrees the same
+  // slope is floor; with 12 it is an obstacle within 2 m of its foot (the
+  // band's noise tolerance lets a slope 1-2 degrees past the limit pass as
+  // floor for a metre or two).
+  EXPECT_EQ(OccupiedBeyond(steep, FloorMode::kProfile, 2.9, 2.0, 16.0), 0);
+  EXPECT_GE(OccupiedBeyond(steep, FloorMode::kProfile, 2.9, 2.0, 12.0), 20);
+}
+
+TEST(GroundSceneTest, NothingIsFreeBeyondADropOff) {
+  World w;
+  w.name = "floor ending at 6 m";
+  w.scene = Camera(0.15, 0.02);
+  w.scene.ground.end_x_m = 6.0;
+  w.scene.boxes = ThreeBoxes();
+  for (const FloorMode mode : {FloorMode::kCalibrated, FloorMode::kProfile}) {
+    Pipeline pipeline(Shipped(Calibrate(0.15, 0.02), mode));
+    const scene::Scene s(w.scene);
+    const PipelineResult* r = nullptr;
+    for (int i = 0; i < kFrames; ++i) {
+      r = &pipeline.Process(s.Render(0.1 * i).disparity, Geometry(),
+                            geometry::RollPitch{0.0, kPitch});
+    }
+    int free_beyond = 0, free_before = 0;
+    const OccupancyGrid& g = r->grid;
+    for (int row = 0; row < g.height; ++row) {
+      for (int col = 0; col < g.width; ++col) {
+        const double x = g.origin_x_m + (col + 0.5) * g.resolution_m;
+        if (g.At(col, row) != grid::kOccupancyFree) continue;
+        (x > 6.0 + g.resolution_m ? free_beyond : free_before) += 1;
+      }
+    }
+    std::printf("world '%s', %s mode: free cells before the edge %d, beyond %d\n", w.name.c_str(),
+                mode == FloorMode::kProfile ? "profile" : "calibrated", free_before, free_beyond);
+    EXPECT_EQ(free_beyond, 0);
+    EXPECT_GT(free_before, 500);  // the floor before the edge is free
   }
 }
 

@@ -2,6 +2,7 @@
 #define XHMAP_SERVICE_SERVICE_MAIN_H_
 
 #include <iostream>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,14 +43,16 @@ int ServeWithStop(int argc, char** argv, const ServiceMainSpec& spec, ReadOption
   CommandLine cli;
   DdsOptions dds;
   dds.security.enclave = spec.enclave;
-  decltype(read_options(std::declval<const config::Dictionary&>(), cli)) options{};
+  // Filled once the configuration is read (optional: GCC 12 at -O3 takes a
+  // value-initialised options struct holding vectors for uninitialised).
+  std::optional<decltype(read_options(std::declval<const config::Dictionary&>(), cli))> options;
   CLI::App app(spec.description, spec.name);
   AddServiceOptions(app, spec.default_config, spec.extra_flags, &cli);
   if (const auto status = program::ParseCommandLine(app, argc, argv)) return *status;
   try {
     const auto config = config::Dictionary::LoadFile(cli.config_path);
     if (const auto d = config.GetOptionalDictionary("dds")) dds = CreateDdsOptions(*d, dds);
-    options = read_options(config, cli);
+    options.emplace(read_options(config, cli));
     config.CheckAllKeysUsed();
     // A bad ROS_DOMAIN_ID or an unusable keystore is bad configuration too;
     // what rcl only warns about is said once here (the participant tells
@@ -68,7 +71,7 @@ int ServeWithStop(int argc, char** argv, const ServiceMainSpec& spec, ReadOption
   int status = 1;
   try {
     dds::RemoveStaleSharedMemory();  // what killed participants left in /dev/shm
-    status = run(dds, options, cli, stop);
+    status = run(dds, *options, cli, stop);
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": " << e.what() << "\n";
   }

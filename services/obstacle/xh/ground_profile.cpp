@@ -9,8 +9,9 @@
 namespace xhmap::xh {
 namespace {
 
-constexpr int kSlopeBins = 41;     // candidate slopes of a segment
-constexpr int kMaxSegments = 400;  // a bound on depth range / knot spacing
+constexpr int kSlopeBins = 41;        // candidate slopes of a segment
+constexpr double kVoteMargin = 1.15;  // votes reach this far past the slope limit
+constexpr int kMaxSegments = 400;     // a bound on depth range / knot spacing
 constexpr double kMinDepthStepM = 1e-3;
 constexpr double kMinDepthSpreadM2 = 0.05 * 0.05;  // [m^2] depth variance a slope fit needs
 constexpr int kMinNoiseSamples = 50;
@@ -158,13 +159,17 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
   // within its tolerance of it; a difference array makes each vote O(1).
   std::vector<int>& votes = slope_votes_;
   std::fill(votes.begin(), votes.end(), 0);
-  const double span = tan_up + tan_down;
+  // Votes reach a little past the limits, so that a slope at the limit
+  // is not pulled inside by the noise of the points beyond it; the fitted
+  // slope is clamped to the limits.
+  const double vote_up = tan_up * kVoteMargin, vote_down = tan_down * kVoteMargin;
+  const double span = vote_up + vote_down;
   const double bin_width = span > 0.0 ? span / (kSlopeBins - 1) : 1.0;
   // In bin units from the lowest slope, clamped to [-1, kSlopeBins] so
   // the conversions to int stay defined; bins [lo, hi] get the vote.
   const float inv_width = static_cast<float>(1.0 / bin_width);
   const float h0f = static_cast<float>(h0);
-  const float shift = static_cast<float>(tan_down / bin_width);
+  const float shift = static_cast<float>(vote_down / bin_width);
   const float top = static_cast<float>(kSlopeBins);
   for (const Sample& s : samples) {
     const float centre = (s.height_m - h0f) * s.inv_dz * inv_width + shift;
@@ -197,7 +202,7 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
   }
   if (best_first < 0) return false;
   const double best = 0.5 * (best_first + best_last);
-  slope = span > 0.0 ? -tan_down + best * bin_width : 0.0;
+  slope = span > 0.0 ? -vote_down + best * bin_width : 0.0;
   // Least squares of height and slope on the inliers of the voted slope:
   // the slope kept within the limit, the start height within the inliers'
   // mean tolerance of the knot (a kink inside the last segment leaves its
@@ -222,8 +227,12 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
     // keep the voted one.
     if (det > n * n * kMinDepthSpreadM2) slope = (n * szh - sz * sh) / det;
     slope = std::clamp(slope, -tan_down, tan_up);
-    offset = std::clamp((sh - slope * sz) / n, std::max(offset_lo, -stol / n),
-                        std::min(offset_hi, stol / n));
+    const double free_offset = (sh - slope * sz) / n;
+    offset = std::clamp(free_offset, std::max(offset_lo, -stol / n), std::min(offset_hi, stol / n));
+    // A clamped start height: the slope again, through it.
+    if (offset != free_offset && szz > 0.0) {
+      slope = std::clamp((szh - offset * sz) / szz, -tan_down, tan_up);
+    }
   }
   const float base = static_cast<float>(h0 + offset);
   const float fslope = static_cast<float>(slope);
@@ -272,7 +281,8 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   const double d_bottom = FloorDisparityAtRow(frame.band, n_rows - 1);
   if (!(d_bottom > frame.min_disparity_px)) return stats_;
   const double depth0 = fb / d_bottom;
-  const double depth_end = fb / frame.min_disparity_px + options_.knot_spacing_m;
+  const double depth_range = fb / frame.min_disparity_px;  // the farthest sampled
+  const double depth_end = depth_range + options_.knot_spacing_m;
   const int segments = std::min(
       kMaxSegments, static_cast<int>(std::ceil((depth_end - depth0) / options_.knot_spacing_m)));
   const std::size_t most = static_cast<std::size_t>((n_rows / options_.row_step + 1) *
@@ -337,10 +347,16 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
       if ((h1 - h0) / options_.knot_spacing_m < -tan_down) break;  // hidden
     }
     if (std::abs(h1) > options_.max_height_m) break;
+    // Support is judged over the part of the segment within the range (the
+    // last one reaches past the farthest disparity sampled).
+    const double in_range = std::clamp((depth_range - z0) / options_.knot_spacing_m, 0.0, 1.0);
+    const double v_end = row_of(z0 + in_range * options_.knot_spacing_m,
+                                h0 + offset + slope * in_range * options_.knot_spacing_m);
     const double rows_sampled =
-        std::min((v0 - v1) / options_.row_step, static_cast<double>(options_.rows_per_segment));
+        std::min((v0 - v_end) / options_.row_step, static_cast<double>(options_.rows_per_segment));
     const double slots = std::max(1.0, rows_sampled) * sampled_columns;
-    if (inliers < options_.min_support_pixels || inliers < options_.min_support_fraction * slots) {
+    if (inliers < in_range * options_.min_support_pixels ||
+        inliers < options_.min_support_fraction * slots) {
       break;
     }
     ++stats_.segments;
