@@ -3,6 +3,7 @@
 # Pure library: OpenCV core and plain data only.
 xhmap_add_library(NAME xhmap_xh
   SOURCES
+    depth_fold.cpp
     evidence.cpp
     floor_calibration.cpp
     floor_line_fit.cpp
@@ -46,6 +47,7 @@ xhmap_target_warnings(xhmap-calibrate)
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_xh_test
     SOURCES
+      depth_fold_test.cpp
       floor_calibration_test.cpp
       floor_line_fit_test.cpp
       floor_removal_test.cpp

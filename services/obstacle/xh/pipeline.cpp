@@ -33,6 +33,7 @@ void ValidatePipelineOptions(const PipelineOptions& o) {
   }
   ValidateOnlineGroundOptions(o.online);
   ValidateGroundProfileOptions(o.profile);
+  ValidateDepthFoldOptions(o.depth_fold);
   ValidateHeightBandOptions(o.height_band);
   ValidateEvidenceOptions(o.evidence);
   ValidateGridOptions(o.grid);
@@ -44,6 +45,7 @@ Pipeline::Pipeline(PipelineOptions options)
       stage_(options_.kernels),
       online_(options_.online),
       profile_(options_.profile),
+      folder_(options_.depth_fold),
       rasterizer_(options_.grid, options_.evidence),
       extractor_(options_.extraction, options_.evidence) {
   result_.detections.reserve(64);
@@ -141,6 +143,9 @@ const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
   result_.stats.floor_removed = params.floor_enabled;
   result_.stats.ground_estimated = estimated;
   result_.stats.floor = params.floor;
+  result_.stats.folded_pixels = options_.floor_mode == FloorMode::kProfile
+                                    ? folder_.Fold(result_.stats.floor_noise_px, result_.xh_map)
+                                    : 0;
 
   GroundProjection projection;
   projection.geometry = geometry;

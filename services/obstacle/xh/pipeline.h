@@ -1,10 +1,12 @@
 #ifndef XHMAP_XH_PIPELINE_H_
 #define XHMAP_XH_PIPELINE_H_
 
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "services/obstacle/xh/depth_fold.h"
 #include "services/obstacle/xh/floor_calibration.h"
 #include "services/obstacle/xh/ground_profile.h"
 #include "services/obstacle/xh/obstacle_extraction.h"
@@ -35,6 +37,9 @@ struct PipelineOptions {
   GroundProfileOptions profile;
   HeightBandOptions height_band;
   EvidenceOptions evidence;
+  // kProfile: fold the disparity noise's spread of each surface back into
+  // it, with the noise the profile measures.
+  DepthFoldOptions depth_fold;
   GridOptions grid;
   ExtractionOptions extraction;
   // Run the plain reference stages instead of the fused pass (slow; for
@@ -59,6 +64,7 @@ struct PipelineStats {
   int profile_segments = 0;
   double ground_seen_to_m = 0.0;
   double floor_noise_px = 0.0;
+  std::uint64_t folded_pixels = 0;  // moved by the depth fold
 };
 
 struct PipelineResult {
@@ -103,6 +109,7 @@ class Pipeline {
   FloorBand online_band_;
   GroundProfileEstimator profile_;
   FloorRows profile_rows_;
+  DepthFolder folder_;
   GridRasterizer rasterizer_;
   ObstacleExtractor extractor_;
   XhMapLayout layout_;

@@ -192,6 +192,9 @@ PipelineOptions CreatePipelineOptions(const Dictionary& d) {
   if (o.evidence.saturation_area_m2 <= o.evidence.occupied_min_area_m2) {
     throw evidence.Error("saturation_area_m2", "must be above occupied_min_area_m2");
   }
+  o.depth_fold.window_sigmas =
+      evidence.GetDouble("depth_fold_sigmas", o.depth_fold.window_sigmas, {0.0, 10.0});
+  o.depth_fold.ratio = evidence.GetDouble("depth_fold_ratio", o.depth_fold.ratio, {1e-6, 1.0});
   o.evidence.cell_values =
       evidence.GetChoice("cell_values", "trinary", {"trinary", "graded"}) == "graded"
           ? CellValues::kGraded
