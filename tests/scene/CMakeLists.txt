@@ -20,3 +20,10 @@ xhmap_add_gtest(NAME xhmap_paper_preset_test
   LIBRARIES xhmap_obstacle_frame xhmap_obstacle_options xhmap_scene_options xhmap_pictures)
 target_compile_definitions(xhmap_paper_preset_test PRIVATE
   XHMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The floor's residual roll on rendered scenes, and the pipeline on frames
+# of an oscillating roll paired with a late IMU roll.
+xhmap_add_gtest(NAME xhmap_roll_lag_scene_test
+  SOURCES roll_lag_scene_test.cpp
+  LIBRARIES xhmap_xh xhmap_scene_testing
+  TIMEOUT 300)

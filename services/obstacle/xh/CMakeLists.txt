@@ -7,6 +7,7 @@ xhmap_add_library(NAME xhmap_xh
     floor_calibration.cpp
     floor_line_fit.cpp
     floor_removal.cpp
+    floor_roll.cpp
     height_band.cpp
     obstacle_extraction.cpp
     occupancy_grid.cpp
@@ -14,6 +15,7 @@ xhmap_add_library(NAME xhmap_xh
     pipeline.cpp
     reference_xh_stage.cpp
     roll_compensation.cpp
+    roll_fusion.cpp
     row_sampler.cpp
     xh_kernels.cpp
     xh_kernels_avx2.cpp
@@ -47,6 +49,7 @@ if(BUILD_TESTING)
     SOURCES
       floor_calibration_test.cpp
       floor_line_fit_test.cpp
+      floor_roll_test.cpp
       floor_removal_test.cpp
       height_band_test.cpp
       obstacle_extraction_test.cpp

@@ -1,5 +1,7 @@
 #include "services/obstacle/xh/pipeline.h"
 
+#include "services/obstacle/xh/roll_fusion.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -28,6 +30,7 @@ void ValidatePipelineOptions(const PipelineOptions& o) {
   if (!(std::isfinite(o.calibration.roll_rad) && std::isfinite(o.calibration.pitch_rad))) {
     throw std::invalid_argument("pipeline: calibration roll and pitch must be finite");
   }
+  ValidateFloorRollOptions(o.floor_roll);
   ValidateOnlineGroundOptions(o.online);
   ValidateHeightBandOptions(o.height_band);
   ValidateEvidenceOptions(o.evidence);
@@ -39,6 +42,7 @@ Pipeline::Pipeline(PipelineOptions options)
     : options_(Validated(std::move(options))),
       stage_(options_.kernels),
       online_(options_.online),
+      floor_roll_(options_.floor_roll),
       rasterizer_(options_.grid, options_.evidence),
       extractor_(options_.extraction, options_.evidence) {
   result_.detections.reserve(64);
@@ -104,7 +108,16 @@ const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
       have_online_band_ = true;
     }
   }
-  const XhStageParams params = StageParams(disparity.size(), geometry, tilt);
+  XhStageParams params = StageParams(disparity.size(), geometry, tilt);
+  FusedRoll roll;
+  if (options_.floor_roll.enabled && options_.roll.enabled && params.floor_enabled) {
+    roll = FuseFloorRoll(floor_roll_, disparity, params, tilt.roll_rad);
+    if (roll.from_floor) {
+      params = StageParams(disparity.size(), geometry, {roll.roll_rad, tilt.pitch_rad});
+    }
+  }
+  result_.stats.roll_residual_rad = roll.residual_rad;
+  result_.stats.roll_from_floor = roll.from_floor;
   if (options_.reference_stages) {
     reference_stage_.Run(disparity, params, result_.xh_map, result_.stats.pixels);
   } else {

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "services/obstacle/xh/floor_calibration.h"
+#include "services/obstacle/xh/floor_roll.h"
 #include "services/obstacle/xh/obstacle_extraction.h"
 #include "services/obstacle/xh/occupancy_grid.h"
 #include "services/obstacle/xh/online_ground.h"
@@ -24,6 +25,9 @@ struct PipelineOptions {
   double camera_height_m = 0.6;  // [m] optical centre above the floor
   XhMapOptions xh_map;
   RollCompensationOptions roll;
+  // The residual roll measured on the floor, added to the IMU roll (with a
+  // floor band and roll compensation on).
+  FloorRollOptions floor_roll;
   FloorMode floor_mode = FloorMode::kCalibrated;
   // kCalibrated: the band and the tilt it was measured at. Its roll is the
   // roll compensation's reference in every mode (0 = level).
@@ -51,6 +55,8 @@ struct PipelineStats {
   bool floor_removed = false;          // a floor band was applied
   bool ground_estimated = false;       // kOnline: this frame gave a floor line
   FloorBand floor;                     // the band applied
+  double roll_residual_rad = 0.0;      // [rad] floor residual added to the IMU roll
+  bool roll_from_floor = false;        // the roll came from IMU + floor, not the IMU alone
 };
 
 struct PipelineResult {
@@ -91,6 +97,7 @@ class Pipeline {
   OnlineGroundEstimator online_;
   bool have_online_band_ = false;
   FloorBand online_band_;
+  FloorRollEstimator floor_roll_;
   GridRasterizer rasterizer_;
   ObstacleExtractor extractor_;
   XhMapLayout layout_;
