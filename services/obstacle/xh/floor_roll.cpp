@@ -1,6 +1,7 @@
 #include "services/obstacle/xh/floor_roll.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -8,7 +9,8 @@
 namespace xhmap::xh {
 namespace {
 
-constexpr int kIterations = 6;
+constexpr int kIterations = 4;
+constexpr int kMedianBins = 64;   // the median residual is read from a histogram
 constexpr double kTukey = 4.685;  // Tukey's constant, in robust standard deviations
 constexpr double kMadToSigma = 1.4826;
 constexpr double kMinScaleRows = 1.5;  // [rows] the weights never get narrower
@@ -18,6 +20,56 @@ constexpr double kSlopeFactor = 2.0;
 // The inliers' columns must spread over at least this fraction of the
 // width (standard deviation of u'), else the u' gradient is not measured.
 constexpr double kMinColumnSpreadFraction = 0.125;
+
+// The fit runs kLanes samples side by side in float, adding each block of
+// kBlock samples into double sums: the lanes vectorise, and float sums of
+// 64 terms lose nothing the estimate needs.
+constexpr int kLanes = 8;
+constexpr int kBlock = 64;
+constexpr int kSums = 9;  // xx xy x yy y w xd yd d, weighted
+constexpr float kFarPx = 1e6f;
+
+// Weighted sums of the normal equations of d = a x + b y + c over 'count'
+// samples (a multiple of kLanes), with the Tukey weight of each sample's
+// row residual under plane (pa, pb, pc) at scale 1 / inv_scale, and the
+// histogram of |residual| * to_bin (the last bin: beyond the scale).
+void Accumulate(const float* xs, const float* ys, const float* ds, int count, float pa, float pb,
+                float pc, float inv_b, float inv_scale, float to_bin, double* sums,
+                int* histogram) {
+  const float last_bin = static_cast<float>(kMedianBins);
+  for (int block = 0; block < count; block += kBlock) {
+    float acc[kSums][kLanes] = {};
+    const int end = std::min(block + kBlock, count);
+    for (int i = block; i < end; i += kLanes) {
+      float residual[kLanes];
+      for (int l = 0; l < kLanes; ++l) {
+        const float x = xs[i + l], y = ys[i + l], d = ds[i + l];
+        const float r = (d - (pa * x + pb * y + pc)) * inv_b;
+        residual[l] = r;
+        const float t = r * inv_scale;
+        const float q = 1.0f - t * t;
+        const float h = q > 0.0f ? q : 0.0f;
+        const float w = h * h;
+        const float wx = w * x, wy = w * y;
+        acc[0][l] += wx * x;
+        acc[1][l] += wx * y;
+        acc[2][l] += wx;
+        acc[3][l] += wy * y;
+        acc[4][l] += wy;
+        acc[5][l] += w;
+        acc[6][l] += wx * d;
+        acc[7][l] += wy * d;
+        acc[8][l] += w * d;
+      }
+      for (int l = 0; l < kLanes; ++l) {
+        ++histogram[static_cast<int>(std::min(std::abs(residual[l]) * to_bin, last_bin))];
+      }
+    }
+    for (int k = 0; k < kSums; ++k) {
+      for (int l = 0; l < kLanes; ++l) sums[k] += acc[k][l];
+    }
+  }
+}
 
 bool Valid(float d) { return d > 0.0f && std::isfinite(d); }
 bool Valid(std::uint8_t d) { return d > 0; }
@@ -94,7 +146,9 @@ void FloorRollEstimator::Collect(const cv::Mat& disparity, const FloorBand& floo
       if (vc < first_row) continue;
       const double d = static_cast<double>(raw);
       if (std::abs(vc - FloorRow(floor, d)) > window) continue;
-      samples_.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(d)});
+      xs_.push_back(static_cast<float>(x));
+      ys_.push_back(static_cast<float>(y));
+      ds_.push_back(static_cast<float>(d));
     }
   }
 }
@@ -106,10 +160,10 @@ FloorRollEstimate FloorRollEstimator::Estimate(const cv::Mat& disparity, const F
   const std::size_t grid = static_cast<std::size_t>(
       ((disparity.rows + options_.row_step - 1) / options_.row_step) *
       ((disparity.cols + options_.column_step - 1) / options_.column_step));
-  samples_.reserve(grid);
-  residuals_.reserve(grid);
-  scratch_.reserve(grid);
-  samples_.clear();
+  for (std::vector<float>* a : {&xs_, &ys_, &ds_}) {
+    a->reserve(grid + kLanes);
+    a->clear();
+  }
   if (disparity.type() == CV_32FC1) {
     Collect<float>(disparity, floor, rotation, first_row);
   } else if (disparity.type() == CV_8UC1) {
@@ -117,10 +171,15 @@ FloorRollEstimate FloorRollEstimator::Estimate(const cv::Mat& disparity, const F
   } else {
     return e;
   }
-  const int n = static_cast<int>(samples_.size());
+  const int n = static_cast<int>(ds_.size());
   e.candidates = n;
   if (n < options_.min_inliers) return e;
-  residuals_.resize(samples_.size());
+  // Padding the fit ignores: far off every plane, weight 0, no bin.
+  while (ds_.size() % kLanes != 0) {
+    xs_.push_back(0.0f);
+    ys_.push_back(0.0f);
+    ds_.push_back(kFarPx);
+  }
 
   // Seed: the band itself, d = ref + (v' - base) / increment.
   Plane p;
@@ -128,59 +187,49 @@ FloorRollEstimate FloorRollEstimator::Estimate(const cv::Mat& disparity, const F
   p.c = floor.reference_disparity_px + (rotation.cy_px - floor.base_row_px) * p.b;
   double scale = options_.window_rows;
   for (int it = 0; it < kIterations; ++it) {
-    // Row residuals of the current plane: how far a sample is above or
-    // below the plane's row for its disparity.
-    scratch_.clear();
-    for (int i = 0; i < n; ++i) {
-      const Sample& s = samples_[i];
-      const float r = static_cast<float>((s.d - (p.a * s.x + p.b * s.y + p.c)) / p.b);
-      residuals_[i] = r;
-      if (std::abs(r) < scale) scratch_.push_back(std::abs(r));
-    }
-    if (it > 0) {
-      if (scratch_.size() < 3) return e;
-      const auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(scratch_.size() / 2);
-      std::nth_element(scratch_.begin(), mid, scratch_.end());
-      scale = std::clamp(kTukey * kMadToSigma * static_cast<double>(*mid), kMinScaleRows, scale);
-    }
-    double m[3][3] = {};
-    double rhs[3] = {};
-    for (int i = 0; i < n; ++i) {
-      const double t = residuals_[i] / scale;
-      if (std::abs(t) >= 1.0) continue;
-      const double w = (1.0 - t * t) * (1.0 - t * t);
-      const Sample& s = samples_[i];
-      const double x = s.x, y = s.y, d = s.d;
-      m[0][0] += w * x * x;
-      m[0][1] += w * x * y;
-      m[0][2] += w * x;
-      m[1][1] += w * y * y;
-      m[1][2] += w * y;
-      m[2][2] += w;
-      rhs[0] += w * x * d;
-      rhs[1] += w * y * d;
-      rhs[2] += w * d;
-    }
-    m[1][0] = m[0][1];
-    m[2][0] = m[0][2];
-    m[2][1] = m[1][2];
+    // One pass per iteration: each sample's row residual under the current
+    // plane (how far it is above or below the plane's row for its
+    // disparity) gives its Tukey weight at the current scale (zero outside
+    // it) and goes into a histogram whose median is the next scale.
+    const float inv_b = static_cast<float>(1.0 / p.b);
+    const float pa = static_cast<float>(p.a), pb = static_cast<float>(p.b);
+    const float pc = static_cast<float>(p.c);
+    const float inv_scale = static_cast<float>(1.0 / scale);
+    const float to_bin = static_cast<float>(kMedianBins / scale);
+    std::array<int, kMedianBins + 1> histogram{};
+    double sums[kSums] = {};
+    Accumulate(xs_.data(), ys_.data(), ds_.data(), static_cast<int>(ds_.size()), pa, pb, pc, inv_b,
+               inv_scale, to_bin, sums, histogram.data());
+    const double sxx = sums[0], sxy = sums[1], sx = sums[2], syy = sums[3], sy = sums[4];
+    const double sw = sums[5], sxd = sums[6], syd = sums[7], sd = sums[8];
+    const double m[3][3] = {{sxx, sxy, sx}, {sxy, syy, sy}, {sx, sy, sw}};
+    const double rhs[3] = {sxd, syd, sd};
     double solution[3];
     if (!Solve3(m, rhs, solution)) return e;
     p = Plane{solution[0], solution[1], solution[2]};
     if (!(p.b > 0.0)) return e;
+    // The median |residual| of the samples inside the scale, read from the
+    // histogram (a sort would cost most of the estimate).
+    int inside = 0;
+    for (int k = 0; k < kMedianBins; ++k) inside += histogram[k];
+    if (inside < 3) return e;
+    int below = 0, bin = 0;
+    while (2 * (below + histogram[bin]) < inside) below += histogram[bin++];
+    const double fraction = (0.5 * inside - below) / std::max(1, histogram[bin]);
+    const double median = (bin + fraction) * scale / kMedianBins;
+    scale = std::clamp(kTukey * kMadToSigma * median, kMinScaleRows, scale);
   }
 
   // The inliers of the final plane and their spread.
   double sum_r2 = 0.0, sum_x = 0.0, sum_x2 = 0.0;
   int inliers = 0;
   for (int i = 0; i < n; ++i) {
-    const Sample& s = samples_[i];
-    const double r = (s.d - (p.a * s.x + p.b * s.y + p.c)) / p.b;
+    const double r = (ds_[i] - (p.a * xs_[i] + p.b * ys_[i] + p.c)) / p.b;
     if (std::abs(r) >= scale) continue;
     ++inliers;
     sum_r2 += r * r;
-    sum_x += s.x;
-    sum_x2 += static_cast<double>(s.x) * s.x;
+    sum_x += xs_[i];
+    sum_x2 += static_cast<double>(xs_[i]) * xs_[i];
   }
   e.inliers = inliers;
   if (inliers < options_.min_inliers) return e;

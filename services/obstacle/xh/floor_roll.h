@@ -15,8 +15,8 @@ namespace xhmap::xh {
 // compensation about to be applied still leaves.
 struct FloorRollOptions {
   bool enabled = true;
-  int column_step = 8;  // [px] sample every column_step-th column ...
-  int row_step = 4;     // [px] ... of every row_step-th row
+  int column_step = 16;  // [px] sample every column_step-th column ...
+  int row_step = 8;      // [px] ... of every row_step-th row
   // [rows] a sample is a floor candidate when its row is at most this far
   // from the floor line at its disparity. A residual e moves the floor at
   // the image edge by about (width / 2) tan(e) rows: 40 rows catches 7 deg
@@ -63,19 +63,16 @@ class FloorRollEstimator {
   const FloorRollOptions& options() const { return options_; }
 
  private:
-  struct Sample {
-    float x;  // u' - cx [px]
-    float y;  // v' - cy [px]
-    float d;  // [px]
-  };
   template <typename T>
   void Collect(const cv::Mat& disparity, const FloorBand& floor, const ImageRotation& rotation,
                int first_row);
 
   FloorRollOptions options_;
-  std::vector<Sample> samples_;
-  std::vector<float> residuals_;  // [rows]
-  std::vector<float> scratch_;    // for the median
+  // The samples, one array per coordinate: u' - cx, v' - cy [px] and the
+  // disparity [px], padded for the fit's lanes.
+  std::vector<float> xs_;
+  std::vector<float> ys_;
+  std::vector<float> ds_;
 };
 
 }  // namespace xhmap::xh

@@ -61,7 +61,7 @@ TEST(FloorRollTest, RecoversTheResidualOfAnExactFloor) {
     const FloorRollEstimate e = Estimate(frame, roll + e_deg * kDegree);
     ASSERT_TRUE(e.ok) << e_deg;
     EXPECT_NEAR(e.residual_rad, -e_deg * kDegree, kExactTolerance) << e_deg;
-    EXPECT_GT(e.inliers, 2000) << e_deg;
+    EXPECT_GT(e.inliers, 1000) << e_deg;
     EXPECT_LT(e.rms_rows, 0.5) << e_deg;
   }
 }
@@ -126,7 +126,7 @@ TEST(FloorRollTest, RefusesWithoutAFloor) {
   // 11 px, but their disparity does not change with the row.
   const cv::Mat wall(480, 640, CV_32FC1, cv::Scalar(11.0));
   const FloorRollEstimate w = Estimate(wall, 0.0);
-  EXPECT_GT(w.candidates, 1000);
+  EXPECT_GT(w.candidates, 300);
   EXPECT_FALSE(w.ok);
   // The same wall with the floor before it: the floor (pitch 0.1 rad, as
   // the band) is found level.
