@@ -31,6 +31,7 @@ tilt:
     pitch: {offset_deg: 5.7296, amplitude_deg: 0, frequency_hz: 0.05, phase_deg: 0}
     noise_deg: 0.05
     seed: 1
+    lag_s: 0               # a sample at t reports the tilt of t - lag_s (a lagging filter) [s]
 
   # Replay of a log in real time. Header 't,roll,pitch' (s, rad, rad) or
   # 't,ax,ay,az' (s, m/s^2); '#' lines are comments. Relative paths are taken

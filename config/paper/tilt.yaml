@@ -18,6 +18,7 @@ tilt:
     pitch: {offset_deg: 5.7296, amplitude_deg: 0, frequency_hz: 0.05, phase_deg: 0}
     noise_deg: 0.05
     seed: 1
+    lag_s: 0               # a sample at t reports the tilt of t - lag_s (a lagging filter) [s]
   mounting: {xyz_m: [0, 0, 0.6], roll_deg: 0, pitch_deg: 0, yaw_deg: 0}
   filter:
     cutoff_hz: 2.0

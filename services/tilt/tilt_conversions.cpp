@@ -1,5 +1,7 @@
 #include "services/tilt/tilt_conversions.h"
 
+#include <cmath>
+
 #include "services/common/service/diagnostics.h"
 #include "services/common/service/transforms.h"
 #include "services/tilt/core/accel_tilt.h"
@@ -21,11 +23,20 @@ void ToImuMessage(const TiltSample& sample, double stamp_s, const std::string& f
   out.orientation_covariance()[4] = sample.pitch_var_rad2;
   out.orientation_covariance()[8] = kUnknownYawVariance;
 
-  out.angular_velocity().x(0.0);
-  out.angular_velocity().y(0.0);
-  out.angular_velocity().z(0.0);
   out.angular_velocity_covariance().fill(0.0);
-  out.angular_velocity_covariance()[0] = -1.0;
+  if (sample.has_rates) {
+    // The body rates of orientation Rz(0) Ry(pitch) Rx(roll) turning at
+    // (roll rate, pitch rate, yaw rate 0): x is the roll rate itself.
+    const double c = std::cos(sample.roll_rad), s = std::sin(sample.roll_rad);
+    out.angular_velocity().x(sample.roll_rate_radps);
+    out.angular_velocity().y(c * sample.pitch_rate_radps);
+    out.angular_velocity().z(-s * sample.pitch_rate_radps);
+  } else {
+    out.angular_velocity().x(0.0);
+    out.angular_velocity().y(0.0);
+    out.angular_velocity().z(0.0);
+    out.angular_velocity_covariance()[0] = -1.0;
+  }
 
   out.linear_acceleration_covariance().fill(0.0);
   if (sample.has_accel) {

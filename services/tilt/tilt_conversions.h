@@ -15,9 +15,10 @@ constexpr double kUnknownYawVariance = 1e6;
 
 // Fills a sensor_msgs/Imu from a filtered sample: orientation from roll and
 // pitch with yaw 0, their variances on the covariance diagonal (yaw
-// unknown), no angular velocity (covariance[0] = -1, as sensor_msgs says for
-// a missing field), linear acceleration when the sample has one (else its
-// covariance[0] = -1 too).
+// unknown), the angular velocity of the roll and pitch rates when the
+// sample has them (its covariance 0: not estimated), else none (covariance[0]
+// = -1, as sensor_msgs says for a missing field), linear acceleration when
+// the sample has one (else its covariance[0] = -1 too).
 void ToImuMessage(const TiltSample& sample, double stamp_s, const std::string& frame_id,
                   sensor_msgs::msg::dds_::Imu_& out);
 

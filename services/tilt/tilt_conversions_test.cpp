@@ -1,5 +1,7 @@
 #include "services/tilt/tilt_conversions.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "services/tilt/core/accel_tilt.h"
@@ -66,6 +68,31 @@ TEST(TiltConversionsTest, CarriesAcceleration) {
   EXPECT_EQ(imu.linear_acceleration().y(), -0.2);
   EXPECT_EQ(imu.linear_acceleration().z(), 9.8);
   EXPECT_EQ(imu.linear_acceleration_covariance()[0], 0.0);
+}
+
+// With rates, angular_velocity is the body rate of the orientation: x the
+// roll rate, (y, z) the pitch rate about the rolled y axis.
+TEST(TiltConversionsTest, CarriesRatesAsAngularVelocity) {
+  TiltSample s;
+  s.roll_rad = 0.3;
+  s.pitch_rad = 0.1;
+  s.roll_rate_radps = 0.5;
+  s.pitch_rate_radps = -0.2;
+  s.has_rates = true;
+  sensor_msgs::msg::dds_::Imu_ imu;
+  ToImuMessage(s, 0.0, "base_link", imu);
+  EXPECT_EQ(imu.angular_velocity_covariance()[0], 0.0);
+  EXPECT_NEAR(imu.angular_velocity().x(), 0.5, kPrecision);
+  EXPECT_NEAR(imu.angular_velocity().y(), -0.2 * std::cos(0.3), kPrecision);
+  EXPECT_NEAR(imu.angular_velocity().z(), 0.2 * std::sin(0.3), kPrecision);
+  // The same from the orientation's derivative: q(t + h) = q(t) * exp(w h / 2).
+  const double h = 1e-6;
+  const Eigen::Quaterniond q0 = geometry::OrientationFromRollPitch(0.3, 0.1);
+  const Eigen::Quaterniond q1 = geometry::OrientationFromRollPitch(0.3 + 0.5 * h, 0.1 - 0.2 * h);
+  const Eigen::Quaterniond dq = q0.conjugate() * q1;
+  EXPECT_NEAR(2.0 * dq.x() / h, imu.angular_velocity().x(), 1e-5);
+  EXPECT_NEAR(2.0 * dq.y() / h, imu.angular_velocity().y(), 1e-5);
+  EXPECT_NEAR(2.0 * dq.z() / h, imu.angular_velocity().z(), 1e-5);
 }
 
 }  // namespace

@@ -23,11 +23,15 @@ struct SimulatedSourceOptions {
   double noise_std_rad = 0.0;                   // [rad] Gaussian noise added to each angle
   std::uint64_t seed = 1;                       // same seed and call times, same samples
   double gravity_mps2 = kStandardGravity_mps2;  // [m/s^2]
+  // [s] >= 0: a sample at t reports the angles (and rates) of t - lag_s,
+  // stamped t, as a lagging tilt filter does.
+  double lag_s = 0.0;
 };
 
 // A sensor that tilts as configured, t counted from the first Next() call.
-// Each sample carries the noisy angles and the specific force a resting
-// accelerometer with exactly those angles would read (AccelFromRollPitch).
+// Each sample carries the noisy angles, their noise-free rates and the
+// specific force a resting accelerometer with exactly those angles would
+// read (AccelFromRollPitch).
 class SimulatedTiltSource : public TiltSource {
  public:
   explicit SimulatedTiltSource(const SimulatedSourceOptions& options);
@@ -36,6 +40,8 @@ class SimulatedTiltSource : public TiltSource {
 
   // Noise-free roll and pitch at 't_s' [s] after the first call.
   geometry::RollPitch TrueTilt(double t_s) const;
+  // Their rates [rad/s] at 't_s'.
+  geometry::RollPitch TrueRates(double t_s) const;
 
  private:
   SimulatedSourceOptions options_;

@@ -32,6 +32,39 @@ TEST(SimulatedTiltSourceTest, SinusoidWithoutNoiseIsExact) {
   EXPECT_NEAR(truth.roll_rad, 6.0 * kDeg, kPrecision);
 }
 
+// A sample at t carries the angles and rates of t - lag, stamped t.
+TEST(SimulatedTiltSourceTest, LagReportsAnEarlierMomentWithItsRate) {
+  SimulatedSourceOptions o;
+  o.roll = {0.0, 5.0 * kDeg, 2.0, 0.0};
+  o.pitch = {0.1, 2.0 * kDeg, 1.0, 0.3};
+  o.lag_s = 0.05;
+  SimulatedTiltSource late(o);
+  o.lag_s = 0.0;
+  SimulatedTiltSource on_time(o);
+  const double t0 = 50.0;
+  late.Next(t0);
+  on_time.Next(t0);
+  for (const double t : {0.1, 0.33, 0.8}) {
+    const auto s = late.Next(t0 + t);
+    ASSERT_TRUE(s.has_value());
+    EXPECT_NEAR(s->stamp_s, t0 + t, kPrecision);
+    EXPECT_NEAR(s->roll_rad, on_time.TrueTilt(t - 0.05).roll_rad, kPrecision);
+    EXPECT_NEAR(s->pitch_rad, on_time.TrueTilt(t - 0.05).pitch_rad, kPrecision);
+    EXPECT_GT(std::abs(s->roll_rad - on_time.TrueTilt(t).roll_rad), 1e-3);
+    ASSERT_TRUE(s->has_rates);
+    // The rate is the angle's derivative: a central difference agrees.
+    const double h = 1e-5;
+    const double roll_rate =
+        (on_time.TrueTilt(t - 0.05 + h).roll_rad - on_time.TrueTilt(t - 0.05 - h).roll_rad) /
+        (2 * h);
+    const double pitch_rate =
+        (on_time.TrueTilt(t - 0.05 + h).pitch_rad - on_time.TrueTilt(t - 0.05 - h).pitch_rad) /
+        (2 * h);
+    EXPECT_NEAR(s->roll_rate_radps, roll_rate, 1e-6);
+    EXPECT_NEAR(s->pitch_rate_radps, pitch_rate, 1e-6);
+  }
+}
+
 TEST(SimulatedTiltSourceTest, AccelIsConsistentWithAngles) {
   SimulatedSourceOptions o;
   o.roll = {10.0 * kDeg, 20.0 * kDeg, 0.3, 0.1};

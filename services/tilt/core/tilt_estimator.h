@@ -30,7 +30,8 @@ class TiltEstimator {
   // A raw sample with has_accel is used through its specific force (rotated
   // into the body); one without, through the "up" direction its roll and
   // pitch give, rotated the same way. On kOk writes the body-frame sample to
-  // 'out' (accel_mps2 rotated but not filtered); otherwise leaves the filter
+  // 'out' (accel_mps2 rotated but not filtered, rates carried into the body
+  // unfiltered when the raw sample has them); otherwise leaves the filter
   // and 'out' untouched.
   SampleStatus Update(const TiltSample& raw, TiltSample* out);
 

@@ -74,6 +74,36 @@ TEST(TiltEstimatorTest, SensorPitchedOnLevelBody) {
   EXPECT_NEAR((out.accel_mps2 - Eigen::Vector3d(0, 0, kG)).norm(), 0.0, 1e-12 * kG);
 }
 
+// Rates pass unfiltered into the body: unchanged with the identity
+// mounting; with the sensor yawed 90 degrees the sensor's pitch rate is
+// the body's roll rate, with the opposite sign. Without rates, none.
+TEST(TiltEstimatorTest, RatesAreCarriedIntoTheBody) {
+  TiltSample raw = AngleSample(0.0, 3.0 * kDeg, 5.0 * kDeg);
+  raw.roll_rate_radps = 0.4;
+  raw.pitch_rate_radps = -0.1;
+  raw.has_rates = true;
+  TiltEstimator identity(Unfiltered(Eigen::Matrix3d::Identity()));
+  TiltSample out;
+  ASSERT_EQ(identity.Update(raw, &out), SampleStatus::kOk);
+  ASSERT_TRUE(out.has_rates);
+  EXPECT_NEAR(out.roll_rate_radps, 0.4, 1e-6);
+  EXPECT_NEAR(out.pitch_rate_radps, -0.1, 1e-6);
+
+  const Eigen::Matrix3d m = geometry::RotationFromRollPitchYaw(0.0, 0.0, 90.0 * kDeg);
+  TiltSample level = AngleSample(0.0, 0.0, 0.0);
+  level.pitch_rate_radps = 0.3;
+  level.has_rates = true;
+  TiltEstimator yawed(Unfiltered(m));
+  ASSERT_EQ(yawed.Update(level, &out), SampleStatus::kOk);
+  ASSERT_TRUE(out.has_rates);
+  EXPECT_NEAR(out.roll_rate_radps, -0.3, 1e-6);
+  EXPECT_NEAR(out.pitch_rate_radps, 0.0, 1e-6);
+
+  raw.has_rates = false;
+  ASSERT_EQ(identity.Update(raw, &out), SampleStatus::kOk);
+  EXPECT_FALSE(out.has_rates);
+}
+
 TEST(TiltEstimatorTest, SensorYawedNinetyDegreesSwapsAxes) {
   // Sensor x along body y (left): the body's roll shows up as the sensor's
   // nose going up, i.e. negative sensor pitch.

@@ -58,6 +58,7 @@ SimulatedSourceOptions ReadSimulated(const Dictionary& d) {
   }
   o.noise_std_rad = d.GetDouble("noise_deg", 0.0, {0.0, 30.0}) * geometry::kRadPerDeg;
   o.seed = static_cast<std::uint64_t>(d.GetInt("seed", 1, Range<int>::AtLeast(0)));
+  o.lag_s = d.GetDouble("lag_s", o.lag_s, {0.0, 10.0});
   return o;
 }
 

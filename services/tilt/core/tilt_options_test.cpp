@@ -60,6 +60,7 @@ TEST(TiltOptionsTest, TiltSectionOrTopLevel) {
 TEST(TiltOptionsTest, MinimalSimulatedUsesDefaults) {
   const TiltOptions o = FromString("rate_hz: 100\nsource: simulated\nsimulated: {}\n");
   EXPECT_NEAR(o.source.simulated.noise_std_rad, 0.0, kPrecision);
+  EXPECT_NEAR(o.source.simulated.lag_s, 0.0, kPrecision);
   EXPECT_NEAR(o.estimator.filter.cutoff_hz, LowPassOptions{}.cutoff_hz, kPrecision);
   EXPECT_NEAR(o.estimator.max_accel_deviation_mps2, 0.0, kPrecision);
   EXPECT_EQ(o.frame_id, "imu_link");
@@ -191,6 +192,8 @@ TEST(TiltOptionsTest, BadFilesNameTheKeyPath) {
        "tilt.yaml: simulated.noise_deg: got 'abc'"},
       {"rate_hz: 50\nsource: simulated\nsimulated: {noise_deg: -1}\n",
        "tilt.yaml: simulated.noise_deg: got -1, expected a number in [0, 30]"},
+      {"rate_hz: 50\nsource: simulated\nsimulated: {lag_s: -0.01}\n",
+       "tilt.yaml: simulated.lag_s: got -0.01, expected a number in [0, 10]"},
       {"rate_hz: 50\nsource: simulated\nsimulated: {seed: -3}\n",
        "tilt.yaml: simulated.seed: got -3, expected an integer >= 0"},
       {"rate_hz: 50\nsource: simulated\nsimulated: {seed: 1.5}\n",

@@ -20,6 +20,11 @@ struct TiltSample {
   // [m/s^2] specific force: an accelerometer at rest reads +g along "up".
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();
   bool has_accel = false;  // accel_mps2 holds a (measured or simulated) reading
+  // [rad/s] rates of roll and pitch (the angles' time derivatives) when the
+  // source measures them (a gyro, or the simulation's motion).
+  double roll_rate_radps = 0.0;
+  double pitch_rate_radps = 0.0;
+  bool has_rates = false;
   // [rad^2] variances of roll and pitch; 0 means "not estimated", as in
   // sensor_msgs/Imu. Sources leave them 0, TiltEstimator fills them in.
   double roll_var_rad2 = 0.0;
