@@ -17,6 +17,8 @@ obstacle:
   cx_px: -1                # principal point [px]; -1: the image centre
   cy_px: -1
   tilt_timeout_s: 0.5      # an IMU sample older than this is stale [s]
+  tilt_latency_s: 0.0      # how late the IMU angles are on their stamps: with a roll
+                           # rate the roll is carried to the frame time and this much on [s]
   publish_xhmap: true
   publish_tracks: true
   publish_disc_map: false  # the paper's grey-level map on rt/obstacles/disc_map (mono8)

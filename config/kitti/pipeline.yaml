@@ -16,6 +16,18 @@ roll_compensation:
   enabled: true
   deadband_rad: 0.0
 
+# The floor's residual roll (see config/pipeline.yaml). Off here: it was
+# measured on the demo camera's calibrated floor, not on KITTI's online road
+# band, and KITTI frames come with no IMU roll to correct.
+floor_roll:
+  enabled: false
+  column_step: 16            # sample every 16th column ... [px]
+  row_step: 8                # ... of every 8th row [px]
+  window_rows: 40            # floor candidates: this far from the floor line [rows]
+  min_inliers: 150           # fewer floor samples: the IMU's roll alone
+  max_rms_rows: 4.0          # a fit spread wider than this: the IMU's roll alone [rows]
+  max_residual_rad: 0.1745   # larger residuals (10 deg) are refused [rad]
+
 # The road is fitted in each frame's v-disparity (increment about h / B =
 # 3.1 rows per px).
 floor:

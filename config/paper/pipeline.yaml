@@ -24,6 +24,23 @@ roll_compensation:
   enabled: true
   deadband_rad: 0.0          # below this no rotation [rad]
 
+# The floor measures the roll the IMU gets wrong (a late or lagging IMU
+# leaves the floor rotated by the compensation): a plane fitted to sparse
+# floor pixels of the frame as it is about to be compensated gives the
+# residual roll, added to the IMU's; without a usable floor the IMU's roll
+# alone. On: with the IMU 50 ms late on a +-5 deg 2 Hz roll it takes the
+# worst frame's false obstacle cells from 527 to 0 (tests/scene/
+# roll_lag_scene_test.cpp), changes nothing with the IMU on time, and costs
+# about 60 us per 640x480 frame (benchmarks/xh/floor_roll_benchmark.cpp).
+floor_roll:
+  enabled: true
+  column_step: 16            # sample every 16th column ... [px]
+  row_step: 8                # ... of every 8th row [px]
+  window_rows: 40            # floor candidates: this far from the floor line [rows]
+  min_inliers: 150           # fewer floor samples: the IMU's roll alone
+  max_rms_rows: 4.0          # a fit spread wider than this: the IMU's roll alone [rows]
+  max_residual_rad: 0.1745   # larger residuals (10 deg) are refused [rad]
+
 # The paper's floor cancellation: a band calibrated on an empty floor,
 # its base moved with the pitch from the tilt sensor. The demo camera's
 # file holds the exact flat-floor line, valid at every disparity; fitted

@@ -42,6 +42,7 @@ FrameProcessor::FrameProcessor(const ObstacleServiceOptions& options)
       publish_disc_map_(options.publish_disc_map),
       disc_map_options_(options.disc_map),
       tilt_timeout_s_(options.tilt_timeout_s),
+      tilt_latency_s_(options.tilt_latency_s),
       calibrated_tilt_{options.pipeline.calibration.roll_rad,
                        options.pipeline.calibration.pitch_rad},
       pipeline_(options.pipeline),
@@ -56,7 +57,8 @@ FrameProcessor::FrameProcessor(const ObstacleServiceOptions& options)
 }
 
 TiltPairing FrameProcessor::PairTilt(double stamp_s) const {
-  return obstacle::PairTilt(tilt_history_, stamp_s, tilt_timeout_s_, calibrated_tilt_);
+  return obstacle::PairTilt(tilt_history_, stamp_s, tilt_timeout_s_, calibrated_tilt_,
+                            tilt_latency_s_);
 }
 
 FrameOutcome FrameProcessor::Process(const cv::Mat& disparity,
@@ -74,6 +76,8 @@ FrameOutcome FrameProcessor::Process(const cv::Mat& disparity,
     return FrameOutcome::kRefused;
   }
   roll_compensation_rad_ = result->stats.roll_compensation_rad;
+  roll_residual_rad_ = result->stats.roll_residual_rad;
+  roll_from_floor_ = result->stats.roll_from_floor;
   service::SetStamp(header_.stamp(), stamp_s);
   grid::ToOccupancyGridMessage(result->grid, header_, grid_msg_);
   if (publish_xhmap_) grid::ToXHMapMessage(result->xh_map, geometry, header_, xhmap_msg_);

@@ -44,12 +44,22 @@ class FrameProcessor {
   void AddTilt(double stamp_s, const geometry::RollPitch& tilt) {
     tilt_history_.Add(stamp_s, tilt);
   }
+  // One with the IMU's roll rate [rad/s].
+  void AddTilt(double stamp_s, const geometry::RollPitch& tilt, double roll_rate_radps) {
+    TiltHistory::Entry e;
+    e.stamp_s = stamp_s;
+    e.tilt = tilt;
+    e.has_roll_rate = true;
+    e.roll_rate_radps = roll_rate_radps;
+    tilt_history_.Add(e);
+  }
   // IMU samples held for pairing (at most TiltHistory::kCapacity).
   std::size_t tilt_samples() const { return tilt_history_.size(); }
 
   // The tilt a frame stamped 'stamp_s' is processed with: the newest IMU
-  // sample not after it if at most tilt_timeout_s older, else the tilt the
-  // floor was calibrated at.
+  // sample not after it if at most tilt_timeout_s older (its roll carried
+  // to the frame time with its rate and tilt_latency_s when it has one),
+  // else the tilt the floor was calibrated at.
   TiltPairing PairTilt(double stamp_s) const;
 
   // Runs one frame ('disparity' as ViewDisparity gives it). The XH-map,
@@ -69,6 +79,10 @@ class FrameProcessor {
   const TiltPairing& tilt() const { return tilt_; }
   // Roll rotation the pipeline applied [rad] (measured minus calibrated).
   double roll_compensation_rad() const { return roll_compensation_rad_; }
+  // The floor's residual roll the pipeline added to the IMU roll [rad], and
+  // whether it did (else the roll was the IMU's alone).
+  double roll_residual_rad() const { return roll_residual_rad_; }
+  bool roll_from_floor() const { return roll_from_floor_; }
   const tracking::FrameResult& tracker_result() const { return tracker_result_; }
   // The pipeline and its result of the last published frame (for pictures).
   const xh::Pipeline& pipeline() const { return pipeline_; }
@@ -96,6 +110,7 @@ class FrameProcessor {
   bool publish_disc_map_;
   pictures::DiscMapOptions disc_map_options_;
   double tilt_timeout_s_;
+  double tilt_latency_s_;
   geometry::RollPitch calibrated_tilt_;
   xh::Pipeline pipeline_;
   tracking::Tracker tracker_;
@@ -111,6 +126,8 @@ class FrameProcessor {
 
   TiltPairing tilt_;
   double roll_compensation_rad_ = 0.0;
+  double roll_residual_rad_ = 0.0;
+  bool roll_from_floor_ = false;
   tracking::FrameResult tracker_result_;
   std::string refusal_;
   std::uint64_t frames_ = 0;

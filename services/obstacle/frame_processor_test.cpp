@@ -201,7 +201,7 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
   constexpr int kCountedFrames = 50;
   long allocations = 0;
   int published = 0, live = 0, stale = 0, max_tracks = 0;
-  double max_roll_compensation_rad = 0.0;
+  double max_roll_residual_rad = 0.0;
   {
     CountAllocations counter;
     for (int i = 0; i < kCountedFrames; ++i) {
@@ -209,8 +209,8 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
       (processor.tilt().live ? live : stale) += 1;
       const int tracks = static_cast<int>(processor.tracks_message().obstacles().size());
       max_tracks = tracks > max_tracks ? tracks : max_tracks;
-      const double r = std::abs(processor.roll_compensation_rad());
-      max_roll_compensation_rad = r > max_roll_compensation_rad ? r : max_roll_compensation_rad;
+      const double r = std::abs(processor.roll_residual_rad());
+      max_roll_residual_rad = r > max_roll_residual_rad ? r : max_roll_residual_rad;
     }
     allocations = counter.count();
   }
@@ -221,7 +221,8 @@ TEST(FrameProcessorTest, NoAllocationPerFrameAfterWarmUp) {
   EXPECT_EQ(published, kCountedFrames);
   EXPECT_EQ(stale, 11);
   EXPECT_EQ(live, kCountedFrames - 11);
-  EXPECT_GT(max_roll_compensation_rad, 0.5 * kDegree) << "rolled frames were compensated";
+  // The frames are level: the floor took the IMU's swing back.
+  EXPECT_GT(max_roll_residual_rad, 0.5 * kDegree) << "the floor measured the roll";
   EXPECT_EQ(max_tracks, 2);
   const auto& tracks = processor.tracks_message();
   ASSERT_EQ(tracks.obstacles().size(), 2u);
@@ -265,7 +266,19 @@ TEST(FrameProcessorTest, FillsTheMessagesOfTheFrame) {
   // against a level calibration.
   EXPECT_TRUE(processor.tilt().live);
   EXPECT_NEAR(processor.tilt().age_s, 0.3, 1e-6);
-  EXPECT_NEAR(processor.roll_compensation_rad(), 2.0 * kDegree, kPrecision);
+  // The frame itself is level: its floor takes the 2 degrees back.
+  EXPECT_TRUE(processor.roll_from_floor());
+  EXPECT_NEAR(processor.roll_residual_rad(), -2.0 * kDegree, 0.1 * kDegree);
+  EXPECT_NEAR(processor.roll_compensation_rad(), 0.0, 0.1 * kDegree);
+  // Without floor roll the IMU's roll is compensated as it is.
+  ObstacleServiceOptions imu_only = Options();
+  imu_only.pipeline.floor_roll.enabled = false;
+  FrameProcessor imu(imu_only);
+  imu.AddTilt(99.95, geometry::RollPitch{2.0 * kDegree, kPitchRad});
+  ASSERT_EQ(imu.Process(disparity, Geometry(), 100.25), FrameOutcome::kPublished);
+  EXPECT_FALSE(imu.roll_from_floor());
+  EXPECT_EQ(imu.roll_residual_rad(), 0.0);
+  EXPECT_NEAR(imu.roll_compensation_rad(), 2.0 * kDegree, kPrecision);
   EXPECT_EQ(processor.frames(), 1u);
   EXPECT_EQ(processor.stale_tilt_frames(), 0u);
   // One detection, not yet a confirmed track.

@@ -106,6 +106,14 @@ BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, geometry::RollPit
   return BadSample::kNone;
 }
 
+bool RollRateFromImu(const sensor_msgs::msg::dds_::Imu_& msg, double& roll_rate_radps) {
+  if (msg.angular_velocity_covariance()[0] == -1.0) return false;
+  const double rate = msg.angular_velocity().x();
+  if (!std::isfinite(rate)) return false;
+  roll_rate_radps = rate;
+  return true;
+}
+
 namespace {
 
 // Row-major 3x3 from an x-y 2x2 block; z variance -1 (unknown).

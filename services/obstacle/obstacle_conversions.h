@@ -58,6 +58,12 @@ bool DropBelowMinDisparity(float min_disparity, double lowest_counted_px, cv::Ma
 // Roll and pitch of an Imu orientation (yaw ignored).
 BadSample TiltFromImu(const sensor_msgs::msg::dds_::Imu_& msg, geometry::RollPitch& tilt);
 
+// The roll rate [rad/s] of an Imu: angular_velocity.x, the body rate about
+// x, which for an orientation of roll and pitch with yaw fixed is the roll
+// rate. False when the message has none (angular_velocity_covariance[0] =
+// -1, the sensor_msgs convention) or it is not finite.
+bool RollRateFromImu(const sensor_msgs::msg::dds_::Imu_& msg, double& roll_rate_radps);
+
 // Seconds of a header stamp; kTimestamp when it is not a valid time.
 template <typename Time>
 BadSample StampSeconds(const Time& stamp, double& seconds) {

@@ -105,6 +105,23 @@ TEST(ViewDisparityTest, RefusesEachKindOfBadSample) {
   EXPECT_EQ(ViewDisparity(m, -1, -1, view, g), BadSample::kTimestamp);
 }
 
+// angular_velocity.x is the roll rate unless covariance[0] is -1 (none).
+TEST(TiltFromImuTest, RollRateWhenTheMessageHasOne) {
+  sensor_msgs::msg::dds_::Imu_ imu;
+  imu.angular_velocity().x(0.25);
+  imu.angular_velocity_covariance()[0] = 0.0;
+  double rate = 0.0;
+  ASSERT_TRUE(RollRateFromImu(imu, rate));
+  EXPECT_EQ(rate, 0.25);
+  imu.angular_velocity_covariance()[0] = -1.0;
+  rate = 7.0;
+  EXPECT_FALSE(RollRateFromImu(imu, rate));
+  EXPECT_EQ(rate, 7.0);
+  imu.angular_velocity_covariance()[0] = 0.0;
+  imu.angular_velocity().x(std::nan(""));
+  EXPECT_FALSE(RollRateFromImu(imu, rate));
+}
+
 TEST(TiltFromImuTest, ReadsRollPitchAndRefusesBadQuaternions) {
   sensor_msgs::msg::dds_::Imu_ imu;
   // 0.1 rad roll about x.

@@ -107,7 +107,12 @@ void ObstacleNode::DrainImu() {
       CountBad(bad, "imu");
       continue;
     }
-    processor_.AddTilt(stamp, tilt);
+    double roll_rate = 0.0;
+    if (RollRateFromImu(imu_, roll_rate)) {
+      processor_.AddTilt(stamp, tilt, roll_rate);
+    } else {
+      processor_.AddTilt(stamp, tilt);
+    }
   }
   CountDropped(inputs_->imu, "imu", imu_drops_);
 }
@@ -294,6 +299,9 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   s.Add("roll_deg", geometry::DegreesFromRadians(tilt.tilt.roll_rad));
   s.Add("pitch_deg", geometry::DegreesFromRadians(tilt.tilt.pitch_rad));
   s.Add("roll_compensation_deg", geometry::DegreesFromRadians(processor_.roll_compensation_rad()));
+  // The floor's share of that roll, and where the roll came from.
+  s.Add("roll_residual_deg", geometry::DegreesFromRadians(processor_.roll_residual_rad()));
+  s.Add("roll_source", processor_.roll_from_floor() ? "floor" : "imu");
   s.Add("stale_tilt_frames", processor_.stale_tilt_frames());
   std::uint64_t bad_total = 0;
   for (int k = 1; k < static_cast<int>(BadSample::kCount); ++k) {

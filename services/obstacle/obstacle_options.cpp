@@ -28,6 +28,7 @@ ObstacleServiceOptions CreateObstacleServiceOptions(const config::Dictionary& d,
   o.cx_px = d.GetDouble("cx_px", o.cx_px, {-1.0, 1e5});
   o.cy_px = d.GetDouble("cy_px", o.cy_px, {-1.0, 1e5});
   o.tilt_timeout_s = d.GetDouble("tilt_timeout_s", o.tilt_timeout_s, {0.001, 60.0});
+  o.tilt_latency_s = d.GetDouble("tilt_latency_s", o.tilt_latency_s, {0.0, 1.0});
   o.publish_xhmap = d.GetBool("publish_xhmap", o.publish_xhmap);
   o.publish_tracks = d.GetBool("publish_tracks", o.publish_tracks);
   o.publish_disc_map = d.GetBool("publish_disc_map", o.publish_disc_map);

@@ -31,6 +31,10 @@ struct ObstacleServiceOptions {
   // [s] an IMU sample older than this (relative to the frame) is stale: the
   // pipeline then runs on the calibrated tilt and diagnostics say so.
   double tilt_timeout_s = 0.5;
+  // [s] how late the IMU's angles are on their stamps (a lagging tilt
+  // filter). A sample with a roll rate is carried to the frame time and
+  // this much further; without a rate it does nothing.
+  double tilt_latency_s = 0.0;
   bool publish_xhmap = true;
   bool publish_tracks = true;
   // The paper's grey-level obstacle map as a mono8 image (see disc_map.h).

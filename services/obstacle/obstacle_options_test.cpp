@@ -53,6 +53,21 @@ TEST(ObstacleOptionsTest, GridFrameIsBaseLinkOrAValidFrameId) {
             std::string::npos);
 }
 
+// The IMU's known lag: 0 by default, [0, 1] s.
+TEST(ObstacleOptionsTest, TiltLatencyIsZeroByDefaultAndBounded) {
+  EXPECT_EQ(Load("").tilt_latency_s, 0.0);
+  EXPECT_DOUBLE_EQ(Load("", "tilt_latency_s: 0.05\n").tilt_latency_s, 0.05);
+  EXPECT_DOUBLE_EQ(Load("", "tilt_latency_s: 1.0\n").tilt_latency_s, 1.0);
+  EXPECT_NE(ErrorOf<config::ConfigError>([] {
+              Load("", "tilt_latency_s: -0.01\n");
+            }).find("tilt_latency_s: got -0.01"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf<config::ConfigError>([] {
+              Load("", "tilt_latency_s: 1.01\n");
+            }).find("tilt_latency_s: got 1.01"),
+            std::string::npos);
+}
+
 TEST(ObstacleOptionsTest, DiscMapIsOffByDefaultAndChecked) {
   EXPECT_FALSE(Load("").publish_disc_map);
   const ObstacleServiceOptions o =

@@ -3,6 +3,14 @@
 namespace xhmap::obstacle {
 
 void TiltHistory::Add(double stamp_s, const geometry::RollPitch& tilt) {
+  Entry e;
+  e.stamp_s = stamp_s;
+  e.tilt = tilt;
+  Add(e);
+}
+
+void TiltHistory::Add(const Entry& entry) {
+  const double stamp_s = entry.stamp_s;
   if (size_ == kCapacity) {  // drop the oldest
     begin_ = (begin_ + 1) % kCapacity;
     --size_;
@@ -13,33 +21,43 @@ void TiltHistory::Add(double stamp_s, const geometry::RollPitch& tilt) {
     Get(i) = Get(i - 1);
     --i;
   }
-  Get(i) = Entry{stamp_s, tilt};
+  Get(i) = entry;
   ++size_;
 }
 
-bool TiltHistory::At(double time_s, geometry::RollPitch& tilt, double& stamp_s) const {
+bool TiltHistory::At(double time_s, Entry& entry) const {
   for (std::size_t i = size_; i > 0; --i) {
     const Entry& e = Get(i - 1);
     if (e.stamp_s <= time_s) {
-      tilt = e.tilt;
-      stamp_s = e.stamp_s;
+      entry = e;
       return true;
     }
   }
   return false;
 }
 
+bool TiltHistory::At(double time_s, geometry::RollPitch& tilt, double& stamp_s) const {
+  Entry e;
+  if (!At(time_s, e)) return false;
+  tilt = e.tilt;
+  stamp_s = e.stamp_s;
+  return true;
+}
+
 TiltPairing PairTilt(const TiltHistory& history, double time_s, double timeout_s,
-                     const geometry::RollPitch& fallback) {
+                     const geometry::RollPitch& fallback, double latency_s) {
   TiltPairing p;
   p.tilt = fallback;
-  geometry::RollPitch measured;
-  double stamp = 0.0;
-  if (!history.At(time_s, measured, stamp)) return p;
-  p.age_s = time_s - stamp;
+  TiltHistory::Entry e;
+  if (!history.At(time_s, e)) return p;
+  p.age_s = time_s - e.stamp_s;
   if (p.age_s <= timeout_s) {
-    p.tilt = measured;
+    p.tilt = e.tilt;
     p.live = true;
+    if (e.has_roll_rate) {
+      p.tilt.roll_rad += e.roll_rate_radps * (p.age_s + latency_s);
+      p.predicted = true;
+    }
   }
   return p;
 }

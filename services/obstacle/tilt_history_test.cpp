@@ -1,5 +1,8 @@
 #include "services/obstacle/tilt_history.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <initializer_list>
 
 #include <gtest/gtest.h>
@@ -86,6 +89,68 @@ TEST(PairTiltTest, NoSampleAtOrBeforeTheFrame) {
   EXPECT_FALSE(later.live);
   EXPECT_EQ(later.age_s, -1.0);
   EXPECT_EQ(later.tilt.pitch_rad, 0.02);
+}
+
+TiltHistory::Entry WithRate(double stamp_s, double roll_rad, double rate_radps) {
+  TiltHistory::Entry e;
+  e.stamp_s = stamp_s;
+  e.tilt = Roll(roll_rad);
+  e.has_roll_rate = true;
+  e.roll_rate_radps = rate_radps;
+  return e;
+}
+
+// roll + rate * (age + latency) with a rate; the roll as it is without one.
+TEST(PairTiltTest, TheRollRatePredictsTheRollAtTheFrameTime) {
+  TiltHistory h;
+  h.Add(WithRate(1.0, 0.1, 0.5));
+  const TiltPairing now = PairTilt(h, 1.02, 0.5, Roll(0.0));
+  EXPECT_TRUE(now.predicted);
+  EXPECT_NEAR(now.tilt.roll_rad, 0.1 + 0.5 * 0.02, 1e-12);
+  const TiltPairing late = PairTilt(h, 1.02, 0.5, Roll(0.0), 0.05);
+  EXPECT_NEAR(late.tilt.roll_rad, 0.1 + 0.5 * 0.07, 1e-12);
+  // A stale sample predicts nothing: the fallback.
+  const TiltPairing stale = PairTilt(h, 2.0, 0.5, Roll(0.3), 0.05);
+  EXPECT_FALSE(stale.predicted);
+  EXPECT_DOUBLE_EQ(stale.tilt.roll_rad, 0.3);
+  TiltHistory no_rate;
+  no_rate.Add(1.0, Roll(0.1));
+  const TiltPairing plain = PairTilt(no_rate, 1.02, 0.5, Roll(0.0), 0.05);
+  EXPECT_FALSE(plain.predicted);
+  EXPECT_DOUBLE_EQ(plain.tilt.roll_rad, 0.1);
+}
+
+// An IMU 50 ms late on a +-5 deg 2 Hz roll, sampled at 100 Hz: with its
+// latency known the predicted roll is far nearer the truth than the
+// sample's.
+TEST(PairTiltTest, AKnownLatencyTakesMostOfTheLagAway) {
+  constexpr double kTwoPi = 6.28318530717958647692;
+  constexpr double kDegree = 3.14159265358979 / 180.0;
+  const double a = 5.0 * kDegree, w = kTwoPi * 2.0, lag = 0.05;
+  TiltHistory h;
+  for (int i = 0; i < 200; ++i) {
+    const double s = 0.01 * i;
+    h.Add(WithRate(s, a * std::sin(w * (s - lag)), a * w * std::cos(w * (s - lag))));
+  }
+  double worst_plain = 0.0, worst_predicted = 0.0, worst_no_latency = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const double t = 1.0 + 0.0137 * k;
+    const double truth = a * std::sin(w * t);
+    TiltHistory::Entry e;
+    ASSERT_TRUE(h.At(t, e));
+    worst_plain = std::max(worst_plain, std::abs(e.tilt.roll_rad - truth));
+    worst_no_latency =
+        std::max(worst_no_latency, std::abs(PairTilt(h, t, 0.5, Roll(0.0)).tilt.roll_rad - truth));
+    worst_predicted = std::max(worst_predicted,
+                               std::abs(PairTilt(h, t, 0.5, Roll(0.0), lag).tilt.roll_rad - truth));
+  }
+  EXPECT_GT(worst_plain, 2.5 * kDegree);
+  EXPECT_LT(worst_no_latency, worst_plain);
+  EXPECT_LT(worst_predicted, 0.5 * worst_plain);
+  std::printf(
+      "IMU 50 ms late, +-5 deg 2 Hz: worst roll error %.2f deg as sampled, %.2f deg "
+      "predicted to the frame time, %.2f deg with latency_s = 0.05\n",
+      worst_plain / kDegree, worst_no_latency / kDegree, worst_predicted / kDegree);
 }
 
 }  // namespace

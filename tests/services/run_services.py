@@ -16,8 +16,8 @@ xhmap_service_probe and checks one scenario:
               grids and diagnostics keep flowing; only the killed process's
               shared-memory files may remain, and they are removed
   tilt_kill_rolled
-              tilt_kill with the camera rolled 4 degrees: compensation stops
-              with the tilt (the floor shows as obstacles) and resumes with it
+              tilt_kill with the camera rolled 4 degrees: the IMU's roll stops
+              with the tilt, the floor's roll keeps the floor off the grid
   restart     restart the obstacle service, stop the camera, and a probe that
               joins afterwards still receives the last grid (transient local)
   cyclone     a Cyclone DDS reader receives the live grid

@@ -124,6 +124,17 @@ PipelineOptions CreatePipelineOptions(const Dictionary& d) {
     o.roll.deadband_rad = roll->GetDouble("deadband_rad", o.roll.deadband_rad, {0.0, 0.5});
   }
 
+  if (const auto f = d.GetOptionalDictionary("floor_roll")) {
+    FloorRollOptions& r = o.floor_roll;
+    r.enabled = f->GetBool("enabled", r.enabled);
+    r.column_step = f->GetInt("column_step", r.column_step, {1, 64});
+    r.row_step = f->GetInt("row_step", r.row_step, {1, 64});
+    r.window_rows = f->GetDouble("window_rows", r.window_rows, {1.0, 1000.0});
+    r.min_inliers = f->GetInt("min_inliers", r.min_inliers, Range<int>::AtLeast(3));
+    r.max_rms_rows = f->GetDouble("max_rms_rows", r.max_rms_rows, {0.01, 100.0});
+    r.max_residual_rad = f->GetDouble("max_residual_rad", r.max_residual_rad, {0.001, 0.45});
+  }
+
   const Dictionary floor = d.GetDictionary("floor");
   const std::string mode = floor.GetChoice("mode", {"calibrated", "online", "none"});
   o.floor_mode = mode == "calibrated" ? FloorMode::kCalibrated

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -54,7 +55,36 @@ TEST(XhOptionsTest, ShippedPipelineLoads) {
   EXPECT_NEAR(o.grid.origin_y_m, -4.0, kPrecision);
   EXPECT_NEAR(o.evidence.occupied_min_area_m2, 0.004, kPrecision);
   EXPECT_EQ(o.evidence.cell_values, CellValues::kTrinary);
+  EXPECT_TRUE(o.floor_roll.enabled);
+  EXPECT_EQ(o.floor_roll.column_step, 16);
+  EXPECT_EQ(o.floor_roll.row_step, 8);
+  EXPECT_NEAR(o.floor_roll.window_rows, 40.0, kPrecision);
+  EXPECT_EQ(o.floor_roll.min_inliers, 150);
+  EXPECT_NEAR(o.floor_roll.max_rms_rows, 4.0, kPrecision);
+  EXPECT_NEAR(o.floor_roll.max_residual_rad, 0.1745, kPrecision);
   EXPECT_NO_THROW(Pipeline{o});
+}
+
+// The floor_roll keys are read, and bad values name their key.
+TEST(XhOptionsTest, FloorRollKeys) {
+  const PipelineOptions off = FromText(
+      PipelineWith("  enabled: true\n  column_step: 16", "  enabled: false\n  column_step: 4"));
+  EXPECT_FALSE(off.floor_roll.enabled);
+  EXPECT_EQ(off.floor_roll.column_step, 4);
+  for (const auto& [from, to, key] :
+       {std::tuple{"column_step: 16", "column_step: 0", "floor_roll.column_step"},
+        std::tuple{"row_step: 8", "row_step: 65", "floor_roll.row_step"},
+        std::tuple{"window_rows: 40", "window_rows: 0.5", "floor_roll.window_rows"},
+        std::tuple{"min_inliers: 150", "min_inliers: 2", "floor_roll.min_inliers"},
+        std::tuple{"max_rms_rows: 4.0", "max_rms_rows: abc", "floor_roll.max_rms_rows"},
+        std::tuple{"max_residual_rad: 0.1745", "max_residual_rad: 0.5",
+                   "floor_roll.max_residual_rad"},
+        std::tuple{"max_residual_rad: 0.1745", "max_residual_rad: 0.1745\n  extra: 1",
+                   "floor_roll.extra: unknown key"}}) {
+    EXPECT_NE(ErrorOf<ConfigError>([&] { FromText(PipelineWith(from, to)); }).find(key),
+              std::string::npos)
+        << to;
+  }
 }
 
 TEST(XhOptionsTest, CellValuesChoice) {

@@ -17,10 +17,14 @@ CALIBRATED_PITCH_DEG = math.degrees(0.1)
 
 def check_applied_tilt(run, line, roll_deg, pitch_deg, tolerance_deg, what):
     """The tilt the obstacle service's DIAG 'line' says it applied, and the
-    roll compensation that gave (roll minus the calibrated roll)."""
+    roll compensation that gave (roll minus the calibrated roll) before the
+    floor's residual roll was added."""
     diag = probe.parse_line(line) if line else None
-    keys = ("roll_deg", "pitch_deg", "roll_compensation_deg")
+    keys = ("roll_deg", "pitch_deg", "roll_compensation_deg", "roll_residual_deg")
     got = [diag.number(k) if diag else math.nan for k in keys]
+    # roll_compensation_deg is 0 when the rotation moves no pixel (then
+    # nothing of the residual was applied either).
+    got = got[:2] + [got[2] - got[3] if got[2] != 0.0 else 0.0]
     want = [roll_deg, pitch_deg, roll_deg - CALIBRATED_ROLL_DEG]
     run.check(all(abs(g - w) <= tolerance_deg for g, w in zip(got, want)),
               "%s: roll %.3f, pitch %.3f, roll compensation %.3f deg (expected %.3f, %.3f, %.3f)"
@@ -35,8 +39,8 @@ def outside_median(lines):
 def scenario_tilt_kill(run, rolled):
     """SIGKILL the tilt service mid-run and restart it. Level camera: the
     grids stay right on the calibrated tilt. Camera rolled 4 degrees: the
-    roll compensation stops with the tilt (false floor obstacles appear) and
-    resumes with it. Past the killed participant's lease grids and
+    IMU's roll stops with the tilt and the floor's roll keeps the rolled
+    floor off the grid until it resumes. Past the killed participant's lease grids and
     diagnostics keep flowing; only the killed process's shared-memory files
     may remain, and they are removed."""
     tilt_config = "tilt_rolled.yaml" if rolled else "tilt.yaml"
@@ -73,10 +77,20 @@ def scenario_tilt_kill(run, rolled):
         time.sleep(6)
         check_grids_flow(run, probe.grids(watch.lines(mark_stale)), 6,
                          "the obstacle service keeps publishing")
+        # Without the IMU the floor still measures the roll (floor_roll in
+        # config/pipeline.yaml): compensated from the floor alone, the rolled
+        # floor does not show as obstacles.
+        line = last_matching(watch.lines(mark_stale), STALE_TILT)
+        diag = probe.parse_line(line) if line else None
+        floor_deg = diag.number("roll_compensation_deg") if diag else math.nan
+        source = diag.values.get("roll_source") if diag else None
+        run.check(abs(floor_deg - expected_deg) <= 0.3 and source == "floor",
+                  "the floor gives the roll: %.3f deg compensated (expected %.3f), source %s"
+                  % (floor_deg, expected_deg, source))
         stale_outside = outside_median(watch.lines(mark_stale))
-        run.check(stale_outside >= live_outside + 50,
-                  "uncompensated, the rolled floor shows as obstacles: median %s cells outside "
-                  "the obstacles against %s with live tilt" % (stale_outside, live_outside))
+        run.check(stale_outside <= live_outside + 10,
+                  "so the rolled floor shows no obstacles: median %s cells outside the "
+                  "obstacles against %s with live tilt" % (stale_outside, live_outside))
     else:
         run.check(run.wait_good_grids(watch, 5, 20, mark_stale),
                   "grids go on without tilt and still mark the obstacles and the floor")
