@@ -153,6 +153,33 @@ TEST(FloorRollTest, RefusesANarrowFloor) {
   EXPECT_GT(strip(260).inliers, FloorRollOptions{}.min_inliers);
 }
 
+// A plane whose disparity changes with the row at 'factor' times the
+// band's rate, crossing the band at row 360: a ramp, or a floor at another
+// height. Outside [1/2, 2] times the band's rate it is no floor.
+cv::Mat Ramp(double factor) {
+  const FloorBand band = DemoFloorBand();
+  cv::Mat f(480, 640, CV_32FC1);
+  const double d0 = FloorDisparityAtRow(band, 360.0);
+  for (int v = 0; v < f.rows; ++v) {
+    const double d = d0 + factor * (v - 360.0) / band.increment_rows_per_px;
+    f.row(v).setTo(d > 0.5 ? d : 0.0);
+  }
+  return f;
+}
+
+TEST(FloorRollTest, RefusesASlopeUnlikeTheFloor) {
+  for (const double factor : {0.55, 1.8}) {
+    const FloorRollEstimate e = Estimate(Ramp(factor), 0.0);
+    EXPECT_TRUE(e.ok) << factor;
+    EXPECT_NEAR(e.residual_rad, 0.0, kExactTolerance) << factor;
+  }
+  for (const double factor : {0.45, 2.2}) {
+    const FloorRollEstimate e = Estimate(Ramp(factor), 0.0);
+    EXPECT_FALSE(e.ok) << factor;
+    EXPECT_GT(e.inliers, FloorRollOptions{}.min_inliers) << factor;
+  }
+}
+
 TEST(FloorRollTest, MinInliersIsPinned) {
   const cv::Mat frame = RolledFloor(0.0);
   const FloorRollEstimate e = Estimate(frame, 1.0 * kDegree);
@@ -167,9 +194,9 @@ TEST(FloorRollTest, MinInliersIsPinned) {
 TEST(FloorRollTest, MaxResidualIsPinned) {
   const cv::Mat frame = RolledFloor(0.0);
   FloorRollOptions o;
-  o.max_residual_rad = 5.1 * kDegree;
+  o.max_residual_rad = 5.01 * kDegree;
   EXPECT_TRUE(Estimate(frame, 5.0 * kDegree, o).ok);
-  o.max_residual_rad = 4.9 * kDegree;
+  o.max_residual_rad = 4.99 * kDegree;
   EXPECT_FALSE(Estimate(frame, 5.0 * kDegree, o).ok);
 }
 
