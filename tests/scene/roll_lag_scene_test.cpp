@@ -138,6 +138,22 @@ TEST_F(FloorRollSceneTest, RefusesWithoutAVisibleFloor) {
   EXPECT_FALSE(e.ok) << e.inliers << " inliers, rms " << e.rms_rows;
 }
 
+// Through the pipeline: without a visible floor the IMU's roll is used as
+// it is.
+TEST_F(FloorRollSceneTest, WithoutAFloorThePipelineKeepsTheImuRoll) {
+  scene::SceneOptions o = Scene(2.0 * kDegree, 0.25, 0.05);
+  o.boxes = {MakeBox(1.0, 0.0, 0.5, 10.0, 5.0)};
+  PipelineOptions options;
+  options.camera_height_m = kHeightM;
+  options.calibration = *calibration_;
+  Pipeline pipeline(options);
+  const PipelineResult& r = pipeline.Process(scene::Scene(o).Render(0.0).disparity, DemoGeometry(),
+                                             geometry::RollPitch{3.0 * kDegree, kPitch});
+  EXPECT_FALSE(r.stats.roll_from_floor);
+  EXPECT_EQ(r.stats.roll_residual_rad, 0.0);
+  EXPECT_DOUBLE_EQ(r.stats.roll_compensation_rad, 3.0 * kDegree);
+}
+
 struct LagCase {
   std::string name;
   double amplitude_deg;
@@ -148,6 +164,7 @@ struct LagCase {
 struct LagFigures {
   int worst_false_cells = 0;  // in one frame
   long total_false_cells = 0;
+  int box_frames = 0;    // obstacles in view summed over the frames
   int missed_boxes = 0;  // box-frames without a detection
   int floor_frames = 0;  // frames whose roll came from the floor
   double worst_roll_error_deg = 0.0;
@@ -175,6 +192,7 @@ LagFigures RunLag(const LagCase& c, const FloorCalibration& calibration, bool fl
     const int false_cells = FalseCells(r, frame.obstacles);
     f.worst_false_cells = std::max(f.worst_false_cells, false_cells);
     f.total_false_cells += false_cells;
+    f.box_frames += static_cast<int>(frame.obstacles.size());
     f.missed_boxes += static_cast<int>(frame.obstacles.size()) - Found(r, frame.obstacles);
     f.floor_frames += r.stats.roll_from_floor;
     const double used = roll_at(t - c.lag_s) + r.stats.roll_residual_rad;
@@ -206,11 +224,11 @@ TEST_P(RollLagSceneTest, FloorRollRemovesTheFalseObstacles) {
   const LagFigures on = RunLag(c, *calibration_, true);
   std::printf(
       "roll lag '%s': false cells (worst frame / all %d frames) floor roll off %d / %ld, on %d / "
-      "%ld; missed box-frames off %d, on %d; roll from the floor in %d frames; worst roll error "
-      "off %.2f deg, on %.2f deg\n",
+      "%ld; boxes found (box-frames) off %d, on %d of %d; roll from the floor in %d frames; "
+      "worst roll error off %.2f deg, on %.2f deg\n",
       c.name.c_str(), kFrames, off.worst_false_cells, off.total_false_cells, on.worst_false_cells,
-      on.total_false_cells, off.missed_boxes, on.missed_boxes, on.floor_frames,
-      off.worst_roll_error_deg, on.worst_roll_error_deg);
+      on.total_false_cells, off.box_frames - off.missed_boxes, on.box_frames - on.missed_boxes,
+      on.box_frames, on.floor_frames, off.worst_roll_error_deg, on.worst_roll_error_deg);
   const int grid_cells = GridOptions{}.width_cells * GridOptions{}.height_cells;
   EXPECT_EQ(on.missed_boxes, 0);
   EXPECT_EQ(on.floor_frames, kFrames);
