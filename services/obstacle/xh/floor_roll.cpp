@@ -21,9 +21,9 @@ constexpr double kSlopeFactor = 2.0;
 // width (standard deviation of u'), else the u' gradient is not measured.
 constexpr double kMinColumnSpreadFraction = 0.125;
 
-// The fit runs kLanes samples side by side in float, adding each block of
-// kBlock samples into double sums: the lanes vectorise, and float sums of
-// 64 terms lose nothing the estimate needs.
+// The fit keeps kLanes independent float sums side by side (no one chain
+// of additions to wait on) and adds each block of kBlock samples into
+// double sums: float sums of 64 terms lose nothing the estimate needs.
 constexpr int kLanes = 8;
 constexpr int kBlock = 64;
 constexpr int kSums = 9;  // xx xy x yy y w xd yd d, weighted
