@@ -29,3 +29,10 @@ xhmap_add_gtest(NAME xhmap_ground_scene_test
   TIMEOUT 300)
 target_compile_definitions(xhmap_ground_scene_test PRIVATE
   XHMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The floor's residual roll on rendered scenes, and the pipeline on frames
+# of an oscillating roll paired with a late IMU roll.
+xhmap_add_gtest(NAME xhmap_roll_lag_scene_test
+  SOURCES roll_lag_scene_test.cpp
+  LIBRARIES xhmap_xh xhmap_scene_testing
+  TIMEOUT 300)

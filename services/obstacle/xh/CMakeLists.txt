@@ -8,6 +8,7 @@ xhmap_add_library(NAME xhmap_xh
     floor_calibration.cpp
     floor_line_fit.cpp
     floor_removal.cpp
+    floor_roll.cpp
     ground_profile.cpp
     height_band.cpp
     obstacle_extraction.cpp
@@ -16,6 +17,7 @@ xhmap_add_library(NAME xhmap_xh
     pipeline.cpp
     reference_xh_stage.cpp
     roll_compensation.cpp
+    roll_fusion.cpp
     row_sampler.cpp
     xh_kernels.cpp
     xh_kernels_avx2.cpp
@@ -50,6 +52,7 @@ if(BUILD_TESTING)
       depth_fold_test.cpp
       floor_calibration_test.cpp
       floor_line_fit_test.cpp
+      floor_roll_test.cpp
       floor_removal_test.cpp
       ground_profile_test.cpp
       height_band_test.cpp

@@ -18,7 +18,7 @@ namespace xhmap::xh {
 // spans several bins (a side face seen at an angle) has cells of similar
 // counts and keeps them.
 struct DepthFoldOptions {
-  double window_sigmas = 0.0;  // 0: no folding
+  double window_sigmas = 2.0;  // 0: no folding
   double ratio = 0.65;         // (0, 1]
 };
 

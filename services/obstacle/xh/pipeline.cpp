@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "services/obstacle/xh/roll_fusion.h"
+
 namespace xhmap::xh {
 namespace {
 
@@ -31,6 +33,7 @@ void ValidatePipelineOptions(const PipelineOptions& o) {
   if (!(std::isfinite(o.calibration.roll_rad) && std::isfinite(o.calibration.pitch_rad))) {
     throw std::invalid_argument("pipeline: calibration roll and pitch must be finite");
   }
+  ValidateFloorRollOptions(o.floor_roll);
   ValidateOnlineGroundOptions(o.online);
   ValidateGroundProfileOptions(o.profile);
   ValidateDepthFoldOptions(o.depth_fold);
@@ -46,6 +49,7 @@ Pipeline::Pipeline(PipelineOptions options)
       online_(options_.online),
       profile_(options_.profile),
       folder_(options_.depth_fold),
+      floor_roll_(options_.floor_roll),
       rasterizer_(options_.grid, options_.evidence),
       extractor_(options_.extraction, options_.evidence) {
   result_.detections.reserve(64);
@@ -116,6 +120,15 @@ const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
     }
   }
   XhStageParams params = StageParams(disparity.size(), geometry, tilt);
+  FusedRoll roll;
+  if (options_.floor_roll.enabled && options_.roll.enabled && params.floor_enabled) {
+    roll = FuseFloorRoll(floor_roll_, disparity, params, tilt.roll_rad);
+    if (roll.from_floor) {
+      params = StageParams(disparity.size(), geometry, {roll.roll_rad, tilt.pitch_rad});
+    }
+  }
+  result_.stats.roll_residual_rad = roll.residual_rad;
+  result_.stats.roll_from_floor = roll.from_floor;
   if (options_.floor_mode == FloorMode::kProfile) {
     GroundFrame frame;
     frame.geometry = geometry;

@@ -8,6 +8,7 @@
 
 #include "services/obstacle/xh/depth_fold.h"
 #include "services/obstacle/xh/floor_calibration.h"
+#include "services/obstacle/xh/floor_roll.h"
 #include "services/obstacle/xh/ground_profile.h"
 #include "services/obstacle/xh/obstacle_extraction.h"
 #include "services/obstacle/xh/occupancy_grid.h"
@@ -28,6 +29,9 @@ struct PipelineOptions {
   double camera_height_m = 0.6;  // [m] optical centre above the floor
   XhMapOptions xh_map;
   RollCompensationOptions roll;
+  // The residual roll measured on the floor, added to the IMU roll (with a
+  // floor band and roll compensation on).
+  FloorRollOptions floor_roll;
   FloorMode floor_mode = FloorMode::kCalibrated;
   // kCalibrated and kProfile: the band and the tilt it was measured at. Its roll is the
   // roll compensation's reference in every mode (0 = level).
@@ -65,6 +69,8 @@ struct PipelineStats {
   double ground_seen_to_m = 0.0;
   double floor_noise_px = 0.0;
   std::uint64_t folded_pixels = 0;  // moved by the depth fold
+  double roll_residual_rad = 0.0;   // [rad] floor residual added to the IMU roll
+  bool roll_from_floor = false;     // the roll came from IMU + floor, not the IMU alone
 };
 
 struct PipelineResult {
@@ -110,6 +116,7 @@ class Pipeline {
   GroundProfileEstimator profile_;
   FloorRows profile_rows_;
   DepthFolder folder_;
+  FloorRollEstimator floor_roll_;
   GridRasterizer rasterizer_;
   ObstacleExtractor extractor_;
   XhMapLayout layout_;
