@@ -1,7 +1,7 @@
 # Synthetic stereo scenes with ground truth: ray-cast disparity, labels and
 # textured left/right images of a floor with boxes and cylinders.
 xhmap_add_library(NAME xhmap_scene
-  SOURCES random.cpp ray_cast.cpp scene.cpp texture.cpp
+  SOURCES floor.cpp random.cpp ray_cast.cpp scene.cpp texture.cpp
   PUBLIC xhmap_geometry OpenCV::core Eigen3::Eigen)
 
 # Scene files (YAML) into SceneOptions.
@@ -26,7 +26,7 @@ endif()
 
 if(BUILD_TESTING)
   xhmap_add_gtest(NAME xhmap_scene_test
-    SOURCES random_test.cpp ray_cast_test.cpp scene_test.cpp texture_test.cpp
+    SOURCES floor_test.cpp random_test.cpp ray_cast_test.cpp scene_test.cpp texture_test.cpp
     LIBRARIES xhmap_scene xhmap_scene_testing OpenCV::calib3d OpenCV::imgproc)
   xhmap_add_gtest(NAME xhmap_scene_options_test
     SOURCES scene_options_test.cpp

@@ -15,8 +15,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMinCornerDepthM = 1e-3;
 constexpr double kParallelEps = 1e-12;
 
-// Entry parameter of the ray into an oriented box standing on the floor, or
-// kInf. A camera inside the box sees nothing of it.
+// Entry parameter of the ray into an oriented box, or kInf. A camera inside
+// the box sees nothing of it.
 double IntersectBox(const Body& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
   const Eigen::Vector2d ol = b.ToLocal(o.x(), o.y());
   const double dlx = b.cos_yaw * d.x() + b.sin_yaw * d.y();
@@ -37,13 +37,13 @@ double IntersectBox(const Body& b, const Eigen::Vector3d& o, const Eigen::Vector
   };
   slab(ol.x(), dlx, -b.half_x, b.half_x);
   slab(ol.y(), dly, -b.half_y, b.half_y);
-  slab(o.z(), d.z(), 0.0, b.height);
+  slab(o.z(), d.z(), b.base, b.top());
   if (t_near > t_far || t_near <= 0.0) return kInf;
   return t_near;
 }
 
-// Entry parameter of the ray into a vertical cylinder standing on the floor
-// (side or top cap), or kInf.
+// Entry parameter of the ray into a vertical cylinder (side or top cap), or
+// kInf.
 double IntersectCylinder(const Body& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
   const double qx = o.x() - b.center.x();
   const double qy = o.y() - b.center.y();
@@ -57,16 +57,50 @@ double IntersectCylinder(const Body& b, const Eigen::Vector3d& o, const Eigen::V
     if (disc >= 0.0) {
       const double t = (-half_b - std::sqrt(disc)) / a;
       const double z = o.z() + t * d.z();
-      if (t > 0.0 && z >= 0.0 && z <= b.height) best = t;
+      if (t > 0.0 && z >= b.base && z <= b.top()) best = t;
     }
   }
-  if (o.z() > b.height && d.z() < 0.0) {
-    const double t = (b.height - o.z()) / d.z();
+  if (o.z() > b.top() && d.z() < 0.0) {
+    const double t = (b.top() - o.z()) / d.z();
     const double x = qx + t * d.x();
     const double y = qy + t * d.y();
     if (t > 0.0 && t < best && x * x + y * y <= r2) best = t;
   }
   return best;
+}
+
+// The floor z = 0: a ray hits it when it points down.
+void CastFlatFloor(const View& view, const geometry::StereoCamera& c, cv::Mat& depth,
+                   cv::Mat& label) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const double oz = view.origin.z();
+  for (int v = 0; v < c.height; ++v) {
+    float* d_row = depth.ptr<float>(v);
+    std::uint16_t* l_row = label.ptr<std::uint16_t>(v);
+    const double dz0 = view.d0.z() + v * view.dv.z();
+    const double dzu = view.du.z();
+    for (int u = 0; u < c.width; ++u) {
+      const double dz = dz0 + u * dzu;
+      const bool hit = dz < 0.0;
+      d_row[u] = hit ? static_cast<float>(-oz / dz) : inf;
+      l_row[u] = hit ? kLabelFloor : kLabelNone;
+    }
+  }
+}
+
+// The shaped floor, ray by ray.
+void CastFloor(const View& view, const Floor& floor, const geometry::StereoCamera& c,
+               cv::Mat& depth, cv::Mat& label) {
+  constexpr double kMaxFloat = std::numeric_limits<float>::max();
+  for (int v = 0; v < c.height; ++v) {
+    float* d_row = depth.ptr<float>(v);
+    std::uint16_t* l_row = label.ptr<std::uint16_t>(v);
+    for (int u = 0; u < c.width; ++u) {
+      const double t = floor.Intersect(view.origin, view.Direction(u, v));
+      d_row[u] = t <= kMaxFloat ? static_cast<float>(t) : std::numeric_limits<float>::infinity();
+      l_row[u] = t < kInf ? kLabelFloor : kLabelNone;
+    }
+  }
 }
 
 }  // namespace
@@ -93,6 +127,7 @@ std::vector<Body> BodiesAt(const SceneOptions& o, double time_s) {
     body.sin_yaw = std::sin(b.yaw_rad);
     body.half_x = 0.5 * b.size_m.x();
     body.half_y = 0.5 * b.size_m.y();
+    body.base = BaseHeightAt(o.ground, body.center.x(), body.center.y());
     body.height = b.size_m.z();
     bodies.push_back(body);
   }
@@ -102,6 +137,7 @@ std::vector<Body> BodiesAt(const SceneOptions& o, double time_s) {
     body.center = c.center_m + c.velocity_mps * time_s;
     body.half_x = c.radius_m;
     body.half_y = c.radius_m;
+    body.base = BaseHeightAt(o.ground, body.center.x(), body.center.y());
     body.height = c.height_m;
     bodies.push_back(body);
   }
@@ -120,7 +156,7 @@ PixelRect ScreenRect(const Body& b, const View& view, const geometry::StereoCame
   for (int i = 0; i < 8; ++i) {
     const double lx = (i & 1) ? b.half_x : -b.half_x;
     const double ly = (i & 2) ? b.half_y : -b.half_y;
-    const double z = (i & 4) ? b.height : 0.0;
+    const double z = (i & 4) ? b.top() : b.base;
     const Eigen::Vector3d corner(b.center.x() + b.cos_yaw * lx - b.sin_yaw * ly,
                                  b.center.y() + b.sin_yaw * lx + b.cos_yaw * ly, z);
     const Eigen::Vector3d p = view.base_to_optical * (corner - view.origin);
@@ -150,23 +186,14 @@ PixelRect ScreenRect(const Body& b, const View& view, const geometry::StereoCame
   return r;
 }
 
-void Cast(const View& view, const std::vector<Body>& bodies, const geometry::StereoCamera& c,
-          cv::Mat& depth, cv::Mat& label) {
+void Cast(const View& view, const Floor& floor, const std::vector<Body>& bodies,
+          const geometry::StereoCamera& c, cv::Mat& depth, cv::Mat& label) {
   depth.create(c.height, c.width, CV_32FC1);
   label.create(c.height, c.width, CV_16UC1);
-  const float inf = std::numeric_limits<float>::infinity();
-  const double oz = view.origin.z();
-  for (int v = 0; v < c.height; ++v) {
-    float* d_row = depth.ptr<float>(v);
-    std::uint16_t* l_row = label.ptr<std::uint16_t>(v);
-    const double dz0 = view.d0.z() + v * view.dv.z();
-    const double dzu = view.du.z();
-    for (int u = 0; u < c.width; ++u) {
-      const double dz = dz0 + u * dzu;
-      const bool floor = dz < 0.0;
-      d_row[u] = floor ? static_cast<float>(-oz / dz) : inf;
-      l_row[u] = floor ? kLabelFloor : kLabelNone;
-    }
+  if (floor.flat()) {
+    CastFlatFloor(view, c, depth, label);
+  } else {
+    CastFloor(view, floor, c, depth, label);
   }
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const Body& b = bodies[i];

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "services/camera/scene/floor.h"
 #include "services/camera/scene/scene.h"
 #include "services/common/geometry/stereo_camera.h"
 
@@ -41,7 +42,10 @@ struct Body {
   double sin_yaw = 0.0;
   double half_x = 0.0;  // [m] box half extents, or the cylinder radius
   double half_y = 0.0;
-  double height = 0.0;  // [m]
+  double base = 0.0;    // [m] base height: the floor under the centre
+  double height = 0.0;  // [m] from the base to the top
+
+  double top() const { return base + height; }
 
   // Base_link xy offset from the centre, expressed in the body's frame.
   Eigen::Vector2d ToLocal(double x, double y) const {
@@ -56,7 +60,7 @@ struct Body {
 std::vector<Body> BodiesAt(const SceneOptions& options, double time_s);
 
 // Entry parameter t > 0 of the ray origin + t * direction into the body
-// standing on the floor (a box, or a cylinder's side or top cap), or +inf
+// between its base and top (a box, or a cylinder's side or top cap), or +inf
 // when the ray misses it. A camera inside a box sees nothing of it.
 double Intersect(const Body& body, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction);
 
@@ -76,8 +80,8 @@ PixelRect ScreenRect(const Body& body, const View& view, const geometry::StereoC
 // Ray casts one camera: 'depth' (CV_32FC1, ray parameter = optical depth [m],
 // +inf where nothing is hit) and 'label' (CV_16UC1) of the nearest surface at
 // any distance.
-void Cast(const View& view, const std::vector<Body>& bodies, const geometry::StereoCamera& c,
-          cv::Mat& depth, cv::Mat& label);
+void Cast(const View& view, const Floor& floor, const std::vector<Body>& bodies,
+          const geometry::StereoCamera& c, cv::Mat& depth, cv::Mat& label);
 
 }  // namespace xhmap::scene
 

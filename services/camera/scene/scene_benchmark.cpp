@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include "services/camera/scene/scene.h"
+#include "services/common/geometry/angles.h"
 
 namespace xhmap::scene {
 namespace {
@@ -65,6 +66,38 @@ void BM_RenderDisparity(benchmark::State& state) {
   RenderFrames(state, Scene(o), false);
 }
 BENCHMARK(BM_RenderDisparity)->Arg(0)->Arg(1)->ArgName("noise")->Unit(benchmark::kMillisecond);
+
+// The demo scene on a shaped floor, without noise: arg 0 a 5 deg ramp up
+// from 3 m (config/scenes/ramp_up.yaml), 1 a 0.12 m kerb at 3 m, 2 both with
+// a cross slope and a drop-off at 8 m.
+void BM_RenderShapedFloor(benchmark::State& state) {
+  SceneOptions o = DemoOptions();
+  o.noise = NoiseOptions{};
+  constexpr double kFiveDeg = 5.0 * geometry::kRadPerDeg;
+  if (state.range(0) == 0) o.ground.segments = {FloorSegment{3.0, kFiveDeg, 0.0}};
+  if (state.range(0) == 1) o.ground.segments = {FloorSegment{3.0, 0.0, 0.12}};
+  if (state.range(0) == 2) {
+    o.ground.segments = {FloorSegment{3.0, kFiveDeg, 0.0}, FloorSegment{5.0, 0.0, 0.12}};
+    o.ground.cross_slope_rad = 0.5 * kFiveDeg;
+    o.ground.end_x_m = 8.0;
+  }
+  RenderFrames(state, Scene(o), false);
+}
+BENCHMARK(BM_RenderShapedFloor)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("floor")
+    ->Unit(benchmark::kMillisecond);
+
+// The demo scene with the camera rolling +-5 deg at 2 Hz.
+void BM_RenderRollingCamera(benchmark::State& state) {
+  SceneOptions o = DemoOptions();
+  o.noise = NoiseOptions{};
+  o.roll_motion = RollMotion{5.0 * geometry::kRadPerDeg, 2.0, 0.0};
+  RenderFrames(state, Scene(o), false);
+}
+BENCHMARK(BM_RenderRollingCamera)->Unit(benchmark::kMillisecond);
 
 void BM_RenderWithImages(benchmark::State& state) {
   RenderFrames(state, Scene(DemoOptions()), true);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -157,6 +158,89 @@ TEST(SceneRollTest, RolledFrameIsTheLevelFrameRotatedAboutThePrincipalPoint) {
   // Sign: with the left side up the camera's right looks further down, so on
   // one row the floor is nearer (larger disparity) on the right.
   EXPECT_GT(DispAt(fr, 600, 400), DispAt(fr, 40, 400) + 1.0);
+}
+
+// --- Roll motion ----------------------------------------------------------------------
+
+TEST(SceneRollMotionTest, RollAtFollowsTheSine) {
+  SceneOptions o = testing::DemoCameraScene(0.1, 0.05);
+  const double amplitude = 5.0 * geometry::kRadPerDeg;
+  EXPECT_EQ(Scene(o).RollAt(0.3), 0.05);  // no motion: the mounting's roll
+  o.roll_motion = RollMotion{amplitude, 2.0, 0.0};
+  const Scene scene(o);
+  // 2 Hz: a quarter period is 0.125 s.
+  EXPECT_NEAR(scene.RollAt(0.0), 0.05, 1e-12);
+  EXPECT_NEAR(scene.RollAt(0.125), 0.05 + amplitude, 1e-12);
+  EXPECT_NEAR(scene.RollAt(0.25), 0.05, 1e-12);
+  EXPECT_NEAR(scene.RollAt(0.375), 0.05 - amplitude, 1e-12);
+  EXPECT_NEAR(scene.RollAt(1.125), 0.05 + amplitude, 1e-12);
+  EXPECT_NEAR(scene.RollAt(1.0 / 12.0), 0.05 + amplitude * std::sqrt(3.0) / 2.0, 1e-12);
+  o.roll_motion.phase_rad = 0.5 * geometry::kPi;
+  EXPECT_NEAR(Scene(o).RollAt(0.0), 0.05 + amplitude, 1e-12);
+  EXPECT_NEAR(Scene(o).RollAt(0.25), 0.05 - amplitude, 1e-12);
+  EXPECT_NEAR(scene.Render(0.125).roll_rad, 0.05 + amplitude, 1e-12);
+}
+
+TEST(SceneRollMotionTest, FrameEqualsAStaticSceneAtThatRoll) {
+  SceneOptions o = testing::DemoCameraScene(0.1, 0.02);
+  o.boxes.push_back(MakeBox(2.5, 0.4, 0.4, 0.4, 0.8));
+  o.cylinders.push_back(testing::MakeCylinder(4.0, -0.6, 0.3, 1.0));
+  o.ground.segments = {FloorSegment{3.0, 5.0 * geometry::kRadPerDeg, 0.0}};
+  o.noise = NoiseOptions{0.2, 0.02, 2.0, 7};
+  o.roll_motion = RollMotion{5.0 * geometry::kRadPerDeg, 2.0, 0.3};
+  const Scene moving(o);
+  const Frame at_quarter = moving.Render(0.125);
+  for (const double t : {0.0, 0.125, 0.31}) {
+    SCOPED_TRACE(t);
+    SceneOptions still = o;
+    still.roll_motion = RollMotion{};
+    still.mounting.roll_rad = moving.RollAt(t);
+    const Frame a = moving.Render(t, true);
+    const Frame b = Scene(still).Render(t, true);
+    EXPECT_EQ(a.roll_rad, b.roll_rad);
+    EXPECT_EQ(cv::countNonZero(a.label != b.label), 0);
+    EXPECT_EQ(cv::norm(a.disparity, b.disparity, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(a.left, b.left, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(a.right, b.right, cv::NORM_INF), 0.0);
+  }
+  // The roll does change the frame: at 0.375 s it is 10 deg from 0.125 s.
+  const Frame at_three_quarters = moving.Render(0.375);
+  EXPECT_GT(cv::countNonZero(at_quarter.label != at_three_quarters.label), 1000);
+}
+
+TEST(SceneRollMotionTest, RefusesMotionOutOfBounds) {
+  const auto valid = [](double amplitude_deg, double frequency_hz, double phase_rad = 0.0) {
+    SceneOptions o = testing::DemoCameraScene(0.1);
+    o.roll_motion = RollMotion{amplitude_deg * geometry::kRadPerDeg, frequency_hz, phase_rad};
+    try {
+      ValidateSceneOptions(o);
+      return true;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("roll_motion."), std::string::npos) << e.what();
+      return false;
+    }
+  };
+  EXPECT_TRUE(valid(29.9, 2.0));
+  EXPECT_FALSE(valid(30.0, 2.0));
+  EXPECT_TRUE(valid(0.0, 0.0));
+  EXPECT_FALSE(valid(-0.1, 2.0));
+  EXPECT_TRUE(valid(5.0, 50.0));
+  EXPECT_FALSE(valid(5.0, 50.01));
+  EXPECT_FALSE(valid(5.0, -0.01));
+  EXPECT_FALSE(valid(5.0, 2.0, std::nan("")));
+  // The right camera stays above the floor over the whole roll range: its
+  // height is h - B sin(roll) at pitch 0.
+  const auto low_camera = [](double height_m, double roll_deg, double amplitude_deg) {
+    SceneOptions o = testing::DemoCameraScene(0.0, roll_deg * geometry::kRadPerDeg);
+    o.mounting.height_m = height_m;
+    o.roll_motion = RollMotion{amplitude_deg * geometry::kRadPerDeg, 1.0, 0.0};
+    return o;
+  };
+  EXPECT_NO_THROW(ValidateSceneOptions(low_camera(0.05, 20.0, 4.0)));
+  EXPECT_THROW(ValidateSceneOptions(low_camera(0.05, 20.0, 10.0)), std::invalid_argument);
+  // 65 to 95 deg: lowest at 90 deg, between the ends.
+  EXPECT_NO_THROW(ValidateSceneOptions(low_camera(0.1201, 80.0, 15.0)));
+  EXPECT_THROW(ValidateSceneOptions(low_camera(0.1197, 80.0, 15.0)), std::invalid_argument);
 }
 
 // --- Motion -------------------------------------------------------------------------

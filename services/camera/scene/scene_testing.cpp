@@ -1,6 +1,8 @@
 #include "services/camera/scene/scene_testing.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace xhmap::scene::testing {
 
@@ -28,6 +30,24 @@ Cylinder MakeCylinder(double x, double y, double r, double h) {
   c.radius_m = r;
   c.height_m = h;
   return c;
+}
+
+bool IsGroundSteeperThan(const GroundOptions& g, double x, double /*y*/, double slope_limit_rad,
+                         double within_m) {
+  const double lo = x - within_m;
+  const double hi = std::min(x + within_m, g.end_x_m);
+  if (lo > g.end_x_m) return false;
+  if (g.end_x_m <= x + within_m) return true;  // the drop-off is a step down
+  for (std::size_t i = 0; i < g.segments.size(); ++i) {
+    const FloorSegment& s = g.segments[i];
+    if (s.start_x_m > hi) break;
+    const double next = i + 1 < g.segments.size() ? g.segments[i + 1].start_x_m
+                                                  : std::numeric_limits<double>::infinity();
+    if (s.step_m != 0.0 && s.start_x_m >= lo) return true;
+    // The segment covers [start_x_m, next).
+    if (std::abs(s.slope_rad) > slope_limit_rad && next > lo) return true;
+  }
+  return false;
 }
 
 double Fb(const SceneOptions& o) { return o.camera.focal_px * o.camera.baseline_m; }

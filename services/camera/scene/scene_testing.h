@@ -21,6 +21,15 @@ Box MakeBox(double x, double y, double sx, double sy, double sz, double yaw_rad 
 // A cylinder of radius 'r' and height 'h' [m] on (x, y) [m].
 Cylinder MakeCylinder(double x, double y, double r, double h);
 
+// Ground truth of the floor's shape: true when within 'within_m' of 'x'
+// along x, i.e. on [x - within_m, x + within_m], the ground has a step (a
+// segment with step_m != 0, or the drop-off at end_x_m) or a segment whose
+// |slope_rad| exceeds 'slope_limit_rad'. The cross slope is not counted; the
+// ground ends at end_x_m, so nothing beyond it is. 'y' is where the query is
+// made (the floor's shape along x does not depend on it).
+bool IsGroundSteeperThan(const GroundOptions& ground, double x, double y, double slope_limit_rad,
+                         double within_m);
+
 // f * B [px m]: disparity = Fb / depth.
 double Fb(const SceneOptions& options);
 

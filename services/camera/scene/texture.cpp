@@ -23,8 +23,8 @@ double Lattice(std::int32_t x, std::int32_t y, std::uint32_t seed) {
 }
 
 // Grey level of the surface hit by the ray with parameter t.
-std::uint8_t ShadePixel(const View& view, const std::vector<Body>& bodies, int u, int v, float t,
-                        std::uint16_t label, double focal_px) {
+std::uint8_t ShadePixel(const View& view, const Floor& floor, const std::vector<Body>& bodies,
+                        int u, int v, float t, std::uint16_t label, double focal_px) {
   constexpr double kSkyGrey = 215.0;
   constexpr double kMinCosIncidence = 0.02;
   if (label == kLabelNone) return static_cast<std::uint8_t>(kSkyGrey);
@@ -41,6 +41,15 @@ std::uint8_t ShadePixel(const View& view, const std::vector<Body>& bodies, int u
   if (label == kLabelFloor) {
     sx = p.x();
     sy = p.y();
+    bool on_step_face = false;
+    if (!floor.flat()) normal = floor.NormalAt(p, &on_step_face);
+    if (on_step_face) {
+      // A vertical face: textured over (y, z), darker than the floor.
+      sx = p.y();
+      sy = p.z();
+      seed = 23;
+      base = 100.0;
+    }
   } else {
     const std::size_t i = label - kLabelObstacleBase;
     const Body& b = bodies[i];
@@ -49,7 +58,7 @@ std::uint8_t ShadePixel(const View& view, const std::vector<Body>& bodies, int u
     if (b.kind == Body::Kind::kBox) {
       const double gap_x = b.half_x - std::abs(l.x());
       const double gap_y = b.half_y - std::abs(l.y());
-      const double gap_z = b.height - p.z();
+      const double gap_z = b.top() - p.z();
       if (gap_z <= gap_x && gap_z <= gap_y) {
         face = 0;
         sx = l.x();
@@ -67,7 +76,7 @@ std::uint8_t ShadePixel(const View& view, const std::vector<Body>& bodies, int u
       }
     } else {
       const double radial = l.norm();
-      if (b.height - p.z() < b.half_x - radial) {
+      if (b.top() - p.z() < b.half_x - radial) {
         face = 0;
         sx = l.x();
         sy = l.y();
@@ -124,8 +133,8 @@ double Texture(double sx, double sy, std::uint32_t seed, double footprint_m) {
   return std::clamp(0.5 + kGain * (n - 0.5), 0.0, 1.0);
 }
 
-void Shade(const View& view, const std::vector<Body>& bodies, const cv::Mat& depth,
-           const cv::Mat& label, double focal_px, cv::Mat& image) {
+void Shade(const View& view, const Floor& floor, const std::vector<Body>& bodies,
+           const cv::Mat& depth, const cv::Mat& label, double focal_px, cv::Mat& image) {
   image.create(depth.size(), CV_8UC1);
   cv::parallel_for_(cv::Range(0, depth.rows), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
@@ -133,7 +142,7 @@ void Shade(const View& view, const std::vector<Body>& bodies, const cv::Mat& dep
       const std::uint16_t* l_row = label.ptr<std::uint16_t>(v);
       std::uint8_t* out = image.ptr<std::uint8_t>(v);
       for (int u = 0; u < depth.cols; ++u) {
-        out[u] = ShadePixel(view, bodies, u, v, d_row[u], l_row[u], focal_px);
+        out[u] = ShadePixel(view, floor, bodies, u, v, d_row[u], l_row[u], focal_px);
       }
     }
   });

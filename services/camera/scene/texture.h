@@ -25,11 +25,11 @@ double ValueNoise(double x, double y, std::uint32_t seed);
 double Texture(double sx, double sy, std::uint32_t seed, double footprint_m);
 
 // The CV_8UC1 image of one camera from its ray-cast 'depth' and 'label'
-// (see Cast): each surface (floor, box face, cylinder side or cap) has its
-// own texture seed and brightness; kLabelNone is sky grey. Rows are shaded
-// in parallel; the result does not depend on the number of threads.
-void Shade(const View& view, const std::vector<Body>& bodies, const cv::Mat& depth,
-           const cv::Mat& label, double focal_px, cv::Mat& image);
+// (see Cast): each surface (floor, step face, box face, cylinder side or cap)
+// has its own texture seed and brightness; kLabelNone is sky grey. Rows are
+// shaded in parallel; the result does not depend on the number of threads.
+void Shade(const View& view, const Floor& floor, const std::vector<Body>& bodies,
+           const cv::Mat& depth, const cv::Mat& label, double focal_px, cv::Mat& image);
 
 }  // namespace xhmap::scene
 
