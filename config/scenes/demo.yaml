@@ -4,13 +4,26 @@
 #
 # Scene file schema (read by xhmap::scene::LoadSceneFile; unknown keys are
 # errors). Positions are in base_link (REP-103: x forward, y left, z up) with
-# the origin on the floor below the camera; obstacles stand on the floor and
-# move as position(t) = center_m + velocity_mps * t.
+# the origin below the camera at the height of the flat floor (z = 0);
+# obstacles stand on the floor under their centre and move as
+# position(t) = center_m + velocity_mps * t. An angle '<name>' is given as
+# <name>_rad or <name>_deg, never both.
 #   camera:       focal_px [px], baseline_m [m], cx_px, cy_px [px],
 #                 width, height [px]                               (all required)
 #   mounting:     height_m [m] (required); pitch_rad or pitch_deg (positive:
 #                 nose down), roll_rad or roll_deg (positive: left side up),
-#                 each optional, default 0, never both
+#                 each optional, default 0
+#     roll_motion: (optional) {amplitude_deg [0, 30), frequency_hz [0, 50]
+#                 (both required), phase_deg (default 0)}: the roll at time t
+#                 is roll + amplitude sin(2 pi frequency t + phase)
+#   ground:       (optional, default the flat floor z = 0)
+#     segments:   list sorted by start_x_m of {start_x_m [m] (required),
+#                 slope_deg (-80, 80) (rise along +x, negative: down),
+#                 step_m [m] (height change at start_x_m: a kerb up > 0, a
+#                 step down < 0; its vertical face renders as floor)};
+#                 before the first segment the floor is flat at z = 0
+#     cross_slope_deg: (-45, 45), z grows by y tan(cross slope)
+#     end_x_m:    [m] the floor ends here (a drop-off), nothing beyond
 #   noise:        (optional) disparity_sigma_px [px], dropout_fraction [0..1],
 #                 image_sigma [grey levels], seed (integer >= 0)
 #   max_range_m:  (optional, default 20) deeper surfaces render as no match

@@ -1,6 +1,8 @@
 #include "services/camera/scene/scene_options.h"
 #include "services/common/geometry/angles.h"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -19,6 +21,19 @@ constexpr double kMaxCoordinateM = 1000.0;
 constexpr double kMaxSpeedMps = 50.0;
 constexpr double kMinSizeM = 0.01;
 constexpr double kMaxSizeM = 100.0;
+// The shape of the floor and the roll motion; angles exclusive.
+constexpr double kMaxSlopeDeg = 80.0;
+constexpr double kMaxCrossSlopeDeg = 45.0;
+constexpr double kMaxStepM = 10.0;
+constexpr double kMinEndM = 0.001;
+constexpr double kMaxRollAmplitudeDeg = 30.0;
+constexpr double kMaxRollFrequencyHz = 50.0;
+
+std::string Number(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
 
 // An angle given either in radians ('<name>_rad') or degrees ('<name>_deg'),
 // never both; 0 when neither is present. Returns radians.
@@ -31,6 +46,19 @@ double GetAngle(const Dictionary& d, const std::string& name, double max_deg) {
   if (d.Has(deg_key)) return d.GetDouble(deg_key, {-max_deg, max_deg}) * geometry::kRadPerDeg;
   const double max_rad = max_deg * geometry::kRadPerDeg;
   return d.GetDouble(rad_key, 0.0, {-max_rad, max_rad});
+}
+
+// As GetAngle, with |angle| < limit_deg (the limit itself refused).
+double GetAngleBelow(const Dictionary& d, const std::string& name, double limit_deg) {
+  const double angle = GetAngle(d, name, limit_deg);
+  if (std::abs(angle) >= limit_deg * geometry::kRadPerDeg) {
+    const bool deg = d.Has(name + "_deg");
+    throw d.Error(name + (deg ? "_deg" : "_rad"),
+                  "got " + Number(deg ? angle / geometry::kRadPerDeg : angle) +
+                      ", expected an angle within (-" + Number(limit_deg) + ", " +
+                      Number(limit_deg) + ") deg, the bounds excluded");
+  }
+  return angle;
 }
 
 Eigen::Vector2d GetVector2(const Dictionary& d, const std::string& key, Range<double> range) {
@@ -83,6 +111,51 @@ Cylinder CreateCylinder(const Dictionary& d) {
   return c;
 }
 
+FloorSegment CreateFloorSegment(const Dictionary& d) {
+  FloorSegment s;
+  s.start_x_m = d.GetDouble("start_x_m", {-kMaxCoordinateM, kMaxCoordinateM});
+  s.slope_rad = GetAngleBelow(d, "slope", kMaxSlopeDeg);
+  s.step_m = d.GetDouble("step_m", 0.0, {-kMaxStepM, kMaxStepM});
+  return s;
+}
+
+GroundOptions CreateGround(const Dictionary& d) {
+  GroundOptions g;
+  if (d.Has("segments")) {
+    const std::vector<Dictionary> segments = d.GetDictionaryList("segments");
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const FloorSegment s = CreateFloorSegment(segments[i]);
+      if (i > 0 && s.start_x_m <= g.segments.back().start_x_m) {
+        throw segments[i].Error("start_x_m", "got " + Number(s.start_x_m) +
+                                                 ", expected more than the previous segment's " +
+                                                 Number(g.segments.back().start_x_m) +
+                                                 " (segments are sorted along x)");
+      }
+      g.segments.push_back(s);
+    }
+  }
+  g.cross_slope_rad = GetAngleBelow(d, "cross_slope", kMaxCrossSlopeDeg);
+  g.end_x_m = d.GetDouble("end_x_m", g.end_x_m, {kMinEndM, kMaxCoordinateM});
+  return g;
+}
+
+RollMotion CreateRollMotion(const Dictionary& d) {
+  RollMotion r;
+  if (!d.Has("amplitude_deg") && !d.Has("amplitude_rad")) {
+    throw d.Error("amplitude_deg", "missing: give amplitude_deg or amplitude_rad");
+  }
+  r.amplitude_rad = GetAngleBelow(d, "amplitude", kMaxRollAmplitudeDeg);
+  if (r.amplitude_rad < 0.0) {
+    const bool deg = d.Has("amplitude_deg");
+    throw d.Error(deg ? "amplitude_deg" : "amplitude_rad",
+                  "got " + Number(deg ? r.amplitude_rad / geometry::kRadPerDeg : r.amplitude_rad) +
+                      ", expected an amplitude >= 0");
+  }
+  r.frequency_hz = d.GetDouble("frequency_hz", {0.0, kMaxRollFrequencyHz});
+  r.phase_rad = GetAngle(d, "phase", kMaxYawDeg);
+  return r;
+}
+
 }  // namespace
 
 geometry::CameraMounting CreateMountingOptions(const Dictionary& d) {
@@ -96,7 +169,12 @@ geometry::CameraMounting CreateMountingOptions(const Dictionary& d) {
 SceneOptions CreateSceneOptions(const Dictionary& d) {
   SceneOptions o;
   o.camera = CreateCamera(d.GetDictionary("camera"));
-  o.mounting = CreateMountingOptions(d.GetDictionary("mounting"));
+  const Dictionary mounting = d.GetDictionary("mounting");
+  o.mounting = CreateMountingOptions(mounting);
+  if (const auto motion = mounting.GetOptionalDictionary("roll_motion")) {
+    o.roll_motion = CreateRollMotion(*motion);
+  }
+  if (const auto ground = d.GetOptionalDictionary("ground")) o.ground = CreateGround(*ground);
   if (const auto noise = d.GetOptionalDictionary("noise")) o.noise = CreateNoise(*noise);
   o.max_range_m = d.GetDouble("max_range_m", o.max_range_m, {0.1, 1000.0});
   if (d.Has("boxes")) {

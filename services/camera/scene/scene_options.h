@@ -10,7 +10,11 @@ namespace xhmap::scene {
 
 // Reads a scene description (schema in config/scenes/demo.yaml):
 //   camera:    {focal_px, baseline_m, cx_px, cy_px, width, height}  (all required)
-//   mounting:  {height_m, pitch_rad | pitch_deg, roll_rad | roll_deg}
+//   mounting:  {height_m, pitch_rad | pitch_deg, roll_rad | roll_deg,
+//               roll_motion: {amplitude_rad | amplitude_deg, frequency_hz,
+//                             phase_rad | phase_deg}}              (roll_motion optional)
+//   ground:    {segments: [{start_x_m, slope_rad | slope_deg, step_m}],
+//               cross_slope_rad | cross_slope_deg, end_x_m}        (optional)
 //   noise:     {disparity_sigma_px, dropout_fraction, image_sigma, seed}  (optional)
 //   max_range_m                                                        (optional)
 //   boxes:     [{center_m: [x, y], size_m: [sx, sy, sz], yaw_rad | yaw_deg,

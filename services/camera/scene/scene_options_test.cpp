@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -253,6 +254,181 @@ INSTANTIATE_TEST_SUITE_P(
                      "cylinders:\n  - {center_m: [2, 0], radius_m: 0.2, height_m: 1}\n"
                      "  - {center_m: [3, 0], radius_m: 0.2}\n",
                  "cylinders[1].height_m"}),
+    [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
+
+// --- Ground shape and roll motion ---------------------------------------------------
+
+TEST(SceneOptionsTest, ReadsGroundAndRollMotion) {
+  const SceneOptions o = FromString(std::string(kCamera) + R"(
+mounting:
+  height_m: 0.6
+  roll_deg: 2.0
+  roll_motion: {amplitude_deg: 5.0, frequency_hz: 2.0, phase_deg: 30.0}
+ground:
+  segments:
+    - {start_x_m: 3.0, slope_deg: 5.0, step_m: 0.0}
+    - {start_x_m: 4.5, slope_rad: -0.1, step_m: 0.12}
+    - {start_x_m: 7.0}
+  cross_slope_deg: -3.0
+  end_x_m: 9.5
+)");
+  const double deg = geometry::kRadPerDeg;
+  EXPECT_NEAR(o.mounting.roll_rad, 2.0 * deg, kPrecision);
+  EXPECT_NEAR(o.roll_motion.amplitude_rad, 5.0 * deg, kPrecision);
+  EXPECT_NEAR(o.roll_motion.frequency_hz, 2.0, kPrecision);
+  EXPECT_NEAR(o.roll_motion.phase_rad, 30.0 * deg, kPrecision);
+  ASSERT_EQ(o.ground.segments.size(), 3u);
+  EXPECT_NEAR(o.ground.segments[0].start_x_m, 3.0, kPrecision);
+  EXPECT_NEAR(o.ground.segments[0].slope_rad, 5.0 * deg, kPrecision);
+  EXPECT_NEAR(o.ground.segments[0].step_m, 0.0, kPrecision);
+  EXPECT_NEAR(o.ground.segments[1].start_x_m, 4.5, kPrecision);
+  EXPECT_NEAR(o.ground.segments[1].slope_rad, -0.1, kPrecision);
+  EXPECT_NEAR(o.ground.segments[1].step_m, 0.12, kPrecision);
+  EXPECT_NEAR(o.ground.segments[2].slope_rad, 0.0, kPrecision);
+  EXPECT_NEAR(o.ground.segments[2].step_m, 0.0, kPrecision);
+  EXPECT_NEAR(o.ground.cross_slope_rad, -3.0 * deg, kPrecision);
+  EXPECT_NEAR(o.ground.end_x_m, 9.5, kPrecision);
+  // In radians too.
+  const SceneOptions r = FromString(std::string(kCamera) + R"(
+mounting:
+  height_m: 0.6
+  roll_motion: {amplitude_rad: 0.05, frequency_hz: 0.5, phase_rad: -1.0}
+ground: {cross_slope_rad: 0.2}
+)");
+  EXPECT_NEAR(r.roll_motion.amplitude_rad, 0.05, kPrecision);
+  EXPECT_NEAR(r.roll_motion.phase_rad, -1.0, kPrecision);
+  EXPECT_NEAR(r.ground.cross_slope_rad, 0.2, kPrecision);
+  EXPECT_TRUE(r.ground.segments.empty());
+  EXPECT_EQ(r.ground.end_x_m, std::numeric_limits<double>::infinity());
+}
+
+TEST(SceneOptionsTest, WithoutGroundOrRollMotionTheFloorIsFlatAndStill) {
+  const SceneOptions o = FromString(std::string(kCamera) + "mounting: {height_m: 0.5}\n");
+  EXPECT_TRUE(o.ground.segments.empty());
+  EXPECT_EQ(o.ground.cross_slope_rad, 0.0);
+  EXPECT_EQ(o.ground.end_x_m, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(o.roll_motion.amplitude_rad, 0.0);
+  EXPECT_EQ(o.roll_motion.frequency_hz, 0.0);
+}
+
+TEST(SceneOptionsTest, BoundsJustInsideAreTaken) {
+  const SceneOptions o = FromString(std::string(kCamera) + R"(
+mounting:
+  height_m: 0.6
+  roll_motion: {amplitude_deg: 29.9, frequency_hz: 50.0}
+ground:
+  segments:
+    - {start_x_m: 3.0, slope_deg: 79.9}
+    - {start_x_m: 3.001, slope_deg: -79.9, step_m: -10.0}
+  cross_slope_deg: 44.9
+  end_x_m: 0.001
+)");
+  EXPECT_NEAR(o.ground.segments[0].slope_rad, 79.9 * geometry::kRadPerDeg, kPrecision);
+  EXPECT_NEAR(o.ground.segments[1].start_x_m, 3.001, kPrecision);
+  EXPECT_NEAR(o.ground.cross_slope_rad, 44.9 * geometry::kRadPerDeg, kPrecision);
+  EXPECT_NEAR(o.ground.end_x_m, 0.001, kPrecision);
+  EXPECT_NEAR(o.roll_motion.amplitude_rad, 29.9 * geometry::kRadPerDeg, kPrecision);
+  EXPECT_NEAR(o.roll_motion.frequency_hz, 50.0, kPrecision);
+}
+
+TEST(SceneOptionsTest, GroundAndRollScenesAreAsNamed) {
+  const double deg = geometry::kRadPerDeg;
+  const SceneOptions up = LoadSceneFile(ScenesDir() + "/ramp_up.yaml");
+  ASSERT_EQ(up.ground.segments.size(), 1u);
+  EXPECT_NEAR(up.ground.segments[0].start_x_m, 3.0, kPrecision);
+  EXPECT_NEAR(up.ground.segments[0].slope_rad, 5.0 * deg, kPrecision);
+  bool box_on_ramp = false;
+  for (const GroundTruthObstacle& g : GroundTruthAt(up, 0.0)) {
+    box_on_ramp = box_on_ramp || (g.index < static_cast<int>(up.boxes.size()) && g.base_z_m > 0.05);
+  }
+  EXPECT_TRUE(box_on_ramp);
+  const SceneOptions down = LoadSceneFile(ScenesDir() + "/ramp_down.yaml");
+  ASSERT_EQ(down.ground.segments.size(), 1u);
+  EXPECT_NEAR(down.ground.segments[0].slope_rad, -5.0 * deg, kPrecision);
+  const SceneOptions kerb = LoadSceneFile(ScenesDir() + "/kerb.yaml");
+  ASSERT_EQ(kerb.ground.segments.size(), 1u);
+  EXPECT_NEAR(kerb.ground.segments[0].start_x_m, 3.0, kPrecision);
+  EXPECT_NEAR(kerb.ground.segments[0].step_m, 0.12, kPrecision);
+  EXPECT_NEAR(kerb.ground.segments[0].slope_rad, 0.0, kPrecision);
+  EXPECT_EQ(kerb.ground.cross_slope_rad, 0.0);
+  const SceneOptions drop = LoadSceneFile(ScenesDir() + "/drop_off.yaml");
+  EXPECT_TRUE(drop.ground.segments.empty());
+  EXPECT_NEAR(drop.ground.end_x_m, 6.0, kPrecision);
+  const SceneOptions rolling = LoadSceneFile(ScenesDir() + "/roll_oscillation.yaml");
+  EXPECT_NEAR(rolling.roll_motion.amplitude_rad, 5.0 * deg, kPrecision);
+  EXPECT_NEAR(rolling.roll_motion.frequency_hz, 2.0, kPrecision);
+  EXPECT_TRUE(rolling.ground.segments.empty());
+}
+
+const char* const kGroundMount = "mounting: {height_m: 0.6}\nground:\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    GroundAndRoll, SceneBadFileTest,
+    ::testing::Values(
+        BadScene{"unknown_ground_key", std::string(kGroundMount) + "  slopes: 1\n",
+                 "ground.slopes"},
+        BadScene{"unknown_segment_key",
+                 std::string(kGroundMount) + "  segments:\n    - {start_x_m: 3, kerb_m: 0.1}\n",
+                 "ground.segments[0].kerb_m"},
+        BadScene{"segments_not_a_list", std::string(kGroundMount) + "  segments: {start_x_m: 3}\n",
+                 "ground.segments"},
+        BadScene{"segment_without_start",
+                 std::string(kGroundMount) + "  segments:\n    - {slope_deg: 3}\n",
+                 "ground.segments[0].start_x_m"},
+        BadScene{"slope_at_80_deg",
+                 std::string(kGroundMount) + "  segments:\n    - {start_x_m: 3, slope_deg: 80}\n",
+                 "ground.segments[0].slope_deg"},
+        BadScene{"slope_at_minus_80_deg",
+                 std::string(kGroundMount) + "  segments:\n    - {start_x_m: 3, slope_deg: -80}\n",
+                 "ground.segments[0].slope_deg"},
+        BadScene{"slope_rad_beyond_80_deg",
+                 std::string(kGroundMount) + "  segments:\n    - {start_x_m: 3, slope_rad: 1.4}\n",
+                 "ground.segments[0].slope_rad"},
+        BadScene{"slope_twice",
+                 std::string(kGroundMount) +
+                     "  segments:\n    - {start_x_m: 3, slope_rad: 0.1, slope_deg: 5}\n",
+                 "ground.segments[0].slope_deg"},
+        BadScene{"step_too_high",
+                 std::string(kGroundMount) + "  segments:\n    - {start_x_m: 3, step_m: 10.5}\n",
+                 "ground.segments[0].step_m"},
+        BadScene{
+            "segments_unsorted",
+            std::string(kGroundMount) + "  segments:\n    - {start_x_m: 3}\n    - {start_x_m: 2}\n",
+            "ground.segments[1].start_x_m"},
+        BadScene{
+            "segments_at_one_x",
+            std::string(kGroundMount) + "  segments:\n    - {start_x_m: 3}\n    - {start_x_m: 3}\n",
+            "ground.segments[1].start_x_m"},
+        BadScene{"cross_slope_at_45_deg", std::string(kGroundMount) + "  cross_slope_deg: 45\n",
+                 "ground.cross_slope_deg"},
+        BadScene{"end_at_zero", std::string(kGroundMount) + "  end_x_m: 0\n", "ground.end_x_m"},
+        BadScene{"end_not_a_number", std::string(kGroundMount) + "  end_x_m: far\n",
+                 "ground.end_x_m"},
+        BadScene{"floor_above_the_camera",
+                 std::string(kGroundMount) + "  segments:\n    - {start_x_m: -1, step_m: 0.7}\n",
+                 "the left camera must be above the floor"},
+        BadScene{"unknown_roll_motion_key",
+                 "mounting:\n  height_m: 0.6\n  roll_motion: {amplitude_deg: 5, frequency_hz: 2, "
+                 "period_s: 0.5}\n",
+                 "mounting.roll_motion.period_s"},
+        BadScene{
+            "amplitude_at_30_deg",
+            "mounting:\n  height_m: 0.6\n  roll_motion: {amplitude_deg: 30, frequency_hz: 2}\n",
+            "mounting.roll_motion.amplitude_deg"},
+        BadScene{
+            "amplitude_negative",
+            "mounting:\n  height_m: 0.6\n  roll_motion: {amplitude_deg: -1, frequency_hz: 2}\n",
+            "mounting.roll_motion.amplitude_deg"},
+        BadScene{"amplitude_missing",
+                 "mounting:\n  height_m: 0.6\n  roll_motion: {frequency_hz: 2}\n",
+                 "mounting.roll_motion.amplitude_deg"},
+        BadScene{"frequency_above_50_hz",
+                 "mounting:\n  height_m: 0.6\n  roll_motion: {amplitude_deg: 5, frequency_hz: "
+                 "50.5}\n",
+                 "mounting.roll_motion.frequency_hz"},
+        BadScene{"frequency_missing",
+                 "mounting:\n  height_m: 0.6\n  roll_motion: {amplitude_deg: 5}\n",
+                 "mounting.roll_motion.frequency_hz"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 TEST(SceneOptionsTest, LoadSceneFileNamesTheFile) {
