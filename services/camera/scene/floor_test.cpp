@@ -73,6 +73,38 @@ TEST(FloorHeightTest, FollowsSegmentsStepsCrossSlopeAndEnd) {
 
 // --- Ray casting --------------------------------------------------------------------
 
+TEST(FloorRayCastTest, RaysFromAnywhereHitPlanesAndFaces) {
+  GroundOptions g = Ramp(3.0, 0.0, 0.12);
+  g.cross_slope_rad = 5.0 * kRadPerDeg;
+  const Floor floor(g);
+  EXPECT_FALSE(floor.flat());
+  EXPECT_TRUE(Floor(GroundOptions{}).flat());
+  // Straight down from 0.6 m at y = 1 m (the left side, raised) and y = -1 m.
+  const Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(floor.Intersect({1.0, 1.0, 0.6}, down), 0.6 - kTan5, kPrecision);
+  EXPECT_NEAR(floor.Intersect({1.0, -1.0, 0.6}, down), 0.6 + kTan5, kPrecision);
+  EXPECT_NEAR(floor.Intersect({4.0, -1.0, 0.6}, down), 0.6 - 0.12 + kTan5, kPrecision);
+  // Level rays at y = 1 m meet the kerb's face between its heights there,
+  // kTan5 to 0.12 + kTan5, and pass above it higher up.
+  const Eigen::Vector3d ahead = Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(floor.Intersect({0.0, 1.0, kTan5 + 0.06}, ahead), 3.0, kPrecision);
+  EXPECT_NEAR(floor.Intersect({-1.0, 1.0, kTan5 + 0.119}, ahead), 4.0, kPrecision);
+  EXPECT_EQ(floor.Intersect({0.0, 1.0, kTan5 + 0.121}, ahead),
+            std::numeric_limits<double>::infinity());
+  EXPECT_EQ(floor.Intersect({0.0, 1.0, 0.6}, Eigen::Vector3d(1.0, 0.0, 0.1)),
+            std::numeric_limits<double>::infinity());
+  // Step faces and planes are hit in front of the origin only.
+  EXPECT_EQ(floor.Intersect({2.0, 1.0, kTan5 + 0.06}, -ahead),
+            std::numeric_limits<double>::infinity());
+  bool on_face = false;
+  const Eigen::Vector3d n = floor.NormalAt({3.0, 1.0, kTan5 + 0.06}, &on_face);
+  EXPECT_TRUE(on_face);
+  EXPECT_NEAR(n.x(), -1.0, kPrecision);
+  const Eigen::Vector3d up = floor.NormalAt({4.0, 1.0, kTan5 + 0.12}, &on_face);
+  EXPECT_FALSE(on_face);
+  EXPECT_NEAR(up.y(), -std::sin(5.0 * kRadPerDeg), kPrecision);
+}
+
 TEST(FloorRayCastTest, RampUpAndDownDepthByHand) {
   for (const double slope : {5.0 * kRadPerDeg, -5.0 * kRadPerDeg}) {
     SCOPED_TRACE(slope);
