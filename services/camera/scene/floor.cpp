@@ -83,6 +83,57 @@ double Floor::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d) cons
   return best;
 }
 
+void Floor::IntersectRow(const Eigen::Vector3d& o, const Eigen::Vector3d& first,
+                         const Eigen::Vector3d& step, int count, float* depth) const {
+  // What Intersect computes, with every term that is the same along the row
+  // (numerators) or linear in i (denominators, ray coordinates) set up once.
+  struct PieceTerms {
+    double numerator, denominator0, denominator_step, lo_x, hi_x;
+  };
+  struct FaceTerms {
+    double dx_to_face, z_lo, z_hi;
+  };
+  const double cross_o = tan_cross_ * o.y() - o.z();
+  const double cross_d0 = first.z() - tan_cross_ * first.y();
+  const double cross_step = step.z() - tan_cross_ * step.y();
+  std::vector<PieceTerms> pieces;
+  pieces.reserve(pieces_.size());
+  for (const Piece& p : pieces_) {
+    pieces.push_back(PieceTerms{p.z_ref + (o.x() - p.x_ref) * p.b + cross_o,
+                                cross_d0 - p.b * first.x(), cross_step - p.b * step.x(),
+                                p.lo_x - kSeamM, p.hi_x + kSeamM});
+  }
+  std::vector<FaceTerms> faces;
+  faces.reserve(faces_.size());
+  for (const StepFace& f : faces_) {
+    faces.push_back(FaceTerms{f.x - o.x(), std::min(f.z_before, f.z_after) - kSeamM,
+                              std::max(f.z_before, f.z_after) + kSeamM});
+  }
+  constexpr double kMaxFloat = std::numeric_limits<float>::max();
+  for (int i = 0; i < count; ++i) {
+    const double dx = first.x() + i * step.x();
+    double best = kInf;
+    for (const PieceTerms& p : pieces) {
+      const double t = p.numerator / (p.denominator0 + i * p.denominator_step);
+      if (!(t > 0.0 && t < best)) continue;
+      const double x = o.x() + t * dx;
+      if (x >= p.lo_x && x <= p.hi_x) best = t;
+    }
+    if (!faces.empty()) {
+      // Height above z = y tan(cross) of the ray at t: -cross_o + t cross_d.
+      const double cross_d = cross_d0 + i * cross_step;
+      for (const FaceTerms& f : faces) {
+        const double t = f.dx_to_face / dx;
+        if (!(t > 0.0 && t < best)) continue;
+        const double z = t * cross_d - cross_o;
+        if (z >= f.z_lo && z <= f.z_hi) best = t;
+      }
+    }
+    depth[i] =
+        best <= kMaxFloat ? static_cast<float>(best) : std::numeric_limits<float>::infinity();
+  }
+}
+
 Eigen::Vector3d Floor::NormalAt(const Eigen::Vector3d& p, bool* on_step_face) const {
   const double z = p.z() - tan_cross_ * p.y();
   for (const StepFace& f : faces_) {

@@ -26,6 +26,11 @@ class Floor {
   // floor (a plane piece or a step face), or +inf when the ray misses it.
   double Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
 
+  // Intersect for the rays origin + t (first + i step), i = 0 .. count - 1:
+  // 'depth[i]' = t as float, +inf where the ray misses. One row of an image.
+  void IntersectRow(const Eigen::Vector3d& origin, const Eigen::Vector3d& first,
+                    const Eigen::Vector3d& step, int count, float* depth) const;
+
   // Upward unit normal of the piece under 'p' [m], or, when 'p' lies on a
   // step face, the face's normal (+-x) with 'on_step_face' set.
   Eigen::Vector3d NormalAt(const Eigen::Vector3d& p, bool* on_step_face) const;

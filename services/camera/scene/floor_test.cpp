@@ -105,6 +105,32 @@ TEST(FloorRayCastTest, RaysFromAnywhereHitPlanesAndFaces) {
   EXPECT_NEAR(up.y(), -std::sin(5.0 * kRadPerDeg), kPrecision);
 }
 
+TEST(FloorRayCastTest, ARowOfRaysHitsWhereEachRayDoes) {
+  GroundOptions g = Ramp(2.0, -6.0 * kRadPerDeg);
+  g.segments.push_back(FloorSegment{3.5, 10.0 * kRadPerDeg, 0.15});
+  g.cross_slope_rad = 4.0 * kRadPerDeg;
+  g.end_x_m = 7.0;
+  const Floor floor(g);
+  const Eigen::Vector3d origin(0.1, -0.3, 0.7);
+  const Eigen::Vector3d step(0.0, -0.004, 0.0);
+  int hits = 0;
+  for (const double down : {-0.3, -0.2, -0.15, -0.1, -0.05, 0.0}) {
+    const Eigen::Vector3d first(1.0, 1.0, down);
+    float depth[500];
+    floor.IntersectRow(origin, first, step, 500, depth);
+    for (int i = 0; i < 500; ++i) {
+      const double t = floor.Intersect(origin, first + i * step);
+      if (t == std::numeric_limits<double>::infinity()) {
+        ASSERT_EQ(depth[i], std::numeric_limits<float>::infinity()) << down << " " << i;
+      } else {
+        ASSERT_NEAR(depth[i], t, 1e-6 * t) << down << " " << i;
+        ++hits;
+      }
+    }
+  }
+  EXPECT_GT(hits, 1500);
+}
+
 TEST(FloorRayCastTest, RampUpAndDownDepthByHand) {
   for (const double slope : {5.0 * kRadPerDeg, -5.0 * kRadPerDeg}) {
     SCOPED_TRACE(slope);

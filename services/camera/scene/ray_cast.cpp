@@ -88,17 +88,15 @@ void CastFlatFloor(const View& view, const geometry::StereoCamera& c, cv::Mat& d
   }
 }
 
-// The shaped floor, ray by ray.
+// The shaped floor, row by row.
 void CastFloor(const View& view, const Floor& floor, const geometry::StereoCamera& c,
                cv::Mat& depth, cv::Mat& label) {
-  constexpr double kMaxFloat = std::numeric_limits<float>::max();
   for (int v = 0; v < c.height; ++v) {
     float* d_row = depth.ptr<float>(v);
     std::uint16_t* l_row = label.ptr<std::uint16_t>(v);
+    floor.IntersectRow(view.origin, view.Direction(0, v), view.du, c.width, d_row);
     for (int u = 0; u < c.width; ++u) {
-      const double t = floor.Intersect(view.origin, view.Direction(u, v));
-      d_row[u] = t <= kMaxFloat ? static_cast<float>(t) : std::numeric_limits<float>::infinity();
-      l_row[u] = t < kInf ? kLabelFloor : kLabelNone;
+      l_row[u] = d_row[u] < std::numeric_limits<float>::infinity() ? kLabelFloor : kLabelNone;
     }
   }
 }
