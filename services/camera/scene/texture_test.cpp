@@ -9,6 +9,7 @@
 
 #include "services/camera/scene/scene.h"
 #include "services/camera/scene/scene_testing.h"
+#include "services/common/geometry/angles.h"
 
 namespace xhmap::scene {
 namespace {
@@ -57,6 +58,23 @@ TEST(SceneImageTest, RightViewIsTheLeftShiftedByTheDisparity) {
   EXPECT_LT(box_residual, 4.0);
   EXPECT_GT(floor_shifted, 4.0 * floor_residual);
   EXPECT_GT(box_shifted, 4.0 * box_residual);
+}
+
+TEST(SceneImageTest, RightViewMatchesOnAShapedFloor) {
+  // A ramp, a kerb (its face textured over y and z) and a cross slope: the
+  // right camera, 0.12 m to the side, sees the same surfaces.
+  SceneOptions o = testing::DemoCameraScene(0.1);
+  o.ground.segments = {FloorSegment{2.5, 6.0 * geometry::kRadPerDeg, 0.0},
+                       FloorSegment{4.0, 0.0, 0.15}};
+  o.ground.cross_slope_rad = 3.0 * geometry::kRadPerDeg;
+  o.boxes.push_back(MakeBox(3.2, 0.6, 0.4, 0.4, 0.6));
+  const Frame f = Scene(o).Render(0.0, true);
+  int n_floor = 0;
+  const double floor_residual = StereoResidual(f, kLabelFloor, 0.0, &n_floor);
+  const double floor_shifted = StereoResidual(f, kLabelFloor, 2.0, nullptr);
+  ASSERT_GT(n_floor, 50000);
+  EXPECT_LT(floor_residual, 4.0);
+  EXPECT_GT(floor_shifted, 4.0 * floor_residual);
 }
 
 TEST(SceneImageTest, TextureHasContrastForBlockMatching) {
