@@ -77,9 +77,9 @@ struct SceneOptions {
   geometry::StereoCamera camera;
   geometry::CameraMounting mounting;
   RollMotion roll_motion;  // on top of mounting.roll_rad
-  GroundOptions ground;
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
+  GroundOptions ground;
   NoiseOptions noise;
   double max_range_m = 20.0;  // [m] surfaces deeper than this (along the optical
                               // axis) render as no match (0)
