@@ -35,10 +35,19 @@ floor_roll:
   max_rms_rows: 4.0          # a fit spread wider than this: the IMU's roll alone [rows]
   max_residual_rad: 0.1745   # larger residuals (10 deg) are refused [rad]
 
+# profile: the calibrated band seeds a ground profile fitted to every frame,
+# so ramps up to slope_limit_deg are floor and steeper ground, kerbs, walls
+# and drop-offs are not; its band follows the disparity noise measured on
+# the floor. calibrated: the band alone, moved with the pitch (a flat floor).
 floor:
-  mode: calibrated           # calibrated | online | none
+  mode: profile              # profile | calibrated | online | none
   calibration_file: floor_calibration.yaml   # relative to this file
   pitch_compensation: true   # move the band with the measured pitch
+  profile:                   # used in 'profile' mode
+    slope_limit_deg: 10.0    # steeper ground is an obstacle
+    knot_spacing_m: 0.5      # depth between the profile's knots
+    noise_sigmas: 3.0        # band half-width in disparity noise stds
+    min_spread_px: 0.5       # least band half-width
   online:                    # used in 'online' mode
     min_disparity_px: 9.0
     max_disparity_px: 40.0
@@ -61,6 +70,11 @@ evidence:
   occupied_min_area_m2: 0.004  # about 6 cm x 6 cm
   saturation_area_m2: 0.05     # occupancy 100 from this area
   free_min_floor_pixels: 10    # floor pixels a cell needs to be free
+  # Profile mode: disparity noise spreads a surface over its neighbouring
+  # bins; within this many noise stds, cells below the ratio of the largest
+  # give it their pixels (0: off).
+  depth_fold_sigmas: 2.0
+  depth_fold_ratio: 0.65
   # What an obstacle cell holds: trinary writes 100, which Nav2's static
   # layer with its defaults (lethal_cost_threshold 100, trinary_costmap
   # true) reads as lethal; graded writes 65..100 by the area, for

@@ -48,7 +48,11 @@ TEST(XhOptionsTest, ShippedPipelineLoads) {
   EXPECT_EQ(o.xh_map.band_count, 20);
   EXPECT_NEAR(o.xh_map.min_disparity_px, 9.0, kPrecision);
   EXPECT_NEAR(o.xh_map.max_disparity_px, 40.0, kPrecision);
-  EXPECT_EQ(o.floor_mode, FloorMode::kCalibrated);
+  EXPECT_EQ(o.floor_mode, FloorMode::kProfile);
+  EXPECT_NEAR(o.profile.slope_limit_rad, 10.0 * geometry::kRadPerDeg, kPrecision);
+  EXPECT_NEAR(o.profile.knot_spacing_m, 0.5, kPrecision);
+  EXPECT_NEAR(o.depth_fold.window_sigmas, 2.0, kPrecision);
+  EXPECT_NEAR(o.depth_fold.ratio, 0.65, kPrecision);
   EXPECT_NEAR(o.calibration.pitch_rad, 0.1, kPrecision);
   EXPECT_NEAR(o.calibration.band.increment_rows_per_px, 0.6 / (0.12 * std::cos(0.1)), 1e-6);
   EXPECT_NEAR(o.height_band.top_fraction, 0.3333, kPrecision);
@@ -158,7 +162,7 @@ TEST(XhOptionsTest, BadValuesNameTheirKeyPath) {
             }).find("evidence.saturation_area_m2"),
             std::string::npos);
   EXPECT_NE(ErrorOf<ConfigError>([] {
-              FromText(PipelineWith("mode: calibrated", "mode: magic"));
+              FromText(PipelineWith("mode: profile ", "mode: magic "));
             }).find("floor.mode"),
             std::string::npos);
   EXPECT_NE(ErrorOf<ConfigError>([] {
@@ -177,33 +181,35 @@ TEST(XhOptionsTest, BadValuesNameTheirKeyPath) {
 }
 
 TEST(XhOptionsTest, OtherFloorModes) {
-  const PipelineOptions online = FromText(PipelineWith("mode: calibrated", "mode: online"));
+  const PipelineOptions online = FromText(PipelineWith("mode: profile ", "mode: online "));
   EXPECT_EQ(online.floor_mode, FloorMode::kOnline);
   EXPECT_NEAR(online.online.spread_rows, 6.0, kPrecision);
   EXPECT_EQ(online.online.column_step, 2);
-  const PipelineOptions none = FromText(PipelineWith("mode: calibrated", "mode: none"));
+  const PipelineOptions none = FromText(PipelineWith("mode: profile ", "mode: none "));
   EXPECT_EQ(none.floor_mode, FloorMode::kNone);
-  const PipelineOptions profile = FromText(PipelineWith(
-      "mode: calibrated", "mode: profile\n  profile: {slope_limit_deg: 12, knot_spacing_m: 0.25}"));
+  const PipelineOptions calibrated = FromText(PipelineWith("mode: profile ", "mode: calibrated "));
+  EXPECT_EQ(calibrated.floor_mode, FloorMode::kCalibrated);
+  const PipelineOptions profile = FromText(
+      PipelineWith("slope_limit_deg: 10.0", "slope_limit_deg: 12\n    rows_per_segment: 9"));
   EXPECT_EQ(profile.floor_mode, FloorMode::kProfile);
   EXPECT_NEAR(profile.profile.slope_limit_rad, 12.0 * geometry::kRadPerDeg, kPrecision);
-  EXPECT_NEAR(profile.profile.knot_spacing_m, 0.25, kPrecision);
+  EXPECT_EQ(profile.profile.rows_per_segment, 9);
   EXPECT_NEAR(profile.calibration.band.spread_rows, 6.0, kPrecision);  // the calibration is read
   // Bounds: 40 degrees taken, 40.5 refused; spreads must be ordered.
-  EXPECT_NO_THROW(FromText(
-      PipelineWith("mode: calibrated", "mode: profile\n  profile: {slope_limit_deg: 40}")));
-  const std::string steep = ErrorOf<ConfigError>([] {
-    FromText(PipelineWith("mode: calibrated", "mode: profile\n  profile: {slope_limit_deg: 40.5}"));
-  });
+  EXPECT_NO_THROW(FromText(PipelineWith("slope_limit_deg: 10.0", "slope_limit_deg: 40")));
+  const std::string steep = ErrorOf<ConfigError>(
+      [] { FromText(PipelineWith("slope_limit_deg: 10.0", "slope_limit_deg: 40.5")); });
   EXPECT_NE(steep.find("floor.profile.slope_limit_deg"), std::string::npos) << steep;
   const std::string spreads = ErrorOf<ConfigError>([] {
-    FromText(PipelineWith("mode: calibrated",
-                          "mode: profile\n  profile: {min_spread_px: 2, max_spread_px: 1}"));
+    FromText(PipelineWith("min_spread_px: 0.5", "min_spread_px: 2\n    max_spread_px: 1"));
   });
   EXPECT_NE(spreads.find("max_spread_px"), std::string::npos) << spreads;
   const std::string unknown = ErrorOf<ConfigError>(
-      [] { FromText(PipelineWith("mode: calibrated", "mode: profile\n  profile: {slope: 3}")); });
+      [] { FromText(PipelineWith("knot_spacing_m: 0.5", "knot_spacing_m: 0.5\n    slope: 3")); });
   EXPECT_NE(unknown.find("slope"), std::string::npos) << unknown;
+  const std::string ratio = ErrorOf<ConfigError>(
+      [] { FromText(PipelineWith("depth_fold_ratio: 0.65", "depth_fold_ratio: 1.5")); });
+  EXPECT_NE(ratio.find("evidence.depth_fold_ratio"), std::string::npos) << ratio;
 }
 
 TEST(XhOptionsTest, BadCalibrationFilesNameTheirKeys) {
