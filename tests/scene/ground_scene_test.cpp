@@ -125,6 +125,9 @@ struct World {
   std::vector<double> excused_x_m;
   double calibration_sigma = 0.15;
   double calibration_dropout = 0.02;
+  double imu_lag_s = 0.0;  // the IMU reports the roll of this much earlier
+  int frames = kFrames;
+  double frame_step_s = 0.1;
 };
 
 // False cells are counted on the frames with every obstacle pixel cleared
@@ -132,24 +135,26 @@ struct World {
 // obstacle. Disparity noise also spreads a box's own pixels over the
 // neighbouring disparity bins, cells up to half a metre in front of a box
 // at 5 m, which this does not count. Boxes are judged on the whole frames.
-Outcome RunWorld(const World& w, FloorMode mode) {
+Outcome RunWorld(const World& w, FloorMode mode, bool floor_roll = true) {
   const FloorCalibration calibration = Calibrate(w.calibration_sigma, w.calibration_dropout);
-  Pipeline pipeline(Shipped(calibration, mode));
-  Pipeline floor_pipeline(Shipped(calibration, mode));
+  PipelineOptions options = Shipped(calibration, mode);
+  options.floor_roll.enabled = floor_roll;
+  Pipeline pipeline(options);
+  Pipeline floor_pipeline(options);
   const scene::Scene s(w.scene);
   Outcome worst;
   worst.boxes_found = 1 << 30;
-  for (int i = 0; i < kFrames; ++i) {
-    const double t = 0.1 * i;
+  for (int i = 0; i < w.frames; ++i) {
+    const double t = w.frame_step_s * i;
     const scene::Frame frame = s.Render(t);
     cv::Mat floor_only = frame.disparity.clone();
     floor_only.setTo(0.0f, frame.label >= scene::kLabelObstacleBase);
-    const geometry::RollPitch tilt{0.0, kPitch};
+    const geometry::RollPitch tilt{s.RollAt(t - w.imu_lag_s), kPitch};
     const PipelineResult& f = floor_pipeline.Process(floor_only, Geometry(), tilt);
     const Outcome floor = Judge(f, frame, w.excused_x_m, /*count_false=*/true);
     const PipelineResult& r = pipeline.Process(frame.disparity, Geometry(), tilt);
     const Outcome all = Judge(r, frame, w.excused_x_m, /*count_false=*/true);
-    if (i < kFrames - kJudged) continue;
+    if (i < std::min(kFrames - kJudged, w.frames / 4)) continue;
     worst.false_cells = std::max(worst.false_cells, floor.false_cells);
     worst.whole_false_cells = std::max(worst.whole_false_cells, all.false_cells);
     worst.boxes_found = std::min(worst.boxes_found, all.boxes_found);
@@ -191,6 +196,42 @@ TEST(GroundSceneTest, NoisyFlatFloor) {
     const Outcome profile = RunWorld(w, FloorMode::kProfile);
     Print(w, calibrated, profile);
     EXPECT_LE(profile.false_cells, c.most_false) << w.name;
+    EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;
+  }
+}
+
+TEST(GroundSceneTest, RollTheImuGetsWrongAndASlopeAcross) {
+  // Roll oscillating with the IMU late (+-5 deg at 2 Hz, 50 ms: 0 false
+  // cells; +-10 deg at 1 Hz, 100 ms: at most 0.5 %), and a floor sloping 3
+  // degrees across the view with the IMU level: the floor's own roll
+  // corrects both.
+  const struct {
+    const char* name;
+    double amplitude_deg, frequency_hz, lag_s, cross_deg;
+    int most_false;
+  } cases[] = {{"roll +-5 deg 2 Hz, IMU 50 ms late", 5.0, 2.0, 0.05, 0.0, 0},
+               {"roll +-10 deg 1 Hz, IMU 100 ms late", 10.0, 1.0, 0.1, 0.0, kGridCells / 200},
+               {"floor sloping 3 deg across", 0.0, 0.0, 0.0, 3.0, 0}};
+  for (const auto& c : cases) {
+    World w;
+    w.name = c.name;
+    w.scene = Camera(0.15, 0.02);
+    w.scene.boxes = ThreeBoxes();
+    w.scene.roll_motion.amplitude_rad = c.amplitude_deg * kDeg;
+    w.scene.roll_motion.frequency_hz = c.frequency_hz;
+    w.scene.ground.cross_slope_rad = c.cross_deg * kDeg;
+    w.imu_lag_s = c.lag_s;
+    w.frames = 25;  // over a whole period at 1 Hz
+    w.frame_step_s = 0.04;
+    const Outcome calibrated = RunWorld(w, FloorMode::kCalibrated);
+    const Outcome profile = RunWorld(w, FloorMode::kProfile);
+    const Outcome imu_only = RunWorld(w, FloorMode::kProfile, /*floor_roll=*/false);
+    Print(w, calibrated, profile);
+    std::printf("  profile mode with the IMU's roll alone: %d / %d false cells\n",
+                imu_only.false_cells, imu_only.whole_false_cells);
+    EXPECT_LE(profile.false_cells, c.most_false) << w.name;
+    EXPECT_LE(profile.whole_false_cells, c.most_false) << w.name;
+    EXPECT_GT(imu_only.false_cells, 10 * c.most_false + 10) << w.name << ": the roll must matter";
     EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;
   }
 }
