@@ -302,6 +302,14 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   // The floor's share of that roll, and where the roll came from.
   s.Add("roll_residual_deg", geometry::DegreesFromRadians(processor_.roll_residual_rad()));
   s.Add("roll_source", processor_.roll_from_floor() ? "floor" : "imu");
+  if (processor_.pipeline().options().floor_mode == xh::FloorMode::kProfile) {
+    // Of the last frame: how far the ground profile saw the floor, its
+    // segments and the disparity noise measured on it.
+    const xh::PipelineStats& p = processor_.pipeline_result().stats;
+    s.Add("ground_seen_to_m", p.ground_seen_to_m);
+    s.Add("ground_profile_segments", static_cast<std::uint64_t>(p.profile_segments));
+    s.Add("floor_noise_px", p.floor_noise_px);
+  }
   s.Add("stale_tilt_frames", processor_.stale_tilt_frames());
   std::uint64_t bad_total = 0;
   for (int k = 1; k < static_cast<int>(BadSample::kCount); ++k) {

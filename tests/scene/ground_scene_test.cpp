@@ -196,6 +196,7 @@ TEST(GroundSceneTest, NoisyFlatFloor) {
     const Outcome profile = RunWorld(w, FloorMode::kProfile);
     Print(w, calibrated, profile);
     EXPECT_LE(profile.false_cells, c.most_false) << w.name;
+    EXPECT_LE(profile.whole_false_cells, c.most_false) << w.name;
     EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;
   }
 }

@@ -27,7 +27,10 @@ Setup SetUp(const cv::Mat& disparity, const xh::PipelineOptions& pipeline,
       const xh::FloorBand& b = r.calibration.band;
       const double horizon = b.base_row_px - b.increment_rows_per_px * b.reference_disparity_px;
       const double pitch = std::atan((options.camera.cy_px - horizon) / options.camera.focal_px);
-      s.pipeline.floor_mode = xh::FloorMode::kCalibrated;
+      // The frame's floor is the band; a ground profile keeps it as its seed.
+      if (s.pipeline.floor_mode != xh::FloorMode::kProfile) {
+        s.pipeline.floor_mode = xh::FloorMode::kCalibrated;
+      }
       s.pipeline.calibration = r.calibration;
       s.pipeline.calibration.pitch_rad = pitch;
       s.pipeline.camera_height_m =
@@ -47,6 +50,11 @@ Setup SetUp(const cv::Mat& disparity, const xh::PipelineOptions& pipeline,
 grid::OccupancyGrid RunPipeline(const cv::Mat& disparity, const Setup& setup,
                                 const EvaluationOptions& options) {
   xh::Pipeline p(setup.pipeline);
+  // A ground profile measures the disparity noise on one frame for the
+  // next: the frame is run twice, so that its band follows its own noise.
+  if (setup.pipeline.floor_mode == xh::FloorMode::kProfile) {
+    p.Process(disparity, options.camera, setup.tilt);
+  }
   return p.Process(disparity, options.camera, setup.tilt).grid;
 }
 

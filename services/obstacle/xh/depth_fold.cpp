@@ -30,8 +30,9 @@ DepthFolder::DepthFolder(const DepthFoldOptions& options) : options_(Validated(o
 std::uint64_t DepthFolder::Fold(double noise_px, XhMap& map) {
   const XhMapLayout& l = map.layout;
   if (!(noise_px > 0.0) || options_.window_sigmas <= 0.0 || l.bins() < 2) return 0;
-  const int window = std::min(kMaxWindowBins, static_cast<int>(options_.window_sigmas * noise_px /
-                                                               (l.BinCentre(1) - l.BinCentre(0))));
+  // Every bin a cell's pixels reach within the window, partly or whole.
+  const double reach_bins = options_.window_sigmas * noise_px / (l.BinCentre(1) - l.BinCentre(0));
+  const int window = std::min(kMaxWindowBins, static_cast<int>(std::ceil(reach_bins)));
   if (window < 1) return 0;
   const int bins = l.bins();
   if (static_cast<int>(band_counts_.size()) < bins) band_counts_.resize(bins);

@@ -12,7 +12,8 @@ namespace xhmap::xh {
 // disparity bins of its band: with 0.5 px of noise and 1 px bins a box at
 // 5 m leaves cells 0.4 m in front of it and behind it with an eighth of its
 // count, enough to be obstacles of their own. Folding gives those pixels
-// back: within 'window_sigmas' noise stds of a cell, in the same band, the
+// back: within 'window_sigmas' noise stds of a cell (rounded up to whole
+// bins), in the same band, the
 // cell with the largest count takes the pixels (count and sums) of every
 // cell that has less than 'ratio' of its count. A surface that really
 // spans several bins (a side face seen at an angle) has cells of similar

@@ -52,9 +52,9 @@ TEST(DepthFoldTest, RatioAndWindowBounds) {
     DepthFolder({2.0, 0.65}).Fold(0.5, map);  // window: 1 bin
     EXPECT_EQ(map.counts[map.layout.Index(0, 6)] == 0, folded) << count;
   }
-  // Two bins away: inside a window of 2 bins (noise 1.0 px), outside one
-  // of 1 bin (noise 0.99 px).
-  for (const auto& [noise, folded] : {std::pair<double, bool>{1.0, true}, {0.99, false}}) {
+  // Two bins away: inside a window of 2 bins (noise 0.51 px reaches 1.02
+  // bins), outside one of 1 bin (noise 0.5 px reaches 1.0).
+  for (const auto& [noise, folded] : {std::pair<double, bool>{0.51, true}, {0.5, false}}) {
     XhMap map = Map();
     Put(map, 5, 1000, 14.0);
     Put(map, 7, 100, 16.0);

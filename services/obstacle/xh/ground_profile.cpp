@@ -13,9 +13,10 @@ constexpr int kSlopeBins = 41;        // candidate slopes of a segment
 constexpr double kVoteMargin = 1.15;  // votes reach this far past the slope limit
 constexpr int kMaxSegments = 400;     // a bound on depth range / knot spacing
 constexpr double kMinDepthStepM = 1e-3;
-constexpr double kMinDepthSpreadM2 = 0.05 * 0.05;  // [m^2] depth variance a slope fit needs
+constexpr double kSlopePriorM2 = 0.5;  // [m^2] weight of the last segment's slope in a fit
 constexpr int kMinNoiseSamples = 50;
-constexpr std::size_t kNoiseSamples = 2048;  // floor residuals the noise is measured on // floor
+constexpr std::size_t kNoiseSamples = 2048;  // floor residuals the noise is measured on
+constexpr int kNoiseSegments = 4;            // nearest segments they come from // floor
                                              // residuals needed to measure the noise
 constexpr double kMadToStd = 1.4826;
 constexpr double kMinNoisePx = 0.02;
@@ -143,8 +144,8 @@ void GroundProfileEstimator::Bucket(int segments) {
 }
 
 bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, double tan_down,
-                                        double offset_lo, double offset_hi, double& slope,
-                                        double& offset, int& inliers) {
+                                        double offset_lo, double offset_hi, double previous_slope,
+                                        double& slope, double& offset, int& inliers) {
   const Sample* const begin = sorted_.data() + segment_begin_[segment];
   const Sample* const end = sorted_.data() + segment_begin_[segment + 1];
   struct Range {
@@ -222,16 +223,20 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
   }
   offset = 0.0;
   if (n >= 2.0 && offset_lo <= offset_hi) {
-    const double det = n * szz - sz * sz;
-    // Samples spread over depth fix the slope; a few rows at one depth
-    // keep the voted one.
-    if (det > n * n * kMinDepthSpreadM2) slope = (n * szh - sz * sh) / det;
+    // Least squares with a prior pulling the slope to the last segment's
+    // by kSlopePriorM2 of depth spread: a segment of many samples spread
+    // over its depth goes where they are, one seen in a few far rows stays
+    // close to the ground before it.
+    const double spread = szz - sz * sz / n;  // sum of (dz - mean)^2
+    slope = (szh - sz * sh / n + kSlopePriorM2 * previous_slope) / (spread + kSlopePriorM2);
     slope = std::clamp(slope, -tan_down, tan_up);
     const double free_offset = (sh - slope * sz) / n;
     offset = std::clamp(free_offset, std::max(offset_lo, -stol / n), std::min(offset_hi, stol / n));
     // A clamped start height: the slope again, through it.
-    if (offset != free_offset && szz > 0.0) {
-      slope = std::clamp((szh - offset * sz) / szz, -tan_down, tan_up);
+    if (offset != free_offset) {
+      slope =
+          std::clamp((szh - offset * sz + kSlopePriorM2 * previous_slope) / (szz + kSlopePriorM2),
+                     -tan_down, tan_up);
     }
   }
   const float base = static_cast<float>(h0 + offset);
@@ -321,6 +326,7 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   double v0 = row_of(z0, h0);
   stats_.knot_depth_m.push_back(z0);
   stats_.knot_height_m.push_back(h0);
+  double previous_slope = 0.0;  // the calibrated floor's before the first
   for (int j = 0; j < segments; ++j) {
     double slope = 0.0, offset = 0.0;
     int inliers = 0;
@@ -332,7 +338,8 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
       offset_lo = hp - tan_down * options_.knot_spacing_m - h0;
       offset_hi = hp + tan_up * options_.knot_spacing_m - h0;
     }
-    if (!FitSegment(j, h0, tan_up, tan_down, offset_lo, offset_hi, slope, offset, inliers)) {
+    if (!FitSegment(j, h0, tan_up, tan_down, offset_lo, offset_hi, previous_slope, slope, offset,
+                    inliers)) {
       break;
     }
     const double z1 = z0 + options_.knot_spacing_m;
@@ -366,8 +373,18 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
     z0 = z1;
     h0 = h1;
     v0 = v1;
+    previous_slope = slope;
   }
   stats_.ok = stats_.segments > 0;
+  stats_.seen_to_m = z0;
+  stats_.end_height_m = h0;
+  // Ended in the last segment, the one reaching past the farthest sampled
+  // disparity: its few far rows often cannot carry a fit, so the ground
+  // before it goes on to the range's end (rows only: nothing there is free).
+  if (stats_.segments >= 2 && z0 < depth_range && z0 + options_.knot_spacing_m >= depth_range) {
+    stats_.knot_depth_m.push_back(z0 + options_.knot_spacing_m);
+    stats_.knot_height_m.push_back(h0 + previous_slope * options_.knot_spacing_m);
+  }
   // The steepest segment, back from depth to the robot's forward distance.
   for (int k = 0; k < stats_.segments; ++k) {
     const double slope =
@@ -377,8 +394,6 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
       stats_.max_slope_rad = ground_slope;
     }
   }
-  stats_.seen_to_m = z0;
-  stats_.end_height_m = h0;
 
   // Row by row: the band below the first knot, then each segment's line.
   const double first_knot_row = row_of(stats_.knot_depth_m[0], 0.0);
@@ -396,14 +411,19 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   }
 
   // The noise of this frame's floor points about the profile, for the
-  // next frame's band and fit.
+  // next frame's band and fit: measured on the nearest segments only, where
+  // the robot's own floor is (ground farther out that the profile does not
+  // follow, a slope steeper than the limit, would otherwise widen the band
+  // that lets it pass).
   residuals_.clear();
   const double window = options_.noise_sigmas * noise_px_ + kNoiseWindowMarginPx;
-  if (residuals_.capacity() < collected_.capacity()) residuals_.reserve(collected_.capacity());
-  // At most kNoiseSamples of them, evenly over the frame.
-  const std::size_t stride = collected_.size() / kNoiseSamples + 1;
-  for (std::size_t i = 0; i < collected_.size(); i += stride) {
-    const Sample& s = collected_[i];
+  if (residuals_.capacity() < kNoiseSamples) residuals_.reserve(kNoiseSamples);
+  const int near_segments = std::min(stats_.segments, kNoiseSegments);
+  const std::size_t near_end = static_cast<std::size_t>(segment_begin_[near_segments]);
+  // At most kNoiseSamples of them, evenly over those segments.
+  const std::size_t stride = near_end / kNoiseSamples + 1;
+  for (std::size_t i = 0; i < near_end; i += stride) {
+    const Sample& s = sorted_[i];
     const double line = rows.line_disparity_px[static_cast<int>(s.v)];
     if (!std::isfinite(line)) continue;
     const double r = std::abs(s.d - line);

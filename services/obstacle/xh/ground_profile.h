@@ -108,7 +108,8 @@ class GroundProfileEstimator {
   // and the start height's change 'offset' within [offset_lo, offset_hi];
   // false without samples.
   bool FitSegment(int segment, double h0, double tan_up, double tan_down, double offset_lo,
-                  double offset_hi, double& slope, double& offset, int& inliers);
+                  double offset_hi, double previous_slope, double& slope, double& offset,
+                  int& inliers);
 
   GroundProfileOptions options_;
   double noise_px_;

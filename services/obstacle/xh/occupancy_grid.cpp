@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -68,6 +69,7 @@ bool GridRasterizer::LookupIsCurrent(const XhMapLayout& layout, const GroundProj
 void GridRasterizer::BuildLookup(const XhMapLayout& l, const GroundProjection& p) {
   const std::size_t n = static_cast<std::size_t>(grid_.width_cells) * grid_.height_cells;
   xh_cell_of_grid_cell_.resize(n);
+  depth_of_grid_cell_.resize(n);
   const double fb = p.geometry.focal_px * p.geometry.baseline_m;
   for (int row = 0; row < grid_.height_cells; ++row) {
     const double y = grid_.origin_y_m + (row + 0.5) * grid_.resolution_m;
@@ -84,6 +86,8 @@ void GridRasterizer::BuildLookup(const XhMapLayout& l, const GroundProjection& p
         }
       }
       xh_cell_of_grid_cell_[static_cast<std::size_t>(row) * grid_.width_cells + col] = cell;
+      depth_of_grid_cell_[static_cast<std::size_t>(row) * grid_.width_cells + col] =
+          cell < 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(depth);
     }
   }
   lookup_layout_ = l;
@@ -92,7 +96,7 @@ void GridRasterizer::BuildLookup(const XhMapLayout& l, const GroundProjection& p
 }
 
 void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& projection,
-                               OccupancyGrid& grid) {
+                               OccupancyGrid& grid, double free_to_depth_m) {
   const XhMapLayout& l = map.layout;
   if (!LookupIsCurrent(l, projection)) BuildLookup(l, projection);
   XhCellValues(map, projection.geometry.baseline_m, evidence_, cell_values_);
@@ -107,6 +111,9 @@ void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& project
     const int cell = xh_cell_of_grid_cell_[i];
     grid.data[i] =
         cell < 0 ? grid::kOccupancyUnknown : cell_values_[static_cast<std::size_t>(cell)];
+    if (grid.data[i] == grid::kOccupancyFree && depth_of_grid_cell_[i] > free_to_depth_m) {
+      grid.data[i] = grid::kOccupancyUnknown;
+    }
   }
 
   // Near bins are shallower than a grid cell, so cell centres may miss

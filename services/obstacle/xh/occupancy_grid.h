@@ -2,6 +2,7 @@
 #define XHMAP_XH_OCCUPANCY_GRID_H_
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "services/common/grid/occupancy_grid.h"
@@ -52,7 +53,11 @@ class GridRasterizer {
   // After the first call, does not allocate. The grid cell -> XH cell table
   // is rebuilt when the camera, layout or camera height change, or the
   // pitch moves by more than kPitchTolerance.
-  void Rasterize(const XhMap& map, const GroundProjection& projection, OccupancyGrid& grid);
+  // A free XH cell spans its whole disparity bin (0.6 m deep at 6 m for
+  // the demo camera); grid cells deeper than 'free_to_depth_m' (along the
+  // optical axis, where the floor was last seen) stay unknown instead.
+  void Rasterize(const XhMap& map, const GroundProjection& projection, OccupancyGrid& grid,
+                 double free_to_depth_m = std::numeric_limits<double>::infinity());
 
   static constexpr double kPitchTolerance = 0.01;  // [rad]
 
@@ -63,6 +68,7 @@ class GridRasterizer {
   GridOptions grid_;
   EvidenceOptions evidence_;
   std::vector<int> xh_cell_of_grid_cell_;
+  std::vector<float> depth_of_grid_cell_;  // [m] of its centre, +inf outside the view
   std::vector<std::int8_t> cell_values_;
   bool have_lookup_ = false;
   XhMapLayout lookup_layout_;

@@ -140,6 +140,23 @@ TEST(OccupancyGridTest, RasterisesIntoBaseLink) {
   EXPECT_GT(occupied, 0);
 }
 
+TEST(OccupancyGridTest, NothingFreePastTheDepthTheFloorWasSeenTo) {
+  XhMap m = SmallMap();
+  for (auto& f : m.floor_counts) f = 10;
+  GridRasterizer r(Grid(), Evidence());
+  OccupancyGrid grid;
+  // The level camera's depth of the cell centred 1.75 m ahead on the axis
+  // is 1.75 m: free while the floor was seen to 1.76 m, unknown to 1.74 m.
+  r.Rasterize(m, Projection(), grid, 1.76);
+  int col = 0, row = 0;
+  ASSERT_TRUE(grid.CellOf(1.75, 0.05, col, row));
+  EXPECT_EQ(grid.At(col, row), grid::kOccupancyFree);
+  r.Rasterize(m, Projection(), grid, 1.74);
+  EXPECT_EQ(grid.At(col, row), grid::kOccupancyUnknown);
+  ASSERT_TRUE(grid.CellOf(1.65, 0.05, col, row));  // nearer: still free
+  EXPECT_EQ(grid.At(col, row), grid::kOccupancyFree);
+}
+
 TEST(OccupancyGridTest, NarrowNearCellStillMarksItsCentroid) {
   XhMap m = SmallMap();
   SetCell(m, 0, 4, 60, 4.0, 14.2);                            // one near cell, about 4 cm deep

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -164,7 +165,11 @@ const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
   projection.geometry = geometry;
   projection.camera_height_m = options_.camera_height_m;
   projection.pitch_rad = tilt.pitch_rad;
-  rasterizer_.Rasterize(result_.xh_map, projection, result_.grid);
+  // kProfile: nothing is free past where the ground profile saw the floor.
+  rasterizer_.Rasterize(result_.xh_map, projection, result_.grid,
+                        options_.floor_mode == FloorMode::kProfile
+                            ? result_.stats.ground_seen_to_m
+                            : std::numeric_limits<double>::infinity());
   extractor_.Extract(result_.xh_map, projection, result_.detections);
   return result_;
 }

@@ -7,7 +7,7 @@ import time
 
 from xhmap_testing import probe, scene
 
-from service_run import LIVE_TILT, STALE_TILT
+from service_run import LIVE_TILT, STALE_TILT, last_matching
 
 
 def scenario_grid(run):
@@ -20,6 +20,15 @@ def scenario_grid(run):
               "5 grids in a row mark all %d obstacles occupied and %d floor points free"
               % (len(scene.OBSTACLES), len(scene.FREE_POINTS)))
     time.sleep(4)
+    # The shipped floor mode is the ground profile: the demo's flat floor
+    # is seen out to the XH-map's 6.5 m, with the scene's 0.15 px of
+    # disparity noise measured on it.
+    line = last_matching(watch.lines(), LIVE_TILT)
+    diag = probe.parse_line(line) if line else None
+    seen = diag.number("ground_seen_to_m") if diag else math.nan
+    noise = diag.number("floor_noise_px") if diag else math.nan
+    run.check(seen >= 6.0, "the ground profile sees the floor to %.2f m (>= 6)" % seen)
+    run.check(0.05 <= noise <= 0.5, "floor noise %.3f px measured (0.05 .. 0.5)" % noise)
     history = probe.tracks(watch.lines())[-20:]
     run.check(len(history) >= 10, "%d track messages in the last seconds" % len(history))
     if not history:
