@@ -19,6 +19,7 @@
 #include "services/common/geometry/angles.h"
 #include "services/obstacle/xh/pipeline.h"
 #include "services/obstacle/xh/xh_options.h"
+#include "tests/scene/empty_floor_calibration.h"
 
 namespace xhmap::xh {
 namespace {
@@ -59,15 +60,8 @@ std::vector<scene::Box> ThreeBoxes() {
 // The floor calibrated like xhmap-calibrate does, from empty flat floor
 // frames of the same noise.
 FloorCalibration Calibrate(double sigma, double dropout) {
-  const scene::Scene empty(Camera(sigma, dropout));
-  CalibrationOptions o;
-  o.min_disparity_px = 9.0;
-  o.max_disparity_px = 48.0;
-  FloorCalibrator c(o);
-  for (int i = 0; i < 4; ++i) c.AddFrame(empty.Render(0.1 * i).disparity);
-  const CalibrationResult r = c.Finish(Geometry(), geometry::RollPitch{0.0, kPitch});
-  EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.message;
-  return r.calibration;
+  return testing::CalibrateEmptyFloor(Camera(sigma, dropout), Geometry(),
+                                      geometry::RollPitch{0.0, kPitch});
 }
 
 PipelineOptions Shipped(const FloorCalibration& calibration, FloorMode mode) {

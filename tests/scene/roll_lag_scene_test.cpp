@@ -17,6 +17,7 @@
 #include "services/obstacle/xh/demo_camera_testing.h"
 #include "services/obstacle/xh/floor_roll.h"
 #include "services/obstacle/xh/pipeline.h"
+#include "tests/scene/empty_floor_calibration.h"
 
 namespace xhmap::xh {
 namespace {
@@ -46,15 +47,8 @@ std::vector<scene::Box> Boxes() {
 // The band of the empty floor at the calibration tilt, found by the
 // calibrator from four noisy frames.
 FloorCalibration Calibrate() {
-  const scene::Scene empty(Scene(0.0, 0.25, 0.05));
-  CalibrationOptions o;
-  o.min_disparity_px = 9.0;
-  o.max_disparity_px = 48.0;
-  FloorCalibrator calibrator(o);
-  for (int i = 0; i < 4; ++i) calibrator.AddFrame(empty.Render(0.1 * i).disparity);
-  const CalibrationResult r = calibrator.Finish(DemoGeometry(), geometry::RollPitch{0.0, kPitch});
-  EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.message;
-  return r.calibration;
+  return testing::CalibrateEmptyFloor(Scene(0.0, 0.25, 0.05), DemoGeometry(),
+                                      geometry::RollPitch{0.0, kPitch});
 }
 
 double DistanceToFootprint(const scene::GroundTruthObstacle& o, double x, double y) {
@@ -92,25 +86,22 @@ int Found(const PipelineResult& r, const std::vector<scene::GroundTruthObstacle>
   return found;
 }
 
+// The empty floor's calibration, made once for every test here.
+const FloorCalibration& SharedCalibration() {
+  static const FloorCalibration calibration = Calibrate();
+  return calibration;
+}
+
 class FloorRollSceneTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { calibration_ = new FloorCalibration(Calibrate()); }
-  static void TearDownTestSuite() {
-    delete calibration_;
-    calibration_ = nullptr;
-  }
-  static FloorCalibration* calibration_;
-
   static FloorRollEstimate Estimate(const cv::Mat& disparity, double applied_rad) {
     const geometry::StereoIntrinsics g = DemoGeometry();
     FloorRollEstimator estimator;
-    return estimator.Estimate(disparity, calibration_->band,
+    return estimator.Estimate(disparity, SharedCalibration().band,
                               RollCompensation(applied_rad, 0.0, g.cx_px, g.cy_px),
                               FirstUsedRow(HeightBandOptions{}.top_fraction, disparity.rows));
   }
 };
-
-FloorCalibration* FloorRollSceneTest::calibration_ = nullptr;
 
 // Rendered with roll r, compensated with r + e: the floor says -e, with
 // boxes in the view, exact and with 0.5 px noise and 10 % dropouts.
@@ -145,7 +136,7 @@ TEST_F(FloorRollSceneTest, WithoutAFloorThePipelineKeepsTheImuRoll) {
   o.boxes = {MakeBox(1.0, 0.0, 0.5, 10.0, 5.0)};
   PipelineOptions options;
   options.camera_height_m = kHeightM;
-  options.calibration = *calibration_;
+  options.calibration = SharedCalibration();
   Pipeline pipeline(options);
   const PipelineResult& r = pipeline.Process(scene::Scene(o).Render(0.0).disparity, DemoGeometry(),
                                              geometry::RollPitch{3.0 * kDegree, kPitch});
@@ -202,17 +193,7 @@ LagFigures RunLag(const LagCase& c, const FloorCalibration& calibration, bool fl
   return f;
 }
 
-class RollLagSceneTest : public ::testing::TestWithParam<LagCase> {
- protected:
-  static void SetUpTestSuite() { calibration_ = new FloorCalibration(Calibrate()); }
-  static void TearDownTestSuite() {
-    delete calibration_;
-    calibration_ = nullptr;
-  }
-  static FloorCalibration* calibration_;
-};
-
-FloorCalibration* RollLagSceneTest::calibration_ = nullptr;
+class RollLagSceneTest : public ::testing::TestWithParam<LagCase> {};
 
 // Targets: +-5 deg at 2 Hz with the IMU 50 ms late gives no false cell;
 // +-10 deg at 1 Hz 100 ms late at most 0.5 % of the grid; every box is
@@ -220,8 +201,8 @@ FloorCalibration* RollLagSceneTest::calibration_ = nullptr;
 // the floor.
 TEST_P(RollLagSceneTest, FloorRollRemovesTheFalseObstacles) {
   const LagCase& c = GetParam();
-  const LagFigures off = RunLag(c, *calibration_, false);
-  const LagFigures on = RunLag(c, *calibration_, true);
+  const LagFigures off = RunLag(c, SharedCalibration(), false);
+  const LagFigures on = RunLag(c, SharedCalibration(), true);
   std::printf(
       "roll lag '%s': false cells (worst frame / all %d frames) floor roll off %d / %ld, on %d / "
       "%ld; boxes found (box-frames) off %d, on %d of %d; roll from the floor in %d frames; "

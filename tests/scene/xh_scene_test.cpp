@@ -20,6 +20,7 @@
 #include "services/obstacle/xh/demo_camera_testing.h"
 #include "services/obstacle/xh/pipeline.h"
 #include "services/obstacle/xh/stage_pictures.h"
+#include "tests/scene/empty_floor_calibration.h"
 
 namespace xhmap::xh {
 namespace {
@@ -87,15 +88,8 @@ std::vector<SceneCase> Cases() {
 // Frames of the empty floor at the calibration tilt, calibrated like
 // xhmap-calibrate does.
 FloorCalibration Calibrate(double sigma) {
-  const scene::Scene empty(BaseScene(0.0, kCalibrationPitch, sigma, 0.05));
-  CalibrationOptions o;
-  o.min_disparity_px = 9.0;
-  o.max_disparity_px = 48.0;
-  FloorCalibrator c(o);
-  for (int i = 0; i < 4; ++i) c.AddFrame(empty.Render(0.1 * i).disparity);
-  const CalibrationResult r = c.Finish(DemoGeometry(), geometry::RollPitch{0.0, kCalibrationPitch});
-  EXPECT_EQ(r.status, CalibrationStatus::kOk) << r.message;
-  return r.calibration;
+  return testing::CalibrateEmptyFloor(BaseScene(0.0, kCalibrationPitch, sigma, 0.05),
+                                      DemoGeometry(), geometry::RollPitch{0.0, kCalibrationPitch});
 }
 
 PipelineOptions Options(const FloorCalibration& calibration) {
