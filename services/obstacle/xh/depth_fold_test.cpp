@@ -44,8 +44,10 @@ TEST(DepthFoldTest, FoldsTheNoiseOfASurfaceIntoIt) {
 }
 
 TEST(DepthFoldTest, RatioAndWindowBounds) {
-  // 64 % of the peak folds with a ratio of 0.65, 66 % does not.
-  for (const auto& [count, folded] : {std::pair<std::uint32_t, bool>{640, true}, {660, false}}) {
+  // 64.9 % of the peak folds with a ratio of 0.65; 65 % (less than the
+  // ratio folds) and 66 % do not.
+  for (const auto& [count, folded] :
+       {std::pair<std::uint32_t, bool>{649, true}, {650, false}, {660, false}}) {
     XhMap map = Map();
     Put(map, 5, 1000, 14.0);
     Put(map, 6, count, 15.0);
