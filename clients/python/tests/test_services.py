@@ -209,8 +209,10 @@ class ServicesTest(unittest.TestCase):
             yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
             self.assertAlmostEqual(yaw, 0.0, delta=1e-9, msg="yaw 0")
             self.assertEqual(m.orientation_covariance[8], UNKNOWN_YAW_VARIANCE)
-            self.assertEqual(m.angular_velocity_covariance[0], -1.0, "no angular velocity")
-            self.assertEqual(m.angular_velocity, (0.0, 0.0, 0.0))
+            # The simulated source reports the rates of its (still) motion.
+            self.assertEqual(m.angular_velocity_covariance[0], 0.0, "an angular velocity")
+            for rate in m.angular_velocity:
+                self.assertAlmostEqual(rate, 0.0, delta=1e-9)
             ax, ay, az = m.linear_acceleration
             self.assertAlmostEqual(ax, -STANDARD_GRAVITY_MPS2 * math.sin(PITCH_RAD),
                                    delta=ACCEL_TOLERANCE_MPS2)
