@@ -86,7 +86,9 @@ TEST(XhOptionsTest, FloorRollKeys) {
                    "floor_roll.max_residual_rad"},
         std::tuple{"max_residual_rad: 0.1745", "max_residual_rad: 0.1745\n  extra: 1",
                    "floor_roll.extra: unknown key"}}) {
-    EXPECT_NE(ErrorOf<ConfigError>([&] { FromText(PipelineWith(from, to)); }).find(key),
+    // Structured bindings cannot be captured in C++17 (clang refuses it).
+    const std::string before = from, after = to;
+    EXPECT_NE(ErrorOf<ConfigError>([&] { FromText(PipelineWith(before, after)); }).find(key),
               std::string::npos)
         << to;
   }
