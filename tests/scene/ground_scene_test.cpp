@@ -72,11 +72,7 @@ PipelineOptions Shipped(const FloorCalibration& calibration, FloorMode mode) {
   return o;
 }
 
-double DistanceToFootprint(const scene::GroundTruthObstacle& o, double x, double y) {
-  const double dx = std::max(0.0, std::abs(x - o.center_m.x()) - 0.5 * o.footprint_m.x());
-  const double dy = std::max(0.0, std::abs(y - o.center_m.y()) - 0.5 * o.footprint_m.y());
-  return std::hypot(dx, dy);
-}
+using scene::testing::DistanceToFootprint;
 
 struct Outcome {
   int false_cells = 0;        // most over the judged frames, of the floor alone

@@ -51,11 +51,7 @@ FloorCalibration Calibrate() {
                                       geometry::RollPitch{0.0, kPitch});
 }
 
-double DistanceToFootprint(const scene::GroundTruthObstacle& o, double x, double y) {
-  const double dx = std::max(0.0, std::abs(x - o.center_m.x()) - 0.5 * o.footprint_m.x());
-  const double dy = std::max(0.0, std::abs(y - o.center_m.y()) - 0.5 * o.footprint_m.y());
-  return std::hypot(dx, dy);
-}
+using scene::testing::DistanceToFootprint;
 
 // Occupied cells whose centre is farther than kFalseCellDistanceM from
 // every obstacle's footprint.

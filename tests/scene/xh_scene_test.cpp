@@ -105,12 +105,7 @@ std::string PictureDir() {
   return dir ? std::string(dir) : "";
 }
 
-// Distance from (x, y) to an axis-aligned footprint [m].
-double DistanceToFootprint(const scene::GroundTruthObstacle& o, double x, double y) {
-  const double dx = std::max(0.0, std::abs(x - o.center_m.x()) - 0.5 * o.footprint_m.x());
-  const double dy = std::max(0.0, std::abs(y - o.center_m.y()) - 0.5 * o.footprint_m.y());
-  return std::hypot(dx, dy);
-}
+using scene::testing::DistanceToFootprint;
 
 class CalibrationFromSceneTest : public ::testing::Test {};
 

@@ -32,6 +32,12 @@ Cylinder MakeCylinder(double x, double y, double r, double h) {
   return c;
 }
 
+double DistanceToFootprint(const GroundTruthObstacle& o, double x, double y) {
+  const double dx = std::max(0.0, std::abs(x - o.center_m.x()) - 0.5 * o.footprint_m.x());
+  const double dy = std::max(0.0, std::abs(y - o.center_m.y()) - 0.5 * o.footprint_m.y());
+  return std::hypot(dx, dy);
+}
+
 bool IsGroundSteeperThan(const GroundOptions& g, double x, double /*y*/, double slope_limit_rad,
                          double within_m) {
   const double lo = x - within_m;

@@ -30,6 +30,10 @@ Cylinder MakeCylinder(double x, double y, double r, double h);
 bool IsGroundSteeperThan(const GroundOptions& ground, double x, double y, double slope_limit_rad,
                          double within_m);
 
+// Distance [m] from (x, y) in base_link to the obstacle's axis-aligned
+// footprint (0 inside it).
+double DistanceToFootprint(const GroundTruthObstacle& obstacle, double x, double y);
+
 // f * B [px m]: disparity = Fb / depth.
 double Fb(const SceneOptions& options);
 

@@ -13,11 +13,10 @@ constexpr int kSlopeBins = 41;        // candidate slopes of a segment
 constexpr double kVoteMargin = 1.15;  // votes reach this far past the slope limit
 constexpr int kMaxSegments = 400;     // a bound on depth range / knot spacing
 constexpr double kMinDepthStepM = 1e-3;
-constexpr double kSlopePriorM2 = 0.5;  // [m^2] weight of the last segment's slope in a fit
-constexpr int kMinNoiseSamples = 50;
-constexpr std::size_t kNoiseSamples = 2048;  // floor residuals the noise is measured on
-constexpr int kNoiseSegments = 4;            // nearest segments they come from // floor
-                                             // residuals needed to measure the noise
+constexpr double kSlopePriorM2 = 0.5;        // [m^2] weight of the last segment's slope in a fit
+constexpr int kMinNoiseSamples = 50;         // floor residuals needed to measure the noise
+constexpr std::size_t kNoiseSamples = 2048;  // floor residuals the noise is measured on, at most
+constexpr int kNoiseSegments = 4;            // nearest segments they come from
 constexpr double kMadToStd = 1.4826;
 constexpr double kMinNoisePx = 0.02;
 constexpr double kMaxNoisePx = 3.0;
