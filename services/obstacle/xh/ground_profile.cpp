@@ -267,7 +267,6 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   stats_.segments = 0;
   stats_.seen_to_m = 0.0;
   stats_.max_slope_rad = 0.0;
-  stats_.end_height_m = 0.0;
   stats_.knot_depth_m.clear();
   stats_.knot_height_m.clear();
 
@@ -376,7 +375,6 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   }
   stats_.ok = stats_.segments > 0;
   stats_.seen_to_m = z0;
-  stats_.end_height_m = h0;
   // Ended in the last segment, the one reaching past the farthest sampled
   // disparity: its few far rows often cannot carry a fit, so the ground
   // before it goes on to the range's end (rows only: nothing there is free).

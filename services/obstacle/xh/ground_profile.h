@@ -57,7 +57,6 @@ struct GroundProfileStats {
   double seen_to_m = 0.0;             // [m] depth where the profile ends
   double noise_px = 0.0;              // disparity noise used for the band [px]
   double max_slope_rad = 0.0;         // steepest fitted segment, signed
-  double end_height_m = 0.0;          // [m] H at the last knot
   std::vector<double> knot_depth_m;   // [m] Z of each knot, nearest first
   std::vector<double> knot_height_m;  // [m] H of each knot
 };
