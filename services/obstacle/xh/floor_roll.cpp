@@ -24,6 +24,8 @@ constexpr double kMinColumnSpreadFraction = 0.125;
 // The fit keeps kLanes independent float sums side by side (no one chain
 // of additions to wait on) and adds each block of kBlock samples into
 // double sums: float sums of 64 terms lose nothing the estimate needs.
+// Residuals and their bins are computed for a block first, so that each
+// of the loops is one the compiler vectorises.
 constexpr int kLanes = 8;
 constexpr int kBlock = 64;
 constexpr int kSums = 9;  // xx xy x yy y w xd yd d, weighted
@@ -38,33 +40,36 @@ void Accumulate(const float* xs, const float* ys, const float* ds, int count, fl
                 int* histogram) {
   const float last_bin = static_cast<float>(kMedianBins);
   for (int block = 0; block < count; block += kBlock) {
+    const int n = std::min(kBlock, count - block);
+    const float* const x = xs + block;
+    const float* const y = ys + block;
+    const float* const d = ds + block;
+    float residual[kBlock];
+    int bin[kBlock];
+    for (int i = 0; i < n; ++i) {
+      residual[i] = (d[i] - (pa * x[i] + pb * y[i] + pc)) * inv_b;
+      bin[i] = static_cast<int>(std::min(std::abs(residual[i]) * to_bin, last_bin));
+    }
     float acc[kSums][kLanes] = {};
-    const int end = std::min(block + kBlock, count);
-    for (int i = block; i < end; i += kLanes) {
-      float residual[kLanes];
+    for (int i = 0; i < n; i += kLanes) {
       for (int l = 0; l < kLanes; ++l) {
-        const float x = xs[i + l], y = ys[i + l], d = ds[i + l];
-        const float r = (d - (pa * x + pb * y + pc)) * inv_b;
-        residual[l] = r;
-        const float t = r * inv_scale;
+        const float t = residual[i + l] * inv_scale;
         const float q = 1.0f - t * t;
-        const float h = q > 0.0f ? q : 0.0f;
+        const float h = 0.5f * (q + std::abs(q));  // max(q, 0) without a branch
         const float w = h * h;
-        const float wx = w * x, wy = w * y;
-        acc[0][l] += wx * x;
-        acc[1][l] += wx * y;
+        const float wx = w * x[i + l], wy = w * y[i + l];
+        acc[0][l] += wx * x[i + l];
+        acc[1][l] += wx * y[i + l];
         acc[2][l] += wx;
-        acc[3][l] += wy * y;
+        acc[3][l] += wy * y[i + l];
         acc[4][l] += wy;
         acc[5][l] += w;
-        acc[6][l] += wx * d;
-        acc[7][l] += wy * d;
-        acc[8][l] += w * d;
-      }
-      for (int l = 0; l < kLanes; ++l) {
-        ++histogram[static_cast<int>(std::min(std::abs(residual[l]) * to_bin, last_bin))];
+        acc[6][l] += wx * d[i + l];
+        acc[7][l] += wy * d[i + l];
+        acc[8][l] += w * d[i + l];
       }
     }
+    for (int i = 0; i < n; ++i) ++histogram[bin[i]];
     for (int k = 0; k < kSums; ++k) {
       for (int l = 0; l < kLanes; ++l) sums[k] += acc[k][l];
     }

@@ -321,6 +321,14 @@ __attribute__((target("avx2"))) bool StepPixelsAvx2(const SampleLine& line, doub
   return StepPixelsPortable(line, from, step, i, width, out) || close_calls != 0;
 }
 
+void AddKeptChunksAvx2(const ChunkWork& work, int count, const float* row) {
+  AddKeptChunks(work, count, row);
+}
+
+void AddKeptChunksAvx2(const ChunkWork& work, int count, const std::uint8_t* row) {
+  AddKeptChunks(work, count, row);
+}
+
 const RowKernels& Avx2Kernels() {
   static const RowKernels kernels{Kernels::kAvx2,
                                   ClassifyUprightRowF32Avx2,

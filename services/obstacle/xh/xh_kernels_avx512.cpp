@@ -2,7 +2,7 @@
 // into the next compare, and counts are popcounts of the masks. Each
 // function is compiled for AVX-512 by its target attribute; the stage runs
 // these only where the CPU has AVX-512 and AVX2 (the row sampler's steps
-// and copies are the AVX2 ones).
+// and copies and the chunk path's second pass are the AVX2 ones).
 
 #include "services/obstacle/xh/xh_stage_internal.h"
 
@@ -23,6 +23,22 @@
 namespace xhmap::xh::internal {
 namespace {
 
+// Lists the chunk of 32 pixels from column u for the chunk path's second
+// pass (AddKeptChunksAvx2) when it keeps any pixel, and adds its floor
+// pixels to the chunk's count; as the AVX2 kernels' ListChunk, without a
+// branch.
+XHMAP_AVX512 inline void ListChunk(const ChunkWork& work, int u, const __m128i* slots,
+                                   __mmask32 kept, __mmask32 floor, int& count) {
+  const int c = u >> 5;
+  work.floor[c] += static_cast<std::uint32_t>(__builtin_popcount(floor));
+  KeptChunk& entry = work.kept[count];
+  _mm_store_si128(reinterpret_cast<__m128i*>(entry.slots), slots[0]);
+  _mm_store_si128(reinterpret_cast<__m128i*>(entry.slots + 16), slots[1]);
+  entry.mask = kept;
+  entry.chunk = c;
+  count += kept != 0;
+}
+
 XHMAP_AVX512 int ClassifyUprightRowF32Avx512(const float* __restrict row, int n,
                                              const UprightRowF32& p, std::uint8_t* __restrict slot,
                                              std::uint16_t* __restrict floor_col,
@@ -36,8 +52,11 @@ XHMAP_AVX512 int ClassifyUprightRowF32Avx512(const float* __restrict row, int n,
   const __m512i one = _mm512_set1_epi16(1);
   std::int64_t valid_count = 0, in_range_count = 0;
   int u = 0;
+  int kept_chunks = 0;
   for (; u + 32 <= n; u += 32) {
     __mmask16 floor[2];
+    __mmask16 kept[2];
+    __m128i bytes[2];
     for (int j = 0; j < 2; ++j) {
       const __m512 d = _mm512_loadu_ps(row + u + 16 * j);
       __mmask16 valid = _mm512_cmp_ps_mask(d, zero, _CMP_GT_OQ);
@@ -51,14 +70,22 @@ XHMAP_AVX512 int ClassifyUprightRowF32Avx512(const float* __restrict row, int n,
       keep = _mm512_mask_cmp_ps_mask(keep, d, khi, _CMP_LE_OQ);
       __m512i bin = _mm512_cvttps_epi32(_mm512_mul_ps(_mm512_sub_ps(d, rlo), inv_w));
       bin = _mm512_min_epi32(bin, last);
-      const __m512i s = _mm512_mask_blend_epi32(keep, reject, bin);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(slot + u + 16 * j), _mm512_cvtepi32_epi8(s));
+      bytes[j] = _mm512_cvtepi32_epi8(_mm512_mask_blend_epi32(keep, reject, bin));
       valid_count += __builtin_popcount(valid);
       in_range_count += __builtin_popcount(in_range);
       floor[j] = f;
+      kept[j] = keep;
     }
     const __mmask32 f32 =
         static_cast<__mmask32>(floor[0]) | (static_cast<__mmask32>(floor[1]) << 16);
+    if (p.chunks != nullptr) {
+      ListChunk(*p.chunks, u, bytes,
+                static_cast<__mmask32>(kept[0]) | static_cast<__mmask32>(kept[1]) << 16, f32,
+                kept_chunks);
+      continue;
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(slot + u), bytes[0]);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(slot + u + 16), bytes[1]);
     __m512i* c = reinterpret_cast<__m512i*>(floor_col + u);
     const __m512i columns = _mm512_loadu_si512(c);
     _mm512_storeu_si512(c, _mm512_mask_add_epi16(columns, f32, columns, one));
@@ -66,7 +93,9 @@ XHMAP_AVX512 int ClassifyUprightRowF32Avx512(const float* __restrict row, int n,
   counts.valid += valid_count;
   counts.in_range += in_range_count;
   if (u < n) ClassifyUprightRowF32Portable(row, u, n, p, slot, floor_col, counts);
-  return 0;
+  if (p.chunks == nullptr) return 0;
+  AddKeptChunksAvx2(*p.chunks, kept_chunks, row);
+  return n / 32 * 32;
 }
 
 XHMAP_AVX512 int ClassifyUprightRowU8Avx512(const std::uint8_t* __restrict row, int n,
@@ -84,6 +113,7 @@ XHMAP_AVX512 int ClassifyUprightRowU8Avx512(const std::uint8_t* __restrict row, 
   const __m512i one = _mm512_set1_epi16(1);
   std::int64_t valid_count = 0, in_range_count = 0;
   int u = 0;
+  int kept_chunks = 0;
   for (; u + 64 <= n; u += 64) {
     const __m512i d = _mm512_loadu_si512(row + u);
     // Bounds are >= 1, so 0 (no match) is never floor, in range or kept;
@@ -93,9 +123,20 @@ XHMAP_AVX512 int ClassifyUprightRowU8Avx512(const std::uint8_t* __restrict row, 
         _mm512_mask_cmpge_epu8_mask(static_cast<__mmask64>(~floor), d, rlo), d, rhi);
     const __mmask64 keep =
         _mm512_mask_cmple_epu8_mask(_mm512_mask_cmpge_epu8_mask(in_range, d, klo), d, khi);
-    _mm512_storeu_si512(slot + u, _mm512_mask_blend_epi8(keep, reject, _mm512_sub_epi8(d, rlo)));
+    const __m512i s = _mm512_mask_blend_epi8(keep, reject, _mm512_sub_epi8(d, rlo));
     valid_count += __builtin_popcountll(_mm512_cmpneq_epu8_mask(d, zero));
     in_range_count += __builtin_popcountll(in_range);
+    if (p.chunks != nullptr) {
+      // The two chunks of the 64 pixels (the lane indices must be constants).
+      const __m128i first[2] = {_mm512_extracti32x4_epi32(s, 0), _mm512_extracti32x4_epi32(s, 1)};
+      const __m128i second[2] = {_mm512_extracti32x4_epi32(s, 2), _mm512_extracti32x4_epi32(s, 3)};
+      ListChunk(*p.chunks, u, first, static_cast<__mmask32>(keep), static_cast<__mmask32>(floor),
+                kept_chunks);
+      ListChunk(*p.chunks, u + 32, second, static_cast<__mmask32>(keep >> 32),
+                static_cast<__mmask32>(floor >> 32), kept_chunks);
+      continue;
+    }
+    _mm512_storeu_si512(slot + u, s);
     __m512i* c0 = reinterpret_cast<__m512i*>(floor_col + u);
     __m512i* c1 = reinterpret_cast<__m512i*>(floor_col + u + 32);
     const __m512i a = _mm512_loadu_si512(c0);
@@ -105,8 +146,34 @@ XHMAP_AVX512 int ClassifyUprightRowU8Avx512(const std::uint8_t* __restrict row, 
   }
   counts.valid += valid_count;
   counts.in_range += in_range_count;
-  if (u < n) ClassifyUprightRowU8Portable(row, u, n, p, slot, floor_col, counts);
-  return 0;
+  if (u < n) {
+    // A whole 32-pixel chunk left: the chunk path takes it, as the AVX2
+    // kernel would; the rest goes to the portable loop.
+    const int whole = p.chunks != nullptr ? n / 32 * 32 : u;
+    if (whole > u) {
+      const __m256i d = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + u));
+      const __mmask32 floor = _mm256_mask_cmple_epu8_mask(
+          _mm256_cmpge_epu8_mask(d, _mm512_castsi512_si256(flo)), d, _mm512_castsi512_si256(fhi));
+      const __mmask32 in_range =
+          _mm256_mask_cmple_epu8_mask(_mm256_mask_cmpge_epu8_mask(static_cast<__mmask32>(~floor), d,
+                                                                  _mm512_castsi512_si256(rlo)),
+                                      d, _mm512_castsi512_si256(rhi));
+      const __mmask32 keep = _mm256_mask_cmple_epu8_mask(
+          _mm256_mask_cmpge_epu8_mask(in_range, d, _mm512_castsi512_si256(klo)), d,
+          _mm512_castsi512_si256(khi));
+      const __m256i s = _mm256_mask_blend_epi8(keep, _mm512_castsi512_si256(reject),
+                                               _mm256_sub_epi8(d, _mm512_castsi512_si256(rlo)));
+      counts.valid += __builtin_popcount(_mm256_cmpneq_epu8_mask(d, _mm256_setzero_si256()));
+      counts.in_range += __builtin_popcount(in_range);
+      const __m128i half[2] = {_mm256_castsi256_si128(s), _mm256_extracti128_si256(s, 1)};
+      ListChunk(*p.chunks, u, half, keep, floor, kept_chunks);
+      u = whole;
+    }
+    if (u < n) ClassifyUprightRowU8Portable(row, u, n, p, slot, floor_col, counts);
+  }
+  if (p.chunks == nullptr) return 0;
+  AddKeptChunksAvx2(*p.chunks, kept_chunks, row);
+  return n / 32 * 32;
 }
 
 // The AVX2 kernels' ScatterChunk32 with mask registers: a compare gives the lanes of one

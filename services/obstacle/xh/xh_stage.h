@@ -67,8 +67,8 @@ struct RowCounts {
   std::int64_t in_range = 0;
 };
 
-// A 32-pixel chunk with kept pixels, for the AVX2 kernels' second pass
-// over a row: its 32 slots, then slots[kNoSlot] = 255 (no slot has that
+// A 32-pixel chunk with kept pixels, for the AVX2 and AVX-512 kernels'
+// second pass over a row: its 32 slots, then slots[kNoSlot] = 255 (no slot has that
 // value; an empty mask's _tzcnt_u32 is 32 and indexes it), and the mask of
 // the kept pixels.
 struct alignas(64) KeptChunk {

@@ -44,12 +44,12 @@ struct CellSums {
   std::uint16_t* lanes;
 };
 
-// When no 32-column chunk spans two bands, the AVX2 kernels do a chunk's
-// whole work: floor pixels counted per chunk (chunk u / 32) while the
-// masks are in registers, and the kept pixels added to the cells in a
-// second pass over the chunks that have any. Other layouts, other kernels
-// and row tails count floor pixels per column and leave the kept pixels to
-// the scatter kernel.
+// When no 32-column chunk spans two bands, the AVX2 and AVX-512 kernels do
+// a chunk's whole work: floor pixels counted per chunk (chunk u / 32)
+// while the masks are in registers, and the kept pixels added to the cells
+// in a second pass over the chunks that have any. Other layouts, the
+// portable and SSE2 kernels and row tails count floor pixels per column
+// and leave the kept pixels to the scatter kernel.
 struct ChunkWork {
   std::uint32_t* floor = nullptr;         // floor pixels per chunk
   const std::uint8_t* band = nullptr;     // band of each chunk
@@ -89,6 +89,14 @@ void ClassifyUprightRowF32Portable(const float* __restrict row, int u0, int n,
 void ClassifyUprightRowU8Portable(const std::uint8_t* __restrict row, int u0, int n,
                                   const UprightRowU8& p, std::uint8_t* __restrict slot,
                                   std::uint16_t* __restrict floor_col, RowCounts& counts);
+
+#if XHMAP_XH_X86
+// The second pass of the chunk path (ChunkWork): the kept pixels of the
+// 'count' chunks listed in work.kept added to the cells, with AVX2 (the
+// AVX-512 classifiers list their chunks the same way).
+void AddKeptChunksAvx2(const ChunkWork& work, int count, const float* row);
+void AddKeptChunksAvx2(const ChunkWork& work, int count, const std::uint8_t* row);
+#endif
 
 // Adds the kept pixels of columns [u, u1) of 'band', whose first column is
 // u0, to the cells: one by one (portable), or 16 at a time and the rest one

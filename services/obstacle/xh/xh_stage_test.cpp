@@ -144,6 +144,11 @@ TEST_P(UprightStageTest, FusedPassEqualsReferenceStages) {
 INSTANTIATE_TEST_SUITE_P(Frames, UprightStageTest,
                          ::testing::Values(Case{640, 480, 20, CV_32FC1, true, true},
                                            Case{640, 480, 20, CV_8UC1, true, true},
+                                           // Bands of one 32-column chunk and a width
+                                           // of 5.5 64-byte steps: the chunk path and
+                                           // the last chunk of the 64-pixel kernels.
+                                           Case{352, 480, 11, CV_32FC1, true, true},
+                                           Case{352, 480, 11, CV_8UC1, true, true},
                                            Case{333, 250, 7, CV_32FC1, true, true},
                                            Case{333, 250, 7, CV_8UC1, true, true},
                                            Case{640, 480, 20, CV_32FC1, false, true},
