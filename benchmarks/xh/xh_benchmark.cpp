@@ -18,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "services/camera/scene/scene.h"
+#include "services/obstacle/xh/ground_profile.h"
 #include "services/obstacle/xh/pipeline.h"
 #include "services/obstacle/xh/reference_xh_stage.h"
 #include "services/obstacle/xh/xh_stage.h"
@@ -205,6 +206,29 @@ void BM_CalcHistBaseline(benchmark::State& state, bool bytes) {
   }
 }
 
+// The ground profile's estimate alone (floor.mode: profile), on the frame
+// and with the band the pipeline gives it.
+void BM_GroundProfile(benchmark::State& state, bool bytes, bool rolled) {
+  const cv::Mat& frame = Frame(bytes, rolled);
+  const XhStageParams params = StageParams(frame, rolled);
+  GroundFrame ground;
+  ground.geometry = Geometry();
+  ground.pitch_rad = kPitchRad;
+  ground.band = params.floor;
+  ground.rotate = params.rotate;
+  ground.rotation = params.rotation;
+  ground.first_row = params.first_row;
+  ground.min_disparity_px = std::max(0.5, static_cast<double>(params.layout.RangeLow()));
+  GroundProfileEstimator estimator{GroundProfileOptions{}};
+  FloorRows rows;
+  int segments = 0;
+  for (auto _ : state) {
+    segments = estimator.Estimate(frame, ground, rows).segments;
+    benchmark::DoNotOptimize(rows.interval.data());
+  }
+  state.counters["segments"] = segments;
+}
+
 void BM_Pipeline(benchmark::State& state, Kernels kernels, bool bytes, bool rolled,
                  FloorMode floor_mode) {
   const cv::Mat& frame = Frame(bytes, rolled);
@@ -248,6 +272,10 @@ void RegisterBenchmarks() {
   Configure(benchmark::RegisterBenchmark("BM_XHMapReference/F32", BM_XHMapReference, false));
   Configure(benchmark::RegisterBenchmark("BM_CalcHistBaseline/F32", BM_CalcHistBaseline, false));
   Configure(benchmark::RegisterBenchmark("BM_CalcHistBaseline/U8", BM_CalcHistBaseline, true));
+  for (const FrameKind& f : kFrameKinds) {
+    Configure(benchmark::RegisterBenchmark(("BM_GroundProfile/" + std::string(f.name)).c_str(),
+                                           BM_GroundProfile, f.bytes, f.rolled));
+  }
   for (const Kernels k : SupportedKernels()) {
     for (const FrameKind& f : kFrameKinds) {
       const std::string suffix = std::string(f.name) + "/" + KernelsName(k);
@@ -301,6 +329,8 @@ void PrintRatio(const SummaryReporter& r, const std::string& a, const std::strin
 // upright, the set against the portable loops, and the pipeline's time.
 void PrintSummary(const SummaryReporter& r) {
   std::printf("\nsummary (fastest repetition of each benchmark, CPU time):\n");
+  std::printf("kernels the services use here (kBest): %s\n",
+              KernelsName(ResolveKernels(Kernels::kBest)));
   PrintRatio(r, "BM_XHMapReference/F32",
              "BM_XHMap/F32/" + std::string(KernelsName(ResolveKernels(Kernels::kBest))),
              "fused vs plain stages, best kernels");

@@ -310,6 +310,8 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
     s.Add("ground_profile_segments", static_cast<std::uint64_t>(p.profile_segments));
     s.Add("floor_noise_px", p.floor_noise_px);
   }
+  // The XH stage's row kernels, as the CPU and its measurement chose them.
+  s.Add("xh_kernels", xh::KernelsName(processor_.pipeline().kernels()));
   s.Add("stale_tilt_frames", processor_.stale_tilt_frames());
   std::uint64_t bad_total = 0;
   for (int k = 1; k < static_cast<int>(BadSample::kCount); ++k) {

@@ -19,6 +19,7 @@ xhmap_add_library(NAME xhmap_xh
     roll_compensation.cpp
     roll_fusion.cpp
     row_sampler.cpp
+    xh_kernel_choice.cpp
     xh_kernels.cpp
     xh_kernels_avx2.cpp
     xh_kernels_avx512.cpp

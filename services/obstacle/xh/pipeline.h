@@ -102,6 +102,8 @@ class Pipeline {
                             const geometry::RollPitch& tilt) const;
 
   const PipelineOptions& options() const { return options_; }
+  // The row kernel set the fused pass runs (never kBest).
+  Kernels kernels() const { return stage_.kernels(); }
   const PipelineResult& result() const { return result_; }
   // kProfile: the last frame's ground profile.
   const GroundProfileStats& ground_profile() const { return profile_.stats(); }

@@ -40,7 +40,15 @@ bool CpuRuns(Kernels kernels) {
 }  // namespace
 
 Kernels ResolveKernels(Kernels requested) {
-  bool at_or_below = requested == Kernels::kBest;
+  if (requested == Kernels::kBest) {
+    // Measured once: AVX-512 is not faster than AVX2 on every CPU that
+    // has it.
+    static const Kernels best = CpuRuns(Kernels::kAvx512)
+                                    ? internal::MeasureFaster(Kernels::kAvx512, Kernels::kAvx2)
+                                    : ResolveKernels(Kernels::kAvx512);
+    return best;
+  }
+  bool at_or_below = false;
   for (const Kernels k : kFastestFirst) {
     at_or_below = at_or_below || k == requested;
     if (at_or_below && CpuRuns(k)) return k;

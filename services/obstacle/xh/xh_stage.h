@@ -42,7 +42,7 @@ struct XhStageStats {
 // XhStage's row kernel sets, one per instruction set; every set gives the
 // same XH-map and counts.
 enum class Kernels {
-  kBest,      // the fastest set this CPU runs
+  kBest,      // the fastest set this CPU runs (AVX-512 or AVX2: measured)
   kAvx512,    // AVX-512 F, BW, VL and DQ (x86-64)
   kAvx2,      // AVX2 and BMI (x86-64)
   kSse2,      // the x86-64 baseline
@@ -50,8 +50,11 @@ enum class Kernels {
 };
 
 // The set a request gets on this CPU: the fastest set it runs that is not
-// faster than 'requested' (kBest: the fastest it runs). Each set needs what
-// the slower ones need, so a set the CPU lacks gets the CPU's fastest.
+// faster than 'requested'. Each set needs what the slower ones need, so a
+// set the CPU lacks gets the CPU's fastest. kBest: the fastest it runs,
+// except that with AVX-512 the first kBest request times the AVX-512 and
+// AVX2 sets (a few milliseconds) and takes AVX-512 only when it is
+// clearly faster.
 Kernels ResolveKernels(Kernels requested);
 
 // The sets this CPU runs, fastest first; kPortable is always last.
@@ -61,6 +64,17 @@ std::vector<Kernels> SupportedKernels();
 const char* KernelsName(Kernels kernels);
 
 namespace internal {
+// Kernels::kBest between two sets the CPU runs, 'wide' using wider
+// vectors (AVX-512 against AVX2): 'wide' only when its time is below
+// kWideWinsBelow of the narrow set's, so that a measurement within its
+// noise keeps the narrow set.
+constexpr double kWideWinsBelow = 0.97;
+Kernels PickFaster(Kernels wide, double wide_us, Kernels narrow, double narrow_us);
+// PickFaster on the times of XhStage::Run with each set on a 640x480
+// float and an 8-bit frame (the sets take turns, each keeps its fastest
+// run); a few milliseconds (xh_kernel_choice.cpp).
+Kernels MeasureFaster(Kernels wide, Kernels narrow);
+
 // Valid and in-range (not floor) pixels seen by the row kernels.
 struct RowCounts {
   std::int64_t valid = 0;

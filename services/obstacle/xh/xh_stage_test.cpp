@@ -374,8 +374,39 @@ TEST(XhStageKernelsTest, ASetTheCpuRunsIsUsedWhenRequested) {
     EXPECT_EQ(ResolveKernels(k), k);
     EXPECT_EQ(XhStage(k).kernels(), k);
   }
-  EXPECT_EQ(XhStage().kernels(), kAllKernels.front());
-  EXPECT_EQ(XhStage(Kernels::kBest).kernels(), kAllKernels.front());
+  // kBest: the fastest set, or AVX2 where it measured as fast as AVX-512.
+  const Kernels best = XhStage().kernels();
+  EXPECT_EQ(XhStage(Kernels::kBest).kernels(), best);
+  EXPECT_EQ(ResolveKernels(Kernels::kBest), best);
+  if (kAllKernels.front() == Kernels::kAvx512) {
+    EXPECT_TRUE(best == Kernels::kAvx512 || best == Kernels::kAvx2) << KernelsName(best);
+  } else {
+    EXPECT_EQ(best, kAllKernels.front());
+  }
+}
+
+// AVX-512 is taken only when it measures clearly faster than AVX2.
+TEST(XhStageKernelsTest, TheWiderSetMustBeClearlyFaster) {
+  const double narrow = 100.0;
+  const double edge = internal::kWideWinsBelow * narrow;
+  EXPECT_EQ(internal::PickFaster(Kernels::kAvx512, edge - 0.01, Kernels::kAvx2, narrow),
+            Kernels::kAvx512);
+  EXPECT_EQ(internal::PickFaster(Kernels::kAvx512, edge + 0.01, Kernels::kAvx2, narrow),
+            Kernels::kAvx2);
+  EXPECT_EQ(internal::PickFaster(Kernels::kAvx512, narrow, Kernels::kAvx2, narrow), Kernels::kAvx2);
+  EXPECT_EQ(internal::PickFaster(Kernels::kAvx512, 150.0, Kernels::kAvx2, narrow), Kernels::kAvx2);
+}
+
+// The measurement gives one of the two sets it compares, whichever the CPU
+// runs faster (both give the same maps, EveryRequestGivesTheSameMap).
+TEST(XhStageKernelsTest, TheMeasurementPicksOneOfTheTwo) {
+  if (std::find(kAllKernels.begin(), kAllKernels.end(), Kernels::kAvx2) == kAllKernels.end()) {
+    GTEST_SKIP() << "no AVX2 on this CPU";
+  }
+  const Kernels picked = internal::MeasureFaster(Kernels::kAvx2, Kernels::kSse2);
+  EXPECT_TRUE(picked == Kernels::kAvx2 || picked == Kernels::kSse2) << KernelsName(picked);
+  // AVX2 against the portable loops: several times faster on every CPU.
+  EXPECT_EQ(internal::MeasureFaster(Kernels::kAvx2, Kernels::kPortable), Kernels::kAvx2);
 }
 
 // The sets are nested, so a set the CPU lacks is faster than all it runs.

@@ -29,6 +29,9 @@ def scenario_grid(run):
     noise = diag.number("floor_noise_px") if diag else math.nan
     run.check(seen >= 6.0, "the ground profile sees the floor to %.2f m (>= 6)" % seen)
     run.check(0.05 <= noise <= 0.5, "floor noise %.3f px measured (0.05 .. 0.5)" % noise)
+    kernels = diag.values.get("xh_kernels", "") if diag else ""
+    run.check(kernels in ("avx512", "avx2", "sse2", "portable"),
+              "the XH stage's kernels are named (%r)" % kernels)
     history = probe.tracks(watch.lines())[-20:]
     run.check(len(history) >= 10, "%d track messages in the last seconds" % len(history))
     if not history:
