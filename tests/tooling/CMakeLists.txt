@@ -12,3 +12,6 @@ set_tests_properties(check_layers check_format PROPERTIES LABELS unit)
 add_test(NAME rtps_guard
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/rtps_guard_test.py)
 set_tests_properties(rtps_guard PROPERTIES LABELS "unit;python")
+add_test(NAME run_all_figures
+  COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/run_all_test.py)
+set_tests_properties(run_all_figures PROPERTIES LABELS "unit;python")
