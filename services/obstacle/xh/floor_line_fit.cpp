@@ -31,6 +31,25 @@ int MarkInliers(std::vector<LevelPoint>& points, const Line& line, double thresh
   return n;
 }
 
+// The inliers of a candidate line, counted without a branch or a store
+// per point (the pair search calls it for every pair of levels); only a
+// line that can win needs its residual sum (ResidualSum).
+int CountInliers(const std::vector<LevelPoint>& points, const Line& line, double threshold) {
+  int n = 0;
+  for (const LevelPoint& p : points) n += std::abs(p.row_px - line.At(p.disparity_px)) <= threshold;
+  return n;
+}
+
+// MarkInliers' residual sum, without marking, in the same order.
+double ResidualSum(const std::vector<LevelPoint>& points, const Line& line, double threshold) {
+  double sum = 0.0;
+  for (const LevelPoint& p : points) {
+    const double r = std::abs(p.row_px - line.At(p.disparity_px));
+    if (r <= threshold) sum += r;
+  }
+  return sum;
+}
+
 // Least squares v = base + increment (d - reference) over the inliers.
 bool RefitInliers(const std::vector<LevelPoint>& points, Line& line) {
   double n = 0.0, sx = 0.0, sy = 0.0;
@@ -77,9 +96,10 @@ LineFit FitFloorLine(std::vector<LevelPoint>& points, double reference_disparity
       if (!(line.increment >= min_increment && line.increment <= max_increment)) continue;
       line.base =
           points[i].row_px + line.increment * (reference_disparity_px - points[i].disparity_px);
-      double residual = 0.0;
-      const int count = MarkInliers(points, line, threshold_rows, residual);
-      if (count > best_count || (count == best_count && residual < best_residual)) {
+      const int count = CountInliers(points, line, threshold_rows);
+      if (count < best_count) continue;
+      const double residual = ResidualSum(points, line, threshold_rows);
+      if (count > best_count || residual < best_residual) {
         best_count = count;
         best_residual = residual;
         best = line;

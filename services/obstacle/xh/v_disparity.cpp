@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace xhmap::xh {
@@ -33,29 +34,62 @@ VDisparity::VDisparity(double min_disparity_px, double max_disparity_px, double 
   fine_width_ = width_ / sub_;
   lo_f_ = static_cast<float>(lo_);
   inv_fine_width_f_ = static_cast<float>(1.0 / fine_width_);
-  fine_.assign(static_cast<std::size_t>(levels_) * sub_ * rows_, 0);
+  // One spare fine bin past the last, for the pixels outside the bins.
+  fine_.assign((static_cast<std::size_t>(levels_) * sub_ + 1) * rows_, 0);
   level_.assign(static_cast<std::size_t>(rows_), 0);
   smooth_.assign(static_cast<std::size_t>(rows_), 0.0);
 }
 
 void VDisparity::Clear() { std::fill(fine_.begin(), fine_.end(), 0u); }
 
+template <typename T>
+void VDisparity::AddRows(const cv::Mat& disparity, int step) {
+  const int fine_bins = levels_ * sub_;
+  const float top = static_cast<float>(fine_bins);
+  const std::size_t rows = static_cast<std::size_t>(rows_);
+  const float lo = lo_f_, inv_width = inv_fine_width_f_;
+  std::uint32_t* const fine = fine_.data();
+  // A pixel outside the bins (no match, NaN, out of range) goes to the
+  // spare bin past the last: no branch on the pixel (real frames mix them
+  // at random, which no branch predictor learns).
+  auto bin = [&](T raw) {
+    const float d = static_cast<float>(raw);
+    const float t = (d - lo) * inv_width;
+    const bool in = d > 0.0f && t >= 0.0f && t < top;
+    return in ? std::min(fine_bins - 1, static_cast<int>(t)) : fine_bins;
+  };
+  // kRowsAtOnce rows side by side: neighbouring pixels of a row mostly share
+  // a bin, and one counter incremented again and again waits for its last
+  // increment each time; counters of different rows do not.
+  constexpr int kRowsAtOnce = 4;
+  int v = 0;
+  for (; v + kRowsAtOnce <= disparity.rows; v += kRowsAtOnce) {
+    const T* row[kRowsAtOnce];
+    for (int k = 0; k < kRowsAtOnce; ++k) row[k] = disparity.ptr<T>(v + k);
+    std::uint32_t* const column = fine + v;  // bin f of row v + k at column[f * rows + k]
+    for (int u = 0; u < disparity.cols; u += step) {
+      for (int k = 0; k < kRowsAtOnce; ++k) {
+        ++column[static_cast<std::size_t>(bin(row[k][u])) * rows + k];
+      }
+    }
+  }
+  for (; v < disparity.rows; ++v) {
+    const T* row = disparity.ptr<T>(v);
+    for (int u = 0; u < disparity.cols; u += step) {
+      ++fine[static_cast<std::size_t>(bin(row[u])) * rows + v];
+    }
+  }
+}
+
 void VDisparity::Add(const cv::Mat& disparity, int column_step) {
   Require(disparity.type() == CV_32FC1 || disparity.type() == CV_8UC1,
           "VDisparity: disparity must be CV_32FC1 or CV_8UC1");
   Require(disparity.rows == rows_, "VDisparity: frame has the wrong number of rows");
-  const int fine_bins = levels_ * sub_;
   const int step = std::max(1, column_step);
-  for (int v = 0; v < disparity.rows; ++v) {
-    for (int u = 0; u < disparity.cols; u += step) {
-      const float d = disparity.type() == CV_32FC1
-                          ? disparity.ptr<float>(v)[u]
-                          : static_cast<float>(disparity.ptr<std::uint8_t>(v)[u]);
-      const float t = (d - lo_f_) * inv_fine_width_f_;
-      if (!(d > 0.0f && t >= 0.0f && t < static_cast<float>(fine_bins))) continue;
-      const int fine = std::min(fine_bins - 1, static_cast<int>(t));
-      ++fine_[static_cast<std::size_t>(fine) * rows_ + v];
-    }
+  if (disparity.type() == CV_32FC1) {
+    AddRows<float>(disparity, step);
+  } else {
+    AddRows<std::uint8_t>(disparity, step);
   }
 }
 

@@ -56,7 +56,10 @@ class VDisparity {
   int levels_ = 0;
   int sub_ = 1;
   int rows_ = 0;
-  std::vector<std::uint32_t> fine_;           // [fine * rows + row]
+  template <typename T>
+  void AddRows(const cv::Mat& disparity, int step);
+
+  std::vector<std::uint32_t> fine_;           // [fine * rows + row], a spare fine bin last
   mutable std::vector<std::uint32_t> level_;  // one level's rows (workspace)
   mutable std::vector<double> smooth_;
 };
