@@ -283,10 +283,25 @@ __attribute__((target("avx2"))) void ScatterUprightAvx2(const std::uint8_t* slot
                                                         std::uint8_t reject,
                                                         const CellSums& cells) {
   const __m256i rejected = _mm256_set1_epi8(static_cast<char>(reject));
+  const __m256i lane = _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
+                                        17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
   ScatterUprightWith(
       slot, row, from, bands, band_begin, reject, cells,
-      [&](const std::uint8_t* s, const T* r, int band, int offset) __attribute__((target("avx2"))) {
-        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s));
+      [&](const std::uint8_t* s, const T* r, int band, int offset,
+          int columns) __attribute__((target("avx2"))) {
+        __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s));
+        if (columns < 32) {
+          // Lanes past the band's end are the next band's: rejected here,
+          // and the chunk's slots read from this masked copy.
+          alignas(32) std::uint8_t masked[32];
+          v = _mm256_blendv_epi8(
+              rejected, v, _mm256_cmpgt_epi8(_mm256_set1_epi8(static_cast<char>(columns)), lane));
+          _mm256_store_si256(reinterpret_cast<__m256i*>(masked), v);
+          const unsigned kept =
+              ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(v, rejected)));
+          if (kept != 0) ScatterChunk32(v, kept, masked, r, band, offset, cells);
+          return;
+        }
         const unsigned kept =
             ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(v, rejected)));
         if (kept != 0) ScatterChunk32(v, kept, s, r, band, offset, cells);

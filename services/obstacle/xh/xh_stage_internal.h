@@ -125,20 +125,31 @@ void ScatterByBand(const std::uint8_t* slot, const T* row, int from, int bands,
 
 #if XHMAP_XH_X86
 // The band loop of the AVX2 and AVX-512 scatter kernels: 'chunk32'(slot,
-// row, band, offset) adds the kept pixels of 32 columns from 'offset' in
-// 'band' on; the rest of a band goes to ScatterColumnsSse2. Inlined into
-// each kernel, so that 'chunk32' is compiled for its instruction set.
+// row, band, offset, columns) adds the kept pixels of the first 'columns'
+// (at most 32) of 32 columns from 'offset' in 'band' on. The rest of a
+// band, narrower than 32 columns (bands of 15 columns on a 1226-column
+// KITTI frame, say), is one masked chunk too where 32 columns from it are
+// still in the row; at the row's end it goes to ScatterColumnsSse2.
+// Inlined into each kernel, so that 'chunk32' is compiled for its
+// instruction set.
 template <typename T, typename Chunk32>
 inline __attribute__((always_inline)) void ScatterUprightWith(
     const std::uint8_t* slot, const T* row, int from, int bands, const int* band_begin,
     std::uint8_t reject, const CellSums& cells, Chunk32 chunk32) {
+  const int width = band_begin[bands];
   for (int band = 0; band < bands; ++band) {
     const int u0 = band_begin[band];
     const int u1 = band_begin[band + 1];
     if (u1 <= from) continue;
     int u = std::max(u0, from);
-    for (; u + 32 <= u1; u += 32) chunk32(slot + u, row + u, band, u - u0);
-    if (u < u1) ScatterColumnsSse2(slot, row, u, u1, band, u0, reject, cells);
+    for (; u + 32 <= u1; u += 32) chunk32(slot + u, row + u, band, u - u0, 32);
+    if (u < u1) {
+      if (u + 32 <= width) {
+        chunk32(slot + u, row + u, band, u - u0, u1 - u);
+      } else {
+        ScatterColumnsSse2(slot, row, u, u1, band, u0, reject, cells);
+      }
+    }
   }
 }
 #endif

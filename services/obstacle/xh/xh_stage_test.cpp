@@ -149,6 +149,10 @@ INSTANTIATE_TEST_SUITE_P(Frames, UprightStageTest,
                                            // the last chunk of the 64-pixel kernels.
                                            Case{352, 480, 11, CV_32FC1, true, true},
                                            Case{352, 480, 11, CV_8UC1, true, true},
+                                           // KITTI's layout: bands of 15 and 16
+                                           // columns, each one masked chunk.
+                                           Case{1226, 480, 80, CV_32FC1, true, true},
+                                           Case{1226, 480, 80, CV_8UC1, true, true},
                                            Case{333, 250, 7, CV_32FC1, true, true},
                                            Case{333, 250, 7, CV_8UC1, true, true},
                                            Case{640, 480, 20, CV_32FC1, false, true},
