@@ -109,7 +109,9 @@ def fastest_us(json_text, field="cpu_time"):
     for b in report.get("benchmarks", []):
         if b.get("run_type") != "iteration":
             continue
-        name = b["run_name"].split("/min_time")[0].split("/repeats")[0]
+        name = b["run_name"]
+        for suffix in ("/min_time", "/repeats", "/real_time"):
+            name = name.split(suffix)[0]
         scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b.get("time_unit", "ns")]
         us = b[field] * scale
         best[name] = min(us, best.get(name, float("inf")))

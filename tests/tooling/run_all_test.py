@@ -23,9 +23,10 @@ class FastestTest(unittest.TestCase):
         text = report(("BM_A/F32/min_time:0.050/repeats:7", "iteration", 120.0, 130.0, "us"),
                       ("BM_A/F32/min_time:0.050/repeats:7", "iteration", 110.0, 150.0, "us"),
                       ("BM_A/F32/min_time:0.050/repeats:7", "aggregate", 1.0, 1.0, "us"),
-                      ("BM_B", "iteration", 2500.0, 2600.0, "ns"))
+                      ("BM_B", "iteration", 2500.0, 2600.0, "ns"),
+                      ("BM_C/real_time", "iteration", 1.0, 20.0, "ms"))
         best = run_all.fastest_us(text)
-        self.assertEqual(best, {"BM_A/F32": 110.0, "BM_B": 2.5})
+        self.assertEqual(best, {"BM_A/F32": 110.0, "BM_B": 2.5, "BM_C": 1000.0})
         self.assertEqual(run_all.fastest_us(text, "real_time")["BM_A/F32"], 130.0)
 
     def test_median_and_spread_over_processes(self):
