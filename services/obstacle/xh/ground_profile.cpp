@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace xhmap::xh {
 namespace {
@@ -24,6 +25,7 @@ constexpr double kNoiseWindowMarginPx = 1.0;         // residuals within sigmas 
 constexpr double kByteQuantisationVar = 1.0 / 12.0;  // [px^2] of integer disparities
 constexpr double kGrazingRows = 0.25;                // rows a knot at least rises over the last one
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kChunk = 32;  // sampled positions of a row Collect reads together
 
 GroundProfileOptions Validated(const GroundProfileOptions& o) {
   ValidateGroundProfileOptions(o);
@@ -62,6 +64,7 @@ void ValidateGroundProfileOptions(const GroundProfileOptions& o) {
 GroundProfileEstimator::GroundProfileEstimator(const GroundProfileOptions& options)
     : options_(Validated(options)), noise_px_(options.initial_noise_px) {
   slope_votes_.resize(kSlopeBins + 1);
+  byte_values_.resize(256);
   stats_.knot_depth_m.reserve(kMaxSegments + 1);
   stats_.knot_height_m.reserve(kMaxSegments + 1);
 }
@@ -83,10 +86,42 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
   const FloorBand& band = frame.band;
   const int first = std::max(0, frame.first_row);
   const double half = 0.5;
+  const int rows = disparity.rows, cols = disparity.cols, column_step = options_.column_step;
   // Near rows see little depth each: sample them at most rows_per_segment
   // times a segment (the calibrated floor's rows per metre are
   // increment f B / Z^2), far rows every row_step.
   const double rows_per_metre_scale = band.increment_rows_per_px * fb;
+  // Each sample is written in place (a sample built aside and copied in is
+  // stored field by field and loaded whole, which stalls the store
+  // forwarding). Estimate sized collected_ to the most positions a frame has.
+  Sample* const out = collected_.data();
+  std::size_t n = 0;
+  int* const count = segment_begin_.data() + 1;
+  // What a sample takes from its disparity alone; false where the disparity
+  // gives none (no match, NaN, nearer than the first knot, beyond the last).
+  auto values_of = [&](double d, DisparityValues& r) {
+    if (!(d >= min_d)) return false;  // also no match and NaN
+    r.inv_d = 1.0 / d;                // +Inf gives depth 0, below depth0
+    const double depth = fb * r.inv_d;
+    if (!(depth >= depth0)) return false;
+    const double along = (depth - depth0) * inv_spacing;
+    r.segment = static_cast<int>(along);
+    if (r.segment >= segments) return false;
+    r.increment_d = band.increment_rows_per_px * d;
+    const double dz = std::max(kMinDepthStepM, (along - r.segment) * options_.knot_spacing_m);
+    r.dz = static_cast<float>(dz);
+    r.inv_dz = static_cast<float>(1.0 / dz);
+    r.tolerance_m = static_cast<float>((tolerance_h + tolerance_z * r.inv_d) * r.inv_d);
+    return true;
+  };
+  // 8-bit disparities take them from a table of this frame's 256 values
+  // (two divisions a sample fewer).
+  if constexpr (std::is_same_v<T, std::uint8_t>) {
+    for (int value = 0; value < 256; ++value) {
+      DisparityValues& r = byte_values_[value];
+      if (!values_of(value, r)) r.segment = -1;
+    }
+  }
   int step = options_.row_step;
   for (int v = disparity.rows - 1; v >= first; v -= step) {
     const double floor_d = FloorDisparityAtRow(band, v);
@@ -99,47 +134,69 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
     // The row's floor line, FloorRow(d) = base_d + increment d.
     const double base_d =
         band.base_row_px - band.increment_rows_per_px * band.reference_disparity_px - v;
-    for (int u = options_.column_step / 2; u < disparity.cols; u += options_.column_step) {
-      int su = u, sv = v;
-      if (frame.rotate) {
-        double fu, fv;
-        frame.rotation.Inverse(u, v, fu, fv);
-        // Nearest pixel, as the XH stage samples; truncation is floor here.
-        if (!(fu >= -half && fv >= -half)) continue;
-        su = static_cast<int>(fu + half);
-        sv = static_cast<int>(fv + half);
-        if (su >= disparity.cols || sv >= disparity.rows) continue;
+    // The row's disparities are read a chunk at a time before they are
+    // used: the loads (each of another cache line) then do not wait for the
+    // tests of the samples before them.
+    for (int u0 = column_step / 2; u0 < cols; u0 += kChunk * column_step) {
+      T values[kChunk];
+      int m = 0;
+      for (int u = u0; u < cols && m < kChunk; u += column_step) {
+        int su = u, sv = v;
+        bool inside = true;
+        if (frame.rotate) {
+          double fu, fv;
+          frame.rotation.Inverse(u, v, fu, fv);
+          // Nearest pixel, as the XH stage samples; truncation is floor here.
+          inside = fu >= -half && fv >= -half;
+          if (inside) {
+            su = static_cast<int>(fu + half);
+            sv = static_cast<int>(fv + half);
+            inside = su < cols && sv < rows;
+          }
+        }
+        // Outside the image: 0, no match.
+        values[m++] = inside ? disparity.ptr<T>(sv)[su] : T{0};
       }
-      const double d = static_cast<double>(disparity.ptr<T>(sv)[su]);
-      if (!(d >= min_d)) continue;   // also no match and NaN
-      const double inv_d = 1.0 / d;  // +Inf gives depth 0, below depth0
-      const double depth = fb * inv_d;
-      if (!(depth >= depth0)) continue;
-      const double along = (depth - depth0) * inv_spacing;
-      const int segment = static_cast<int>(along);
-      if (segment >= segments) continue;
-      const double height = (base_d + band.increment_rows_per_px * d) * bc * inv_d;
-      if (std::abs(height) > max_height) continue;
-      const double dz = std::max(kMinDepthStepM, (along - segment) * options_.knot_spacing_m);
-      Sample s;
-      s.v = static_cast<float>(v);
-      s.d = static_cast<float>(d);
-      s.dz = static_cast<float>(dz);
-      s.inv_dz = static_cast<float>(1.0 / dz);
-      s.height_m = static_cast<float>(height);
-      s.tolerance_m = static_cast<float>((tolerance_h + tolerance_z * inv_d) * inv_d);
-      s.segment = segment;
-      collected_.push_back(s);
+      for (int i = 0; i < m; ++i) {
+        const T value = values[i];
+        const double d = static_cast<double>(value);
+        DisparityValues computed;
+        const DisparityValues* r = &computed;
+        if constexpr (std::is_same_v<T, std::uint8_t>) {
+          r = &byte_values_[value];
+          if (r->segment < 0) continue;
+        } else {
+          if (!values_of(d, computed)) continue;
+        }
+        const double height = (base_d + r->increment_d) * bc * r->inv_d;
+        if (std::abs(height) > max_height) continue;
+        Sample& s = out[n++];
+        s.v = static_cast<float>(v);
+        s.d = static_cast<float>(d);
+        s.dz = r->dz;
+        s.inv_dz = r->inv_dz;
+        s.height_m = static_cast<float>(height);
+        s.tolerance_m = r->tolerance_m;
+        s.segment = r->segment;
+        // The sample's place in its segment, so that Bucket's moves do not
+        // wait on one another's counter.
+        s.rank = count[r->segment]++;
+      }
     }
   }
+  collected_count_ = n;
 }
 
 void GroundProfileEstimator::Bucket(int segments) {
-  segment_begin_.assign(segments + 2, 0);
-  for (const Sample& s : collected_) ++segment_begin_[s.segment + 2];
-  for (int k = 2; k < segments + 2; ++k) segment_begin_[k] += segment_begin_[k - 1];
-  sorted_.resize(collected_.size());
-  for (const Sample& s : collected_) sorted_[segment_begin_[s.segment + 1]++] = s;
+  // Collect counted each segment's samples into begin[segment + 1].
+  for (int k = 1; k <= segments; ++k) segment_begin_[k] += segment_begin_[k - 1];
+  sorted_.resize(collected_count_);
+  const int* const begin = segment_begin_.data();
+  Sample* const sorted = sorted_.data();
+  for (std::size_t i = 0; i < collected_count_; ++i) {
+    const Sample& s = collected_[i];
+    sorted[begin[s.segment] + s.rank] = s;
+  }
 }
 
 bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, double tan_down,
@@ -240,9 +297,11 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
   }
   const float base = static_cast<float>(h0 + offset);
   const float fslope = static_cast<float>(slope);
+  int count = 0;  // a local: 'inliers' might alias the samples
   for (const Sample& s : samples) {
-    if (std::abs(s.height_m - base - fslope * s.dz) <= s.tolerance_m) ++inliers;
+    count += std::abs(s.height_m - base - fslope * s.dz) <= s.tolerance_m;
   }
+  inliers = count;
   return true;
 }
 
@@ -290,14 +349,15 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
       kMaxSegments, static_cast<int>(std::ceil((depth_end - depth0) / options_.knot_spacing_m)));
   const std::size_t most = static_cast<std::size_t>((n_rows / options_.row_step + 1) *
                                                     (disparity.cols / options_.column_step + 1));
-  if (collected_.capacity() < most) {
-    collected_.reserve(most);
+  // Collect writes at most one sample per sampled position.
+  if (collected_.size() < most) {
+    collected_.resize(most);
     sorted_.reserve(most);
   }
-  if (segment_begin_.size() < static_cast<std::size_t>(kMaxSegments) + 2) {
-    segment_begin_.reserve(kMaxSegments + 2);
+  if (segment_begin_.size() < static_cast<std::size_t>(kMaxSegments) + 1) {
+    segment_begin_.reserve(kMaxSegments + 1);
   }
-  collected_.clear();
+  segment_begin_.assign(segments + 1, 0);
   if (disparity.type() == CV_32FC1) {
     Collect<float>(disparity, frame, depth0, bc, segments);
   } else {

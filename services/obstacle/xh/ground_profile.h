@@ -1,6 +1,7 @@
 #ifndef XHMAP_XH_GROUND_PROFILE_H_
 #define XHMAP_XH_GROUND_PROFILE_H_
 
+#include <cstddef>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -97,11 +98,23 @@ class GroundProfileEstimator {
     float height_m;  // H
     float tolerance_m;
     int segment;
+    int rank;  // of the samples of its segment, in the order collected
   };
+  // What a sample takes from its disparity alone.
+  struct DisparityValues {
+    double inv_d;        // [1/px]
+    double increment_d;  // the floor band's increment times d
+    int segment;         // -1: no sample (in byte_values_)
+    float dz;
+    float inv_dz;
+    float tolerance_m;
+  };
+  // Writes the samples into collected_[0, collected_count_) and counts them
+  // per segment into segment_begin_[segment + 1].
   template <typename T>
   void Collect(const cv::Mat& disparity, const GroundFrame& frame, double depth0, double bc,
                int segments);
-  // Orders the collected samples by segment (a counting sort).
+  // Orders the collected samples by segment (a counting sort, stable).
   void Bucket(int segments);
   // The slope from the segment's start knot, at height h0, most of segment 'segment' agrees with,
   // and the start height's change 'offset' within [offset_lo, offset_hi];
@@ -112,10 +125,12 @@ class GroundProfileEstimator {
 
   GroundProfileOptions options_;
   double noise_px_;
-  std::vector<Sample> collected_;
+  std::vector<Sample> collected_;  // sized to the most a frame can give
+  std::size_t collected_count_ = 0;
   std::vector<Sample> sorted_;      // by segment, nearest first
   std::vector<int> segment_begin_;  // segment k is sorted_[begin[k], begin[k + 1])
   std::vector<int> slope_votes_;
+  std::vector<DisparityValues> byte_values_;  // of each 8-bit disparity, this frame
   std::vector<float> residuals_;
   GroundProfileStats stats_;
 };
