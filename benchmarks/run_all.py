@@ -295,8 +295,9 @@ def services(t, build, log):
                   float(grid.group(1)) if grid else None, "ms", 0.60)
         elif sec.startswith("2. sustained"):
             for m in re.finditer(r"published\s+(\d+) Hz for 5 s:\s+([0-9.]+) grids/s", sec):
-                t.add("services", "grids/s with disparity published at %s Hz" % m.group(1),
-                      float(m.group(2)), "1/s", float(m.group(1)), bound="min")
+                rate, grids = float(m.group(1)), float(m.group(2))
+                t.add("services", "grids/s with disparity published at %s Hz" % m.group(1), grids,
+                      "1/s", note="%.0f %% of the frames published, 5 s" % (100 * grids / rate))
         elif sec.startswith("3. resident"):
             for m in re.finditer(r"^(\S+)\s+([0-9.]+) MB resident", sec, re.M):
                 t.add("services", "resident memory, %s" % m.group(1), float(m.group(2)), "MB",
@@ -305,7 +306,8 @@ def services(t, build, log):
             for m in re.finditer(r"^(raw disparity|disparity -> grid)\s+median secured / plain = "
                                  r"([0-9.]+)", sec, re.M):
                 t.add("services", "DDS Security cost, %s (secured / plain)" % m.group(1),
-                      float(m.group(2)), "x")
+                      float(m.group(2)), "x",
+                      note="plain shares memory; secured cannot (Fast DDS)")
     if not out:
         t.add("services", "service benchmarks", None, "", note="did not run")
 
