@@ -4,9 +4,9 @@ against their targets (benchmarks/run_all.sh is the entry point).
 
 Each figure says which kernel set and CPU gave it. Timings of the XH
 benchmark are taken from several processes: on a virtual machine one
-process can run the same code 10-30 % slower than the next (where its
-buffers land in memory), so each figure is the median over the processes
-of each process's fastest repetition, and the spread is printed beside it.
+process can run the same code 10-30 % slower than the next, so each
+figure is the median over the processes of each process's fastest
+repetition, and the spread is printed beside it.
 """
 
 import argparse

@@ -7,7 +7,7 @@
 #                              [--data DIR]
 # Builds the release tree first (scripts/build.sh) unless --build names a
 # built one. The KITTI frames are read from ../shared/data beside the
-# checkout (--data), and skipped without them. Takes about 15 minutes: the
+# checkout (--data), and skipped without them. Takes about 5 minutes: the
 # XH benchmark runs in 3 processes, the service benchmarks start the
 # services on a random domain of this machine only.
 set -euo pipefail
