@@ -1,8 +1,8 @@
 // Which of the AVX-512 and AVX2 kernel sets this CPU runs faster: a
-// measurement at the first use of Kernels::kBest. Where 512-bit operations
-// run at full width AVX-512 wins; where they are split in two 256-bit
-// halves (some AMD CPUs) the AVX2 kernels are as fast or faster, and the
-// mask registers' compares have fewer ports than the vector compares.
+// measurement at the first use of Kernels::kBest. On an AMD EPYC that runs
+// 512-bit operations as two 256-bit halves the AVX2 kernels measured as
+// fast as the AVX-512 ones or faster; a CPU with full-width 512-bit units
+// may well differ.
 
 #include <algorithm>
 #include <chrono>
