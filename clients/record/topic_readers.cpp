@@ -1,5 +1,6 @@
 #include "clients/record/topic_readers.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace xhmap::record {
@@ -50,19 +51,29 @@ std::size_t TopicReaders::Poll(std::chrono::milliseconds timeout, const Sink& si
     // No reader is asked anything while mutex_ is held: the DDS thread
     // calls Notify holding the reader's lock (see dds::Reader::Wait).
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return arrivals_ != handled_; });
+    if (!left_over_) cv_.wait_for(lock, timeout, [&] { return arrivals_ != handled_; });
     handled_ = arrivals_;
   }
+  left_over_ = false;
   std::size_t taken = 0;
   eprosima::fastdds::dds::SampleInfo info;
   for (std::size_t i = 0; i < readers_.size(); ++i) {
-    while (readers_[i]->Take(sample_, info)) {
+    // At most a history's worth from each topic: a topic that arrives as
+    // fast as the sink takes it (a slow disk, a slow client, a sanitized
+    // build) would otherwise keep this loop, and the caller's progress and
+    // stop checks, waiting for ever. What is left is taken by the next
+    // Poll, which then does not wait.
+    const std::size_t most = std::max(1, topics_[i].kind.history_depth);
+    std::size_t from_topic = 0;
+    while (from_topic < most && readers_[i]->Take(sample_, info)) {
       const std::uint64_t received = Nanoseconds(info.reception_timestamp);
       const std::uint64_t log_time = received > 0 ? received : Now();
       const std::uint64_t sent = Nanoseconds(info.source_timestamp);
       sink(i, sample_, log_time, sent > 0 ? sent : log_time);
       ++taken;
+      ++from_topic;
     }
+    left_over_ = left_over_ || from_topic == most;
   }
   return taken;
 }

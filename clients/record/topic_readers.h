@@ -33,8 +33,9 @@ class TopicReaders {
   TopicReaders(const TopicReaders&) = delete;
   TopicReaders& operator=(const TopicReaders&) = delete;
 
-  // Waits up to 'timeout' for data, then gives every sample waiting to
-  // 'sink'; returns how many. Throws what 'sink' throws.
+  // Waits up to 'timeout' for data (not when the last Poll left samples),
+  // then gives the samples waiting to 'sink', at most a topic's history
+  // depth of each topic; returns how many. Throws what 'sink' throws.
   std::size_t Poll(std::chrono::milliseconds timeout, const Sink& sink);
   // Wakes a Poll that waits (to stop).
   void Interrupt();
@@ -53,6 +54,7 @@ class TopicReaders {
   std::condition_variable cv_;
   std::uint64_t arrivals_ = 0;
   std::uint64_t handled_ = 0;  // arrivals_ when Poll last took samples
+  bool left_over_ = false;     // the last Poll stopped at a topic's bound (owner thread only)
 };
 
 // Says "<program>: N samples over their topic's size limit were dropped" on
