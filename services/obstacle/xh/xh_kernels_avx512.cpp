@@ -225,17 +225,14 @@ XHMAP_AVX512 void ScatterUprightAvx512(const std::uint8_t* slot, const T* row, i
   ScatterUprightWith(
       slot, row, from, bands, band_begin, reject, cells,
       [&](const std::uint8_t* s, const T* r, int band, int offset, int columns) XHMAP_AVX512 {
-        // Lanes past a narrow band's end are the next band's:
-        // masked off, and the slots read from the masked copy.
+        // Lanes past a narrow band's end are the next band's: masked off.
+        // ScatterChunk32Avx512 reads slots only at kept lanes and sums
+        // with masked loads, so it can read them from 's' itself.
         const __mmask32 in_band = columns < 32 ? (__mmask32{1} << columns) - 1 : ~__mmask32{0};
         const __m256i v = _mm256_mask_blend_epi8(
             in_band, rejected, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s)));
-        alignas(32) std::uint8_t masked[32];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(masked), v);
         const __mmask32 kept = _mm256_cmpneq_epi8_mask(v, rejected);
-        if (kept != 0) {
-          ScatterChunk32Avx512(v, kept, masked, r, band, offset, cells);
-        }
+        if (kept != 0) ScatterChunk32Avx512(v, kept, s, r, band, offset, cells);
       });
 }
 
