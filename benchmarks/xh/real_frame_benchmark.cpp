@@ -13,6 +13,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -46,13 +47,6 @@ void BM_RealFrame(benchmark::State& state, const Inputs* in, std::size_t frame, 
     benchmark::DoNotOptimize(r.grid.data.data());
   }
   state.counters["detections"] = static_cast<double>(detections);
-}
-
-// The file's name without folder and extension.
-std::string Stem(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
-  return name.substr(0, name.find_last_of('.'));
 }
 
 // Our arguments (after benchmark::Initialize took its own); false with a
@@ -96,8 +90,9 @@ int main(int argc, char** argv) {
   if (!xhmap::xh::ParseArguments(argc, argv, inputs)) return 2;
   for (std::size_t f = 0; f < inputs.frames.size(); ++f) {
     for (const xhmap::xh::Kernels k : xhmap::xh::SupportedKernels()) {
-      const std::string name =
-          "BM_RealFrame/" + xhmap::xh::Stem(inputs.paths[f]) + "/" + xhmap::xh::KernelsName(k);
+      const std::string name = "BM_RealFrame/" +
+                               std::filesystem::path(inputs.paths[f]).stem().string() + "/" +
+                               xhmap::xh::KernelsName(k);
       benchmark::RegisterBenchmark(name.c_str(), xhmap::xh::BM_RealFrame, &inputs, f, k)
           ->Unit(benchmark::kMicrosecond)
           ->Repetitions(5)

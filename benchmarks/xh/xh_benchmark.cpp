@@ -211,14 +211,7 @@ void BM_CalcHistBaseline(benchmark::State& state, bool bytes) {
 void BM_GroundProfile(benchmark::State& state, bool bytes, bool rolled) {
   const cv::Mat& frame = Frame(bytes, rolled);
   const XhStageParams params = StageParams(frame, rolled);
-  GroundFrame ground;
-  ground.geometry = Geometry();
-  ground.pitch_rad = kPitchRad;
-  ground.band = params.floor;
-  ground.rotate = params.rotate;
-  ground.rotation = params.rotation;
-  ground.first_row = params.first_row;
-  ground.min_disparity_px = std::max(0.5, static_cast<double>(params.layout.RangeLow()));
+  const GroundFrame ground = ProfileFrame(params, Geometry(), kPitchRad);
   GroundProfileEstimator estimator{GroundProfileOptions{}};
   FloorRows rows;
   int segments = 0;

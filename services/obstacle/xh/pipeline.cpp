@@ -92,6 +92,19 @@ XhStageParams Pipeline::StageParams(const cv::Size& size,
   return p;
 }
 
+GroundFrame ProfileFrame(const XhStageParams& params, const geometry::StereoIntrinsics& geometry,
+                         double pitch_rad) {
+  GroundFrame frame;
+  frame.geometry = geometry;
+  frame.pitch_rad = pitch_rad;
+  frame.band = params.floor;
+  frame.rotate = params.rotate;
+  frame.rotation = params.rotation;
+  frame.first_row = params.first_row;
+  frame.min_disparity_px = std::max(0.5, static_cast<double>(params.layout.RangeLow()));
+  return frame;
+}
+
 const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
                                         const geometry::StereoIntrinsics& geometry,
                                         const geometry::RollPitch& tilt) {
@@ -131,15 +144,8 @@ const PipelineResult& Pipeline::Process(const cv::Mat& disparity,
   result_.stats.roll_residual_rad = roll.residual_rad;
   result_.stats.roll_from_floor = roll.from_floor;
   if (options_.floor_mode == FloorMode::kProfile) {
-    GroundFrame frame;
-    frame.geometry = geometry;
-    frame.pitch_rad = tilt.pitch_rad;
-    frame.band = params.floor;
-    frame.rotate = params.rotate;
-    frame.rotation = params.rotation;
-    frame.first_row = params.first_row;
-    frame.min_disparity_px = std::max(0.5, static_cast<double>(params.layout.RangeLow()));
-    const GroundProfileStats& ground = profile_.Estimate(disparity, frame, profile_rows_);
+    const GroundProfileStats& ground =
+        profile_.Estimate(disparity, ProfileFrame(params, geometry, tilt.pitch_rad), profile_rows_);
     params.floor_rows = &profile_rows_;
     result_.stats.profile_segments = ground.segments;
     result_.stats.ground_seen_to_m = ground.seen_to_m;

@@ -83,6 +83,12 @@ struct PipelineResult {
 // Runs roll compensation, floor removal, height band, XH-map, occupancy
 // grid and obstacle extraction on one disparity frame. All buffers are
 // owned here: after the first frame of a size Process does not allocate.
+// What the ground profile is given for a frame the XH stage sees with
+// 'params' (the band at the frame's pitch, the same compensation and rows;
+// fitted down to the XH-map's lowest disparity, at least 0.5 px).
+GroundFrame ProfileFrame(const XhStageParams& params, const geometry::StereoIntrinsics& geometry,
+                         double pitch_rad);
+
 class Pipeline {
  public:
   // Throws std::invalid_argument for options ValidatePipelineOptions refuses.
