@@ -23,10 +23,16 @@ if [ "${1:-}" = "--fix" ]; then
   "$format" -i "${files[@]}"
   exit 0
 fi
+# One clang-format process checks every file (a process per file costs ~0.1 s
+# each, most of a minute for the tree); only when that fails is each file
+# checked on its own to name the ones that need formatting.
 bad=()
-for f in "${files[@]}"; do
-  "$format" --dry-run -Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done
+if ! "$format" --dry-run -Werror "${files[@]}" >/dev/null 2>&1; then
+  for f in "${files[@]}"; do
+    "$format" --dry-run -Werror "$f" >/dev/null 2>&1 || bad+=("$f")
+  done
+  [ "${#bad[@]}" -gt 0 ] || { echo "check_format: $format failed on the tree" >&2; exit 2; }
+fi
 if [ "${#bad[@]}" -gt 0 ]; then
   for f in "${bad[@]}"; do
     echo "check_format: $f is not formatted:"

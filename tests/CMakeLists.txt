@@ -10,7 +10,10 @@ add_subdirectory(foxglove)
 add_subdirectory(scene)
 add_subdirectory(docker)
 add_subdirectory(support)
-add_subdirectory(tooling)
+# The checks of the tree run no compiled code: the sanitized tree leaves them out.
+if(NOT XHMAP_SANITIZE)
+  add_subdirectory(tooling)
+endif()
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME idl_ros2_msg_files_match

@@ -6,7 +6,12 @@ set(support_test_env ${XHMAP_PYTHON_TEST_ENV}
     ROS_LOCALHOST_ONLY=1
     FASTRTPS_DEFAULT_PROFILES_FILE=${XHMAP_QOS_PROFILES_FILE}
     XHMAP_SERVICE_PROBE=$<TARGET_FILE:xhmap_service_probe>)
-foreach(name process domains probe scene nav2 outcome arguments grid_records)
+# Only the probe test runs compiled code: the sanitized tree runs it alone.
+set(support_tests probe)
+if(NOT XHMAP_SANITIZE)
+  list(APPEND support_tests process domains scene nav2 outcome arguments grid_records)
+endif()
+foreach(name ${support_tests})
   add_test(NAME python_testing_${name}
     COMMAND ${Python3_EXECUTABLE} -B -m unittest -v test_${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
