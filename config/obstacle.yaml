@@ -49,6 +49,7 @@ obstacle:
     confirm_window: 5        # ... in N frames confirm a track
     max_misses: 5            # K misses delete it
     max_coasting_misses: 50  # ... or this many while a detection covers it (occluded, merged)
+    min_pixel_fraction: 0.25 # a confirmed track takes no detection of fewer of its pixels
     reset_after_time_jump_s: 1.0   # a frame this far back in time restarts tracking [s]
 
   # What a remote peer can make the service hold or believe. A frame above

@@ -47,6 +47,7 @@ obstacle:
     confirm_window: 5
     max_misses: 5
     max_coasting_misses: 50
+    min_pixel_fraction: 0.25
     reset_after_time_jump_s: 1.0
 
   limits:

@@ -45,14 +45,18 @@ struct Truth {
 };
 
 // The front face centre of obstacle 'o' (boxes: the near side of the
-// footprint; cylinders: the nearest point), half way up, in the tracker's
-// axes: x = optical Z, y = -optical X.
+// footprint; cylinders: the centroid of the half the camera sees, pi/4 r
+// from the axis towards the camera, along the ray from it), half way up, in
+// the tracker's axes: x = optical Z, y = -optical X.
 Truth TruthOf(const scene::GroundTruthObstacle& o, bool cylinder,
               const geometry::CameraMounting& mounting) {
-  // A cylinder's visible half has its mean depth pi/4 r in front of the axis.
-  const double front_x = o.center_m.x() - (cylinder ? 0.25 * geometry::kPi * 0.5 * o.footprint_m.x()
-                                                    : 0.5 * o.footprint_m.x());
-  const Eigen::Vector3d point(front_x, o.center_m.y(), 0.5 * o.height_m);
+  Eigen::Vector2d front(o.center_m.x() - 0.5 * o.footprint_m.x(), o.center_m.y());
+  if (cylinder) {
+    const Eigen::Vector2d towards_camera =
+        (scene::LeftCameraCentre(mounting).head<2>() - o.center_m).normalized();
+    front = o.center_m + 0.25 * geometry::kPi * 0.5 * o.footprint_m.x() * towards_camera;
+  }
+  const Eigen::Vector3d point(front.x(), front.y(), 0.5 * o.height_m);
   const Eigen::Matrix3d to_base = geometry::OpticalToBaseRotation(mounting);
   const Eigen::Vector3d optical = to_base.transpose() * (point - scene::LeftCameraCentre(mounting));
   const Eigen::Vector3d v_optical =
@@ -167,55 +171,44 @@ std::vector<ObjectScore> RunDemoScene(double until_s, Disparity disparity) {
   return scores;
 }
 
-// The targets while every object stands apart: one id each
-// (the bin keeps its own while the walking box passes in front of it),
-// velocity within 0.03 m/s on average once a track is 3 s old, position
-// within 0.1 m of the visible front on average.
-void ExpectTargetsUntilTheMerge(const std::vector<ObjectScore>& scores) {
+// The targets: one id per object (the bin keeps its own while the walking
+// box passes in front of it, the walking box and the cylinder theirs while
+// they are one group and after), velocity within 0.03 m/s on average once a
+// track is 3 s old, position within 0.1 m of the visible front on average;
+// every object tracked in at least 'tracked_fraction' of the frames it is
+// seen in, less 'untracked_frames'.
+void ExpectTargets(const std::vector<ObjectScore>& scores, double tracked_fraction,
+                   int untracked_frames) {
   for (std::size_t k = 0; k < scores.size(); ++k) {
     SCOPED_TRACE("object " + std::to_string(k));
     EXPECT_EQ(scores[k].ids.size(), 1u);
-    EXPECT_GE(scores[k].tracked_frames, scores[k].seen_frames - 5);
+    EXPECT_GE(scores[k].tracked_frames,
+              tracked_fraction * scores[k].seen_frames - untracked_frames);
     EXPECT_LE(scores[k].mean_velocity_error(), 0.03);
     EXPECT_LE(scores[k].mean_position_error(), 0.1);
   }
 }
 
+// Until the walking box and the cylinder meet, every object is tracked in
+// all but its first frames.
 TEST(TrackingSceneTest, ExactDisparityUntilTheMovingObstaclesMeet) {
-  ExpectTargetsUntilTheMerge(RunDemoScene(kUntilMergeS, Disparity::kExact));
+  ExpectTargets(RunDemoScene(kUntilMergeS, Disparity::kExact), 1.0, 5);
 }
 
-// As the demo runs: StereoBM's disparity is noisier at range and behind
-// the walking box's edges. One id each and the velocity target still hold;
-// the far cylinder's position (0.136 m, StereoBM's bias at 5 m) misses the
-// 0.1 m target, so that bound here is what is met, not what is wanted.
-TEST(TrackingSceneTest, StereoBmUntilTheMovingObstaclesMeet) {
-  const std::vector<ObjectScore> scores = RunDemoScene(kUntilMergeS, Disparity::kMatched);
-  for (std::size_t k = 0; k < scores.size(); ++k) {
-    SCOPED_TRACE("object " + std::to_string(k));
-    EXPECT_EQ(scores[k].ids.size(), 1u);
-    EXPECT_GE(scores[k].tracked_frames, scores[k].seen_frames - 20);
-    EXPECT_LE(scores[k].mean_velocity_error(), 0.03);
-    EXPECT_LE(scores[k].mean_position_error(), 0.15);
-  }
-}
-
-// The whole minute, merge included: figures printed; every object is
-// tracked nearly whenever it is seen. The crate, the bin and the cylinder
-// keep one id through the merge (both merged tracks coast on their
-// velocity). The walking box does not yet: at 30.6 s, as the cylinder
-// leaves the view beside it, the box's track takes the cylinder's last
-// sliver at the image's edge and the cylinder's track the box, so the box
-// is scored against the second id from then on.
-constexpr std::size_t kWalkingBox = 1;
-
+// The whole minute, merge included: while merged, both tracks coast on
+// their velocity; the side face the walking box shows beside the group is
+// too small a part of it to move its track (min_pixel_fraction).
 TEST(TrackingSceneTest, ExactDisparityWholeRun) {
-  const std::vector<ObjectScore> scores = RunDemoScene(kDurationS, Disparity::kExact);
-  for (std::size_t k = 0; k < scores.size(); ++k) {
-    SCOPED_TRACE("object " + std::to_string(k));
-    EXPECT_GE(scores[k].tracked_frames, scores[k].seen_frames - 20);
-    EXPECT_LE(scores[k].ids.size(), k == kWalkingBox ? 2u : 1u);
-  }
+  ExpectTargets(RunDemoScene(kDurationS, Disparity::kExact), 1.0, 20);
+}
+
+// As the demo runs, StereoBM matching the textured pair at 15 Hz: its
+// disparity is noisier at range and behind the walking box's edges, and the
+// left image's first num_disparities (64) columns have none, so the
+// obstacles leaving the view on the left are lost there before the scene's
+// labels stop counting them (the cylinder in 106 of its 482 frames).
+TEST(TrackingSceneTest, StereoBmWholeRun) {
+  ExpectTargets(RunDemoScene(kDurationS, Disparity::kMatched), 0.75, 0);
 }
 
 }  // namespace

@@ -56,6 +56,9 @@ void CheckTrackerOptions(const TrackerOptions& o) {
   Require(o.max_coasting_misses >= o.max_misses, "max_coasting_misses", "must be >= max_misses");
   Require(std::isfinite(o.size_smoothing) && o.size_smoothing > 0.0 && o.size_smoothing <= 1.0,
           "size_smoothing", "must be in (0, 1]");
+  Require(std::isfinite(o.min_pixel_fraction) && o.min_pixel_fraction >= 0.0 &&
+              o.min_pixel_fraction <= 0.9,
+          "min_pixel_fraction", "must be in [0, 0.9]");
   Require(positive(o.min_depth_m), "min_depth_m", "must be > 0");
   Require(o.max_tracks >= 1, "max_tracks", "must be >= 1");
   Require(o.max_detections >= 0, "max_detections", "must be >= 0");
@@ -209,6 +212,7 @@ FrameResult Tracker::Step(double time_s, const geometry::StereoIntrinsics& camer
         const double a = options_.size_smoothing;
         t.width_m += a * (d.width_m - t.width_m);
         t.depth_m += a * (d.depth_m - t.depth_m);
+        t.pixels += a * (d.pixel_count - t.pixels);
       } else {
         ++result.filter_failures;
       }
@@ -292,13 +296,13 @@ void Tracker::Assign(const Detection* detections, bool confirmed) {
   cost_.assign(static_cast<std::size_t>(rows) * cols, forbidden);
   for (int i = 0; i < rows; ++i) {
     const Track& t = tracks_[rows_[i]];
+    const double min_pixels = confirmed ? options_.min_pixel_fraction * t.pixels : 0.0;
     for (int j = 0; j < cols; ++j) {
       const Detection& d = detections[valid_[cols_[j]]];
       const double m2 = t.filter.MahalanobisSquared(ukf::StereoMeasurement(d.d_px, d.u_px));
-      if (m2 <= gate) {
-        cost_[static_cast<std::size_t>(i) * cols + j] = m2;
-        gated_[cols_[j]] = 1;
-      }
+      if (m2 > gate) continue;
+      gated_[cols_[j]] = 1;
+      if (d.pixel_count >= min_pixels) cost_[static_cast<std::size_t>(i) * cols + j] = m2;
     }
   }
   solver_.Solve(cost_, rows, cols, &assignment_);
@@ -324,6 +328,7 @@ bool Tracker::Birth(const Detection& d, double time_s, const geometry::StereoInt
   t.first_time_s = time_s;
   t.width_m = d.width_m;
   t.depth_m = d.depth_m;
+  t.pixels = d.pixel_count;
   t.confirmed = options_.confirm_hits <= 1;
   tracks_.push_back(t);
   return true;

@@ -24,7 +24,7 @@ struct Detection {
   double d_px = 0.0;     // [px] disparity, > 0
   double width_m = 0.0;  // [m] extent across the optical axis
   double depth_m = 0.0;  // [m] extent along it
-  int pixel_count = 0;   // disparity pixels behind it (carried, not used)
+  int pixel_count = 0;   // disparity pixels behind it (see min_pixel_fraction)
 };
 
 struct TrackerOptions {
@@ -55,9 +55,17 @@ struct TrackerOptions {
   // lies between them), and they coast.
   int max_coasting_misses = 50;
   double size_smoothing = 0.3;  // weight of a new detection's size, in (0, 1]
-  double min_depth_m = 0.05;    // [m] depth below which the model refuses a state
-  int max_tracks = 64;          // detections beyond it start no track
-  int max_detections = 128;     // work arrays reserved for this many per frame
+  // A confirmed track takes no detection with fewer pixels than this
+  // fraction of its own (smoothed over its hits like its size), in [0, 0.9]; 0
+  // turns the rule off. A sliver of an obstacle (a side face beside a merged
+  // group, the last columns at the image's edge) would drag the track's
+  // centre and velocity; such a detection inside the track's gate starts no
+  // track either. A gradual change (an obstacle coming nearer, hidden bit by
+  // bit) follows through the smoothing.
+  double min_pixel_fraction = 0.25;
+  double min_depth_m = 0.05;  // [m] depth below which the model refuses a state
+  int max_tracks = 64;        // detections beyond it start no track
+  int max_detections = 128;   // work arrays reserved for this many per frame
   // [s] a frame more than this before the previous one is taken for a
   // clock that jumped back (a restarted source, a replay that loops): every
   // track is dropped and tracking starts again from it. Smaller steps back
@@ -151,6 +159,7 @@ class Tracker {
     double first_time_s = 0.0;
     double width_m = 0.0;
     double depth_m = 0.0;
+    double pixels = 0.0;  // smoothed pixel count of its detections
     bool confirmed = false;
     bool coasting = false;  // missed this frame while a detection covered it
     bool remove = false;

@@ -68,6 +68,7 @@ TrackerOptions CreateTrackerOptions(const Dictionary& d) {
                       ", expected at least max_misses = " + std::to_string(o.max_misses));
   }
   o.size_smoothing = d.GetDouble("size_smoothing", defaults.size_smoothing, {kTiny, 1.0});
+  o.min_pixel_fraction = d.GetDouble("min_pixel_fraction", defaults.min_pixel_fraction, {0.0, 0.9});
   o.min_depth_m = d.GetDouble("min_depth_m", defaults.min_depth_m, {kTiny, 100.0});
   o.max_tracks = d.GetInt("max_tracks", defaults.max_tracks, {1, 100000});
   o.max_detections = d.GetInt("max_detections", defaults.max_detections, {0, 100000});

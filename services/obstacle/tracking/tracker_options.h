@@ -13,7 +13,8 @@ namespace xhmap::tracking {
 //   sigma_points: {scheme: simon|julier|merwe, alpha, beta, kappa}
 //   disparity_std_px, column_std_px, acceleration_std_mps2,
 //   initial_velocity_std_mps, position_noise_std_m, gate_chi2, confirm_hits, confirm_window,
-//   max_misses, size_smoothing, min_depth_m, max_tracks, max_detections
+//   max_misses, max_coasting_misses, size_smoothing, min_pixel_fraction, min_depth_m,
+//   max_tracks, max_detections, reset_after_time_jump_s
 // Throws config::ConfigError naming the key path, the value and the rule.
 // Unknown keys are reported by the root's CheckAllKeysUsed().
 TrackerOptions CreateTrackerOptions(const config::Dictionary& d);

@@ -35,7 +35,8 @@ TEST(TrackerOptionsTest, ReadsEveryKey) {
       "disparity_std_px: 0.3\ncolumn_std_px: 1.5\nacceleration_std_mps2: 0.4\n"
       "coasting_acceleration_std_mps2: 0.05\n"
       "initial_velocity_std_mps: 2\ngate_chi2: 13.8\nconfirm_hits: 2\nconfirm_window: 4\n"
-      "max_misses: 7\nmax_coasting_misses: 9\nsize_smoothing: 0.5\nmin_depth_m: 0.2\nmax_tracks: "
+      "max_misses: 7\nmax_coasting_misses: 9\nsize_smoothing: 0.5\nmin_pixel_fraction: 0.4\n"
+      "min_depth_m: 0.2\nmax_tracks: "
       "10\n"
       "max_detections: 20\n");
   const TrackerOptions o = CreateTrackerOptions(d);
@@ -53,6 +54,7 @@ TEST(TrackerOptionsTest, ReadsEveryKey) {
   EXPECT_EQ(o.max_misses, 7);
   EXPECT_EQ(o.max_coasting_misses, 9);
   EXPECT_NEAR(o.size_smoothing, 0.5, kPrecision);
+  EXPECT_NEAR(o.min_pixel_fraction, 0.4, kPrecision);
   EXPECT_NEAR(o.min_depth_m, 0.2, kPrecision);
   EXPECT_EQ(o.max_tracks, 10);
   EXPECT_EQ(o.max_detections, 20);
@@ -63,6 +65,8 @@ TEST(TrackerOptionsTest, ErrorsNameTheKey) {
                 .find("tracking.confirm_hits: got 6, expected at most confirm_window = 5"),
             std::string::npos);
   EXPECT_NE(LoadError("tracking: {gate_chi2: -1}\n").find("tracking.gate_chi2"), std::string::npos);
+  EXPECT_NE(LoadError("tracking: {min_pixel_fraction: 0.95}\n").find("tracking.min_pixel_fraction"),
+            std::string::npos);
   EXPECT_NE(LoadError("tracking: {sigma_points: {scheme: unscented}}\n")
                 .find("tracking.sigma_points.scheme"),
             std::string::npos);

@@ -265,6 +265,60 @@ TEST(TrackerTest, SizeIsSmoothed) {
   EXPECT_NEAR(tracker.tracks()[0].depth_m, 0.5, kPrecision);
 }
 
+// Detections of 100 px make a confirmed track of 100 px; one of fewer than
+// min_pixel_fraction (0.25) of that at the same place is refused and starts
+// no track, one of exactly that many is taken.
+TEST(TrackerTest, ASliverOfATrackDoesNotMoveIt) {
+  for (const int sliver_px : {24, 25}) {
+    SCOPED_TRACE(sliver_px);
+    Tracker tracker;
+    const Truth truth{0.0, 3.0, 0.0, 0.0};
+    for (int k = 0; k < 5; ++k) tracker.Step(k * kDt, TestCamera(), {Exact(truth)});
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    ASSERT_TRUE(tracker.tracks()[0].confirmed);
+    Detection sliver = Exact(truth);
+    sliver.pixel_count = sliver_px;
+    const FrameResult r = tracker.Step(5 * kDt, TestCamera(), {sliver});
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    const bool taken = sliver_px >= 25;
+    EXPECT_EQ(r.associated, taken ? 1 : 0);
+    EXPECT_EQ(r.unassigned_in_gate, taken ? 0 : 1);
+    EXPECT_EQ(r.born, 0);
+    EXPECT_EQ(tracker.tracks()[0].consecutive_misses, taken ? 0 : 1);
+  }
+}
+
+// The track's pixel count follows its detections with size_smoothing: after
+// detections of 100 px and then 40 px (0.5: 70 px), 17 px is refused and
+// 18 px (0.25 x 70 = 17.5) taken.
+TEST(TrackerTest, ThePixelCountIsSmoothed) {
+  for (const int next_px : {17, 18}) {
+    SCOPED_TRACE(next_px);
+    TrackerOptions o;
+    o.size_smoothing = 0.5;
+    Tracker tracker(o);
+    const Truth truth{0.0, 3.0, 0.0, 0.0};
+    for (int k = 0; k < 5; ++k) tracker.Step(k * kDt, TestCamera(), {Exact(truth)});
+    Detection d = Exact(truth);
+    d.pixel_count = 40;
+    ASSERT_EQ(tracker.Step(5 * kDt, TestCamera(), {d}).associated, 1);
+    d.pixel_count = next_px;
+    EXPECT_EQ(tracker.Step(6 * kDt, TestCamera(), {d}).associated, next_px >= 18 ? 1 : 0);
+  }
+}
+
+// min_pixel_fraction 0 takes a detection of any size.
+TEST(TrackerTest, WithoutThePixelRuleAnySizeIsTaken) {
+  TrackerOptions o;
+  o.min_pixel_fraction = 0.0;
+  Tracker tracker(o);
+  const Truth truth{0.0, 3.0, 0.0, 0.0};
+  for (int k = 0; k < 5; ++k) tracker.Step(k * kDt, TestCamera(), {Exact(truth)});
+  Detection d = Exact(truth);
+  d.pixel_count = 0;
+  EXPECT_EQ(tracker.Step(5 * kDt, TestCamera(), {d}).associated, 1);
+}
+
 TEST(TrackerTest, BadDetectionsAreRejected) {
   Tracker tracker;
   const std::vector<Detection> bad = {{NAN, 10.0, 0.5, 0.5, 10},   {300.0, INFINITY, 0.5, 0.5, 10},
@@ -365,10 +419,26 @@ TEST(TrackerTest, OptionsAreChecked) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "tracker option size_smoothing: must be in (0, 1]");
   }
+  for (const double fraction : {0.0, 0.9}) {
+    o = {};
+    o.min_pixel_fraction = fraction;
+    EXPECT_NO_THROW(Tracker{o});
+  }
+  for (const double fraction : {-0.01, 0.91, static_cast<double>(NAN)}) {
+    o = {};
+    o.min_pixel_fraction = fraction;
+    EXPECT_THROW(Tracker{o}, std::invalid_argument);
+  }
 }
 
 TEST(TrackerTest, NoAllocationAfterWarmUp) {
-  Tracker tracker(SimulationOptions());
+  // Twenty obstacles side by side hold each other's columns: their tracks
+  // coast and are born again, and how many live at the end depends on every
+  // rule. Without the pixel rule 20 do (with it 17), which is what this test
+  // needs: full arrays.
+  TrackerOptions options = SimulationOptions();
+  options.min_pixel_fraction = 0.0;
+  Tracker tracker(options);
   std::vector<Truth> objects;
   for (int i = 0; i < 20; ++i) objects.push_back({-3.0 + 0.3 * i, 3.0 + 0.2 * i, 0.05, -0.05});
   std::vector<Detection> detections;
