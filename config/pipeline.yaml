@@ -75,6 +75,9 @@ evidence:
   # give it their pixels (0: off).
   depth_fold_sigmas: 2.0
   depth_fold_ratio: 0.65
+  # Sum the pixels of cells too small on their own per grid cell, for grids
+  # whose near cells span many bins (config/kitti/pipeline.yaml).
+  pool_in_grid_cells: false
   # What an obstacle cell holds: trinary writes 100, which Nav2's static
   # layer with its defaults (lethal_cost_threshold 100, trinary_costmap
   # true) reads as lethal; graded writes 65..100 by the area, for

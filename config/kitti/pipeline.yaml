@@ -49,9 +49,13 @@ height_band:
   min_height_m: 0.30
   max_height_m: 2.00
 
+# A 0.4 m cell at 5 m holds 12 bins: a verge or kerb receding along the
+# road leaves each below the thresholds, so cells that are no obstacle on
+# their own pool their pixels per grid cell; 0.002 m^2 is about 4.5 x 4.5 cm.
 evidence:
   occupied_min_count: 25
-  occupied_min_area_m2: 0.004  # about 6 cm x 6 cm
+  occupied_min_area_m2: 0.002
+  pool_in_grid_cells: true
   saturation_area_m2: 0.2
   free_min_floor_pixels: 10
   cell_values: trinary

@@ -92,9 +92,10 @@ TEST_F(KittiEvaluationTest, MatchedGridAgainstLidarWithinTwentyMetres) {
     ASSERT_EQ(scores.count(frame + " lidar"), 1u) << run_.out;
     const Score& s = scores.at(frame + " matched");
     EXPECT_GE(s.precision, 0.90);
-    // 000100 (a field with thin posts, LiDAR points on sloping verges)
-    // falls short of the 0.80 target: this only keeps it from getting worse.
-    EXPECT_GE(s.recall, std::string(f) == "000100" ? 0.50 : 0.80);
+    // 000100 (a field with thin posts, verges 0.3-0.4 m above the road)
+    // meets it only with the preset's pooled evidence (16 of its 20
+    // reference cells; 11 without).
+    EXPECT_GE(s.recall, 0.80);
     const cv::Mat overlay = cv::imread(dir_.File(frame + "_overlay.png"));
     EXPECT_EQ(overlay.size(), cv::Size(50 * 4, 55 * 4));
   }

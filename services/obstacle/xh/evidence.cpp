@@ -30,8 +30,14 @@ bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
 std::int8_t OccupancyFromEvidence(std::uint32_t count, double disparity_px, double baseline_m,
                                   const EvidenceOptions& o) {
   if (!IsObstacleCell(count, disparity_px, baseline_m, o)) return grid::kOccupancyFree;
+  return OccupancyFromArea(count, VisibleAreaM2(count, disparity_px, baseline_m), o);
+}
+
+std::int8_t OccupancyFromArea(double count, double area, const EvidenceOptions& o) {
+  if (!(count >= o.occupied_min_count && area >= o.occupied_min_area_m2)) {
+    return grid::kOccupancyFree;
+  }
   if (o.cell_values == CellValues::kTrinary) return grid::kOccupancyObstacle;
-  const double area = VisibleAreaM2(count, disparity_px, baseline_m);
   const double t = std::clamp(
       (area - o.occupied_min_area_m2) / (o.saturation_area_m2 - o.occupied_min_area_m2), 0.0, 1.0);
   return static_cast<std::int8_t>(std::lround(

@@ -24,6 +24,14 @@ struct EvidenceOptions {
   double saturation_area_m2 = 0.05;     // [m^2] area at which it is certain (100)
   int free_min_floor_pixels = 10;       // floor pixels a cell needs to be called free
   CellValues cell_values = CellValues::kTrinary;
+  // Near the camera a grid cell spans many disparity bins (a 0.4 m cell at
+  // 5 m holds 12 bins of 0.5 px for KITTI's f B = 380 px m), and a low
+  // obstacle that recedes in depth inside a band (a verge, a kerb along the
+  // road) leaves each of them below the thresholds. Pooled, the pixels of
+  // the XH-map cells that are no obstacle on their own are summed per grid
+  // cell (along their band's columns at their centroid depth), and a grid
+  // cell whose pooled pixels pass both thresholds is an obstacle.
+  bool pool_in_grid_cells = false;
 };
 
 // Throws std::invalid_argument naming the first unusable value.
@@ -37,6 +45,10 @@ inline double VisibleAreaM2(std::uint32_t count, double disparity_px, double bas
 
 bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
                     const EvidenceOptions& options);
+
+// The same for 'count' pixels (not necessarily whole: pooled shares)
+// covering 'area_m2'.
+std::int8_t OccupancyFromArea(double count, double area_m2, const EvidenceOptions& options);
 
 // The one table from evidence to grid values: no obstacle is 0; an
 // obstacle cell is grid::kOccupancyObstacle (trinary), or (graded) rises

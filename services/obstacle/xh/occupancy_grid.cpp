@@ -118,31 +118,64 @@ void GridRasterizer::Rasterize(const XhMap& map, const GroundProjection& project
 
   // Near bins are shallower than a grid cell, so cell centres may miss
   // them: every obstacle cell also marks the grid cells along its band's
-  // columns at its pixels' centroid depth (steps of half a grid cell).
+  // columns at its pixels' centroid depth.
   const double fb = projection.geometry.focal_px * projection.geometry.baseline_m;
+  const bool pool = evidence_.pool_in_grid_cells;
+  if (pool) {
+    pooled_count_.assign(grid.data.size(), 0.0);
+    pooled_area_.assign(grid.data.size(), 0.0);
+  }
   for (int i = 0; i < l.cells(); ++i) {
-    const std::int8_t cell_value = cell_values_[static_cast<std::size_t>(i)];
-    if (cell_value < grid::kOccupancyObstacleMin) continue;
     const std::uint32_t count = map.counts[static_cast<std::size_t>(i)];
-    const double depth = fb / (map.disparity_sum[static_cast<std::size_t>(i)] / count);
-    const int band = i / l.bins();
-    const double u0 = l.BandBegin(band);
-    const double u1 = l.BandEnd(band) - 1;
-    const double step_px = std::max(0.5 * grid.resolution_m * projection.geometry.focal_px / depth,
-                                    1e-3 * (u1 - u0 + 1.0));
-    const int steps = static_cast<int>(std::ceil((u1 - u0) / step_px));
-    // At one depth x is fixed and y linear in the column.
-    double x = 0.0, y0 = 0.0, y1 = 0.0;
-    projection.ToBase(u0, depth, x, y0);
-    projection.ToBase(u1, depth, x, y1);
-    for (int k = 0; k <= steps; ++k) {
-      const double y = steps > 0 ? y0 + (y1 - y0) * k / steps : y0;
-      int col = 0;
-      int row = 0;
-      if (!grid.CellOf(x, y, col, row)) continue;
-      std::int8_t& value = grid.data[static_cast<std::size_t>(row) * grid.width + col];
-      value = std::max(value, cell_value);
+    if (count == 0) continue;
+    const std::int8_t cell_value = cell_values_[static_cast<std::size_t>(i)];
+    const bool obstacle = cell_value >= grid::kOccupancyObstacleMin;
+    if (!obstacle && !pool) continue;
+    const double disparity = map.disparity_sum[static_cast<std::size_t>(i)] / count;
+    if (!(disparity > 0.0)) continue;
+    const double depth = fb / disparity;
+    if (obstacle) {
+      AlongBand(l, projection, grid, i, depth,
+                [&](std::size_t g, double) { grid.data[g] = std::max(grid.data[g], cell_value); });
+    } else {
+      const double area = VisibleAreaM2(count, disparity, projection.geometry.baseline_m);
+      AlongBand(l, projection, grid, i, depth, [&](std::size_t g, double share) {
+        pooled_count_[g] += share * count;
+        pooled_area_[g] += share * area;
+      });
     }
+  }
+  if (!pool) return;
+  // Shares are fractions of whole pixels: a pooled count of 24.9999999
+  // is 25.
+  constexpr double kShareRounding = 1e-9;
+  for (std::size_t g = 0; g < grid.data.size(); ++g) {
+    const std::int8_t pooled =
+        OccupancyFromArea(pooled_count_[g] + kShareRounding, pooled_area_[g], evidence_);
+    if (pooled >= grid::kOccupancyObstacleMin) grid.data[g] = std::max(grid.data[g], pooled);
+  }
+}
+
+template <typename Mark>
+void GridRasterizer::AlongBand(const XhMapLayout& l, const GroundProjection& projection,
+                               const OccupancyGrid& grid, int cell, double depth, Mark mark) const {
+  const int band = cell / l.bins();
+  const double u0 = l.BandBegin(band);
+  const double u1 = l.BandEnd(band) - 1;
+  const double step_px = std::max(0.5 * grid.resolution_m * projection.geometry.focal_px / depth,
+                                  1e-3 * (u1 - u0 + 1.0));
+  const int steps = static_cast<int>(std::ceil((u1 - u0) / step_px));
+  const double share = 1.0 / (steps + 1);
+  // At one depth x is fixed and y linear in the column.
+  double x = 0.0, y0 = 0.0, y1 = 0.0;
+  projection.ToBase(u0, depth, x, y0);
+  projection.ToBase(u1, depth, x, y1);
+  for (int k = 0; k <= steps; ++k) {
+    const double y = steps > 0 ? y0 + (y1 - y0) * k / steps : y0;
+    int col = 0;
+    int row = 0;
+    if (!grid.CellOf(x, y, col, row)) continue;
+    mark(static_cast<std::size_t>(row) * grid.width + col, share);
   }
 }
 

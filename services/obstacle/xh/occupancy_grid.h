@@ -45,7 +45,9 @@ inline double CellDisparity(const XhMap& map, int cell) {
 // disparity through Thales); cells outside the field of view or the
 // disparity range are unknown. Each obstacle cell also marks the grid cells
 // along its band's columns at its pixels' centroid depth, so near cells,
-// shallower than a grid cell, are neither lost nor shrunk to one cell.
+// shallower than a grid cell, are neither lost nor shrunk to one cell. With
+// EvidenceOptions::pool_in_grid_cells the other cells' pixels are shared out
+// the same way and summed per grid cell.
 class GridRasterizer {
  public:
   GridRasterizer(const GridOptions& grid, const EvidenceOptions& evidence);
@@ -64,12 +66,20 @@ class GridRasterizer {
  private:
   bool LookupIsCurrent(const XhMapLayout& layout, const GroundProjection& projection) const;
   void BuildLookup(const XhMapLayout& layout, const GroundProjection& projection);
+  // Calls mark(grid index, share) for the grid cells along XH cell 'cell''s
+  // band columns at 'depth' [m], in steps of half a grid cell; the shares
+  // of the steps that fall inside the grid sum to at most 1.
+  template <typename Mark>
+  void AlongBand(const XhMapLayout& layout, const GroundProjection& projection,
+                 const OccupancyGrid& grid, int cell, double depth, Mark mark) const;
 
   GridOptions grid_;
   EvidenceOptions evidence_;
   std::vector<int> xh_cell_of_grid_cell_;
   std::vector<float> depth_of_grid_cell_;  // [m] of its centre, +inf outside the view
   std::vector<std::int8_t> cell_values_;
+  std::vector<double> pooled_count_;  // per grid cell (pool_in_grid_cells)
+  std::vector<double> pooled_area_;   // [m^2]
   bool have_lookup_ = false;
   XhMapLayout lookup_layout_;
   GroundProjection lookup_projection_;

@@ -188,6 +188,63 @@ TEST(OccupancyGridTest, NearCellMarksItsBandsWidth) {
   }
 }
 
+// Pooling: 8 bands of 5 columns; band 3 (columns 15..19) at d = 11, 12 and
+// 13 (Z 1.82, 1.67, 1.54 m) lies inside one 0.5 m grid cell, x in
+// [1.5, 2.0) and y in [0, 0.5). The area threshold is lowered to 0.05 m^2
+// so that the count decides: 20 pooled pixels make an obstacle, 19 do not,
+// and no cell of 7 is one on its own.
+class PooledEvidenceTest : public ::testing::Test {
+ protected:
+  static OccupancyGrid Rasterize(std::uint32_t c11, std::uint32_t c12, std::uint32_t c13, bool pool,
+                                 double min_area_m2 = 0.05) {
+    XhMap m = MakeXhMap(8, 10.0, 14.0, 40);
+    SetCell(m, 3, 1, c11, 17.0, 11.0);
+    SetCell(m, 3, 2, c12, 17.0, 12.0);
+    SetCell(m, 3, 3, c13, 17.0, 13.0);
+    EvidenceOptions e = Evidence();
+    e.occupied_min_area_m2 = min_area_m2;
+    e.pool_in_grid_cells = pool;
+    GridRasterizer r(Grid(0.5, 6, 8), e);
+    OccupancyGrid grid;
+    r.Rasterize(m, Projection(), grid);
+    return grid;
+  }
+  static std::int8_t Pooled(const OccupancyGrid& grid) {
+    int col = 0, row = 0;
+    EXPECT_TRUE(grid.CellOf(1.75, 0.25, col, row));
+    return grid.At(col, row);
+  }
+  static int Obstacles(const OccupancyGrid& grid) {
+    int n = 0;
+    for (const auto v : grid.data) n += v >= grid::kOccupancyObstacleMin;
+    return n;
+  }
+};
+
+TEST_F(PooledEvidenceTest, PixelsOfSmallCellsAddUpInTheirGridCell) {
+  EXPECT_EQ(Pooled(Rasterize(7, 7, 6, true)), grid::kOccupancyObstacle);
+  EXPECT_EQ(Obstacles(Rasterize(7, 7, 6, true)), 1);
+  EXPECT_LT(Pooled(Rasterize(7, 6, 6, true)), grid::kOccupancyObstacleMin);
+  EXPECT_EQ(Obstacles(Rasterize(7, 6, 6, true)), 0);
+  // Without pooling the same cells are nothing.
+  EXPECT_EQ(Obstacles(Rasterize(7, 7, 6, false)), 0);
+}
+
+// The 20 pixels at d = 11..13 cover 0.142 m^2 (B = 1 m): an area threshold
+// just below that pools them to an obstacle, just above it does not.
+TEST_F(PooledEvidenceTest, ThePooledAreaMustPassToo) {
+  const double area = 7.0 / 121.0 + 7.0 / 144.0 + 6.0 / 169.0;
+  EXPECT_EQ(Pooled(Rasterize(7, 7, 6, true, area - 1e-6)), grid::kOccupancyObstacle);
+  EXPECT_LT(Pooled(Rasterize(7, 7, 6, true, area + 1e-6)), grid::kOccupancyObstacleMin);
+}
+
+// A pooled cell that does not pass leaves an unknown cell unknown.
+TEST_F(PooledEvidenceTest, ANonObstacleLeavesTheCellAsItWas) {
+  const OccupancyGrid pooled = Rasterize(7, 6, 6, true);
+  const OccupancyGrid plain = Rasterize(7, 6, 6, false);
+  EXPECT_EQ(pooled.data, plain.data);
+}
+
 TEST(OccupancyGridTest, PitchMovesCellsForward) {
   GroundProjection p = Projection();
   double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;

@@ -200,6 +200,8 @@ PipelineOptions CreatePipelineOptions(const Dictionary& d) {
   o.evidence.saturation_area_m2 = evidence.GetDouble("saturation_area_m2", {0.0, 100.0});
   o.evidence.free_min_floor_pixels = evidence.GetInt(
       "free_min_floor_pixels", o.evidence.free_min_floor_pixels, Range<int>::AtLeast(0));
+  o.evidence.pool_in_grid_cells =
+      evidence.GetBool("pool_in_grid_cells", o.evidence.pool_in_grid_cells);
   if (o.evidence.saturation_area_m2 <= o.evidence.occupied_min_area_m2) {
     throw evidence.Error("saturation_area_m2", "must be above occupied_min_area_m2");
   }

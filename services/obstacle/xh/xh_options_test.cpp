@@ -107,6 +107,17 @@ TEST(XhOptionsTest, CellValuesChoice) {
   EXPECT_NE(error.find("graded"), std::string::npos) << error;
 }
 
+TEST(XhOptionsTest, PoolingIsAChoice) {
+  EXPECT_FALSE(FromText(PipelineWith("", "")).evidence.pool_in_grid_cells);
+  EXPECT_TRUE(FromText(PipelineWith("pool_in_grid_cells: false", "pool_in_grid_cells: true"))
+                  .evidence.pool_in_grid_cells);
+  EXPECT_FALSE(
+      FromText(PipelineWith("  pool_in_grid_cells: false\n", "")).evidence.pool_in_grid_cells);
+  const std::string error = ErrorOf<ConfigError>(
+      [] { FromText(PipelineWith("pool_in_grid_cells: false", "pool_in_grid_cells: 3")); });
+  EXPECT_NE(error.find("evidence.pool_in_grid_cells"), std::string::npos) << error;
+}
+
 TEST(XhOptionsTest, ShippedCalibrationLoads) {
   const FloorCalibration c = LoadFloorCalibration(ConfigDir() + "/floor_calibration.yaml");
   EXPECT_NEAR(c.band.reference_disparity_px, 9.0, kPrecision);
