@@ -260,6 +260,9 @@ def kitti(t, build, data, best, log):
 
 
 # The transport probe's line of the whole way, write() to taken.
+# Part 5 of the service benchmarks: grids and disparity frames per second.
+CAMERA_RATE = (r"^camera at full rate: ([0-9.]+) grids/s at the viewer, ([0-9.]+) "
+               r"disparity frames/s")
 TRANSPORT_TOTAL = r"^write\(\) began -> taken\s+median\s+([0-9.]+) ms\s+p99\s+([0-9.]+) ms"
 
 
@@ -302,6 +305,11 @@ def services(t, build, log):
             for m in re.finditer(r"^(\S+)\s+([0-9.]+) MB resident", sec, re.M):
                 t.add("services", "resident memory, %s" % m.group(1), float(m.group(2)), "MB",
                       64.0)
+        elif sec.startswith("5. the camera"):
+            m = re.search(CAMERA_RATE, sec, re.M)
+            t.add("camera", "xhmap-camera grids/s at the viewer on the demo scene with StereoBM",
+                  float(m.group(1)) if m else None, "1/s", 60.0, bound="min",
+                  note="%s disparity frames/s, no rate limit" % m.group(2) if m else "no figure")
         elif sec.startswith("4. DDS Security"):
             for m in re.finditer(r"^(raw disparity|disparity -> grid)\s+median secured / plain = "
                                  r"([0-9.]+)", sec, re.M):
@@ -349,8 +357,6 @@ def main():
             transport(t, a.build, log)
             services(t, a.build, log)
         stereo(t, a.build, log)
-    t.add("camera", "xhmap-camera grids/s at the viewer on the demo scene with StereoBM", None,
-          "1/s", 60.0, bound="min", note="no benchmark measures it yet")
     machine = {"cpu": cpu_model(), "cpu_flags": cpu_flags(), "cores": os.cpu_count(),
                "kernels_kbest": best, "started": started,
                "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),

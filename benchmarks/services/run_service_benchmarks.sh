@@ -9,16 +9,20 @@
 #  3. resident memory of each service while the demo runs;
 #  4. the cost of DDS Security: the latency of (1) with every participant
 #     secured (a keystore of scripts/security.sh in a temporary folder),
-#     against a plain run right before it, as the ratio secured / plain.
+#     against a plain run right before it, as the ratio secured / plain;
+#  5. the camera service at full rate: config/camera.yaml (the demo scene's
+#     stereo pair rendered, rectified and matched with StereoBM) with no
+#     rate limit (rate_hz 1000), the obstacle service, and the grids per
+#     second a viewer receives, with the disparity frames per second.
 # usage: benchmarks/services/run_service_benchmarks.sh [BUILD_DIR]
 #        benchmarks/services/run_service_benchmarks.sh --security-only [BUILD_DIR]
+#        benchmarks/services/run_service_benchmarks.sh --camera-only [BUILD_DIR]
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-security_only=0
-if [ "${1:-}" = "--security-only" ]; then
-  security_only=1
-  shift
-fi
+only=""
+case "${1:-}" in
+  --security-only | --camera-only) only="$1"; shift ;;
+esac
 build="${1:-$root/build}"
 export FASTRTPS_DEFAULT_PROFILES_FILE="$root/qos_profiles/xhmap_profiles.xml"
 export ROS_LOCALHOST_ONLY=1
@@ -102,8 +106,38 @@ security_cost() {
   done
 }
 
-if [ "$security_only" = 1 ]; then
+# The camera of config/camera.yaml as fast as it goes, the obstacle service,
+# and the probe counting what arrives over SECONDS after a warm-up.
+camera_rate() (
+  pids=()
+  local seconds=10 domain work result
+  domain="$(pick_domain)"
+  work="$(mktemp -d /tmp/xhmap_camera_rate_XXXXXX)"
+  trap 'cleanup; rm -rf "$work"' EXIT
+  trap 'exit 1' INT TERM
+  sed -e 's/^  rate_hz: .*/  rate_hz: 1000.0/' \
+      -e "s|file: scenes/demo.yaml|file: $root/config/scenes/demo.yaml|" config/camera.yaml \
+      > "$work/camera.yaml"
+  "$build/services/obstacle/xhmap-obstacles" --config config/obstacle.yaml --domain "$domain" \
+    > /dev/null 2>&1 & pids+=($!)
+  "$build/services/camera/xhmap-camera" --config "$work/camera.yaml" --domain "$domain" \
+    > "$work/camera.log" 2>&1 & pids+=($!)
+  sleep 3
+  "$probe" measure --domain "$domain" --seconds "$seconds" > "$work/measure.txt"
+  awk -v s="$seconds" '/^grids received:/ {
+      gsub(",", "", $3)
+      printf "camera at full rate: %.1f grids/s at the viewer, %.1f disparity frames/s (target >= 60 grids/s)\n", $3 / s, $7 / s }' \
+    "$work/measure.txt"
+  grep -q "^grids received:" "$work/measure.txt" || { cat "$work/measure.txt" "$work/camera.log"; echo "camera at full rate: no figure"; }
+)
+
+if [ "$only" = --security-only ]; then
   security_cost
+  exit $?
+fi
+if [ "$only" = --camera-only ]; then
+  echo "== 5. the camera service at full rate"
+  camera_rate
   exit $?
 fi
 
@@ -135,5 +169,8 @@ for p in "${pids[@]}"; do
     END { printf "%-16s %6.1f MB resident (target <= 64 MB): anon %.1f, file %.1f, shmem %.1f MB\n",
                  name, rss / 1024, anon / 1024, file / 1024, shm / 1024 }' "/proc/$p/status"
 done
+
+echo "== 5. the camera service at full rate"
+camera_rate
 
 security_cost

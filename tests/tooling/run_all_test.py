@@ -71,6 +71,14 @@ class ProbeLinesTest(unittest.TestCase):
         self.assertIsNone(re.search(run_all.TRANSPORT_TOTAL, "write() began -> reader awake   "
                                     "median   1.0 ms  p99   2.0 ms", re.M))
 
+    def test_the_camera_rate_line(self):
+        line = ("camera at full rate: 41.3 grids/s at the viewer, 42.0 disparity frames/s "
+                "(target >= 60 grids/s)")
+        m = re.search(run_all.CAMERA_RATE, line, re.M)
+        self.assertIsNotNone(m)
+        self.assertEqual((m.group(1), m.group(2)), ("41.3", "42.0"))
+        self.assertIsNone(re.search(run_all.CAMERA_RATE, "camera at full rate: no figure", re.M))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -265,20 +265,30 @@ TEST(TrackerTest, SizeIsSmoothed) {
   EXPECT_NEAR(tracker.tracks()[0].depth_m, 0.5, kPrecision);
 }
 
-// Detections of 100 px make a confirmed track of 100 px; one of fewer than
-// min_pixel_fraction (0.25) of that at the same place is refused and starts
-// no track, one of exactly that many is taken.
+// A static obstacle 3 m ahead, seen in frames 0..4 with 100 px (Exact), so
+// that the tracker holds one confirmed track of 100 px; and a detection of
+// it with 'pixels' px.
+const Truth kStatic{0.0, 3.0, 0.0, 0.0};
+void ConfirmTheStaticTrack(Tracker& tracker) {
+  for (int k = 0; k < 5; ++k) tracker.Step(k * kDt, TestCamera(), {Exact(kStatic)});
+}
+Detection StaticDetection(int pixels) {
+  Detection d = Exact(kStatic);
+  d.pixel_count = pixels;
+  return d;
+}
+
+// One of fewer than min_pixel_fraction (0.25) of the track's 100 px at the
+// same place is refused and starts no track, one of exactly that many is
+// taken.
 TEST(TrackerTest, ASliverOfATrackDoesNotMoveIt) {
   for (const int sliver_px : {24, 25}) {
     SCOPED_TRACE(sliver_px);
     Tracker tracker;
-    const Truth truth{0.0, 3.0, 0.0, 0.0};
-    for (int k = 0; k < 5; ++k) tracker.Step(k * kDt, TestCamera(), {Exact(truth)});
+    ConfirmTheStaticTrack(tracker);
     ASSERT_EQ(tracker.tracks().size(), 1u);
     ASSERT_TRUE(tracker.tracks()[0].confirmed);
-    Detection sliver = Exact(truth);
-    sliver.pixel_count = sliver_px;
-    const FrameResult r = tracker.Step(5 * kDt, TestCamera(), {sliver});
+    const FrameResult r = tracker.Step(5 * kDt, TestCamera(), {StaticDetection(sliver_px)});
     ASSERT_EQ(tracker.tracks().size(), 1u);
     const bool taken = sliver_px >= 25;
     EXPECT_EQ(r.associated, taken ? 1 : 0);
@@ -297,13 +307,10 @@ TEST(TrackerTest, ThePixelCountIsSmoothed) {
     TrackerOptions o;
     o.size_smoothing = 0.5;
     Tracker tracker(o);
-    const Truth truth{0.0, 3.0, 0.0, 0.0};
-    for (int k = 0; k < 5; ++k) tracker.Step(k * kDt, TestCamera(), {Exact(truth)});
-    Detection d = Exact(truth);
-    d.pixel_count = 40;
-    ASSERT_EQ(tracker.Step(5 * kDt, TestCamera(), {d}).associated, 1);
-    d.pixel_count = next_px;
-    EXPECT_EQ(tracker.Step(6 * kDt, TestCamera(), {d}).associated, next_px >= 18 ? 1 : 0);
+    ConfirmTheStaticTrack(tracker);
+    ASSERT_EQ(tracker.Step(5 * kDt, TestCamera(), {StaticDetection(40)}).associated, 1);
+    EXPECT_EQ(tracker.Step(6 * kDt, TestCamera(), {StaticDetection(next_px)}).associated,
+              next_px >= 18 ? 1 : 0);
   }
 }
 
@@ -312,11 +319,8 @@ TEST(TrackerTest, WithoutThePixelRuleAnySizeIsTaken) {
   TrackerOptions o;
   o.min_pixel_fraction = 0.0;
   Tracker tracker(o);
-  const Truth truth{0.0, 3.0, 0.0, 0.0};
-  for (int k = 0; k < 5; ++k) tracker.Step(k * kDt, TestCamera(), {Exact(truth)});
-  Detection d = Exact(truth);
-  d.pixel_count = 0;
-  EXPECT_EQ(tracker.Step(5 * kDt, TestCamera(), {d}).associated, 1);
+  ConfirmTheStaticTrack(tracker);
+  EXPECT_EQ(tracker.Step(5 * kDt, TestCamera(), {StaticDetection(0)}).associated, 1);
 }
 
 TEST(TrackerTest, BadDetectionsAreRejected) {
