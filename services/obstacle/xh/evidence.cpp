@@ -21,22 +21,29 @@ void ValidateEvidenceOptions(const EvidenceOptions& o) {
   }
 }
 
+namespace {
+
+// The one rule of both thresholds, for whole or pooled pixels.
+bool PassesThresholds(double count, double area_m2, const EvidenceOptions& o) {
+  return count >= o.occupied_min_count && area_m2 >= o.occupied_min_area_m2;
+}
+
+}  // namespace
+
 bool IsObstacleCell(std::uint32_t count, double disparity_px, double baseline_m,
                     const EvidenceOptions& o) {
-  return count >= static_cast<std::uint32_t>(o.occupied_min_count) && disparity_px > 0.0 &&
-         VisibleAreaM2(count, disparity_px, baseline_m) >= o.occupied_min_area_m2;
+  return disparity_px > 0.0 &&
+         PassesThresholds(count, VisibleAreaM2(count, disparity_px, baseline_m), o);
 }
 
 std::int8_t OccupancyFromEvidence(std::uint32_t count, double disparity_px, double baseline_m,
                                   const EvidenceOptions& o) {
-  if (!IsObstacleCell(count, disparity_px, baseline_m, o)) return grid::kOccupancyFree;
+  if (!(disparity_px > 0.0)) return grid::kOccupancyFree;
   return OccupancyFromArea(count, VisibleAreaM2(count, disparity_px, baseline_m), o);
 }
 
 std::int8_t OccupancyFromArea(double count, double area, const EvidenceOptions& o) {
-  if (!(count >= o.occupied_min_count && area >= o.occupied_min_area_m2)) {
-    return grid::kOccupancyFree;
-  }
+  if (!PassesThresholds(count, area, o)) return grid::kOccupancyFree;
   if (o.cell_values == CellValues::kTrinary) return grid::kOccupancyObstacle;
   const double t = std::clamp(
       (area - o.occupied_min_area_m2) / (o.saturation_area_m2 - o.occupied_min_area_m2), 0.0, 1.0);
