@@ -44,11 +44,8 @@ add_test(NAME docker_compose
 add_test(NAME docker_compose_secure
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.py
           --probe $<TARGET_FILE:xhmap_service_probe> --secure)
-# Not RUN_SERIAL: most of the first test is the image build, which waits on
-# apt and runs niced (compose_test.py), so the suite's other tests run beside
-# it instead of waiting ten minutes for it.
 set_tests_properties(docker_compose docker_compose_secure PROPERTIES LABELS docker TIMEOUT 3600
-  ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
+  RUN_SERIAL TRUE ENVIRONMENT "${XHMAP_PYTHON_TEST_ENV}")
 set_tests_properties(docker_compose_secure PROPERTIES DEPENDS docker_compose)
 if(NOT XHMAP_TEST_DOCKER)
   set_tests_properties(docker_compose docker_compose_secure PROPERTIES DISABLED TRUE)

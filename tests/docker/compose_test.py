@@ -59,10 +59,6 @@ DEFAULT_ID = 1000
 # Budgets of the steps [s]: the first image build on a machine compiles the
 # services inside it.
 BUILD_TIMEOUT_S = 3000
-# The image build runs at this niceness (the podman API service that does the
-# work is compose.sh's child and inherits it), so that tests running beside
-# this one in the suite keep their share of the CPU while it compiles.
-BUILD_NICENESS = 10
 STEP_TIMEOUT_S = 300
 FIRST_GRID_TIMEOUT_S = 180
 PROBE_DURATION_S = 900
@@ -72,11 +68,11 @@ def log(text):
     print("compose: %s" % text, flush=True)
 
 
-def compose(*args, env=None, timeout_s=STEP_TIMEOUT_S, quiet=False, niceness=0):
-    """Runs scripts/compose.sh ARGS to its end (at 'niceness' above this
-    process's), stopping it after 'timeout_s'; returns the ended Process. Its
-    output is shown as it comes; quiet keeps stdout apart in lines() (stderr
-    in errors()) and shows both only on failure."""
+def compose(*args, env=None, timeout_s=STEP_TIMEOUT_S, quiet=False):
+    """Runs scripts/compose.sh ARGS to its end, stopping it after 'timeout_s';
+    returns the ended Process. Its output is shown as it comes; quiet keeps
+    stdout apart in lines() (stderr in errors()) and shows both only on
+    failure."""
     name = "compose.sh %s" % args[0]
     shown = 0
 
@@ -86,8 +82,7 @@ def compose(*args, env=None, timeout_s=STEP_TIMEOUT_S, quiet=False, niceness=0):
             print("%s| %s" % (name, line), flush=True)
             shown += 1
 
-    nice = ["nice", "-n", str(niceness)] if niceness else []
-    with Process(nice + ["bash", COMPOSE_SH] + list(args), env=env, name=name,
+    with Process(["bash", COMPOSE_SH] + list(args), env=env, name=name,
                  separate_stderr=quiet) as step:
         deadline = time.monotonic() + timeout_s
         while step.wait(min(1.0, max(0.0, deadline - time.monotonic()))) is None:
@@ -158,8 +153,7 @@ class ComposeTest:
     def run(self):
         log(deployment_checks.host_rmem_max()[1])
         self.check_all(deployment_checks.compose_file(COMPOSE_FILE, self.env))
-        if not self.check(compose("build", timeout_s=BUILD_TIMEOUT_S,
-                                  niceness=BUILD_NICENESS).returncode == 0,
+        if not self.check(compose("build", timeout_s=BUILD_TIMEOUT_S).returncode == 0,
                           "the image builds"):
             return
         # The engine's own CLI: podman's Docker API leaves the HEALTHCHECK out.
