@@ -110,7 +110,7 @@ security_cost() {
 # and the probe counting what arrives over SECONDS after a warm-up.
 camera_rate() (
   pids=()
-  local seconds=10 domain work result
+  local seconds=10 domain work
   domain="$(pick_domain)"
   work="$(mktemp -d /tmp/xhmap_camera_rate_XXXXXX)"
   trap 'cleanup; rm -rf "$work"' EXIT
