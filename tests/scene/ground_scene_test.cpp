@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -34,7 +36,15 @@ constexpr int kGridCells = 80 * 80;
 
 geometry::StereoIntrinsics Geometry() { return {525.0, 0.12, 319.5, 239.5}; }
 
-scene::SceneOptions Camera(double sigma, double dropout) {
+// The disparity noise's seeds the noisy and ramp worlds run with (the
+// first for the others); XHMAP_SCENE_SEED runs one other instead. A fit
+// that holds on one seed can fail on another: 1, 7, 14 and 18 once did.
+std::vector<std::uint64_t> Seeds() {
+  if (const char* seed = std::getenv("XHMAP_SCENE_SEED")) return {std::strtoull(seed, nullptr, 10)};
+  return {5, 1, 7, 14, 18};
+}
+
+scene::SceneOptions Camera(double sigma, double dropout, std::uint64_t seed = Seeds().front()) {
   scene::SceneOptions o;
   o.camera.focal_px = 525.0;
   o.camera.baseline_m = 0.12;
@@ -46,7 +56,7 @@ scene::SceneOptions Camera(double sigma, double dropout) {
   o.mounting.pitch_rad = kPitch;
   o.noise.disparity_sigma_px = sigma;
   o.noise.dropout_fraction = dropout;
-  o.noise.seed = 5;
+  o.noise.seed = seed;
   o.max_range_m = 20.0;
   return o;
 }
@@ -59,8 +69,8 @@ std::vector<scene::Box> ThreeBoxes() {
 
 // The floor calibrated like xhmap-calibrate does, from empty flat floor
 // frames of the same noise.
-FloorCalibration Calibrate(double sigma, double dropout) {
-  return testing::CalibrateEmptyFloor(Camera(sigma, dropout), Geometry(),
+FloorCalibration Calibrate(double sigma, double dropout, std::uint64_t seed = Seeds().front()) {
+  return testing::CalibrateEmptyFloor(Camera(sigma, dropout, seed), Geometry(),
                                       geometry::RollPitch{0.0, kPitch});
 }
 
@@ -126,7 +136,8 @@ struct World {
 // neighbouring disparity bins, cells up to half a metre in front of a box
 // at 5 m, which this does not count. Boxes are judged on the whole frames.
 Outcome RunWorld(const World& w, FloorMode mode, bool floor_roll = true) {
-  const FloorCalibration calibration = Calibrate(w.calibration_sigma, w.calibration_dropout);
+  const FloorCalibration calibration =
+      Calibrate(w.calibration_sigma, w.calibration_dropout, w.scene.noise.seed);
   PipelineOptions options = Shipped(calibration, mode);
   options.floor_roll.enabled = floor_roll;
   Pipeline pipeline(options);
@@ -162,12 +173,13 @@ void Print(const World& w, const Outcome& calibrated, const Outcome& profile) {
       profile.boxes_found, profile.boxes);
 }
 
-World Noisy(double sigma, double dropout) {
+World Noisy(double sigma, double dropout, std::uint64_t seed) {
   World w;
-  char name[64];
-  std::snprintf(name, sizeof(name), "flat, %.2f px, %.0f %% dropouts", sigma, 100.0 * dropout);
+  char name[96];
+  std::snprintf(name, sizeof(name), "flat, %.2f px, %.0f %% dropouts, seed %llu", sigma,
+                100.0 * dropout, static_cast<unsigned long long>(seed));
   w.name = name;
-  w.scene = Camera(sigma, dropout);
+  w.scene = Camera(sigma, dropout, seed);
   w.scene.boxes = ThreeBoxes();
   return w;
 }
@@ -180,14 +192,16 @@ TEST(GroundSceneTest, NoisyFlatFloor) {
     double sigma, dropout;
     int most_false;
   } cases[] = {{0.15, 0.02, 0}, {0.5, 0.10, 0}, {1.0, 0.20, kGridCells / 200}};
-  for (const auto& c : cases) {
-    const World w = Noisy(c.sigma, c.dropout);
-    const Outcome calibrated = RunWorld(w, FloorMode::kCalibrated);
-    const Outcome profile = RunWorld(w, FloorMode::kProfile);
-    Print(w, calibrated, profile);
-    EXPECT_LE(profile.false_cells, c.most_false) << w.name;
-    EXPECT_LE(profile.whole_false_cells, c.most_false) << w.name;
-    EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;
+  for (const std::uint64_t seed : Seeds()) {
+    for (const auto& c : cases) {
+      const World w = Noisy(c.sigma, c.dropout, seed);
+      const Outcome calibrated = RunWorld(w, FloorMode::kCalibrated);
+      const Outcome profile = RunWorld(w, FloorMode::kProfile);
+      Print(w, calibrated, profile);
+      EXPECT_LE(profile.false_cells, c.most_false) << w.name;
+      EXPECT_LE(profile.whole_false_cells, c.most_false) << w.name;
+      EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;
+    }
   }
 }
 
@@ -229,12 +243,13 @@ TEST(GroundSceneTest, RollTheImuGetsWrongAndASlopeAcross) {
 
 // A ramp of 'degrees' (down when negative) from 'start_m', boxes beside
 // it on the flat part and one standing on the ramp.
-World Ramp(double degrees, double start_m) {
+World Ramp(double degrees, double start_m, std::uint64_t seed) {
   World w;
-  char name[64];
-  std::snprintf(name, sizeof(name), "%+.0f deg ramp from %.1f m", degrees, start_m);
+  char name[96];
+  std::snprintf(name, sizeof(name), "%+.0f deg ramp from %.1f m, seed %llu", degrees, start_m,
+                static_cast<unsigned long long>(seed));
   w.name = name;
-  w.scene = Camera(0.15, 0.02);
+  w.scene = Camera(0.15, 0.02, seed);
   w.scene.ground.segments = {{start_m, degrees * kDeg, 0.0}};
   using scene::testing::MakeBox;
   w.scene.boxes = {MakeBox(2.0, 0.9, 0.4, 0.4, 0.6), MakeBox(start_m + 1.5, -0.4, 0.5, 0.5, 0.6)};
@@ -243,14 +258,16 @@ World Ramp(double degrees, double start_m) {
 }
 
 TEST(GroundSceneTest, RampsAreFloor) {
-  for (const double degrees : {3.0, 5.0, 10.0, -3.0, -5.0, -10.0}) {
-    for (const double start : {2.0, 3.0, 4.0}) {
-      const World w = Ramp(degrees, start);
-      const Outcome calibrated = RunWorld(w, FloorMode::kCalibrated);
-      const Outcome profile = RunWorld(w, FloorMode::kProfile);
-      Print(w, calibrated, profile);
-      EXPECT_EQ(profile.false_cells, 0) << w.name;
-      EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;  // also the one on the ramp
+  for (const std::uint64_t seed : Seeds()) {
+    for (const double degrees : {3.0, 5.0, 10.0, -3.0, -5.0, -10.0}) {
+      for (const double start : {2.0, 3.0, 4.0}) {
+        const World w = Ramp(degrees, start, seed);
+        const Outcome calibrated = RunWorld(w, FloorMode::kCalibrated);
+        const Outcome profile = RunWorld(w, FloorMode::kProfile);
+        Print(w, calibrated, profile);
+        EXPECT_EQ(profile.false_cells, 0) << w.name;
+        EXPECT_EQ(profile.boxes_found, profile.boxes) << w.name;  // also the one on the ramp
+      }
     }
   }
 }

@@ -14,7 +14,7 @@ constexpr int kSlopeBins = 41;        // candidate slopes of a segment
 constexpr double kVoteMargin = 1.15;  // votes reach this far past the slope limit
 constexpr int kMaxSegments = 400;     // a bound on depth range / knot spacing
 constexpr double kMinDepthStepM = 1e-3;
-constexpr double kSlopePriorM2 = 0.5;        // [m^2] weight of the last segment's slope in a fit
+constexpr double kSlopeChangeStd = 0.05;     // prior std of a segment's slope about the last one's
 constexpr int kMinNoiseSamples = 50;         // floor residuals needed to measure the noise
 constexpr std::size_t kNoiseSamples = 2048;  // floor residuals the noise is measured on, at most
 constexpr int kNoiseSegments = 4;            // nearest segments they come from
@@ -24,6 +24,7 @@ constexpr double kMaxNoisePx = 3.0;
 constexpr double kNoiseWindowMarginPx = 1.0;         // residuals within sigmas * noise + this count
 constexpr double kByteQuantisationVar = 1.0 / 12.0;  // [px^2] of integer disparities
 constexpr double kGrazingRows = 0.25;                // rows a knot at least rises over the last one
+constexpr double kExtendMinFraction = 0.25;  // of the least disparity: where the band's rows end
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kChunk = 32;  // sampled positions of a row Collect reads together
 
@@ -65,8 +66,8 @@ GroundProfileEstimator::GroundProfileEstimator(const GroundProfileOptions& optio
     : options_(Validated(options)), noise_px_(options.initial_noise_px) {
   slope_votes_.resize(kSlopeBins + 1);
   byte_values_.resize(256);
-  stats_.knot_depth_m.reserve(kMaxSegments + 1);
-  stats_.knot_height_m.reserve(kMaxSegments + 1);
+  stats_.knot_depth_m.reserve(kMaxSegments + 2);  // and the knot a profile seen to the end gets
+  stats_.knot_height_m.reserve(kMaxSegments + 2);
 }
 
 template <typename T>
@@ -260,48 +261,57 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
   if (best_first < 0) return false;
   const double best = 0.5 * (best_first + best_last);
   slope = span > 0.0 ? -vote_down + best * bin_width : 0.0;
-  // Least squares of height and slope on the inliers of the voted slope:
-  // the slope kept within the limit, the start height within the inliers'
-  // mean tolerance of the knot (a kink inside the last segment leaves its
-  // end a little off the ground).
-  double n = 0.0, sz = 0.0, sh = 0.0, szz = 0.0, szh = 0.0, stol = 0.0;
+  // Least squares of height and slope on the inliers of the voted slope,
+  // each weighted by its noise (its tolerance is noise_sigmas of its
+  // height's std): the slope kept within the limit, the start height within
+  // the inliers' mean tolerance of the knot (a kink inside the last segment
+  // leaves its end a little off the ground).
+  double count = 0.0, stol = 0.0;
+  double w = 0.0, sz = 0.0, sh = 0.0, szz = 0.0, szh = 0.0;
   for (const Sample& s : samples) {
     const double dz = s.dz;
     const double dh = s.height_m - h0;
     if (std::abs(dh - slope * dz) <= s.tolerance_m) {
-      n += 1.0;
-      sz += dz;
-      sh += dh;
-      szz += dz * dz;
-      szh += dz * dh;
+      const double weight = 1.0 / (static_cast<double>(s.tolerance_m) * s.tolerance_m);
+      count += 1.0;
       stol += s.tolerance_m;
+      w += weight;
+      sz += weight * dz;
+      sh += weight * dh;
+      szz += weight * dz * dz;
+      szh += weight * dz * dh;
     }
   }
   offset = 0.0;
-  if (n >= 2.0 && offset_lo <= offset_hi) {
-    // Least squares with a prior pulling the slope to the last segment's
-    // by kSlopePriorM2 of depth spread: a segment of many samples spread
-    // over its depth goes where they are, one seen in a few far rows stays
-    // close to the ground before it.
-    const double spread = szz - sz * sz / n;  // sum of (dz - mean)^2
-    slope = (szh - sz * sh / n + kSlopePriorM2 * previous_slope) / (spread + kSlopePriorM2);
+  if (count >= 2.0 && offset_lo <= offset_hi) {
+    // A prior pulls the slope to the last segment's: the ground's slope
+    // changes by about kSlopeChangeStd from one segment to the next. In the
+    // tolerance's units (weights of 1 / tolerance^2) its weight is
+    // 1 / (noise_sigmas kSlopeChangeStd)^2. A segment of many precise
+    // samples spread over its depth goes where they are; one seen in a few
+    // noisy far rows stays close to the ground before it.
+    const double prior =
+        1.0 / (options_.noise_sigmas * options_.noise_sigmas * kSlopeChangeStd * kSlopeChangeStd);
+    const double spread = szz - sz * sz / w;  // weighted sum of (dz - mean)^2
+    slope = (szh - sz * sh / w + prior * previous_slope) / (spread + prior);
     slope = std::clamp(slope, -tan_down, tan_up);
-    const double free_offset = (sh - slope * sz) / n;
-    offset = std::clamp(free_offset, std::max(offset_lo, -stol / n), std::min(offset_hi, stol / n));
+    const double free_offset = (sh - slope * sz) / w;
+    const double mean_tolerance = stol / count;
+    offset = std::clamp(free_offset, std::max(offset_lo, -mean_tolerance),
+                        std::min(offset_hi, mean_tolerance));
     // A clamped start height: the slope again, through it.
     if (offset != free_offset) {
-      slope =
-          std::clamp((szh - offset * sz + kSlopePriorM2 * previous_slope) / (szz + kSlopePriorM2),
-                     -tan_down, tan_up);
+      slope = std::clamp((szh - offset * sz + prior * previous_slope) / (szz + prior), -tan_down,
+                         tan_up);
     }
   }
   const float base = static_cast<float>(h0 + offset);
   const float fslope = static_cast<float>(slope);
-  int count = 0;  // a local: 'inliers' might alias the samples
+  int on_line = 0;  // a local: 'inliers' might alias the samples
   for (const Sample& s : samples) {
-    count += std::abs(s.height_m - base - fslope * s.dz) <= s.tolerance_m;
+    on_line += std::abs(s.height_m - base - fslope * s.dz) <= s.tolerance_m;
   }
-  inliers = count;
+  inliers = on_line;
   return true;
 }
 
@@ -435,12 +445,18 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   }
   stats_.ok = stats_.segments > 0;
   stats_.seen_to_m = z0;
-  // Ended in the last segment, the one reaching past the farthest sampled
-  // disparity: its few far rows often cannot carry a fit, so the ground
-  // before it goes on to the range's end (rows only: nothing there is free).
-  if (stats_.segments >= 2 && z0 < depth_range && z0 + options_.knot_spacing_m >= depth_range) {
-    stats_.knot_depth_m.push_back(z0 + options_.knot_spacing_m);
-    stats_.knot_height_m.push_back(h0 + previous_slope * options_.knot_spacing_m);
+  // Seen to the range's end (or ended in the last segment, whose few far
+  // rows often cannot carry a fit): the ground goes on as before, rows only
+  // (nothing there is free), as far as the band reaches into the range.
+  // Without it the rows beyond the last knot keep every pixel their noise
+  // throws into the farthest bins: at 1 px of noise, enough for an obstacle.
+  if (stats_.segments >= 2 && z0 + options_.knot_spacing_m >= depth_range) {
+    const double d_end =
+        std::max(frame.min_disparity_px - spread, kExtendMinFraction * frame.min_disparity_px);
+    const double z_end = std::max(fb / d_end, z0 + options_.knot_spacing_m);
+    stats_.knot_depth_m.push_back(z_end);
+    stats_.knot_height_m.push_back(std::clamp(h0 + previous_slope * (z_end - z0),
+                                              -options_.max_height_m, options_.max_height_m));
   }
   // The steepest segment, back from depth to the robot's forward distance.
   for (int k = 0; k < stats_.segments; ++k) {

@@ -1,5 +1,6 @@
 #include "services/obstacle/xh/ground_profile.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -242,6 +243,37 @@ TEST(GroundProfileTest, MeasuresTheDisparityNoise) {
     const DisparityInterval band = rows.interval[v];
     EXPECT_NEAR(band.hi - band.lo, 2.0 * std::clamp(3.0 * e.stats().noise_px, 0.5, 4.0), 1e-9);
   }
+}
+
+TEST(GroundProfileTest, TheBandReachesPastTheRangeByItsSpread) {
+  // Seen to the range's end (9 px), the floor goes on, rows only, to where
+  // the band no longer reaches into the range: 9 - 3 noise stds. Noise
+  // throws the pixels of rows beyond the last knot into the farthest bins,
+  // and a row without a floor keeps them all.
+  const double fb = 486.0 * 0.12;
+  auto row_at = [&](double d) { return static_cast<int>(std::lround(FloorRow(Band(), d))); };
+  {
+    GroundProfileEstimator e({});
+    FloorRows rows;
+    const cv::Mat exact = Render({});
+    for (unsigned frame = 0; frame < 4; ++frame) {
+      e.Estimate(AddNoise(exact, 1.0, 0.1, 31 + frame), Frame(), rows);
+    }
+    const double spread = std::clamp(3.0 * e.stats().noise_px, 0.5, 4.0);
+    ASSERT_GT(spread, 2.5);
+    EXPECT_LT(e.stats().seen_to_m, fb / 8.0);  // the knots stop at the range
+    EXPECT_TRUE(std::isfinite(rows.line_disparity_px[row_at(9.0 - spread + 0.2)]));
+    EXPECT_FALSE(std::isfinite(rows.line_disparity_px[row_at(9.0 - spread - 0.2)]));
+  }
+  // Without noise the band is 0.5 px wide: one more knot, then no floor.
+  GroundProfileEstimator e({});
+  FloorRows rows;
+  e.Estimate(Render({}), Frame(), rows);
+  const GroundProfileStats& s = e.Estimate(Render({}), Frame(), rows);
+  const double last_knot_d = fb / s.knot_depth_m.back();
+  EXPECT_NEAR(s.knot_depth_m.back(), s.seen_to_m + 0.5, 1e-9);
+  EXPECT_TRUE(std::isfinite(rows.line_disparity_px[row_at(last_knot_d + 0.1)]));
+  EXPECT_FALSE(std::isfinite(rows.line_disparity_px[row_at(last_knot_d - 0.3)]));
 }
 
 TEST(GroundProfileTest, SupportFractionEndsAHalfSeenFloor) {
