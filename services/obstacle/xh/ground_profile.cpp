@@ -72,7 +72,7 @@ GroundProfileEstimator::GroundProfileEstimator(const GroundProfileOptions& optio
 
 template <typename T>
 void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame& frame,
-                                     double depth0, double bc, int segments) {
+                                     double depth0, double bc, double reach, int segments) {
   const double fb = frame.geometry.focal_px * frame.geometry.baseline_m;
   const double inv_spacing = 1.0 / options_.knot_spacing_m;
   const double noise = disparity.type() == CV_8UC1
@@ -113,6 +113,11 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
     r.dz = static_cast<float>(dz);
     r.inv_dz = static_cast<float>(1.0 / dz);
     r.tolerance_m = static_cast<float>((tolerance_h + tolerance_z * r.inv_d) * r.inv_d);
+    // Every knot is within the slope limits of the one before, from H = 0
+    // at depth0, and a segment's votes reach kVoteMargin past the limits: a
+    // sample farther from H = 0 than this is no segment's inlier and casts
+    // no vote (a box, a wall, the sky), so it is not collected.
+    r.height_bound = std::min(max_height, reach * (depth - depth0) + 2.0 * r.tolerance_m);
     return true;
   };
   // 8-bit disparities take them from a table of this frame's 256 values
@@ -170,7 +175,7 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
           if (!values_of(d, computed)) continue;
         }
         const double height = (base_d + r->increment_d) * bc * r->inv_d;
-        if (std::abs(height) > max_height) continue;
+        if (std::abs(height) > r->height_bound) continue;
         Sample& s = out[n++];
         s.v = static_cast<float>(v);
         s.d = static_cast<float>(d);
@@ -367,11 +372,21 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   if (segment_begin_.size() < static_cast<std::size_t>(kMaxSegments) + 1) {
     segment_begin_.reserve(kMaxSegments + 1);
   }
+  // The slope limit holds in the robot's frame (forward distance); in depth
+  // along the pitched optical axis an up slope looks a little steeper.
+  const double t = std::tan(options_.slope_limit_rad);
+  const double tp = std::tan(frame.pitch_rad);
+  const double c = std::cos(frame.pitch_rad);
+  const double tan_up = t / (c * std::max(1e-6, 1.0 - t * tp));
+  const double tan_down = t / (c * (1.0 + t * tp));
+  // No profile within the limits comes higher or lower than this at depth
+  // Z: reach (Z - depth0), and a sample's tolerance (see Collect).
+  const double reach = kVoteMargin * std::max(tan_up, tan_down);
   segment_begin_.assign(segments + 1, 0);
   if (disparity.type() == CV_32FC1) {
-    Collect<float>(disparity, frame, depth0, bc, segments);
+    Collect<float>(disparity, frame, depth0, bc, reach, segments);
   } else {
-    Collect<std::uint8_t>(disparity, frame, depth0, bc, segments);
+    Collect<std::uint8_t>(disparity, frame, depth0, bc, reach, segments);
   }
   Bucket(segments);
 
@@ -380,13 +395,6 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
     const double d = fb / depth;
     return FloorRow(frame.band, d) - height * d / bc;
   };
-  // The slope limit holds in the robot's frame (forward distance); in depth
-  // along the pitched optical axis an up slope looks a little steeper.
-  const double t = std::tan(options_.slope_limit_rad);
-  const double tp = std::tan(frame.pitch_rad);
-  const double c = std::cos(frame.pitch_rad);
-  const double tan_up = t / (c * std::max(1e-6, 1.0 - t * tp));
-  const double tan_down = t / (c * (1.0 + t * tp));
   const int sampled_columns =
       (disparity.cols + options_.column_step - 1 - options_.column_step / 2) / options_.column_step;
 

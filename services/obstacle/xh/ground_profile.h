@@ -108,12 +108,13 @@ class GroundProfileEstimator {
     float dz;
     float inv_dz;
     float tolerance_m;
+    double height_bound;  // [m] |H| of samples worth collecting, at most
   };
   // Writes the samples into collected_[0, collected_count_) and counts them
   // per segment into segment_begin_[segment + 1].
   template <typename T>
   void Collect(const cv::Mat& disparity, const GroundFrame& frame, double depth0, double bc,
-               int segments);
+               double reach, int segments);
   // Orders the collected samples by segment (a counting sort, stable).
   void Bucket(int segments);
   // The slope from the segment's start knot, at height h0, most of segment 'segment' agrees with,

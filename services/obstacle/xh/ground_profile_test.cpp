@@ -261,9 +261,12 @@ TEST(GroundProfileTest, TheBandReachesPastTheRangeByItsSpread) {
     }
     const double spread = std::clamp(3.0 * e.stats().noise_px, 0.5, 4.0);
     ASSERT_GT(spread, 2.5);
+    ASSERT_GE(e.stats().seen_to_m, fb / 9.0 - 0.5) << "seen to the range's last segment";
     EXPECT_LT(e.stats().seen_to_m, fb / 8.0);  // the knots stop at the range
-    EXPECT_TRUE(std::isfinite(rows.line_disparity_px[row_at(9.0 - spread + 0.2)]));
-    EXPECT_FALSE(std::isfinite(rows.line_disparity_px[row_at(9.0 - spread - 0.2)]));
+    // The line goes on with the last segment's slope, a little off the
+    // flat floor this test's rows are taken on: a margin of 1 px.
+    EXPECT_TRUE(std::isfinite(rows.line_disparity_px[row_at(9.0 - spread + 1.0)]));
+    EXPECT_FALSE(std::isfinite(rows.line_disparity_px[row_at(9.0 - spread - 1.0)]));
   }
   // Without noise the band is 0.5 px wide: one more knot, then no floor.
   GroundProfileEstimator e({});
