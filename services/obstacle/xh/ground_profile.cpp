@@ -27,6 +27,14 @@ constexpr double kGrazingRows = 0.25;                // rows a knot at least ris
 constexpr double kExtendMinFraction = 0.25;  // of the least disparity: where the band's rows end
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kChunk = 32;  // sampled positions of a row Collect reads together
+// Samples of one row with the same disparity key are one sample of their
+// count: an 8-bit disparity is its own key (exact); a float one is rounded
+// down to 1/kFloatKeysPerPx px, the step of OpenCV's block matchers (their
+// fixed-point output has 4 fractional bits), and the first sample of a key
+// stands for the others.
+constexpr int kRowKeys = 256;  // a power of two
+constexpr double kFloatKeysPerPx = 16.0;
+constexpr double kMaxKeyedPx = 1e8;  // keeps a key an int
 
 GroundProfileOptions Validated(const GroundProfileOptions& o) {
   ValidateGroundProfileOptions(o);
@@ -66,6 +74,7 @@ GroundProfileEstimator::GroundProfileEstimator(const GroundProfileOptions& optio
     : options_(Validated(options)), noise_px_(options.initial_noise_px) {
   slope_votes_.resize(kSlopeBins + 1);
   byte_values_.resize(256);
+  row_keys_.resize(kRowKeys);
   stats_.knot_depth_m.reserve(kMaxSegments + 2);  // and the knot a profile seen to the end gets
   stats_.knot_height_m.reserve(kMaxSegments + 2);
 }
@@ -111,7 +120,7 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
     r.increment_d = band.increment_rows_per_px * d;
     const double dz = std::max(kMinDepthStepM, (along - r.segment) * options_.knot_spacing_m);
     r.dz = static_cast<float>(dz);
-    r.inv_dz = static_cast<float>(1.0 / dz);
+    r.inv_dz = 1.0f / r.dz;
     r.tolerance_m = static_cast<float>((tolerance_h + tolerance_z * r.inv_d) * r.inv_d);
     // Every knot is within the slope limits of the one before, from H = 0
     // at depth0, and a segment's votes reach kVoteMargin past the limits: a
@@ -129,7 +138,10 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
     }
   }
   int step = options_.row_step;
+  RowKey* const keys = row_keys_.data();
+  for (RowKey& k : row_keys_) k.stamp = -1;
   for (int v = disparity.rows - 1; v >= first; v -= step) {
+    const int stamp = v;  // each row is visited once
     const double floor_d = FloorDisparityAtRow(band, v);
     step = options_.row_step;
     if (floor_d > min_d) {
@@ -166,6 +178,21 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
       for (int i = 0; i < m; ++i) {
         const T value = values[i];
         const double d = static_cast<double>(value);
+        int key;
+        if constexpr (std::is_same_v<T, std::uint8_t>) {
+          key = value;
+        } else {
+          if (!(d >= min_d)) continue;  // also no match and NaN
+          key = static_cast<int>(std::min(d, kMaxKeyedPx) * kFloatKeysPerPx);
+        }
+        RowKey& k = keys[key & (kRowKeys - 1)];
+        if (k.stamp == stamp && k.key == key) {
+          if (k.sample >= 0) ++out[k.sample].weight;
+          continue;
+        }
+        k.stamp = stamp;
+        k.key = key;
+        k.sample = -1;
         DisparityValues computed;
         const DisparityValues* r = &computed;
         if constexpr (std::is_same_v<T, std::uint8_t>) {
@@ -176,6 +203,7 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
         }
         const double height = (base_d + r->increment_d) * bc * r->inv_d;
         if (std::abs(height) > r->height_bound) continue;
+        k.sample = static_cast<int>(n);
         Sample& s = out[n++];
         s.v = static_cast<float>(v);
         s.d = static_cast<float>(d);
@@ -184,6 +212,7 @@ void GroundProfileEstimator::Collect(const cv::Mat& disparity, const GroundFrame
         s.height_m = static_cast<float>(height);
         s.tolerance_m = r->tolerance_m;
         s.segment = r->segment;
+        s.weight = 1;
         // The sample's place in its segment, so that Bucket's moves do not
         // wait on one another's counter.
         s.rank = count[r->segment]++;
@@ -244,8 +273,8 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
     if (static_cast<float>(lo) < lo_f) ++lo;           // ceil
     const int hi = static_cast<int>(hi_f + 1.0f) - 1;  // floor
     if (hi < 0 || lo > kSlopeBins - 1 || lo > hi) continue;
-    ++votes[std::max(lo, 0)];
-    --votes[std::min(hi, kSlopeBins - 1) + 1];
+    votes[std::max(lo, 0)] += s.weight;
+    votes[std::min(hi, kSlopeBins - 1) + 1] -= s.weight;
   }
   // The most voted slope; of a run of equally voted bins, its middle (a
   // few samples at one depth vote for a wide run centred on their slope).
@@ -277,9 +306,10 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
     const double dz = s.dz;
     const double dh = s.height_m - h0;
     if (std::abs(dh - slope * dz) <= s.tolerance_m) {
-      const double weight = 1.0 / (static_cast<double>(s.tolerance_m) * s.tolerance_m);
-      count += 1.0;
-      stol += s.tolerance_m;
+      const double pixels = s.weight;
+      const double weight = pixels / (static_cast<double>(s.tolerance_m) * s.tolerance_m);
+      count += pixels;
+      stol += pixels * s.tolerance_m;
       w += weight;
       sz += weight * dz;
       sh += weight * dh;
@@ -314,7 +344,7 @@ bool GroundProfileEstimator::FitSegment(int segment, double h0, double tan_up, d
   const float fslope = static_cast<float>(slope);
   int on_line = 0;  // a local: 'inliers' might alias the samples
   for (const Sample& s : samples) {
-    on_line += std::abs(s.height_m - base - fslope * s.dz) <= s.tolerance_m;
+    on_line += std::abs(s.height_m - base - fslope * s.dz) <= s.tolerance_m ? s.weight : 0;
   }
   inliers = on_line;
   return true;
@@ -508,7 +538,11 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
     const double line = rows.line_disparity_px[static_cast<int>(s.v)];
     if (!std::isfinite(line)) continue;
     const double r = std::abs(s.d - line);
-    if (r <= window) residuals_.push_back(static_cast<float>(r));
+    if (!(r <= window)) continue;
+    // Each pixel the sample stands for, within the reserved room.
+    const std::size_t copies = std::min<std::size_t>(s.weight, kNoiseSamples - residuals_.size());
+    residuals_.insert(residuals_.end(), copies, static_cast<float>(r));
+    if (residuals_.size() == kNoiseSamples) break;
   }
   if (static_cast<int>(residuals_.size()) >= kMinNoiseSamples) {
     auto mid = residuals_.begin() + residuals_.size() / 2;

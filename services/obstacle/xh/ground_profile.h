@@ -98,7 +98,8 @@ class GroundProfileEstimator {
     float height_m;  // H
     float tolerance_m;
     int segment;
-    int rank;  // of the samples of its segment, in the order collected
+    int rank;    // of the samples of its segment, in the order collected
+    int weight;  // sampled pixels of its row it stands for (same disparity key)
   };
   // What a sample takes from its disparity alone.
   struct DisparityValues {
@@ -132,6 +133,14 @@ class GroundProfileEstimator {
   std::vector<int> segment_begin_;  // segment k is sorted_[begin[k], begin[k + 1])
   std::vector<int> slope_votes_;
   std::vector<DisparityValues> byte_values_;  // of each 8-bit disparity, this frame
+  // Per row, the sample each disparity key became (-1: none); entries of
+  // other rows carry an older stamp.
+  struct RowKey {
+    int stamp = -1;
+    int key = 0;
+    int sample = -1;
+  };
+  std::vector<RowKey> row_keys_;
   std::vector<float> residuals_;
   GroundProfileStats stats_;
 };
