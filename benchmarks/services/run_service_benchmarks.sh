@@ -169,6 +169,11 @@ for p in "${pids[@]}"; do
     END { printf "%-16s %6.1f MB resident (target <= 64 MB): anon %.1f, file %.1f, shmem %.1f MB\n",
                  name, rss / 1024, anon / 1024, file / 1024, shm / 1024 }' "/proc/$p/status"
 done
+# Stopped before the camera's rate is measured: left running, the demo
+# camera's 30 Hz rendering shared the 2 cores with it (14 against 36 grids/s).
+for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+pids=()
 
 echo "== 5. the camera service at full rate"
 camera_rate

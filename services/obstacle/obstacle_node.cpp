@@ -304,11 +304,13 @@ void ObstacleNode::ReportDiagnostics(std::chrono::steady_clock::time_point now) 
   s.Add("roll_source", processor_.roll_from_floor() ? "floor" : "imu");
   if (processor_.pipeline().options().floor_mode == xh::FloorMode::kProfile) {
     // Of the last frame: how far the ground profile saw the floor, its
-    // segments and the disparity noise measured on it.
+    // segments, the disparity noise measured on it and the pixels the
+    // depth fold gave back to the surfaces they were spread from.
     const xh::PipelineStats& p = processor_.pipeline_result().stats;
     s.Add("ground_seen_to_m", p.ground_seen_to_m);
     s.Add("ground_profile_segments", static_cast<std::uint64_t>(p.profile_segments));
     s.Add("floor_noise_px", p.floor_noise_px);
+    s.Add("depth_folded_pixels", p.folded_pixels);
   }
   // The XH stage's row kernels, as the CPU and its measurement chose them.
   s.Add("xh_kernels", xh::KernelsName(processor_.pipeline().kernels()));

@@ -29,6 +29,8 @@ def scenario_grid(run):
     noise = diag.number("floor_noise_px") if diag else math.nan
     run.check(seen >= 6.0, "the ground profile sees the floor to %.2f m (>= 6)" % seen)
     run.check(0.05 <= noise <= 0.5, "floor noise %.3f px measured (0.05 .. 0.5)" % noise)
+    folded = diag.number("depth_folded_pixels") if diag else math.nan
+    run.check(folded >= 0, "the depth fold's pixels are reported (%s)" % folded)
     kernels = diag.values.get("xh_kernels", "") if diag else ""
     run.check(kernels in ("avx512", "avx2", "sse2", "portable"),
               "the XH stage's kernels are named (%r)" % kernels)
