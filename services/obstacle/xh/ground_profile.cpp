@@ -531,18 +531,25 @@ const GroundProfileStats& GroundProfileEstimator::Estimate(const cv::Mat& dispar
   if (residuals_.capacity() < kNoiseSamples) residuals_.reserve(kNoiseSamples);
   const int near_segments = std::min(stats_.segments, kNoiseSegments);
   const std::size_t near_end = static_cast<std::size_t>(segment_begin_[near_segments]);
-  // At most kNoiseSamples of them, evenly over those segments.
-  const std::size_t stride = near_end / kNoiseSamples + 1;
-  for (std::size_t i = 0; i < near_end; i += stride) {
+  // At most kNoiseSamples of their pixels, evenly over those segments: of
+  // the pixels the samples stand for, one every 'stride'.
+  std::size_t pixels = 0;
+  for (std::size_t i = 0; i < near_end; ++i) pixels += static_cast<std::size_t>(sorted_[i].weight);
+  const std::size_t stride = pixels / kNoiseSamples + 1;
+  std::size_t next = 0;  // the next pixel taken
+  std::size_t end = 0;   // past the current sample's pixels
+  for (std::size_t i = 0; i < near_end; ++i) {
     const Sample& s = sorted_[i];
+    end += static_cast<std::size_t>(s.weight);
+    if (next >= end) continue;
+    const std::size_t taken = (end - next + stride - 1) / stride;
+    next += taken * stride;
     const double line = rows.line_disparity_px[static_cast<int>(s.v)];
     if (!std::isfinite(line)) continue;
     const double r = std::abs(s.d - line);
     if (!(r <= window)) continue;
-    // Each pixel the sample stands for, within the reserved room.
-    const std::size_t copies = std::min<std::size_t>(s.weight, kNoiseSamples - residuals_.size());
+    const std::size_t copies = std::min(taken, kNoiseSamples - residuals_.size());
     residuals_.insert(residuals_.end(), copies, static_cast<float>(r));
-    if (residuals_.size() == kNoiseSamples) break;
   }
   if (static_cast<int>(residuals_.size()) >= kMinNoiseSamples) {
     auto mid = residuals_.begin() + residuals_.size() / 2;

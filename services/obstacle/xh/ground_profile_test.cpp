@@ -227,21 +227,28 @@ TEST(GroundProfileTest, EndsWhereTheFloorEnds) {
 }
 
 TEST(GroundProfileTest, MeasuresTheDisparityNoise) {
-  for (double sigma : {0.15, 0.5, 1.0}) {
-    GroundProfileEstimator e({});
-    FloorRows rows;
-    const cv::Mat exact = Render({});
-    for (unsigned frame = 0; frame < 4; ++frame) {
-      e.Estimate(AddNoise(exact, sigma, 0.1, 11 + frame), Frame(), rows);
+  // Every second column too: the near segments' pixels are then more than
+  // the 2048 the noise is measured on, and one in every few is taken.
+  for (const int column_step : {24, 2}) {
+    GroundProfileOptions o;
+    o.column_step = column_step;
+    for (double sigma : {0.15, 0.5, 1.0}) {
+      GroundProfileEstimator e(o);
+      FloorRows rows;
+      const cv::Mat exact = Render({});
+      for (unsigned frame = 0; frame < 4; ++frame) {
+        e.Estimate(AddNoise(exact, sigma, 0.1, 11 + frame), Frame(), rows);
+      }
+      SCOPED_TRACE(sigma);
+      SCOPED_TRACE(column_step);
+      EXPECT_NEAR(e.noise_px(), sigma, 0.2 * sigma + 0.03);
+      EXPECT_TRUE(e.stats().ok);
+      EXPECT_GE(e.stats().seen_to_m, 6.0);
+      // The band covers the noise: nearly every floor pixel of a row is in it.
+      const int v = 400;
+      const DisparityInterval band = rows.interval[v];
+      EXPECT_NEAR(band.hi - band.lo, 2.0 * std::clamp(3.0 * e.stats().noise_px, 0.5, 4.0), 1e-9);
     }
-    SCOPED_TRACE(sigma);
-    EXPECT_NEAR(e.noise_px(), sigma, 0.2 * sigma + 0.03);
-    EXPECT_TRUE(e.stats().ok);
-    EXPECT_GE(e.stats().seen_to_m, 6.0);
-    // The band covers the noise: nearly every floor pixel of a row is in it.
-    const int v = 400;
-    const DisparityInterval band = rows.interval[v];
-    EXPECT_NEAR(band.hi - band.lo, 2.0 * std::clamp(3.0 * e.stats().noise_px, 0.5, 4.0), 1e-9);
   }
 }
 
