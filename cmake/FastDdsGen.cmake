@@ -31,10 +31,15 @@ function(xhmap_fastddsgen out_sources out_include_dirs)
         ${out_dir}/${base}PubSubTypes.cxx ${out_dir}/${base}PubSubTypes.h)
     endforeach()
     string(REPLACE "/" "_" log_name ${pkg_dir})
+    # Each run preprocesses its files and their includes into <Name>.idl.cc
+    # of its temporary folder: one shared folder (the default, /tmp) let two
+    # runs at once (geometry_msgs and tf2_msgs both read Transform.idl)
+    # overwrite each other's file, and fastddsgen then failed on an empty one.
+    set(tmp_dir ${gen_root}/tmp/${log_name})
     add_custom_command(
       OUTPUT ${outputs}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-      COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -I ${ARG_IDL_ROOT} -d ${out_dir}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir} ${tmp_dir}
+      COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -t ${tmp_dir} -I ${ARG_IDL_ROOT} -d ${out_dir}
               ${idl_of_${pkg_dir}} > ${gen_root}/${log_name}.log
       DEPENDS ${ARG_IDL_FILES}
       COMMENT "fastddsgen: ${pkg_dir}"
